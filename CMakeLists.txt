@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.16)
+project(tether VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# Warnings apply to project code only; third-party headers are included as SYSTEM.
+set(TETHER_WARNINGS -Wall -Wextra)
+
+find_package(LCM REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui videoio)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+# Debian ships both the C and the C++ NLopt packages; either provides nlopt.hpp.
+find_package(NLopt REQUIRED)
+add_library(tether_nlopt INTERFACE)
+if(TARGET NLopt::nlopt_cxx)
+  target_link_libraries(tether_nlopt INTERFACE NLopt::nlopt_cxx)
+else()
+  target_link_libraries(tether_nlopt INTERFACE NLopt::nlopt)
+endif()
+find_package(Catch2 2 REQUIRED)
+find_package(Java COMPONENTS Development)
+
+# Where the shared real-data folder is expected (relative to the repository root).
+set(TETHER_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Real datasets")
+set(TETHER_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+include(TetherModule)
+enable_testing()
+include(CTest)
+include(Catch)
+
+add_subdirectory(lcmtypes)
+add_subdirectory(common)
+foreach(module sim tracker planner fusion landmarks base_robot explorer_robot session realdata bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+add_subdirectory(tests)

@@ -1,0 +1,61 @@
+// tether-bench SUITE [--quick] [--seed N] [--world W] [ARGS...]: speed and accuracy figures as
+// exactly one JSON object on stdout. tether-bench --list names the suites.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <iostream>
+
+#include "bench/suite_registry.h"
+
+namespace tether::bench {
+
+std::map<std::string, Suite>& suites() {
+  static std::map<std::string, Suite> s;
+  return s;
+}
+
+bool registerSuite(const std::string& name, const std::string& description, SuiteFn fn) {
+  suites()[name] = Suite{description, std::move(fn)};
+  return true;
+}
+
+}  // namespace tether::bench
+
+int main(int argc, char** argv) {
+  using namespace tether::bench;
+  CLI::App app{"tether-bench: speed and accuracy figures of tether as one JSON object on stdout"};
+  std::string suite;
+  bool list = false;
+  BenchOptions opt;
+  app.add_flag("--list", list, "List the suites and exit");
+  app.add_option("suite", suite, "Suite to run (see --list)");
+  app.add_option("args", opt.args, "Suite arguments (e.g. log files or a dataset directory)");
+  app.add_flag("--quick", opt.quick, "Fewer repetitions: a smoke run, figures less precise");
+  app.add_option("--seed", opt.seed, "Random seed (reported in the output)");
+  app.add_option("--world", opt.world, "World for suites that run the simulator");
+  CLI11_PARSE(app, argc, argv);
+
+  if (list || suite.empty()) {
+    for (const auto& [name, s] : suites()) std::cout << name << "\t" << s.description << "\n";
+    return list ? 0 : 1;
+  }
+  const auto it = suites().find(suite);
+  if (it == suites().end()) {
+    std::cerr << "tether-bench: unknown suite '" << suite << "' (tether-bench --list names them)\n";
+    return 2;
+  }
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    nlohmann::json out = it->second.run(opt);
+    out["suite"] = suite;
+    out["seed"] = opt.seed;
+    out["quick"] = opt.quick;
+    out["bench_wall_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << out.dump(2) << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "tether-bench " << suite << ": " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

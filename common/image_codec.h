@@ -1,0 +1,36 @@
+#pragma once
+// Conversion between cv::Mat (8-bit grey) and tether::image_t (raw GRAY8, PNG or JPEG).
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "tether/image_t.hpp"
+
+namespace tether::common {
+
+class ImageCodecError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CameraIntrinsics {
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  // px
+};
+
+// Encodes an 8-bit single-channel image. JPEG quality 0..100.
+tether::image_t encodeImage(const cv::Mat& gray, int8_t encoding, int64_t utime,
+                            const CameraIntrinsics& k = {}, double pan = 0.0,
+                            int64_t request_id = -1, int jpeg_quality = 92);
+
+// Decodes to an 8-bit single-channel image. Throws ImageCodecError when the payload is
+// truncated, not of the stated encoding, or of another size than width x height.
+cv::Mat decodeImage(const tether::image_t& msg);
+
+const char* encodingName(int8_t encoding);
+// "gray8", "png" or "jpeg" to the code; throws std::invalid_argument naming the text.
+int8_t encodingFromName(const std::string& name);
+
+}  // namespace tether::common

@@ -1,0 +1,34 @@
+#include "common/lcm_node.h"
+
+#include <cstdlib>
+
+namespace tether::common {
+
+std::string resolveLcmUrl(const std::string& cli_url) {
+  std::string url = cli_url;
+  if (url.empty()) {
+    const char* env = std::getenv("LCM_DEFAULT_URL");
+    url = (env && *env) ? env : kDefaultLcmUrl;
+  }
+  if (url.rfind("udpm://", 0) == 0 && url.find("recv_buf_size") == std::string::npos) {
+    url += (url.find('?') == std::string::npos ? "?" : "&");
+    url += "recv_buf_size=" + std::to_string(kRecvBufBytes);
+  }
+  return url;
+}
+
+LcmNode::LcmNode(const std::string& url, std::string prefix)
+    : url_(resolveLcmUrl(url)), prefix_(std::move(prefix)), lcm_(url_) {
+  if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url_ + "'");
+}
+
+bool LcmNode::handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) >= 0; }
+
+int64_t LcmNode::badMessageCount() const {
+  int64_t n = 0;
+  for (const auto& kv : decode_errors_) n += kv.second;
+  for (const auto& kv : invalid_) n += kv.second;
+  return n;
+}
+
+}  // namespace tether::common

@@ -1,0 +1,104 @@
+#pragma once
+// A process's connection to the LCM bus: URL and channel-prefix handling, subscriptions that
+// take a std::function (LCM 1.3.1 only offers member-function and plain-function subscribe),
+// and per-channel counts of messages that failed to decode or validate. A bad message is
+// counted and skipped, never fatal.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tether::common {
+
+// The LCM URL used when neither --lcm-url nor LCM_DEFAULT_URL is given.
+constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+// Receive buffer large enough for a burst of compressed images.
+constexpr int kRecvBufBytes = 8 * 1024 * 1024;
+
+// cli_url if non-empty, else $LCM_DEFAULT_URL, else kDefaultLcmUrl; udpm URLs get a large
+// recv_buf_size unless they already set one.
+std::string resolveLcmUrl(const std::string& cli_url);
+
+// A message handler. `recv_utime` is the wall-clock receive time; use message utime for logic.
+template <typename Msg>
+using Handler = std::function<void(const Msg& msg, const std::string& channel)>;
+
+class LcmNode {
+ public:
+  // Throws std::runtime_error naming the URL if LCM cannot start.
+  LcmNode(const std::string& url, std::string prefix);
+  LcmNode(const LcmNode&) = delete;
+  LcmNode& operator=(const LcmNode&) = delete;
+
+  const std::string& url() const { return url_; }
+  const std::string& prefix() const { return prefix_; }
+  std::string channel(const std::string& name) const { return prefix_ + name; }
+  lcm::LCM& lcm() { return lcm_; }
+
+  // Subscribes to prefix + name. `validate` may return an error text to reject the message.
+  template <typename Msg>
+  void subscribe(const std::string& name, Handler<Msg> handler,
+                 std::function<std::optional<std::string>(const Msg&)> validate = {});
+
+  template <typename Msg>
+  void publish(const std::string& name, const Msg& msg) {
+    lcm_.publish(channel(name), &msg);
+  }
+
+  // Handles messages for at most timeout_ms; returns false on an LCM error.
+  bool handle(int timeout_ms);
+
+  // Per channel: messages that could not be decoded, and that failed validation.
+  const std::map<std::string, int64_t>& decodeErrors() const { return decode_errors_; }
+  const std::map<std::string, int64_t>& invalidMessages() const { return invalid_; }
+  int64_t badMessageCount() const;
+  const std::string& lastError() const { return last_error_; }
+
+ private:
+  struct RawHandler {
+    std::function<void(const lcm::ReceiveBuffer*, const std::string&)> fn;
+    void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) { fn(rbuf, channel); }
+  };
+
+  std::string url_;
+  std::string prefix_;
+  lcm::LCM lcm_;
+  std::vector<std::unique_ptr<RawHandler>> handlers_;
+  std::map<std::string, int64_t> decode_errors_;
+  std::map<std::string, int64_t> invalid_;
+  std::string last_error_;
+};
+
+template <typename Msg>
+void LcmNode::subscribe(const std::string& name, Handler<Msg> handler,
+                        std::function<std::optional<std::string>(const Msg&)> validate) {
+  auto raw = std::make_unique<RawHandler>();
+  raw->fn = [this, handler = std::move(handler), validate = std::move(validate)](
+                const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
+    Msg msg;
+    if (msg.decode(rbuf->data, 0, rbuf->data_size) != static_cast<int>(rbuf->data_size)) {
+      ++decode_errors_[ch];
+      last_error_ = ch + ": message could not be decoded";
+      return;
+    }
+    if (validate) {
+      if (auto err = validate(msg)) {
+        ++invalid_[ch];
+        last_error_ = ch + ": " + *err;
+        return;
+      }
+    }
+    handler(msg, ch);
+  };
+  lcm_.subscribe(channel(name), &RawHandler::onMessage, raw.get());
+  handlers_.push_back(std::move(raw));
+}
+
+}  // namespace tether::common

@@ -1,0 +1,90 @@
+#include "common/message_validation.h"
+
+#include <cmath>
+
+namespace tether::common {
+
+namespace {
+bool finite(std::initializer_list<double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+bool finiteArray(const double* a, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(a[i])) return false;
+  }
+  return true;
+}
+bool finitePose(const tether::pose2_t& p) { return finite({p.x, p.y, p.theta}); }
+}  // namespace
+
+ValidationResult validate(const tether::laser_scan_t& m) {
+  if (m.num_ranges <= 0 || m.num_ranges != static_cast<int32_t>(m.ranges.size())) {
+    return "laser scan: num_ranges " + std::to_string(m.num_ranges) + " but " +
+           std::to_string(m.ranges.size()) + " ranges";
+  }
+  if (!finite({m.angle_min, m.angle_increment, m.range_max, m.range_min}) ||
+      m.angle_increment == 0.0f || m.range_max <= 0.0f) {
+    return std::string("laser scan: bad angle or range limits");
+  }
+  for (float r : m.ranges) {
+    if (!std::isfinite(r) || r < 0.0f) return "laser scan: range " + std::to_string(r);
+  }
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::image_t& m) {
+  if (m.width <= 0 || m.height <= 0 || m.width > 16384 || m.height > 16384) {
+    return "image: size " + std::to_string(m.width) + "x" + std::to_string(m.height);
+  }
+  if (m.size != static_cast<int32_t>(m.data.size())) return std::string("image: size field disagrees with data");
+  if (!finite({m.pan, m.fx, m.fy, m.cx, m.cy})) return std::string("image: non-finite pan or intrinsics");
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::odometry_t& m) {
+  if (!finitePose(m.pose) || !finite({m.d_left, m.d_right, m.v, m.omega, m.distance})) {
+    return std::string("odometry: non-finite value");
+  }
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::velocity_cmd_t& m) {
+  if (!finite({m.v, m.omega})) return std::string("velocity command: non-finite value");
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::camera_request_t& m) {
+  if (!finite({m.pan})) return std::string("camera request: non-finite pan");
+  if (m.action < tether::camera_request_t::CAPTURE || m.action > tether::camera_request_t::PAN_AND_CAPTURE) {
+    return "camera request: unknown action " + std::to_string(m.action);
+  }
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::tracker_t& m) {
+  if (!m.valid) return std::nullopt;
+  if (!finite({m.rho, m.phi, m.theta, m.quality}) || !finiteArray(m.cov_rpt, 9) ||
+      !finitePose(m.base_pose) || !finitePose(m.explorer_pose) || !finiteArray(m.base_cov, 9) ||
+      !finiteArray(m.explorer_cov, 9)) {
+    return std::string("tracker: non-finite value");
+  }
+  if (m.num_used != static_cast<int32_t>(m.used_beams.size())) return std::string("tracker: num_used disagrees");
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::pose_estimate_t& m) {
+  if (!finitePose(m.pose) || !finiteArray(m.cov, 9) || !finitePose(m.odometry_pose)) {
+    return std::string("pose estimate: non-finite value");
+  }
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::visual_fix_t& m) {
+  if (!finitePose(m.pose) || !finiteArray(m.cov, 9)) return std::string("visual fix: non-finite value");
+  return std::nullopt;
+}
+
+}  // namespace tether::common

@@ -1,0 +1,62 @@
+#include <catch2/catch.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/image_codec.h"
+
+using namespace tether::common;
+
+namespace {
+cv::Mat testImage() {
+  cv::Mat img(240, 320, CV_8UC1);
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c) img.at<uint8_t>(r, c) = static_cast<uint8_t>((r * 3 + c * 7) % 256);
+  cv::circle(img, {160, 120}, 40, cv::Scalar(255), -1);
+  return img;
+}
+}  // namespace
+
+TEST_CASE("image codec round trips every encoding", "[image_codec]") {
+  const cv::Mat img = testImage();
+  for (int8_t enc : {tether::image_t::GRAY8, tether::image_t::PNG}) {
+    const tether::image_t msg = encodeImage(img, enc, 123, {300, 300, 160, 120}, 0.25, 7);
+    CHECK(msg.width == 320);
+    CHECK(msg.fx == 300);
+    CHECK(msg.request_id == 7);
+    const cv::Mat back = decodeImage(msg);
+    CHECK(cv::norm(back, img, cv::NORM_INF) == 0.0);  // lossless
+  }
+  const tether::image_t jpg = encodeImage(img, tether::image_t::JPEG, 1, {}, 0.0, -1, 95);
+  const cv::Mat back = decodeImage(jpg);
+  REQUIRE(back.size() == img.size());
+  // Lossy, but close: mean absolute error of a few grey levels.
+  CHECK(cv::norm(back, img, cv::NORM_L1) / img.total() < 6.0);
+}
+
+TEST_CASE("truncated or mislabelled image payloads are rejected", "[image_codec]") {
+  const cv::Mat img = testImage();
+  tether::image_t png = encodeImage(img, tether::image_t::PNG, 0);
+  SECTION("truncated PNG") {
+    png.data.resize(png.data.size() / 2);
+    png.size = static_cast<int32_t>(png.data.size());
+    CHECK_THROWS_AS(decodeImage(png), ImageCodecError);
+  }
+  SECTION("PNG labelled as JPEG") {
+    png.encoding = tether::image_t::JPEG;
+    CHECK_THROWS_WITH(decodeImage(png), Catch::Contains("not a JPEG"));
+  }
+  SECTION("size field disagrees") {
+    png.size += 1;
+    CHECK_THROWS_AS(decodeImage(png), ImageCodecError);
+  }
+  SECTION("wrong stated dimensions") {
+    png.width = 100;
+    CHECK_THROWS_WITH(decodeImage(png), Catch::Contains("decodes to 320x240"));
+  }
+  SECTION("short raw gray8") {
+    tether::image_t raw = encodeImage(img, tether::image_t::GRAY8, 0);
+    raw.data.pop_back();
+    raw.size = static_cast<int32_t>(raw.data.size());
+    CHECK_THROWS_AS(decodeImage(raw), ImageCodecError);
+  }
+}
