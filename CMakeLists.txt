@@ -40,7 +40,7 @@ include(Catch)
 
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
-foreach(module sim tracker planner fusion landmarks base_robot explorer_robot session realdata bench)
+foreach(module sim tracker planner fusion landmarks datasets base_robot explorer_robot session viewer bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

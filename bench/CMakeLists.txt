@@ -1,4 +1,10 @@
-# tether-bench: one executable, one suite per module. Suites register themselves in suites.cpp.
+# tether-bench: one executable; every bench/suite_*.cpp registers one suite (suite_registry.h).
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(bench_libs)
+foreach(lib sim tracker planner fusion landmarks datasets session_lib explorer_lib base_lib)
+  if(TARGET tether_${lib})
+    list(APPEND bench_libs tether_${lib})
+  endif()
+endforeach()
 tether_program(tether-bench SOURCES ${bench_sources}
-  DEPS tether_common CLI11::CLI11 nlohmann_json::nlohmann_json ${TETHER_BENCH_LIBS})
+  DEPS tether_common CLI11::CLI11 nlohmann_json::nlohmann_json ${bench_libs})
