@@ -1,0 +1,215 @@
+#include "explorer_robot/mission.h"
+
+#include <cmath>
+
+#include "common/angle.h"
+
+namespace tether::explorer_robot {
+
+namespace {
+double seconds(int64_t dt_us) { return static_cast<double>(dt_us) * 1e-6; }
+}  // namespace
+
+Mission::Mission(std::vector<MissionWaypoint> waypoints, MissionParams params,
+                 ControllerParams controller)
+    : wps_(std::move(waypoints)), p_(params), ctrl_(controller) {}
+
+void Mission::markDone(int waypoint_id, int heading_id) { done_.insert({waypoint_id, heading_id}); }
+
+const char* Mission::stateName(State s) {
+  switch (s) {
+    case State::kWaitingForFix: return "waiting_for_fix";
+    case State::kWaitingForBase: return "waiting_for_base";
+    case State::kDriving: return "driving";
+    case State::kSettling: return "settling";
+    case State::kTurning: return "turning";
+    case State::kSettlingForCapture: return "settling_for_capture";
+    case State::kCapturing: return "capturing";
+    case State::kLost: return "lost";
+    case State::kBackingUp: return "backing_up";
+    case State::kDone: return "done";
+  }
+  return "unknown";
+}
+
+int Mission::capturesPending() const {
+  int n = 0;
+  for (const auto& w : wps_)
+    for (std::size_t h = 0; h < w.headings.size(); ++h)
+      if (!done_.count({w.id, static_cast<int>(h)})) ++n;
+  return n;
+}
+
+int Mission::currentLeg() const { return wp_ < wps_.size() ? wps_[wp_].leg : -1; }
+
+void Mission::enter(State s, int64_t utime) {
+  state_ = s;
+  state_since_ = utime;
+}
+
+bool Mission::fixFresh(const MissionInputs& in, double max_age_s) const {
+  return in.last_fix_utime && seconds(in.utime - *in.last_fix_utime) <= max_age_s;
+}
+
+bool Mission::fixSince(const MissionInputs& in, int64_t since) const {
+  return in.last_fix_utime && *in.last_fix_utime >= since;
+}
+
+// Skips waypoints whose captures are all done and moves to the next piece of work.
+void Mission::advanceToNextWork(const MissionInputs& in) {
+  while (wp_ < wps_.size()) {
+    const auto& w = wps_[wp_];
+    while (heading_ < w.headings.size() && done_.count({w.id, static_cast<int>(heading_)})) ++heading_;
+    if (heading_ < w.headings.size()) break;
+    ++waypoints_done_;
+    ++wp_;
+    heading_ = 0;
+  }
+  if (wp_ >= wps_.size()) {
+    enter(State::kDone, in.utime);
+    return;
+  }
+  if (wps_[wp_].leg != active_leg_) {
+    enter(State::kWaitingForBase, in.utime);
+    return;
+  }
+  enter(State::kDriving, in.utime);
+}
+
+MissionOutputs Mission::step(const MissionInputs& in) {
+  MissionOutputs out;
+  if (wp_ < wps_.size()) {
+    out.waypoint_id = wps_[wp_].id;
+    out.heading_id = static_cast<int>(heading_);
+    out.leg = wps_[wp_].leg;
+  }
+  bool arrived = false;
+  switch (state_) {
+    case State::kWaitingForFix:
+      if (in.last_fix_utime) {
+        // The base tracks from the first leg's station at the start.
+        if (active_leg_ < 0 && !wps_.empty()) active_leg_ = wps_.front().leg;
+        advanceToNextWork(in);
+      }
+      break;
+
+    case State::kWaitingForBase:
+      out.wants_base_at = wps_[wp_].leg;
+      if (in.base_tracking && in.base_station == wps_[wp_].leg && fixSince(in, state_since_)) {
+        active_leg_ = wps_[wp_].leg;
+        enter(State::kDriving, in.utime);
+      }
+      break;
+
+    case State::kDriving:
+      if (!fixFresh(in, p_.fix_timeout_s)) {
+        ++lost_events_;
+        resume_state_ = State::kDriving;
+        enter(State::kLost, in.utime);
+        break;
+      }
+      out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
+      if (arrived) enter(State::kSettling, in.utime);
+      break;
+
+    case State::kSettling:
+      // Stopped: wait for a fix taken after the robot came to rest, then correct the position.
+      if (seconds(in.utime - state_since_) >= p_.settle_s &&
+          fixSince(in, state_since_ + static_cast<int64_t>(p_.settle_s * 1e6))) {
+        out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
+        if (arrived) {
+          enter(State::kTurning, in.utime);
+        } else {
+          enter(State::kDriving, in.utime);
+        }
+      } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
+        ++lost_events_;
+        resume_state_ = State::kSettling;
+        enter(State::kLost, in.utime);
+      }
+      break;
+
+    case State::kTurning:
+      out.cmd = ctrl_.turnTo(in.pose, wps_[wp_].headings[heading_], &arrived);
+      if (arrived) enter(State::kSettlingForCapture, in.utime);
+      break;
+
+    case State::kSettlingForCapture:
+      if (seconds(in.utime - state_since_) >= p_.settle_s &&
+          fixSince(in, state_since_ + static_cast<int64_t>(p_.settle_s * 1e6))) {
+        // The fix may have moved the estimate: check the heading once more before the image.
+        ctrl_.turnTo(in.pose, wps_[wp_].headings[heading_], &arrived);
+        if (!arrived) {
+          enter(State::kTurning, in.utime);
+          break;
+        }
+        capture_attempts_ = 0;
+        out.request_capture = true;
+        ++capture_attempts_;
+        enter(State::kCapturing, in.utime);
+      } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
+        ++lost_events_;
+        resume_state_ = State::kSettlingForCapture;
+        enter(State::kLost, in.utime);
+      }
+      break;
+
+    case State::kCapturing:
+      if (seconds(in.utime - state_since_) > p_.capture_timeout_s) {
+        if (capture_attempts_ >= p_.capture_retries) {
+          // Give up on this image: leave it for a resumed run rather than block the session.
+          ++heading_;
+          advanceToNextWork(in);
+        } else {
+          ++capture_attempts_;
+          out.request_capture = true;
+          state_since_ = in.utime;
+        }
+      }
+      break;
+
+    case State::kLost:
+      if (fixFresh(in, p_.fix_timeout_s * 0.5)) {
+        enter(resume_state_, in.utime);
+      } else if (seconds(in.utime - state_since_) > p_.lost_wait_s && in.last_fixed_pose) {
+        // Back up part of the way towards where the tracker last saw us.
+        const common::Pose2 last = *in.last_fixed_pose;
+        const double dx = last.x - in.pose.x, dy = last.y - in.pose.y;
+        const double d = std::hypot(dx, dy);
+        const double f = d > p_.backup_step_m ? p_.backup_step_m / d : 1.0;
+        backup_target_ = {in.pose.x + f * dx, in.pose.y + f * dy, in.pose.theta};
+        enter(State::kBackingUp, in.utime);
+      }
+      break;
+
+    case State::kBackingUp: {
+      if (fixFresh(in, p_.fix_timeout_s * 0.5)) {
+        enter(resume_state_, in.utime);
+        break;
+      }
+      // Reverse rather than turn around: the last tracked pose is usually behind us.
+      const common::Pose2 flipped{in.pose.x, in.pose.y, in.pose.theta + common::kPi};
+      VelocityCommand c = ctrl_.driveTo(flipped, backup_target_.x, backup_target_.y, &arrived);
+      out.cmd = {-c.v, c.omega};
+      if (arrived) enter(State::kLost, in.utime);
+      break;
+    }
+
+    case State::kDone:
+      break;
+  }
+  return out;
+}
+
+void Mission::captureStored() {
+  if (state_ != State::kCapturing) return;
+  done_.insert({wps_[wp_].id, static_cast<int>(heading_)});
+  ++heading_;
+  MissionInputs in;
+  in.utime = state_since_;
+  const int leg_before = active_leg_;
+  advanceToNextWork(in);
+  active_leg_ = leg_before;
+}
+
+}  // namespace tether::explorer_robot

@@ -1,0 +1,102 @@
+#pragma once
+// The explorer's mapping mission as a state machine driven by message time: legs (each with a
+// base station), waypoints, capture headings. At each waypoint the robot stops, waits for a
+// tracker fix taken after it stopped, turns to each capture heading and asks for an image.
+// When tracker fixes stop arriving it stops and waits; if they stay away it backs up towards
+// the last pose at which it was tracked. Between legs it parks and waits for the base to report
+// that it tracks from the next station. Knows nothing of LCM: the process feeds it inputs and
+// carries out its outputs.
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/pose2.h"
+#include "explorer_robot/waypoint_controller.h"
+
+namespace tether::explorer_robot {
+
+struct MissionWaypoint {
+  int id = 0;
+  int leg = 0;
+  double x = 0.0, y = 0.0;          // m, world
+  std::vector<double> headings;     // rad, world; captured in this order
+};
+
+struct MissionParams {
+  double settle_s = 0.4;          // s standing still before a fix or image counts as "stopped"
+  double fix_timeout_s = 1.0;     // s without a fix while moving: stop and wait
+  double lost_wait_s = 4.0;       // s waiting for the tracker before backing up
+  double backup_step_m = 0.3;     // m, how far back towards the last tracked pose
+  double capture_timeout_s = 3.0; // s waiting for an image before asking again
+  int capture_retries = 3;
+};
+
+struct MissionInputs {
+  int64_t utime = 0;                  // us, message time
+  common::Pose2 pose;                 // fused estimate
+  std::optional<int64_t> last_fix_utime;   // time of the newest accepted tracker fix
+  std::optional<common::Pose2> last_fixed_pose;  // fused pose right after that fix
+  int base_station = -1;              // station the base reports tracking from (-1: unknown)
+  bool base_tracking = false;         // base says it is tracking (not relocating)
+};
+
+struct MissionOutputs {
+  VelocityCommand cmd;
+  bool request_capture = false;       // ask the camera for an image now
+  int waypoint_id = -1, heading_id = -1, leg = -1;
+  std::optional<int> wants_base_at;   // leg whose station the base must move to
+};
+
+class Mission {
+ public:
+  enum class State {
+    kWaitingForFix, kWaitingForBase, kDriving, kSettling, kTurning, kSettlingForCapture,
+    kCapturing, kLost, kBackingUp, kDone
+  };
+
+  Mission(std::vector<MissionWaypoint> waypoints, MissionParams params = {},
+          ControllerParams controller = {});
+
+  // Marks captures already taken (resume after a restart): they are skipped.
+  void markDone(int waypoint_id, int heading_id);
+
+  MissionOutputs step(const MissionInputs& in);
+  // The image for the pending capture arrived and was stored.
+  void captureStored();
+
+  State state() const { return state_; }
+  static const char* stateName(State s);
+  bool done() const { return state_ == State::kDone; }
+  int waypointsDone() const { return waypoints_done_; }
+  int waypointCount() const { return static_cast<int>(wps_.size()); }
+  int capturesPending() const;
+  int currentLeg() const;
+  int lostEvents() const { return lost_events_; }
+
+ private:
+  void advanceToNextWork(const MissionInputs& in);
+  bool fixFresh(const MissionInputs& in, double max_age_s) const;
+  bool fixSince(const MissionInputs& in, int64_t since) const;
+  void enter(State s, int64_t utime);
+
+  std::vector<MissionWaypoint> wps_;
+  MissionParams p_;
+  WaypointController ctrl_;
+  std::set<std::pair<int, int>> done_;
+  State state_ = State::kWaitingForFix;
+  State resume_state_ = State::kDriving;
+  int64_t state_since_ = 0;
+  std::size_t wp_ = 0;        // current waypoint index
+  std::size_t heading_ = 0;   // current heading index at that waypoint
+  int active_leg_ = -1;       // leg whose station the base has confirmed
+  int waypoints_done_ = 0;
+  int capture_attempts_ = 0;
+  int lost_events_ = 0;
+  common::Pose2 backup_target_;
+};
+
+}  // namespace tether::explorer_robot

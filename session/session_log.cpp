@@ -1,0 +1,79 @@
+#include "session/session_log.h"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "common/angle.h"
+#include "common/channels.h"
+#include "common/lcm_convert.h"
+#include "tether/truth_t.hpp"
+
+namespace tether::session {
+
+namespace {
+template <typename Msg>
+bool decode(const lcm::LogEvent* ev, Msg& m) {
+  return m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+}
+}  // namespace
+
+SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
+  namespace ch = common::channels;
+  lcm::LogFile log(path, "r");
+  if (!log.good()) throw std::runtime_error("cannot open LCM log " + path);
+  SessionLog s;
+  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+    ++s.events_by_channel[ev->channel];
+    if (ev->channel.rfind(prefix, 0) != 0) continue;
+    const std::string name = ev->channel.substr(prefix.size());
+    bool ok = true;
+    if (name == ch::kTruth) {
+      tether::truth_t m{};
+      if ((ok = decode(ev, m))) {
+        for (int i = 0; i < m.num_robots; ++i) {
+          const TimedPose tp{m.utime, common::fromLcm(m.poses[i])};
+          if (m.names[i] == "explorer") s.truth_explorer.push_back(tp);
+          if (m.names[i] == "base") s.truth_base.push_back(tp);
+        }
+      }
+    } else if (name == ch::kExplorerPose) {
+      tether::pose_estimate_t m{};
+      if ((ok = decode(ev, m))) s.explorer_poses.push_back(m);
+    } else if (name == ch::kCapture) {
+      tether::capture_t m{};
+      if ((ok = decode(ev, m))) {
+        m.image.data.clear();
+        m.image.size = 0;
+        s.captures.push_back(std::move(m));
+      }
+    } else if (name == ch::kTracker) {
+      tether::tracker_t m{};
+      if ((ok = decode(ev, m))) s.tracker.push_back(m);
+    } else if (name == ch::kStatus) {
+      tether::status_t m{};
+      if ((ok = decode(ev, m))) s.last_status[m.process] = m;
+    }
+    if (!ok) ++s.bad_events;
+  }
+  auto byTime = [](const TimedPose& a, const TimedPose& b) { return a.utime < b.utime; };
+  std::stable_sort(s.truth_explorer.begin(), s.truth_explorer.end(), byTime);
+  std::stable_sort(s.truth_base.begin(), s.truth_base.end(), byTime);
+  return s;
+}
+
+common::Pose2 poseAt(const std::vector<TimedPose>& track, int64_t utime) {
+  if (track.empty()) throw std::invalid_argument("poseAt: empty track");
+  auto it = std::lower_bound(track.begin(), track.end(), utime,
+                             [](const TimedPose& p, int64_t t) { return p.utime < t; });
+  if (it == track.begin()) return track.front().pose;
+  if (it == track.end()) return track.back().pose;
+  const TimedPose& b = *it;
+  const TimedPose& a = *(it - 1);
+  const double f = b.utime == a.utime ? 0.0 : double(utime - a.utime) / double(b.utime - a.utime);
+  return {a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
+          a.pose.theta + f * common::angleDiff(b.pose.theta, a.pose.theta)};
+}
+
+}  // namespace tether::session

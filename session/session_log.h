@@ -1,0 +1,42 @@
+#pragma once
+// The parts of a recorded session (an LCM log) that reports need, decoded once: true and
+// estimated trajectories, captures (poses only; images dropped), tracker fixes and the last
+// status of every process. Undecodable events are counted, not fatal.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/pose2.h"
+#include "tether/capture_t.hpp"
+#include "tether/pose_estimate_t.hpp"
+#include "tether/status_t.hpp"
+#include "tether/tracker_t.hpp"
+
+namespace tether::session {
+
+struct TimedPose {
+  int64_t utime = 0;
+  common::Pose2 pose;
+};
+
+struct SessionLog {
+  std::vector<TimedPose> truth_explorer, truth_base;
+  std::vector<tether::pose_estimate_t> explorer_poses;
+  std::vector<tether::capture_t> captures;  // image payloads cleared
+  std::vector<tether::tracker_t> tracker;
+  std::map<std::string, tether::status_t> last_status;  // by process name
+  std::map<std::string, int64_t> events_by_channel;
+  int64_t bad_events = 0;
+};
+
+// Reads `path`; channel names carry `prefix`. Throws std::runtime_error if the file cannot be
+// opened.
+SessionLog readSessionLog(const std::string& path, const std::string& prefix = "");
+
+// The pose at `utime` by linear interpolation between the neighbouring samples (angle wrapped);
+// clamps outside the range. `track` must be sorted by time and non-empty.
+common::Pose2 poseAt(const std::vector<TimedPose>& track, int64_t utime);
+
+}  // namespace tether::session

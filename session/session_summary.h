@@ -1,0 +1,43 @@
+#pragma once
+// The figures of a mapping session (summary.json): distance and rotations, captures, tracker
+// fixes used and rejected, base relocations and the base's accumulated uncertainty, and the
+// pose error at capture times — fused and odometry-only, each against ground truth.
+
+#include <nlohmann/json.hpp>
+
+#include <utility>
+#include <vector>
+
+#include "session/session_log.h"
+
+namespace tether::session {
+
+struct ErrorStats {
+  int n = 0;
+  double mean = 0.0, rms = 0.0, max = 0.0;  // m
+  void add(double e);
+  void finish();
+};
+
+struct SessionSummary {
+  double distance_m = 0.0;            // true path length of the explorer
+  double rotation_rad = 0.0;          // total absolute turning of the explorer
+  int in_place_rotations = 0;         // turning episodes while standing
+  int captures = 0;
+  int tracker_messages = 0, tracker_valid = 0;
+  int fixes_used = 0, fixes_rejected = 0;   // by the explorer's filter (gate)
+  int base_relocations = 0;
+  std::vector<double> base_sigma_by_station;  // m, sqrt(σx² + σy²) of the base at each station
+  ErrorStats fused, odometry;                 // position error at capture times
+  ErrorStats fused_heading_deg, odometry_heading_deg;
+  double sim_s = 0.0;
+  // Odometry-only position error against distance travelled (Fig. 1.8b / 1.11b).
+  std::vector<std::pair<double, double>> odometry_error_by_distance;
+  std::vector<std::pair<double, double>> fused_error_by_distance;
+};
+
+// Throws std::runtime_error when the log lacks ground truth.
+SessionSummary summarize(const SessionLog& log);
+nlohmann::json toJson(const SessionSummary& s);
+
+}  // namespace tether::session
