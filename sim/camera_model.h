@@ -1,0 +1,31 @@
+#pragma once
+// A pinhole camera on a robot. Camera frame (OpenCV): x right, y down, z along the optical
+// axis. Pixel centres are at integer (u, v); the principal point is the image centre
+// ((width-1)/2, (height-1)/2) and the horizontal field of view spans the outer pixel edges, so
+// fx = fy = (width/2) / tan(hfov/2) (square pixels).
+
+#include <cmath>
+
+#include "common/angle.h"
+#include "common/image_codec.h"
+
+namespace tether::sim {
+
+struct CameraModel {
+  int width = 320;                      // px
+  int height = 240;                     // px
+  double hfov = common::deg2rad(60.0);  // rad, horizontal field of view
+  double height_m = 0.35;               // m, optical centre above the floor
+  double tilt = 0.0;                    // rad, up positive; the renderer requires 0
+
+  common::CameraIntrinsics intrinsics() const {
+    common::CameraIntrinsics k;
+    k.fx = 0.5 * width / std::tan(0.5 * hfov);
+    k.fy = k.fx;
+    k.cx = 0.5 * (width - 1);
+    k.cy = 0.5 * (height - 1);
+    return k;
+  }
+};
+
+}  // namespace tether::sim

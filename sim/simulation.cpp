@@ -1,0 +1,186 @@
+#include "sim/simulation.h"
+
+#include <cmath>
+
+#include "sim/geometry2d.h"
+
+namespace tether::sim {
+
+using common::Pose2;
+
+const char* robotName(RobotId id) { return id == RobotId::kBase ? "base" : "explorer"; }
+
+namespace {
+std::mt19937_64 stream(uint64_t seed, uint64_t id) {
+  std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                    static_cast<uint32_t>(id)};
+  return std::mt19937_64(seq);
+}
+}  // namespace
+
+Simulation::Simulation(World world, const SimulationOptions& options)
+    : world_(std::move(world)),
+      options_(options),
+      segments_(world_.blockingSegments()),
+      utime_(options.start_utime),
+      step_us_(static_cast<int64_t>(std::llround(1e6 / options.physics_rate_hz))),
+      rng_drive_(stream(options.seed, 1)),
+      rng_odom_(stream(options.seed, 2)),
+      rng_laser_(stream(options.seed, 3)),
+      rng_camera_(stream(options.seed, 4)) {
+  robots_.emplace_back(world_.base, world_.base_start);
+  robots_.emplace_back(world_.explorer, world_.explorer_start);
+  for (auto& r : robots_) r.last_sample_utime = utime_;
+}
+
+bool Simulation::command(RobotId id, const DriveCommand& cmd) {
+  Robot& r = robot(id);
+  if (!r.drive.setCommand(cmd)) {
+    ++counters_.commands_rejected;
+    return false;
+  }
+  ++counters_.commands_accepted;
+  r.last_cmd_utime = utime_;
+  r.has_cmd = true;
+  return true;
+}
+
+void Simulation::stop(RobotId id) {
+  robot(id).drive.stop();
+  robot(id).has_cmd = false;
+}
+
+bool Simulation::due(double rate_hz) const {
+  // Due when this step crossed a multiple of the period (exact in integer microseconds).
+  const int64_t period = static_cast<int64_t>(std::llround(1e6 / rate_hz));
+  const int64_t t = utime_ - options_.start_utime;
+  return t / period != (t - step_us_) / period;
+}
+
+void Simulation::stepRobot(RobotId id, double dt) {
+  Robot& r = robot(id);
+  if (r.has_cmd &&
+      utime_ - r.last_cmd_utime > static_cast<int64_t>(options_.command_timeout_s * 1e6)) {
+    r.drive.stop();
+    r.has_cmd = false;
+    ++counters_.command_timeouts;
+  }
+  if (r.drive.command().v == 0.0 && r.drive.command().omega == 0.0 && r.drive.v() == 0.0 &&
+      r.drive.omega() == 0.0) {
+    return;  // at rest: no motion, no encoder noise
+  }
+  WheelTravel travel;
+  double v = 0, w = 0;
+  const Pose2 next = r.drive.propose(dt, &rng_drive_, &travel, &v, &w);
+  const Pose2 other =
+      robot(id == RobotId::kBase ? RobotId::kExplorer : RobotId::kBase).drive.pose();
+  const double other_r =
+      robot(id == RobotId::kBase ? RobotId::kExplorer : RobotId::kBase).spec.radius;
+  const Eigen::Vector2d p = next.translation();
+  bool blocked = (p - other.translation()).norm() < r.spec.radius + other_r &&
+                 (p - other.translation()).norm() <
+                     (r.drive.pose().translation() - other.translation()).norm();
+  if (!blocked) {
+    for (const auto& [a, b] : segments_) {
+      if (pointSegmentDistance(p, a, b) < r.spec.radius &&
+          pointSegmentDistance(p, a, b) <
+              pointSegmentDistance(r.drive.pose().translation(), a, b)) {
+        blocked = true;
+        break;
+      }
+    }
+  }
+  if (blocked) {
+    // The wheels stall against the obstacle: no motion and no encoder counts.
+    r.drive.block();
+    ++counters_.collisions[static_cast<int>(id)];
+    return;
+  }
+  const Eigen::Vector2d from = r.drive.pose().translation();
+  r.drive.commit(next, v, w);
+  r.odom.step(travel, &rng_odom_);
+  r.acc_left += r.odom.reading().d_left;
+  r.acc_right += r.odom.reading().d_right;
+  r.true_distance += (p - from).norm();
+  for (const auto& h : world_.hazards) {
+    if (segmentsIntersect(from, p, h.a, h.b)) {
+      r.drive.jolt(h.heading_jolt);
+      ++counters_.hazard_crossings;
+    }
+  }
+}
+
+StepEvents Simulation::step() {
+  utime_ += step_us_;
+  ++steps_;
+  const double dt = 1e-6 * static_cast<double>(step_us_);
+  stepRobot(RobotId::kBase, dt);
+  stepRobot(RobotId::kExplorer, dt);
+  StepEvents ev;
+  ev.odom_due = due(options_.odom_rate_hz);
+  ev.truth_due = due(options_.truth_rate_hz);
+  ev.laser_due = due(world_.laser.rate_hz);
+  return ev;
+}
+
+OdometrySample Simulation::takeOdometry(RobotId id) {
+  Robot& r = robot(id);
+  OdometrySample s;
+  s.utime = utime_;
+  s.pose = r.odom.reading().pose;
+  s.d_left = r.acc_left;
+  s.d_right = r.acc_right;
+  s.distance = r.odom.reading().distance;
+  const double dt = 1e-6 * static_cast<double>(utime_ - r.last_sample_utime);
+  if (dt > 0) {
+    s.v = 0.5 * (s.d_left + s.d_right) / dt;
+    s.omega = (s.d_right - s.d_left) / r.odom.assumedWheelbase() / dt;
+  }
+  r.acc_left = r.acc_right = 0;
+  r.last_sample_utime = utime_;
+  return s;
+}
+
+std::vector<float> Simulation::laserScan() {
+  ++counters_.scans;
+  return simulateLaserScan(world_, truePose(RobotId::kBase), {truePose(RobotId::kExplorer)},
+                           world_.laser, &rng_laser_);
+}
+
+Pose2 Simulation::baseCameraPose() const {
+  return truePose(RobotId::kBase).compose(Pose2(0, 0, pan_));
+}
+
+cv::Mat Simulation::render(const Pose2& camera, const CameraModel& model, RobotId viewer) {
+  std::vector<RobotBody> bodies;
+  for (RobotId id : {RobotId::kBase, RobotId::kExplorer}) {
+    if (id == viewer) continue;
+    RobotBody b;
+    b.pose = truePose(id);
+    b.radius = robot(id).spec.radius;
+    b.height = robot(id).spec.body_height;
+    b.helix_target = id == RobotId::kExplorer;
+    b.three_plane_target = id == RobotId::kExplorer && world_.camera_sees_fins;
+    bodies.push_back(b);
+  }
+  std::normal_distribution<double> n(0.0, 1.0);
+  RenderEffects fx;
+  fx.gain = std::clamp(1.0 + options_.gain_jitter * n(rng_camera_), 0.6, 1.4);
+  fx.offset = options_.offset_jitter * n(rng_camera_);
+  fx.noise_sigma = options_.image_noise;
+  // Rotation smears the image sideways by the angle turned during the exposure.
+  const double omega = robot(viewer).drive.omega();
+  fx.blur_px = std::abs(omega) * options_.exposure_s * model.intrinsics().fx;
+  ++counters_.images;
+  return renderCamera(world_, camera, model, bodies, fx, &rng_camera_);
+}
+
+cv::Mat Simulation::renderExplorerCamera() {
+  return render(truePose(RobotId::kExplorer), world_.explorer_camera, RobotId::kExplorer);
+}
+
+cv::Mat Simulation::renderBaseCamera() {
+  return render(baseCameraPose(), world_.base_camera, RobotId::kBase);
+}
+
+}  // namespace tether::sim

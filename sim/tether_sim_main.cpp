@@ -1,0 +1,295 @@
+// tether-sim: stands in for the hardware drivers (laser, cameras, wheel bases) of the base and
+// the explorer. Publishes TRUTH, BASE_ODOM, EXPLORER_ODOM, BASE_LASER, camera images on
+// request, STATUS; obeys BASE_CMD, EXPLORER_CMD and CAMERA_REQUEST. Time is simulation time
+// starting at a fixed epoch; --speed scales it against the wall clock (only for pacing).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <thread>
+
+#include "common/channels.h"
+#include "common/image_codec.h"
+#include "common/lcm_convert.h"
+#include "common/lcm_node.h"
+#include "common/message_validation.h"
+#include "common/param_reader.h"
+#include "common/shutdown_signal.h"
+#include "sim/simulation.h"
+#include "sim/top_down_map.h"
+#include "tether/camera_request_t.hpp"
+#include "tether/image_t.hpp"
+#include "tether/laser_scan_t.hpp"
+#include "tether/odometry_t.hpp"
+#include "tether/status_t.hpp"
+#include "tether/truth_t.hpp"
+#include "tether/velocity_cmd_t.hpp"
+
+namespace ch = tether::common::channels;
+using tether::common::Pose2;
+using tether::sim::RobotId;
+using tether::sim::Simulation;
+
+namespace {
+
+int writeSnapshot(Simulation& sim, const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  const auto& w = sim.world();
+  const auto t =
+      tether::sim::mapTransformFor(w, w.bounds().second.x() - w.bounds().first.x() > 10 ? 40 : 80);
+  cv::Mat map = tether::sim::drawTopDownMap(w, t);
+  const std::string map_file = (fs::path(dir) / "map.png").string();
+  const std::string exp_file = (fs::path(dir) / "explorer_camera.png").string();
+  const std::string base_file = (fs::path(dir) / "base_camera.png").string();
+  // Point the base camera at the explorer, so that the helix target is in view.
+  const Pose2 b = sim.truePose(RobotId::kBase), e = sim.truePose(RobotId::kExplorer);
+  sim.setPan(std::atan2(e.y - b.y, e.x - b.x) - b.theta);
+  if (!cv::imwrite(map_file, map) || !cv::imwrite(exp_file, sim.renderExplorerCamera()) ||
+      !cv::imwrite(base_file, sim.renderBaseCamera())) {
+    std::cerr << "tether-sim: cannot write snapshot images into '" << dir << "'\n";
+    return 1;
+  }
+  std::cout << "tether-sim: wrote " << map_file << ", " << exp_file << ", " << base_file << "\n";
+  return 0;
+}
+
+struct CameraJob {
+  RobotId camera;
+  int64_t request_id;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tether-sim: simulated laser, cameras and wheel bases of the base and explorer robots"};
+  std::string world_name = "two_rooms", lcm_url, prefix, snapshot, encoding_name = "png";
+  double speed = 1.0, camera_rate = 0.0, duration = 0.0;
+  uint64_t seed = 1;
+  tether::sim::SimulationOptions opt;
+  app.add_option("--world", world_name, "world name (sim/worlds/NAME.yaml) or path to a world file")
+      ->capture_default_str();
+  app.add_option("--speed", speed, "simulation seconds per wall second; 0: as fast as possible")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of every random stream (reported in STATUS)")
+      ->capture_default_str();
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm default)");
+  app.add_option("--prefix", prefix, "prefix of every channel name");
+  app.add_option("--snapshot", snapshot,
+                 "write DIR/map.png, DIR/explorer_camera.png, DIR/base_camera.png and exit");
+  app.add_option("--camera-rate", camera_rate,
+                 "also stream EXPLORER_CAMERA at this rate (Hz of sim time; 0: only on request)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  app.add_option("--duration", duration,
+                 "end after this many simulation seconds (0: run until signalled)")
+      ->check(CLI::Range(0.0, 1e9));
+  app.add_option("--image-encoding", encoding_name, "gray8, png or jpeg")->capture_default_str();
+  app.add_option("--physics-rate", opt.physics_rate_hz, "physics steps per simulation second")
+      ->check(CLI::Range(10.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--odom-rate", opt.odom_rate_hz,
+                 "odometry and truth messages per simulation second")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  opt.seed = seed;
+  opt.truth_rate_hz = opt.odom_rate_hz;
+
+  int8_t encoding = 0;
+  std::unique_ptr<Simulation> sim;
+  try {
+    encoding = tether::common::encodingFromName(encoding_name);
+    sim = std::make_unique<Simulation>(tether::sim::loadWorld(world_name), opt);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-sim: " << e.what() << "\n";
+    return 2;
+  }
+  if (!snapshot.empty()) return writeSnapshot(*sim, snapshot);
+
+  tether::common::installShutdownHandlers();
+  std::unique_ptr<tether::common::LcmNode> node;
+  try {
+    node = std::make_unique<tether::common::LcmNode>(lcm_url, prefix);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-sim: " << e.what() << "\n";
+    return 2;
+  }
+  std::cerr << "tether-sim: world '" << sim->world().name << "' (" << sim->world().source
+            << "), seed " << seed << ", speed " << speed << ", LCM " << node->url() << ", prefix '"
+            << prefix << "'\n";
+
+  int64_t camera_rejected = 0;
+  std::deque<CameraJob> jobs;
+  auto on_cmd = [&](RobotId id) {
+    return [&sim, id](const tether::velocity_cmd_t& m, const std::string&) {
+      if (m.stop) {
+        sim->stop(id);
+        return;
+      }
+      sim->command(id, {m.v, m.omega});  // rejects and counts NaN and absurd speeds
+    };
+  };
+  node->subscribe<tether::velocity_cmd_t>(ch::kBaseCmd, on_cmd(RobotId::kBase),
+                                          tether::common::validateMessage<tether::velocity_cmd_t>);
+  node->subscribe<tether::velocity_cmd_t>(ch::kExplorerCmd, on_cmd(RobotId::kExplorer),
+                                          tether::common::validateMessage<tether::velocity_cmd_t>);
+  node->subscribe<tether::camera_request_t>(
+      ch::kCameraRequest,
+      [&](const tether::camera_request_t& m, const std::string&) {
+        RobotId cam;
+        if (m.camera == "base") {
+          cam = RobotId::kBase;
+        } else if (m.camera == "explorer") {
+          cam = RobotId::kExplorer;
+        } else {
+          ++camera_rejected;
+          return;
+        }
+        if (m.action != tether::camera_request_t::CAPTURE) {
+          if (cam != RobotId::kBase) {  // the explorer camera has no pan head
+            ++camera_rejected;
+            return;
+          }
+          sim->setPan(m.pan);
+        }
+        if (m.action != tether::camera_request_t::SET_PAN) jobs.push_back({cam, m.request_id});
+      },
+      tether::common::validateMessage<tether::camera_request_t>);
+
+  auto publish_image = [&](RobotId cam, int64_t request_id) {
+    const bool base = cam == RobotId::kBase;
+    const cv::Mat img = base ? sim->renderBaseCamera() : sim->renderExplorerCamera();
+    const auto k = (base ? sim->world().base_camera : sim->world().explorer_camera).intrinsics();
+    node->publish(base ? ch::kBaseCamera : ch::kExplorerCamera,
+                  tether::common::encodeImage(img, encoding, sim->utime(), k,
+                                              base ? sim->pan() : 0.0, request_id));
+  };
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const int64_t sim0 = sim->utime();
+  const int64_t camera_period =
+      camera_rate > 0 ? static_cast<int64_t>(std::llround(1e6 / camera_rate)) : 0;
+  int64_t next_camera = sim0 + camera_period;
+  int64_t next_status = sim0;
+  int64_t published = 0;
+  while (!tether::common::shutdownRequested()) {
+    if (duration > 0 && sim->time() >= duration) break;
+    const tether::sim::StepEvents ev = sim->step();
+    const int64_t now = sim->utime();
+    if (ev.truth_due) {
+      tether::truth_t t;
+      t.utime = now;
+      t.num_robots = 2;
+      t.names = {"base", "explorer"};
+      t.poses = {tether::common::toLcm(sim->truePose(RobotId::kBase)),
+                 tether::common::toLcm(sim->truePose(RobotId::kExplorer))};
+      node->publish(ch::kTruth, t);
+      ++published;
+    }
+    if (ev.odom_due) {
+      for (RobotId id : {RobotId::kBase, RobotId::kExplorer}) {
+        const auto s = sim->takeOdometry(id);
+        tether::odometry_t m;
+        m.utime = s.utime;
+        m.pose = tether::common::toLcm(s.pose);
+        m.d_left = s.d_left;
+        m.d_right = s.d_right;
+        m.v = s.v;
+        m.omega = s.omega;
+        m.distance = s.distance;
+        node->publish(id == RobotId::kBase ? ch::kBaseOdom : ch::kExplorerOdom, m);
+        ++published;
+      }
+    }
+    if (ev.laser_due) {
+      tether::laser_scan_t m;
+      m.utime = now;
+      m.angle_min = static_cast<float>(tether::sim::laserAngleMin());
+      m.angle_increment = static_cast<float>(tether::sim::laserIncrement(sim->world().laser));
+      m.range_min = static_cast<float>(sim->world().laser.range_min);
+      m.range_max = static_cast<float>(sim->world().laser.range_max);
+      m.ranges = sim->laserScan();
+      m.num_ranges = static_cast<int32_t>(m.ranges.size());
+      node->publish(ch::kBaseLaser, m);
+      ++published;
+    }
+    if (camera_period > 0 && now >= next_camera) {
+      publish_image(RobotId::kExplorer, -1);
+      next_camera += camera_period;
+    }
+    while (!jobs.empty()) {
+      publish_image(jobs.front().camera, jobs.front().request_id);
+      jobs.pop_front();
+    }
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (now >= next_status) {
+      const auto& c = sim->counters();
+      tether::status_t st;
+      st.utime = now;
+      st.process = "sim";
+      st.state = "running";
+      std::ostringstream detail;
+      detail << "world " << sim->world().name << " seed " << seed << " speed " << speed
+             << " achieved " << (wall_s > 0 ? sim->time() / wall_s : 0.0);
+      st.detail = detail.str();
+      st.done = static_cast<int32_t>(sim->time());
+      st.total = static_cast<int32_t>(duration);
+      st.counter_names = {"commands_accepted",
+                          "commands_rejected",
+                          "bad_messages",
+                          "camera_requests_rejected",
+                          "command_timeouts",
+                          "collisions_base",
+                          "collisions_explorer",
+                          "hazard_crossings",
+                          "scans",
+                          "images",
+                          "messages"};
+      st.counter_values = {c.commands_accepted,
+                           c.commands_rejected,
+                           node->badMessageCount(),
+                           camera_rejected,
+                           c.command_timeouts,
+                           c.collisions[0],
+                           c.collisions[1],
+                           c.hazard_crossings,
+                           c.scans,
+                           c.images,
+                           published};
+      st.num_counters = static_cast<int32_t>(st.counter_names.size());
+      node->publish(ch::kStatus, st);
+      next_status += 1000000;
+    }
+    // Handle whatever arrived; when ahead of the wall clock, wait for messages until due.
+    while (node->lcm().handleTimeout(0) > 0) {
+    }
+    if (speed > 0) {
+      const auto target =
+          wall0 +
+          std::chrono::microseconds(static_cast<int64_t>(static_cast<double>(now - sim0) / speed));
+      while (!tether::common::shutdownRequested()) {
+        const auto left = target - std::chrono::steady_clock::now();
+        if (left <= std::chrono::microseconds(0)) break;
+        const int ms =
+            static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(left).count());
+        if (ms <= 0) {
+          std::this_thread::sleep_for(left);
+          break;
+        }
+        node->lcm().handleTimeout(std::min(ms, 100));
+      }
+    }
+  }
+  std::cerr << "tether-sim: stopped at sim time " << sim->time() << " s after "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()
+            << " s wall\n";
+  return 0;
+}

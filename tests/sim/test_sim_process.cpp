@@ -1,0 +1,194 @@
+// Multi-process tests of tether-sim over udpm: a subscriber receives every channel, camera
+// requests are answered with the request id echoed, commands move the robot, bad commands are
+// counted, and bad worlds fail before anything is published.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/image_codec.h"
+#include "common/lcm_node.h"
+#include "sim/simulation.h"
+#include "tether/camera_request_t.hpp"
+#include "tether/image_t.hpp"
+#include "tether/laser_scan_t.hpp"
+#include "tether/odometry_t.hpp"
+#include "tether/status_t.hpp"
+#include "tether/truth_t.hpp"
+#include "tether/velocity_cmd_t.hpp"
+
+namespace {
+
+const std::string kExe = std::string(TETHER_BINARY_DIR) + "/bin/tether-sim";
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log = "") {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!log.empty()) {
+      FILE* f = std::freopen(log.c_str(), "w", stderr);
+      (void)f;
+    }
+    std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(kExe.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int waitExit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("a subscriber receives every channel of tether-sim over udpm", "[sim][multiprocess]") {
+  const std::string url = "udpm://239.255.76.67:17631?ttl=0";
+  tether::common::LcmNode node(url, "SIMT_");
+  std::map<std::string, int> count;
+  tether::truth_t last_truth;
+  tether::laser_scan_t first_scan;
+  std::map<int64_t, tether::image_t> images;
+  tether::status_t last_status;
+  auto counter = [&](const std::string& ch) { ++count[ch]; };
+  node.subscribe<tether::truth_t>("TRUTH", [&](const tether::truth_t& m, const std::string& ch) {
+    counter(ch);
+    last_truth = m;
+  });
+  for (const char* c : {"BASE_ODOM", "EXPLORER_ODOM"}) {
+    node.subscribe<tether::odometry_t>(
+        c, [&](const tether::odometry_t&, const std::string& ch) { counter(ch); });
+  }
+  node.subscribe<tether::laser_scan_t>("BASE_LASER",
+                                       [&](const tether::laser_scan_t& m, const std::string& ch) {
+                                         if (!count[ch]) first_scan = m;
+                                         counter(ch);
+                                       });
+  for (const char* c : {"BASE_CAMERA", "EXPLORER_CAMERA"}) {
+    node.subscribe<tether::image_t>(c, [&](const tether::image_t& m, const std::string& ch) {
+      counter(ch);
+      images[m.request_id] = m;
+    });
+  }
+  node.subscribe<tether::status_t>("STATUS", [&](const tether::status_t& m, const std::string& ch) {
+    counter(ch);
+    last_status = m;
+  });
+
+  const pid_t pid = spawn(
+      {"--world", "tiny", "--speed", "4", "--seed", "9", "--lcm-url", url, "--prefix", "SIMT_"});
+  REQUIRE(pid > 0);
+  auto pump = [&](double seconds, const std::function<bool()>& done) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end && !done()) node.handle(20);
+  };
+  pump(10, [&] { return count["SIMT_BASE_LASER"] > 0 && count["SIMT_STATUS"] > 0; });
+
+  // Camera requests, answered with the id echoed.
+  tether::camera_request_t req{};
+  req.camera = "base";
+  req.action = tether::camera_request_t::PAN_AND_CAPTURE;
+  req.pan = 0.1;
+  req.request_id = 77;
+  node.publish("CAMERA_REQUEST", req);
+  req.camera = "explorer";
+  req.action = tether::camera_request_t::CAPTURE;
+  req.request_id = 78;
+  node.publish("CAMERA_REQUEST", req);
+  req.camera = "nobody";
+  req.request_id = 79;
+  node.publish("CAMERA_REQUEST", req);
+  // A good command and two bad ones for the explorer.
+  tether::velocity_cmd_t cmd{};
+  cmd.v = std::nan("");
+  node.publish("EXPLORER_CMD", cmd);
+  cmd.v = 40.0;
+  node.publish("EXPLORER_CMD", cmd);
+  const double x0 = last_truth.poses.size() == 2 ? last_truth.poses[1].x : 0.0;
+  cmd.v = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2)) {
+    node.publish("EXPLORER_CMD", cmd);
+    node.handle(25);
+  }
+  pump(5, [&] { return images.count(77) && images.count(78); });
+  const int64_t status_seen = count["SIMT_STATUS"];
+  pump(5, [&] { return count["SIMT_STATUS"] > status_seen + 1; });
+  kill(pid, SIGTERM);
+  CHECK(waitExit(pid) == 0);
+
+  for (const char* c : {"TRUTH", "BASE_ODOM", "EXPLORER_ODOM", "BASE_LASER", "BASE_CAMERA",
+                        "EXPLORER_CAMERA", "STATUS"}) {
+    INFO(c);
+    CHECK(count[std::string("SIMT_") + c] > 0);
+  }
+  CHECK(count["SIMT_TRUTH"] > 50);
+  REQUIRE(last_truth.num_robots == 2);
+  CHECK(last_truth.names[1] == "explorer");
+  CHECK(last_truth.poses[1].x > x0 + 0.1);  // the command moved the explorer
+  REQUIRE(first_scan.num_ranges == 4096);
+  CHECK(first_scan.utime >= 1000000);
+  REQUIRE(images.count(77));
+  REQUIRE(images.count(78));
+  CHECK(images[77].width == 640);
+  CHECK(images[77].pan == Approx(0.1));
+  CHECK(images[78].width == 320);
+  CHECK(tether::common::decodeImage(images[78]).rows == 240);
+  CHECK(images[77].utime >= 1000000);
+  REQUIRE(last_status.process == "sim");
+  std::map<std::string, int64_t> counters;
+  for (int i = 0; i < last_status.num_counters; ++i)
+    counters[last_status.counter_names[i]] = last_status.counter_values[i];
+  CHECK(counters["camera_requests_rejected"] == 1);
+  CHECK(counters["bad_messages"] + counters["commands_rejected"] == 2);
+  CHECK(counters["commands_rejected"] >= 1);
+  CHECK(counters["commands_accepted"] > 10);
+
+  // The scan is the one the library simulation gives for the same seed at the same sim time.
+  tether::sim::SimulationOptions opt;
+  opt.seed = 9;
+  tether::sim::Simulation sim(tether::sim::loadWorld("tiny"), opt);
+  std::vector<float> scan;
+  while (sim.utime() < first_scan.utime) {
+    if (sim.step().laser_due) scan = sim.laserScan();
+  }
+  CHECK(sim.utime() == first_scan.utime);
+  CHECK(scan == first_scan.ranges);
+}
+
+TEST_CASE("tether-sim refuses a bad world with a named error and publishes nothing",
+          "[sim][multiprocess]") {
+  const std::string dir = std::string(TETHER_BINARY_DIR) + "/tests/sim";
+  const std::string world = dir + "/bad_world_process.yaml";
+  std::ofstream(world) << "walls:\n  - {a: [0, 0], b: [0, 0]}\nrooms: []\n";
+  const std::string log = dir + "/bad_world_process.log";
+  const pid_t pid = spawn({"--world", world, "--lcm-url", "udpm://239.255.76.67:17632?ttl=0"}, log);
+  CHECK(waitExit(pid) == 2);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(text.find("bad_world_process.yaml") != std::string::npos);
+  CHECK(text.find("walls[0]") != std::string::npos);
+  CHECK(text.find("zero-length") != std::string::npos);
+}
+
+TEST_CASE("tether-sim --snapshot writes the map and both camera images", "[sim][multiprocess]") {
+  const std::string dir = std::string(TETHER_BINARY_DIR) + "/tests/sim/snapshot_two_rooms";
+  const pid_t pid = spawn({"--world", "two_rooms", "--snapshot", dir});
+  REQUIRE(waitExit(pid) == 0);
+  for (const char* f : {"map.png", "explorer_camera.png", "base_camera.png"}) {
+    INFO(f);
+    std::ifstream in(dir + "/" + f, std::ios::binary);
+    CHECK(in.good());
+  }
+}
