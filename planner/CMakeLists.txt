@@ -1,0 +1,11 @@
+# Seed-spreader coverage plans, random test poses and walks (library tether_planner, common
+# only), plus the World -> FloorMap bridge and drawing (tether_planner_world) and tether-plan,
+# built when the simulator library exists.
+tether_library(planner
+  SOURCES floor_map.cpp coverage_plan.cpp random_poses.cpp plan_json.cpp
+  DEPS tether_common nlohmann_json::nlohmann_json)
+if(TARGET tether_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../sim/top_down_map.h)
+  tether_library(planner_world SOURCES world_floor_map.cpp DEPS tether_planner tether_sim)
+  tether_program(tether-plan SOURCES plan_main.cpp
+    DEPS tether_planner_world CLI11::CLI11 ${OpenCV_LIBS})
+endif()

@@ -1,0 +1,75 @@
+#pragma once
+// Seed-spreader coverage plans (paper 1.4, 1.6): for each room, in mapping order, one leg with
+// the room's base station and waypoints on parallel lanes.
+//
+// Per room: free space = inside the room polygon, outside obstacles, at least `clearance` from
+// every blocking segment. Lanes run along the room's longer side at spacing <= d, spread evenly
+// over the free extent; along a lane the free intervals get waypoints spaced <= d, spread evenly
+// (so each waypoint owns a cell of at most d x d: every free point of the lane band is within
+// d/2 of a waypoint along both axes). Lanes are visited boustrophedon (alternating direction).
+// A fill pass adds a waypoint wherever a free, visible sample is still farther than d/2 (in
+// either axis) from every capture waypoint (obstacles can cut a lane band). Where the straight
+// move between consecutive waypoints is blocked, via-points (no capture headings) are inserted
+// along a grid path. Capture waypoints must be visible from the leg's base station: within
+// [min_range, tracker_range] and in line of sight; the others are dropped and reported.
+// Capture headings: 1 = the direction of travel, 4 = the world headings 0, pi/2, pi, -pi/2.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "common/pose2.h"
+#include "planner/floor_map.h"
+
+namespace tether::planner {
+
+struct CoverageParams {
+  double spacing = 0.4;         // m, lane spacing d and waypoint spacing along a lane
+  int headings = 1;             // 1 (forward) or 4 (orthogonal world headings)
+  double clearance = 0.3;       // m, robot radius plus a margin
+  double tracker_range = 12.0;  // m, farthest a waypoint may be from its base station
+  double min_range = 0.6;       // m, nearest (the base's own body and the tracker's minimum)
+};
+
+struct Waypoint {
+  int id = 0;                    // plan-wide, in execution order
+  int leg = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  std::vector<double> headings;  // rad, world; empty: a via-point (pass through, no capture)
+  bool isCapture() const { return !headings.empty(); }
+};
+
+struct Leg {
+  std::string room;
+  common::Pose2 base_station;
+  std::vector<Waypoint> waypoints;  // execution order
+};
+
+struct DroppedWaypoint {
+  int leg = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  std::string reason;  // "out_of_range", "too_close", "occluded"
+};
+
+struct Plan {
+  std::string world;
+  double spacing = 0.0;
+  int headings = 1;
+  std::vector<Leg> legs;
+  std::vector<DroppedWaypoint> dropped;
+
+  int numWaypoints() const;        // all, via-points included
+  int numCaptureWaypoints() const;
+  int numCaptures() const;         // sum of headings
+  double pathLength() const;       // m, along the waypoints of every leg (not between legs)
+};
+
+// Why `p` is not visible from `station` ("" if it is).
+std::string visibilityProblem(const FloorMap& map, const common::Pose2& station,
+                              const Eigen::Vector2d& p, const CoverageParams& params);
+
+// Throws std::invalid_argument on bad parameters (spacing <= 0, headings not 1 or 4, ...).
+Plan planCoverage(const FloorMap& map, const CoverageParams& params);
+
+}  // namespace tether::planner

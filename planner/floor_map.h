@@ -1,0 +1,55 @@
+#pragma once
+// A plain floor description for planning (independent of the simulator's World): rooms in
+// mapping order with their base stations, the segments that block motion and line of sight
+// (walls and obstacle edges), and obstacle footprints. Metres, world frame.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "common/pose2.h"
+
+namespace tether::planner {
+
+using Polygon = std::vector<Eigen::Vector2d>;  // counter-clockwise, not closed
+
+struct Segment {
+  Eigen::Vector2d a, b;
+};
+
+struct Room {
+  std::string name;
+  Polygon polygon;             // free floor of the room
+  common::Pose2 base_station;  // where the base stands while this room is mapped
+};
+
+struct FloorMap {
+  std::string name;
+  std::vector<Room> rooms;           // in mapping order
+  std::vector<Segment> blocking;     // walls and obstacle edges
+  std::vector<Polygon> obstacles;    // footprints (their edges should also be in `blocking`)
+
+  // Index of the first room containing p, or -1.
+  int roomAt(const Eigen::Vector2d& p) const;
+  bool insideObstacle(const Eigen::Vector2d& p) const;
+  // Distance from p to the nearest blocking segment or obstacle edge.
+  double clearance(const Eigen::Vector2d& p) const;
+  // In a room, outside every obstacle, at least `min_clearance` from everything blocking.
+  bool isFree(const Eigen::Vector2d& p, double min_clearance) const;
+  // True when the open segment a-b crosses no blocking segment or obstacle edge.
+  bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  // A robot of clearance radius can move straight from a to b (checked every clearance/4).
+  bool segmentFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double min_clearance) const;
+  // Axis-aligned bounds of the rooms (min, max).
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> bounds() const;
+};
+
+bool pointInPolygon(const Eigen::Vector2d& p, const Polygon& poly);
+double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                            const Eigen::Vector2d& b);
+// Proper or touching intersection of the closed segments p1-p2 and q1-q2.
+bool segmentsIntersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                       const Eigen::Vector2d& q1, const Eigen::Vector2d& q2);
+
+}  // namespace tether::planner
