@@ -1,0 +1,216 @@
+#include "landmarks/landmark_tracker.h"
+
+#include <Eigen/SVD>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+namespace tether::landmarks {
+
+void TrackingParams::validate() const {
+  auto bad = [](const char* field, double v, const char* want) {
+    throw std::invalid_argument(std::string("tracking parameter ") + field + " = " +
+                                std::to_string(v) + ": expected " + want);
+  };
+  if (patch_half < 2 || patch_half > 40) bad("patch_half", patch_half, "2..40");
+  if (search_radius < 1 || search_radius > 100) bad("search_radius", search_radius, "1..100");
+  if (wide_search_radius < search_radius || wide_search_radius > 200)
+    bad("wide_search_radius", wide_search_radius, "search_radius..200");
+  if (!(min_correlation > -1.0 && min_correlation < 1.0))
+    bad("min_correlation", min_correlation, "-1 < value < 1");
+  if (neighbours < 1) bad("neighbours", neighbours, ">= 1");
+  if (!(neighbour_radius >= 1.0)) bad("neighbour_radius", neighbour_radius, ">= 1");
+  if (max_prototypes < 1) bad("max_prototypes", max_prototypes, ">= 1");
+}
+
+std::vector<std::vector<int>> poseNeighbours(const std::vector<Eigen::Vector2d>& poses,
+                                             const TrackingParams& p) {
+  const int n = static_cast<int>(poses.size());
+  std::vector<double> nn;
+  for (int i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j) {
+      const double d = (poses[i] - poses[j]).norm();
+      if (j != i && d > 1e-9) best = std::min(best, d);
+    }
+    if (std::isfinite(best)) nn.push_back(best);
+  }
+  double spacing = 0.0;
+  if (!nn.empty()) {
+    std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+    spacing = nn[nn.size() / 2];
+  }
+  // Small slack so that a regular grid's diagonal neighbours stay in for radius factors >= 1.5.
+  const double radius = p.neighbour_radius * spacing * (1.0 + 1e-6);
+  std::vector<std::vector<int>> out(n);
+  std::vector<std::pair<double, int>> cand;
+  for (int i = 0; i < n; ++i) {
+    cand.clear();
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double d = (poses[i] - poses[j]).norm();
+      if (d <= radius) cand.push_back({d, j});
+    }
+    std::sort(cand.begin(), cand.end());
+    for (const auto& c : cand) out[i].push_back(c.second);
+  }
+  return out;
+}
+
+int bootstrapIndex(const std::vector<Eigen::Vector2d>& poses) {
+  if (poses.empty()) throw std::invalid_argument("bootstrapIndex: no poses");
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& q : poses) c += q;
+  c /= static_cast<double>(poses.size());
+  int best = 0;
+  for (size_t i = 1; i < poses.size(); ++i)
+    if ((poses[i] - c).squaredNorm() < (poses[best] - c).squaredNorm()) best = static_cast<int>(i);
+  return best;
+}
+
+cv::Mat extractPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half) {
+  cv::Mat patch;
+  cv::getRectSubPix(gray, cv::Size(2 * half + 1, 2 * half + 1),
+                    cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), patch);
+  return patch;
+}
+
+namespace {
+
+// (u, v) at `target` from matched neighbours: a weighted local linear model uv = m + G (x - c)
+// about the neighbours' weighted centroid c, with G by least squares, minimum-norm where the
+// neighbours do not span both directions (no extrapolation along an unseen direction), then
+// evaluated at the target. *determined tells whether G had full rank.
+Eigen::Vector2d predictUv(const std::vector<Eigen::Vector2d>& poses,
+                          const std::vector<TrackObservation*>& matched, int target,
+                          bool* determined) {
+  *determined = false;
+  if (matched.size() == 1) return matched[0]->uv;
+  const int m = static_cast<int>(matched.size());
+  double scale = 0.0;
+  for (const auto* o : matched) scale = std::max(scale, (poses[o->image] - poses[target]).norm());
+  if (!(scale > 0.0)) scale = 1.0;
+  std::vector<double> w(m);
+  double wsum = 0.0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero(), mean = Eigen::Vector2d::Zero();
+  for (int r = 0; r < m; ++r) {
+    const double d = (poses[matched[r]->image] - poses[target]).norm() / scale;
+    w[r] = 1.0 / std::max(d, 1e-3);
+    wsum += w[r];
+    c += w[r] * poses[matched[r]->image];
+    mean += w[r] * matched[r]->uv;
+  }
+  c /= wsum;
+  mean /= wsum;
+  Eigen::MatrixXd A(m, 2), B(m, 2);
+  for (int r = 0; r < m; ++r) {
+    const double sw = std::sqrt(w[r]);
+    A.row(r) = sw * ((poses[matched[r]->image] - c) / scale).transpose();
+    B.row(r) = sw * (matched[r]->uv - mean).transpose();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(0.1);
+  *determined = svd.rank() == 2;
+  const Eigen::Matrix2d G = svd.solve(B);  // rows: d/dx, d/dy (scaled)
+  return mean + G.transpose() * ((poses[target] - c) / scale);
+}
+
+}  // namespace
+
+Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
+                   const std::vector<std::vector<int>>& neighbours, int bootstrap,
+                   const Eigen::Vector2d& start_uv, const TrackingParams& p) {
+  const int n = static_cast<int>(images.size());
+  if (static_cast<int>(poses.size()) != n || static_cast<int>(neighbours.size()) != n) {
+    throw std::invalid_argument("trackFeature: images, poses and neighbours differ in number");
+  }
+  if (bootstrap < 0 || bootstrap >= n) throw std::invalid_argument("trackFeature: bad bootstrap");
+  const int h = p.patch_half, side = 2 * h + 1;
+  const cv::Size size = images[bootstrap].size();
+
+  enum State : char { kUnseen, kMatched, kFailed };
+  std::vector<State> state(n, kUnseen);
+  std::vector<TrackObservation> obs(n);
+  Track track;
+  obs[bootstrap] = {bootstrap, start_uv, 1.0};
+  state[bootstrap] = kMatched;
+  track.observations.push_back(obs[bootstrap]);
+
+  // Frontier ordered by pose distance to the neighbour that proposed it (ties: nearer the
+  // bootstrap first), so the track grows through its nearest neighbours.
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> frontier;
+  const size_t k_grow = static_cast<size_t>(p.neighbours);
+  auto propose = [&](int from) {
+    for (size_t m = 0; m < std::min(k_grow, neighbours[from].size()); ++m) {
+      const int j = neighbours[from][m];
+      if (state[j] != kUnseen) continue;
+      const double key = (poses[j] - poses[from]).norm() + 1e-3 * (poses[j] - poses[bootstrap]).norm();
+      frontier.push({key, j});
+    }
+  };
+  propose(bootstrap);
+
+  std::vector<TrackObservation*> matched;
+  cv::Mat score;
+  while (!frontier.empty()) {
+    const int j = frontier.top().second;
+    frontier.pop();
+    if (state[j] != kUnseen) continue;
+    matched.clear();
+    for (int k : neighbours[j])
+      if (state[k] == kMatched) matched.push_back(&obs[k]);
+    if (matched.empty()) continue;  // cannot happen: it was proposed by a match
+    bool determined = false;
+    const Eigen::Vector2d pred = predictUv(poses, matched, j, &determined);
+    const int radius = determined ? p.search_radius : p.wide_search_radius;
+    // The template: the patch at the nearest matched neighbour's match.
+    const TrackObservation* nearest = matched[0];
+    for (const auto* o : matched)
+      if ((poses[o->image] - poses[j]).squaredNorm() <
+          (poses[nearest->image] - poses[j]).squaredNorm())
+        nearest = o;
+    state[j] = kFailed;
+    if (images[j].size() != size) continue;
+    if (pred.x() < h || pred.y() < h || pred.x() > size.width - 1 - h ||
+        pred.y() > size.height - 1 - h) {
+      continue;  // the landmark leaves the field of view
+    }
+    const cv::Mat templ = extractPatch(images[nearest->image], nearest->uv, h);
+    const int x0 = std::max(0, static_cast<int>(std::lround(pred.x())) - h - radius);
+    const int y0 = std::max(0, static_cast<int>(std::lround(pred.y())) - h - radius);
+    const int x1 = std::min(size.width, static_cast<int>(std::lround(pred.x())) + h + radius + 1);
+    const int y1 = std::min(size.height, static_cast<int>(std::lround(pred.y())) + h + radius + 1);
+    if (x1 - x0 < side || y1 - y0 < side) continue;
+    cv::matchTemplate(images[j](cv::Rect(x0, y0, x1 - x0, y1 - y0)), templ, score,
+                      cv::TM_CCOEFF_NORMED);
+    double best = 0.0;
+    cv::Point at;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    if (!(best >= p.min_correlation)) continue;
+    // Sub-pixel peak by a parabola through the neighbouring scores.
+    double du = 0.0, dv = 0.0;
+    if (at.x > 0 && at.x + 1 < score.cols) {
+      const double l = score.at<float>(at.y, at.x - 1), r = score.at<float>(at.y, at.x + 1);
+      const double den = l - 2.0 * best + r;
+      if (den < 0.0) du = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+    }
+    if (at.y > 0 && at.y + 1 < score.rows) {
+      const double u = score.at<float>(at.y - 1, at.x), d = score.at<float>(at.y + 1, at.x);
+      const double den = u - 2.0 * best + d;
+      if (den < 0.0) dv = std::clamp(0.5 * (u - d) / den, -0.5, 0.5);
+    }
+    obs[j] = {j, {x0 + at.x + h + du, y0 + at.y + h + dv}, best};
+    state[j] = kMatched;
+    track.observations.push_back(obs[j]);
+    propose(j);
+  }
+  return track;
+}
+
+}  // namespace tether::landmarks

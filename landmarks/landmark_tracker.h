@@ -1,0 +1,60 @@
+#pragma once
+// Landmark tracking over the pose space (paper §1.5 step 3, Sim and Dudek). A prototype (an
+// attention candidate of the bootstrap image) is followed from image to image in the order of
+// pose-space adjacency: an image is tried once one of its k nearest pose-space neighbours holds
+// a match; the landmark's position there is predicted from the matched images nearby (a weighted
+// local linear fit of (u, v) over (x, y), which extrapolates the image motion outwards); the
+// template is the patch at the match of the nearest matched neighbour; normalized correlation is
+// maximized in a window around the prediction (wider while the fit is underdetermined, i.e. on
+// the first steps away from the bootstrap image).
+// Where the best correlation falls under the threshold (or the landmark would leave the image)
+// the track stops: that image is not matched and the track does not grow through it.
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+namespace tether::landmarks {
+
+struct TrackingParams {
+  int patch_half = 8;              // templates are (2h+1) x (2h+1) px
+  int search_radius = 10;          // px either side of the prediction (a ~20x20 window)
+  int wide_search_radius = 30;     // px, while fewer than 3 non-collinear matches predict
+  double min_correlation = 0.8;    // normalized correlation needed to accept a match
+  int neighbours = 8;              // growth: the k nearest training poses ...
+  double neighbour_radius = 2.5;   // ... closer than this many median nearest-neighbour
+                                   // spacings; prediction uses all matches in that radius
+  int max_prototypes = 60;         // bootstrap candidates tracked, strongest first
+
+  void validate() const;  // throws std::invalid_argument naming the field and value
+};
+
+struct TrackObservation {
+  int image = -1;            // index into the group's images
+  Eigen::Vector2d uv;        // px, sub-pixel
+  double correlation = 1.0;  // with the template it was matched against (1 for the prototype)
+};
+
+struct Track {
+  int prototype = -1;        // index of the bootstrap candidate it starts from
+  std::vector<TrackObservation> observations;  // the first one is the bootstrap image
+};
+
+// For each pose, every other pose within neighbour_radius median spacings (nearest first); the
+// first `neighbours` of them are its growth neighbours.
+std::vector<std::vector<int>> poseNeighbours(const std::vector<Eigen::Vector2d>& poses,
+                                             const TrackingParams& p);
+// The training image nearest the centroid of the training poses.
+int bootstrapIndex(const std::vector<Eigen::Vector2d>& poses);
+
+// The (2h+1)^2 patch centred at a sub-pixel position (bilinear), 8-bit.
+cv::Mat extractPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half);
+
+// Follows the feature at `start_uv` of image `bootstrap` over all images. `images` are 8-bit grey
+// of one size; `poses` the (x, y) the images were taken at; `neighbours` from poseNeighbours.
+Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
+                   const std::vector<std::vector<int>>& neighbours, int bootstrap,
+                   const Eigen::Vector2d& start_uv, const TrackingParams& p);
+
+}  // namespace tether::landmarks
