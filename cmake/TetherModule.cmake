@@ -18,9 +18,10 @@ function(tether_program name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endfunction()
 
-# tether_test(NAME SOURCES... DEPS ... [LABELS ...]): a Catch2 test executable registered with CTest.
+# tether_test(NAME SOURCES... DEPS ... [LABELS ...] [SERIAL]): a Catch2 test executable registered
+# with CTest. SERIAL tests (whole multi-process sessions) never run beside other tests.
 function(tether_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE tether_test_main ${ARG_DEPS})
   target_compile_options(${name} PRIVATE ${TETHER_WARNINGS})
@@ -32,6 +33,9 @@ function(tether_test name)
   set(props SKIP_REGULAR_EXPRESSION "SKIPPED:")
   if(ARG_LABELS)
     list(APPEND props LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${props})
 endfunction()

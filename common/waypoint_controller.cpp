@@ -1,11 +1,11 @@
-#include "explorer_robot/waypoint_controller.h"
+#include "common/waypoint_controller.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/angle.h"
 
-namespace tether::explorer_robot {
+namespace tether::common {
 
 namespace {
 double clampMagnitude(double v, double lo, double hi) {
@@ -14,13 +14,13 @@ double clampMagnitude(double v, double lo, double hi) {
 }
 }  // namespace
 
-VelocityCommand WaypointController::driveTo(const common::Pose2& pose, double x, double y,
+VelocityCommand WaypointController::driveTo(const Pose2& pose, double x, double y,
                                             bool* arrived) const {
   const double dx = x - pose.x, dy = y - pose.y;
   const double dist = std::hypot(dx, dy);
   *arrived = dist < p_.position_tol;
   if (*arrived) return {};
-  const double bearing_err = common::angleDiff(std::atan2(dy, dx), pose.theta);
+  const double bearing_err = angleDiff(std::atan2(dy, dx), pose.theta);
   VelocityCommand c;
   c.omega = clampMagnitude(p_.k_omega * bearing_err, 0.0, p_.omega_max);
   // Close to the point a large bearing error just means we overshot sideways: creep, don't spin.
@@ -35,12 +35,12 @@ VelocityCommand WaypointController::driveTo(const common::Pose2& pose, double x,
   return c;
 }
 
-VelocityCommand WaypointController::turnTo(const common::Pose2& pose, double theta,
+VelocityCommand WaypointController::turnTo(const Pose2& pose, double theta,
                                            bool* arrived) const {
-  const double err = common::angleDiff(theta, pose.theta);
+  const double err = angleDiff(theta, pose.theta);
   *arrived = std::abs(err) < p_.heading_tol;
   if (*arrived) return {};
   return {0.0, clampMagnitude(p_.k_omega * err, p_.min_omega, p_.omega_max)};
 }
 
-}  // namespace tether::explorer_robot
+}  // namespace tether::common

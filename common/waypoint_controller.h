@@ -5,7 +5,7 @@
 
 #include "common/pose2.h"
 
-namespace tether::explorer_robot {
+namespace tether::common {
 
 struct ControllerParams {
   double v_max = 0.25;            // m/s
@@ -30,12 +30,12 @@ class WaypointController {
   const ControllerParams& params() const { return p_; }
 
   // Command towards (x, y); sets *arrived when within position_tol (command then zero).
-  VelocityCommand driveTo(const common::Pose2& pose, double x, double y, bool* arrived) const;
+  VelocityCommand driveTo(const Pose2& pose, double x, double y, bool* arrived) const;
   // Command turning towards world heading `theta`; sets *arrived within heading_tol.
-  VelocityCommand turnTo(const common::Pose2& pose, double theta, bool* arrived) const;
+  VelocityCommand turnTo(const Pose2& pose, double theta, bool* arrived) const;
 
  private:
   ControllerParams p_;
 };
 
-}  // namespace tether::explorer_robot
+}  // namespace tether::common

@@ -61,7 +61,6 @@ int main(int argc, char** argv) {
   std::string world_name = "tiny", out_dir, lcm_url, prefix;
   double spacing = 0.4;
   int headings = 1;
-  double start_sigma_xy = 0.02, start_sigma_theta = 0.02;
   app.add_option("--world", world_name, "World (for the plan and the start pose)")->capture_default_str();
   app.add_option("--spacing", spacing, "Seed-spreader spacing, m")->check(CLI::Range(0.05, 5.0))->capture_default_str();
   app.add_option("--headings", headings, "Capture headings per waypoint: 1 or 4")

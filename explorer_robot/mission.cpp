@@ -55,12 +55,25 @@ bool Mission::fixSince(const MissionInputs& in, int64_t since) const {
   return in.last_fix_utime && *in.last_fix_utime >= since;
 }
 
+bool Mission::hasWorkAfter(std::size_t index) const {
+  for (std::size_t i = index + 1; i < wps_.size(); ++i)
+    for (std::size_t h = 0; h < wps_[i].headings.size(); ++h)
+      if (!done_.count({wps_[i].id, static_cast<int>(h)})) return true;
+  return false;
+}
+
 // Skips waypoints whose captures are all done and moves to the next piece of work.
 void Mission::advanceToNextWork(const MissionInputs& in) {
   while (wp_ < wps_.size()) {
     const auto& w = wps_[wp_];
-    while (heading_ < w.headings.size() && done_.count({w.id, static_cast<int>(heading_)})) ++heading_;
-    if (heading_ < w.headings.size()) break;
+    if (w.headings.empty()) {
+      // A via-point (around an obstacle) matters only if work remains beyond it.
+      if (!via_reached_ && hasWorkAfter(wp_)) break;
+    } else {
+      while (heading_ < w.headings.size() && done_.count({w.id, static_cast<int>(heading_)})) ++heading_;
+      if (heading_ < w.headings.size()) break;
+    }
+    via_reached_ = false;
     ++waypoints_done_;
     ++wp_;
     heading_ = 0;
@@ -109,7 +122,12 @@ MissionOutputs Mission::step(const MissionInputs& in) {
         break;
       }
       out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
-      if (arrived) enter(State::kSettling, in.utime);
+      if (arrived && wps_[wp_].headings.empty()) {
+        via_reached_ = true;
+        advanceToNextWork(in);
+      } else if (arrived) {
+        enter(State::kSettling, in.utime);
+      }
       break;
 
     case State::kSettling:
@@ -169,7 +187,7 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       break;
 
     case State::kLost:
-      if (fixFresh(in, p_.fix_timeout_s * 0.5)) {
+      if (fixFresh(in, p_.fix_timeout_s)) {
         enter(resume_state_, in.utime);
       } else if (seconds(in.utime - state_since_) > p_.lost_wait_s && in.last_fixed_pose) {
         // Back up part of the way towards where the tracker last saw us.
@@ -183,7 +201,7 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       break;
 
     case State::kBackingUp: {
-      if (fixFresh(in, p_.fix_timeout_s * 0.5)) {
+      if (fixFresh(in, p_.fix_timeout_s)) {
         enter(resume_state_, in.utime);
         break;
       }

@@ -15,21 +15,25 @@
 #include <vector>
 
 #include "common/pose2.h"
-#include "explorer_robot/waypoint_controller.h"
+#include "common/waypoint_controller.h"
 
 namespace tether::explorer_robot {
+
+using common::ControllerParams;
+using common::VelocityCommand;
+using common::WaypointController;
 
 struct MissionWaypoint {
   int id = 0;
   int leg = 0;
   double x = 0.0, y = 0.0;          // m, world
-  std::vector<double> headings;     // rad, world; captured in this order
+  std::vector<double> headings;     // rad, world; captured in this order; empty: a via-point
 };
 
 struct MissionParams {
   double settle_s = 0.4;          // s standing still before a fix or image counts as "stopped"
-  double fix_timeout_s = 1.0;     // s without a fix while moving: stop and wait
-  double lost_wait_s = 4.0;       // s waiting for the tracker before backing up
+  double fix_timeout_s = 2.0;     // s without a fix while moving: stop and wait
+  double lost_wait_s = 6.0;       // s waiting for the tracker before backing up
   double backup_step_m = 0.3;     // m, how far back towards the last tracked pose
   double capture_timeout_s = 3.0; // s waiting for an image before asking again
   int capture_retries = 3;
@@ -79,6 +83,7 @@ class Mission {
 
  private:
   void advanceToNextWork(const MissionInputs& in);
+  bool hasWorkAfter(std::size_t index) const;
   bool fixFresh(const MissionInputs& in, double max_age_s) const;
   bool fixSince(const MissionInputs& in, int64_t since) const;
   void enter(State s, int64_t utime);
@@ -94,6 +99,7 @@ class Mission {
   std::size_t heading_ = 0;   // current heading index at that waypoint
   int active_leg_ = -1;       // leg whose station the base has confirmed
   int waypoints_done_ = 0;
+  bool via_reached_ = false;  // the current via-point has been reached
   int capture_attempts_ = 0;
   int lost_events_ = 0;
   common::Pose2 backup_target_;

@@ -121,12 +121,13 @@ int main(int argc, char** argv) {
         prog.sim_utime = std::max(prog.sim_utime, m.utime);
         if (prog.first_sim_utime == 0) prog.first_sim_utime = m.utime;
         if (m.process == "explorer") {
-          if (m.done != prog.done || m.state != prog.explorer_state)
+          const int64_t captures = std::max<int64_t>(0, counter(m, "captures"));
+          if (m.done != prog.done || captures != prog.captures)
             prog.last_explorer_status = std::chrono::steady_clock::now();
           prog.done = m.done;
           prog.total = m.total;
           prog.explorer_state = m.state;
-          prog.captures = std::max<int64_t>(prog.captures, counter(m, "captures"));
+          prog.captures = std::max<int64_t>(prog.captures, captures);
           if (m.state == "done") prog.finished = true;
         } else if (m.process == "base") {
           prog.base_state = m.state;

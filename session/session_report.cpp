@@ -71,6 +71,12 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   j["world"] = world.name;
   j["stopped_because"] = stop_reason;
   j["bad_log_events"] = log.bad_events;
+  // Every process's last word: its state and counters (rejections, bad messages, ...).
+  for (const auto& [process, st] : log.last_status) {
+    nlohmann::json c;
+    for (int i = 0; i < st.num_counters; ++i) c[st.counter_names[i]] = st.counter_values[i];
+    j["processes"][process] = {{"state", st.state}, {"detail", st.detail}, {"counters", c}};
+  }
   if (log.last_status.count("explorer")) {
     const auto& st = log.last_status.at("explorer");
     j["waypoints"] = {{"done", st.done}, {"total", st.total}};
@@ -87,7 +93,9 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   for (const auto& [d, e] : s.fused_error_by_distance) fused.points.push_back({d, 100 * e});
   chart.series = {odo, fused};
   std::string err;
-  if (!plotChart(chart, (fs::path(session_dir) / "odometry_error.png").string(), &err)) {
+  if (s.odometry_error_by_distance.size() < 2) {
+    std::fprintf(stderr, "session report: too few pose estimates for the error chart\n");
+  } else if (!plotChart(chart, (fs::path(session_dir) / "odometry_error.png").string(), &err)) {
     std::fprintf(stderr, "session report: %s\n", err.c_str());
   }
 

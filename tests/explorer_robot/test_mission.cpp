@@ -74,12 +74,12 @@ TEST_CASE("without tracker fixes the explorer stops, then recovers when they ret
   h.run(2.0);
   REQUIRE(h.mission.state() == Mission::State::kDriving);
   h.tracked = false;
-  h.run(1.5);
+  h.run(2.5);
   CHECK(h.mission.state() == Mission::State::kLost);
   const double x_stopped = h.pose.x;
-  h.run(1.0);
+  h.run(4.0);
   CHECK(h.pose.x == Approx(x_stopped).margin(1e-9));  // stands still while waiting
-  h.run(6.0);
+  h.run(8.0);
   CHECK(h.pose.x < x_stopped);  // then backs up towards the last tracked pose
   h.tracked = true;
   h.run(60.0);
@@ -96,4 +96,25 @@ TEST_CASE("a new leg waits until the base tracks from its station", "[mission]")
   h.run(30.0, 1);
   CHECK(h.mission.done());
   CHECK(h.taken.size() == 2);
+}
+
+TEST_CASE("via-points are driven through without captures", "[mission]") {
+  std::vector<MissionWaypoint> w = {{0, 0, 0.4, 0.0, {0.0}}, {1, 0, 0.4, 0.4, {}}, {2, 0, 0.0, 0.4, {0.0}}};
+  Harness h(w);
+  h.run(60.0);
+  REQUIRE(h.mission.done());
+  CHECK(h.taken.size() == 2);
+  CHECK(h.mission.waypointsDone() == 3);
+}
+
+TEST_CASE("a resumed mission keeps the via-points before its remaining work", "[mission]") {
+  std::vector<MissionWaypoint> w = {{0, 0, 0.4, 0.0, {0.0}}, {1, 0, 0.4, 0.4, {}}, {2, 0, 0.0, 0.4, {0.0}},
+                                    {3, 0, 0.0, 0.8, {}}};
+  Harness h(w);
+  h.mission.markDone(0, 0);
+  h.run(60.0);
+  REQUIRE(h.mission.done());
+  CHECK(h.taken.size() == 1);
+  // The trailing via-point leads to no work: the robot stops at the last capture waypoint.
+  CHECK(std::hypot(h.pose.x, h.pose.y - 0.4) < 0.03);
 }
