@@ -4,3 +4,6 @@ if(TARGET tether_sim)
     DEPS tether_common tether_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
   tether_program(tether-session SOURCES session_main.cpp DEPS tether_session_lib CLI11::CLI11)
 endif()
+
+# The paper's experiments (tether-experiment), declared in their own fragment.
+include(${CMAKE_CURRENT_SOURCE_DIR}/experiments.cmake OPTIONAL)

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace tether::session {
@@ -32,7 +33,11 @@ std::string pngTerminal() {
 }  // namespace
 
 bool plotChart(const Chart& chart, const std::string& png, std::string* error) {
-  const std::string script = png + ".gp";
+  // Script and data go to plot_data/ beside the PNG, so the chart can be redrawn or restyled.
+  const std::filesystem::path dir = std::filesystem::path(png).parent_path() / "plot_data";
+  std::filesystem::create_directories(dir);
+  const std::string stem = (dir / std::filesystem::path(png).stem()).string();
+  const std::string script = stem + ".gp";
   std::ofstream gp(script);
   gp << "set terminal " << pngTerminal() << " size " << chart.width << "," << chart.height << "\n";
   gp << "set output " << quote(png) << "\n";
@@ -43,7 +48,7 @@ bool plotChart(const Chart& chart, const std::string& png, std::string* error) {
   std::string plot = "plot ";
   for (std::size_t i = 0; i < chart.series.size(); ++i) {
     const Series& s = chart.series[i];
-    const std::string data = png + "." + std::to_string(i) + ".dat";
+    const std::string data = stem + "." + std::to_string(i) + ".dat";
     std::ofstream d(data);
     for (const auto& [x, y] : s.points) d << x << " " << y << "\n";
     if (s.points.empty()) d << "NaN NaN\n";
@@ -51,10 +56,10 @@ bool plotChart(const Chart& chart, const std::string& png, std::string* error) {
   }
   gp << plot << "\n";
   gp.close();
-  const std::string cmd = "gnuplot " + quote(script) + " 2>" + quote(png + ".log");
+  const std::string cmd = "gnuplot " + quote(script) + " 2>" + quote(stem + ".log");
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
-    if (error) *error = "gnuplot failed (exit " + std::to_string(rc) + "), see " + png + ".log";
+    if (error) *error = "gnuplot failed (exit " + std::to_string(rc) + "), see " + stem + ".log";
     return false;
   }
   return true;

@@ -1,5 +1,5 @@
 #pragma once
-// Charts through gnuplot (Debian's gnuplot-nox): data files and a script written beside the
+// Charts through gnuplot (Debian's gnuplot-nox): data files and a script written next to the
 // PNG, then gnuplot run on the script. Charts are made by a real plotting tool, not by hand.
 
 #include <string>
@@ -21,7 +21,7 @@ struct Chart {
   bool equal_axes = false;
 };
 
-// Writes `png` (and png + ".gp" with its data files beside). Returns false with *error set if
+// Writes `png`, and its gnuplot script and data files into plot_data/ beside it. Returns false with *error set if
 // gnuplot is missing or fails; reports never fail for want of a chart.
 bool plotChart(const Chart& chart, const std::string& png, std::string* error);
 

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   double spacing = 0.4, speed = 20.0, stall_s = 60.0;
   int headings = 1;
   unsigned seed = 1;
-  bool force = false, view = false;
+  bool force = false, view = false, report_only = false;
   app.add_option("--world", world_name, "World name (sim/worlds/NAME.yaml) or path")
       ->capture_default_str();
   app.add_option("--spacing", spacing, "Seed-spreader lane and waypoint spacing, m")
@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Session directory, e.g. runs/NAME")->required();
   app.add_flag("--force", force, "Write into an existing session directory (its log is replaced)");
   app.add_flag("--view", view, "Also start tether-view on the session");
+  app.add_flag("--report-only", report_only,
+               "Only (re)write the report of the existing session in --out from its log");
   app.add_option("--stall-timeout", stall_s, "Wall seconds without explorer progress before giving up")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -91,6 +93,15 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 2;
+  }
+  if (report_only) {
+    try {
+      std::cerr << "tether-session: " << tether::session::writeSessionReport(out_dir, world, "report only") << "\n";
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: " << e.what() << "\n";
+      return 1;
+    }
   }
   if (fs::exists(out_dir) && !force) {
     std::cerr << "tether-session: output directory '" << out_dir

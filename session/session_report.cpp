@@ -46,15 +46,17 @@ void writeTrajectoryMap(const SessionLog& log, const sim::World& world, const st
                    cv::MARKER_TILTED_CROSS, 7, 1, cv::LINE_AA);
   }
   if (!log.truth_base.empty()) sim::drawPose(img, t, log.truth_base.back().pose, 0.2, cv::Scalar(120, 0, 120));
-  // Legend.
+  // Legend in a band under the map, so that it never hides a track.
+  cv::Mat band(70, img.cols, img.type(), cv::Scalar(255, 255, 255));
   int y = 18;
   for (const auto& [label, color] : {std::pair<const char*, cv::Scalar>{"odometry only (x: captures)", kOdo},
                                      {"tracker-corrected (o: captures)", kFused},
                                      {"ground truth", kTruth}}) {
-    cv::line(img, {10, y - 4}, {40, y - 4}, color, 2, cv::LINE_AA);
-    cv::putText(img, label, {46, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    y += 18;
+    cv::line(band, {10, y - 4}, {40, y - 4}, color, 2, cv::LINE_AA);
+    cv::putText(band, label, {46, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    y += 20;
   }
+  cv::vconcat(img, band, img);
   cv::imwrite(png, img);
 }
 

@@ -59,9 +59,9 @@ SessionSummary summarize(const SessionLog& log) {
   for (ErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg}) e->finish();
 
   // Error against distance, sampled from the explorer's published estimates (about 2 Hz).
-  int64_t last = std::numeric_limits<int64_t>::min();
+  int64_t last = 0;
   for (const auto& p : log.explorer_poses) {
-    if (p.utime - last < 500000) continue;
+    if (last != 0 && p.utime - last < 500000) continue;
     last = p.utime;
     const common::Pose2 truth = poseAt(tr, p.utime);
     const double dist = distanceAt(p.utime);
