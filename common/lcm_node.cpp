@@ -24,6 +24,14 @@ LcmNode::LcmNode(const std::string& url, std::string prefix)
 
 bool LcmNode::handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) >= 0; }
 
+int LcmNode::handleAll(int timeout_ms, int max_messages) {
+  int r = lcm_.handleTimeout(timeout_ms);
+  if (r <= 0) return r;
+  int n = 1;
+  while (n < max_messages && (r = lcm_.handleTimeout(0)) > 0) ++n;
+  return r < 0 ? -1 : n;
+}
+
 int64_t LcmNode::badMessageCount() const {
   int64_t n = 0;
   for (const auto& kv : decode_errors_) n += kv.second;

@@ -54,6 +54,9 @@ class LcmNode {
 
   // Handles messages for at most timeout_ms; returns false on an LCM error.
   bool handle(int timeout_ms);
+  // Waits up to timeout_ms for a message, then handles every message already waiting; returns
+  // how many were handled (-1 on an LCM error). Lets a process act once on the newest state.
+  int handleAll(int timeout_ms, int max_messages = 10000);
 
   // Per channel: messages that could not be decoded, and that failed validation.
   const std::map<std::string, int64_t>& decodeErrors() const { return decode_errors_; }

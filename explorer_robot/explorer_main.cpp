@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
 
     int64_t last_step = 0;
     while (!tether::common::shutdownRequested()) {
-      node.handle(50);
+      node.handleAll(50);
       if (now == 0 || now == last_step) continue;  // act on new message time only
       last_step = now;
 

@@ -1,0 +1,228 @@
+#include "base_robot/base_tracker_node.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace tether::base_robot {
+
+using common::Pose2;
+using common::PoseWithCovariance;
+
+const char* stateName(BaseState s) {
+  switch (s) {
+    case BaseState::kTracking:
+      return "tracking";
+    case BaseState::kLost:
+      return "lost";
+    case BaseState::kRelocating:
+      return "relocating";
+    case BaseState::kAwaitingFix:
+      return "awaiting_fix";
+  }
+  return "unknown";
+}
+
+BaseTrackerNode::BaseTrackerNode(const BaseNodeParams& p)
+    : p_(p), laser_(p.laser), base_(p.start), station_(p.station) {}
+
+void BaseTrackerNode::setState(BaseState s) {
+  if (s != state_) state_changed_ = true;
+  state_ = s;
+}
+
+bool BaseTrackerNode::takeStateChanged() {
+  const bool c = state_changed_;
+  state_changed_ = false;
+  return c;
+}
+
+std::string BaseTrackerNode::detail() const {
+  std::ostringstream o;
+  o << "station=" << station_;
+  if (state_ == BaseState::kRelocating || state_ == BaseState::kAwaitingFix) {
+    o << " goal=" << goal_station_;
+  }
+  o.precision(4);
+  o << " base=" << base_.pose.x << "," << base_.pose.y << "," << base_.pose.theta;
+  return o.str();
+}
+
+std::optional<tracker::LaserPrediction> BaseTrackerNode::prediction() const {
+  tracker::LaserPrediction pred;
+  pred.gate_radius = p_.gate_radius;
+  // The explorer's own estimate, when newer than our last detection, else the last detection.
+  if (explorer_pose_ && explorer_pose_utime_ > last_detection_utime_) {
+    pred.position = base_.pose.inverseTransformPoint(explorer_pose_->pose.translation());
+    // Base uncertainty widens the gate (heading error moves far targets most).
+    const double rho = pred.position.norm();
+    const double s_pos = std::sqrt(std::max(0.0, base_.cov(0, 0) + base_.cov(1, 1)) +
+                                   std::max(0.0, explorer_pose_->cov(0, 0) + explorer_pose_->cov(1, 1)));
+    const double s_th = std::sqrt(std::max(0.0, base_.cov(2, 2)));
+    pred.gate_radius = p_.gate_radius + 3.0 * (s_pos + rho * s_th);
+    return pred;
+  }
+  if (misses_ < p_.lost_after) {
+    pred.position = last_target_;
+    pred.gate_radius = p_.gate_radius * (1.0 + 0.5 * misses_);
+    return pred;
+  }
+  return std::nullopt;
+}
+
+TrackerReport BaseTrackerNode::onLaserScan(int64_t utime, const tracker::LaserScan& scan) {
+  TrackerReport r;
+  r.utime = utime;
+  r.base = base_;
+  ++counters_["scans"];
+  if (state_ == BaseState::kRelocating) {
+    r.reason = "relocating";
+    return r;
+  }
+  auto pred = prediction();
+  tracker::TrackerResult res = laser_.detect(scan, pred);
+  if (!res && pred) {
+    // Gated search failed: the whole scan, so a lost target is found again at once.
+    res = laser_.detect(scan);
+  }
+  if (!res) {
+    ++misses_;
+    r.reason = res.reason;
+    ++counters_["rejected_scan_" + res.reason];
+    if (state_ == BaseState::kTracking && misses_ >= p_.lost_after) setState(BaseState::kLost);
+    return r;
+  }
+  misses_ = 0;
+  last_detection_utime_ = utime;
+  last_target_ = res.detection->target.translation();
+  ++counters_["detections"];
+  if (state_ == BaseState::kAwaitingFix) {
+    fix_.push_back(*res.detection);
+    if (static_cast<int>(fix_.size()) >= p_.fix_scans && explorer_pose_) finishFix();
+    r.base = base_;
+    // Until the fix the base pose is dead-reckoned: report the detection with it.
+  } else {
+    setState(BaseState::kTracking);
+  }
+  r.valid = true;
+  r.detection = *res.detection;
+  r.base = base_;
+  r.explorer = common::explorerFromBase(base_, r.detection.triplet, r.detection.cov);
+  return r;
+}
+
+void BaseTrackerNode::finishFix() {
+  // Average the triplets of the still explorer (independent scan noise).
+  const int n = static_cast<int>(fix_.size());
+  double rho = 0, sp = 0, cp = 0, st = 0, ct = 0;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& d : fix_) {
+    rho += d.triplet.rho;
+    sp += std::sin(d.triplet.phi);
+    cp += std::cos(d.triplet.phi);
+    st += std::sin(d.triplet.theta);
+    ct += std::cos(d.triplet.theta);
+    cov += d.cov;
+  }
+  const common::TrackerTriplet t{rho / n, std::atan2(sp, cp), std::atan2(st, ct)};
+  cov /= static_cast<double>(n) * n;
+  base_ = common::baseFromExplorer(*explorer_pose_, t, cov);
+  station_ = goal_station_;
+  goal_station_ = -1;
+  fix_.clear();
+  ++counters_["relocations"];
+  setState(BaseState::kTracking);
+}
+
+std::optional<DriveCommand> BaseTrackerNode::onOdometry(int64_t utime, const Pose2& odom) {
+  ++counters_["odometry"];
+  if (state_ != BaseState::kRelocating) {
+    odom_last_ = odom;
+    return std::nullopt;
+  }
+  if (!have_odom_start_) {
+    have_odom_start_ = true;
+    odom_start_ = odom;
+    odom_last_ = odom;
+    base_at_start_ = base_;
+    driven_ = turned_ = 0.0;
+  }
+  const Pose2 step = odom_last_.between(odom);
+  driven_ += step.translation().norm();
+  turned_ += std::abs(step.theta);
+  odom_last_ = odom;
+  // Dead-reckoned world pose: the start pose moved by the odometry since.
+  base_.pose = base_at_start_.pose.compose(odom_start_.between(odom));
+  const double sp = p_.odom_sigma_per_m * driven_;
+  const double sh = p_.odom_heading_sigma_per_m * driven_ + p_.odom_heading_sigma_per_rad * turned_;
+  base_.cov = base_at_start_.cov;
+  base_.cov(0, 0) += sp * sp;
+  base_.cov(1, 1) += sp * sp;
+  base_.cov(2, 2) += sh * sh;
+
+  DriveCommand cmd;
+  cmd.utime = utime;
+  const Pose2 goal = stations_[goal_station_];
+  const Eigen::Vector2d d = goal.translation() - base_.pose.translation();
+  const double dist = d.norm();
+  auto turnRate = [&](double err) {
+    return std::clamp(2.0 * err, -p_.max_omega, p_.max_omega);
+  };
+  if (dist > p_.goal_tolerance) {
+    const double err = common::angleDiff(std::atan2(d.y(), d.x()), base_.pose.theta);
+    cmd.omega = turnRate(err);
+    // Turn on the spot first when the goal is well off the heading.
+    cmd.v = std::abs(err) > 0.3 ? 0.0 : std::min(p_.max_v, 0.8 * dist) * std::cos(err);
+  } else {
+    const double err = common::angleDiff(goal.theta, base_.pose.theta);
+    if (std::abs(err) > p_.heading_tolerance) {
+      cmd.omega = turnRate(err);
+      if (std::abs(cmd.omega) < 0.05) cmd.omega = err > 0 ? 0.05 : -0.05;
+    } else {
+      cmd.stop = true;
+      have_odom_start_ = false;
+      fix_.clear();
+      setState(BaseState::kAwaitingFix);
+    }
+  }
+  return cmd;
+}
+
+void BaseTrackerNode::onExplorerPose(int64_t utime, const PoseWithCovariance& pose) {
+  explorer_pose_ = pose;
+  explorer_pose_utime_ = utime;
+  ++counters_["explorer_poses"];
+  if (state_ == BaseState::kAwaitingFix && static_cast<int>(fix_.size()) >= p_.fix_scans) {
+    finishFix();
+  }
+}
+
+void BaseTrackerNode::onPlan(const std::vector<Pose2>& stations) {
+  stations_ = stations;
+  ++counters_["plans"];
+}
+
+bool BaseTrackerNode::onExplorerStatus(int64_t /*utime*/, const std::string& state,
+                                       const std::string& detail) {
+  if (state != "waiting_for_base") return false;
+  const auto at = detail.find("leg=");
+  if (at == std::string::npos) {
+    ++counters_["rejected_status_no_leg"];
+    return false;
+  }
+  char* end = nullptr;
+  const long k = std::strtol(detail.c_str() + at + 4, &end, 10);
+  if (end == detail.c_str() + at + 4 || k < 0 || k >= static_cast<long>(stations_.size())) {
+    ++counters_["rejected_status_bad_leg"];
+    return false;
+  }
+  if (state_ == BaseState::kRelocating || state_ == BaseState::kAwaitingFix) return false;
+  if (k == station_) return false;  // already there: STATUS "tracking station=K" answers
+  goal_station_ = static_cast<int>(k);
+  have_odom_start_ = false;
+  fix_.clear();
+  setState(BaseState::kRelocating);
+  return true;
+}
+
+}  // namespace tether::base_robot

@@ -1,0 +1,127 @@
+#pragma once
+// The base robot's logic, free of any middleware (tether-base wraps it with LCM): it runs the
+// laser three-plane tracker on every scan, turns each detection into the explorer's world pose
+// with eq. 1.1 (covariance from the tracker and from the base's own pose), and relocates the
+// base to a new station on request, re-estimating its own pose from the stationary explorer
+// with the inverse of eq. 1.1 (paper 1.7: the base's uncertainty grows with every move).
+//
+// Everything is driven by message time (utime): feeding the same messages in the same order
+// gives the same outputs, live or from a log.
+//
+// Relocation protocol (base_robot/README.md):
+//   PLAN (plan_t)            base_stations[k] is the base's station for leg k.
+//   STATUS from "explorer"   state "waiting_for_base", detail containing "leg=K": the explorer is
+//                            parked and stays still until the base reports tracking at K.
+//   the base                 if K differs from its station: state "relocating" (drives to
+//                            base_stations[K] on odometry; TRACKER invalid, reason
+//                            "relocating"), then "awaiting_fix" (stopped; collects fix_scans
+//                            detections of the still explorer and takes EXPLORER_POSE), then
+//                            "tracking" with detail "station=K".
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/angle.h"
+#include "common/pose2.h"
+#include "common/tracker_relation.h"
+#include "tracker/laser_scan.h"
+#include "tracker/laser_target_tracker.h"
+#include "tracker/tracker_detection.h"
+
+namespace tether::base_robot {
+
+enum class BaseState { kTracking, kLost, kRelocating, kAwaitingFix };
+const char* stateName(BaseState s);
+
+struct BaseNodeParams {
+  tracker::LaserTrackerParams laser;
+  common::PoseWithCovariance start;  // the base's world pose at start, with covariance
+  int station = 0;                   // the station index it starts at
+  double gate_radius = 0.5;          // m, around the predicted explorer position
+  int lost_after = 10;               // scans without a detection before the state is "lost"
+  int fix_scans = 5;                 // detections averaged for a relocation fix
+  // Relocation driving (on odometry) and the dead-reckoning uncertainty it adds.
+  double max_v = 0.3;                            // m/s
+  double max_omega = 0.8;                        // rad/s
+  double goal_tolerance = 0.03;                  // m
+  double heading_tolerance = common::deg2rad(2.0);
+  double odom_sigma_per_m = 0.02;                // m of position std per m driven
+  double odom_heading_sigma_per_m = common::deg2rad(1.5);  // rad per m driven
+  double odom_heading_sigma_per_rad = 0.02;      // rad per rad turned
+};
+
+// One TRACKER message's content.
+struct TrackerReport {
+  int64_t utime = 0;
+  bool valid = false;
+  std::string reason;  // empty when valid
+  tracker::TrackerDetection detection;
+  common::PoseWithCovariance base;      // base pose used
+  common::PoseWithCovariance explorer;  // eq. 1.1
+};
+
+struct DriveCommand {
+  int64_t utime = 0;
+  double v = 0.0, omega = 0.0;
+  bool stop = false;
+};
+
+class BaseTrackerNode {
+ public:
+  explicit BaseTrackerNode(const BaseNodeParams& p);
+
+  // Every laser scan gives one report (valid or with the reason it is not).
+  TrackerReport onLaserScan(int64_t utime, const tracker::LaserScan& scan);
+  // Base odometry; while relocating returns the next velocity command.
+  std::optional<DriveCommand> onOdometry(int64_t utime, const common::Pose2& odom_pose);
+  // The explorer's fused pose (EXPLORER_POSE): a prediction for gating, and the reference for
+  // re-estimating the base after a move.
+  void onExplorerPose(int64_t utime, const common::PoseWithCovariance& pose);
+  void onPlan(const std::vector<common::Pose2>& stations);
+  // A STATUS of process "explorer". Returns true when this starts a relocation.
+  bool onExplorerStatus(int64_t utime, const std::string& state, const std::string& detail);
+  // Counts something rejected (bad message, unusable scan) under `name`.
+  void count(const std::string& name, int64_t n = 1) { counters_[name] += n; }
+
+  BaseState state() const { return state_; }
+  int station() const { return station_; }
+  const common::PoseWithCovariance& basePose() const { return base_; }
+  const std::map<std::string, int64_t>& counters() const { return counters_; }
+  std::string detail() const;
+  // True once after every state change (for publishing STATUS promptly).
+  bool takeStateChanged();
+
+ private:
+  std::optional<tracker::LaserPrediction> prediction() const;
+  void setState(BaseState s);
+  void finishFix();
+
+  BaseNodeParams p_;
+  tracker::LaserTargetTracker laser_;
+  BaseState state_ = BaseState::kLost;
+  bool state_changed_ = true;
+  common::PoseWithCovariance base_;
+  int station_ = 0;
+  std::map<std::string, int64_t> counters_;
+  // Tracking.
+  int misses_ = 1 << 20;
+  Eigen::Vector2d last_target_ = Eigen::Vector2d::Zero();  // base frame
+  std::optional<common::PoseWithCovariance> explorer_pose_;
+  int64_t explorer_pose_utime_ = 0;
+  int64_t last_detection_utime_ = 0;
+  // Plan and relocation.
+  std::vector<common::Pose2> stations_;
+  int goal_station_ = -1;
+  bool have_odom_start_ = false;
+  common::Pose2 odom_start_, odom_last_;
+  common::PoseWithCovariance base_at_start_;
+  double driven_ = 0.0, turned_ = 0.0;
+  std::vector<tracker::TrackerDetection> fix_;
+};
+
+}  // namespace tether::base_robot

@@ -1,0 +1,256 @@
+// tether-base: the base robot process. Subscribes BASE_LASER, BASE_ODOM, BASE_CAMERA,
+// EXPLORER_POSE, PLAN and STATUS; publishes TRACKER (one per laser scan), STATUS and, while
+// relocating, BASE_CMD. All logic is in BaseTrackerNode (message time only), so replaying a
+// session log's sensor channels reproduces the TRACKER messages.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "base_robot/base_tracker_node.h"
+#include "common/channels.h"
+#include "common/lcm_convert.h"
+#include "common/lcm_node.h"
+#include "common/message_validation.h"
+#include "common/param_reader.h"
+#include "common/shutdown_signal.h"
+#include "sim/world.h"
+#include "tether/image_t.hpp"
+#include "tether/laser_scan_t.hpp"
+#include "tether/odometry_t.hpp"
+#include "tether/plan_t.hpp"
+#include "tether/pose_estimate_t.hpp"
+#include "tether/status_t.hpp"
+#include "tether/tracker_t.hpp"
+#include "tether/velocity_cmd_t.hpp"
+
+namespace ch = tether::common::channels;
+using namespace tether;
+
+namespace {
+
+std::vector<double> parseList(const std::string& text, size_t n, const std::string& option) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError(option, "'" + text + "': '" + item + "' is not a number");
+    }
+  }
+  if (v.size() != n) {
+    throw CLI::ValidationError(option, "'" + text + "': expected " + std::to_string(n) +
+                                           " comma-separated numbers");
+  }
+  return v;
+}
+
+tether::tracker_t toMessage(const base_robot::TrackerReport& r) {
+  tether::tracker_t m{};
+  m.utime = r.utime;
+  m.method = tether::tracker_t::LASER;
+  m.valid = r.valid;
+  m.reason = r.reason;
+  common::covToArray(r.base.cov, m.base_cov);
+  m.base_pose = common::toLcm(r.base.pose);
+  if (r.valid) {
+    const auto& d = r.detection;
+    m.rho = d.triplet.rho;
+    m.phi = d.triplet.phi;
+    m.theta = d.triplet.theta;
+    common::covToArray(d.cov, m.cov_rpt);
+    m.quality = d.quality;
+    m.explorer_pose = common::toLcm(r.explorer.pose);
+    common::covToArray(r.explorer.cov, m.explorer_cov);
+    m.used_beams = d.used_beams;
+  } else {
+    common::covToArray(Eigen::Matrix3d::Zero(), m.cov_rpt);
+    common::covToArray(Eigen::Matrix3d::Zero(), m.explorer_cov);
+  }
+  m.num_used = static_cast<int32_t>(m.used_beams.size());
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tether-base: the base robot. Tracks the explorer's three-plane target in every BASE_LASER "
+      "scan, publishes TRACKER (triplet, base pose, explorer pose by eq. 1.1) and STATUS, and "
+      "relocates to a new station when the explorer asks (protocol: base_robot/README.md)."};
+  std::string lcm_url, prefix, world_name, base_pose_text, base_sigma_text = "0,0,0", params_file;
+  std::string tracker_mode = "laser";
+  int status_every = 10;
+  base_robot::BaseNodeParams params;
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or the udpm default)");
+  app.add_option("--prefix", prefix, "prefix of every channel name");
+  app.add_option("--world", world_name,
+                 "world (sim/worlds/NAME.yaml or a path) whose base start pose is the base pose");
+  app.add_option("--base-pose", base_pose_text,
+                 "the base's world pose at start: X,Y,THETA_DEG (overrides --world)");
+  app.add_option("--base-sigma", base_sigma_text,
+                 "standard deviations of that pose: SX,SY,STHETA_DEG (default 0,0,0)");
+  app.add_option("--station", params.station, "index of the station the base starts at")
+      ->capture_default_str();
+  app.add_option("--tracker", tracker_mode, "laser | helix | both (only laser is implemented)")
+      ->check(CLI::IsMember({"laser", "helix", "both"}))
+      ->capture_default_str();
+  app.add_option("--params", params_file,
+                 "YAML file of laser tracker parameters (keys of LaserTrackerParams)");
+  app.add_option("--gate-radius", params.gate_radius, "m, gate around the predicted explorer")
+      ->capture_default_str();
+  app.add_option("--fix-scans", params.fix_scans, "detections averaged for a relocation fix")
+      ->capture_default_str();
+  app.add_option("--status-every", status_every, "publish STATUS every N laser scans")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (tracker_mode != "laser") {
+      throw std::runtime_error("--tracker " + tracker_mode +
+                               ": the helix tracker is not implemented yet; use --tracker laser");
+    }
+    if (!base_pose_text.empty()) {
+      const auto v = parseList(base_pose_text, 3, "--base-pose");
+      params.start.pose = common::Pose2(v[0], v[1], common::deg2rad(v[2]));
+    } else if (!world_name.empty()) {
+      params.start.pose = sim::loadWorld(world_name).base_start;
+    } else {
+      throw std::runtime_error("the base pose is needed: give --base-pose X,Y,THETA_DEG or --world");
+    }
+    const auto s = parseList(base_sigma_text, 3, "--base-sigma");
+    params.start.cov = Eigen::Vector3d(s[0] * s[0], s[1] * s[1],
+                                       std::pow(common::deg2rad(s[2]), 2))
+                           .asDiagonal();
+    if (!params_file.empty()) {
+      common::ParamReader r = common::ParamReader::fromFile(params_file);
+      params.laser.read(r);
+      r.finish();
+    }
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-base: " << e.what() << "\n";
+    return 2;
+  }
+
+  common::installShutdownHandlers();
+  std::unique_ptr<common::LcmNode> node;
+  try {
+    node = std::make_unique<common::LcmNode>(lcm_url, prefix);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-base: " << e.what() << "\n";
+    return 2;
+  }
+  base_robot::BaseTrackerNode base(params);
+  int64_t last_utime = 0;
+  int64_t scans = 0;
+
+  auto publishStatus = [&](int64_t utime) {
+    tether::status_t st{};
+    st.utime = utime;
+    st.process = "base";
+    st.state = base_robot::stateName(base.state());
+    st.detail = base.detail();
+    st.done = static_cast<int32_t>(base.counters().count("detections")
+                                       ? base.counters().at("detections")
+                                       : 0);
+    st.total = 0;
+    for (const auto& [k, v] : base.counters()) {
+      st.counter_names.push_back(k);
+      st.counter_values.push_back(v);
+    }
+    for (const auto& [k, v] : node->decodeErrors()) {
+      st.counter_names.push_back("undecodable_" + k);
+      st.counter_values.push_back(v);
+    }
+    for (const auto& [k, v] : node->invalidMessages()) {
+      st.counter_names.push_back("invalid_" + k);
+      st.counter_values.push_back(v);
+    }
+    st.num_counters = static_cast<int32_t>(st.counter_names.size());
+    node->publish(ch::kStatus, st);
+  };
+
+  node->subscribe<tether::laser_scan_t>(
+      ch::kBaseLaser,
+      [&](const tether::laser_scan_t& m, const std::string&) {
+        last_utime = std::max(last_utime, m.utime);
+        tracker::LaserScan scan;
+        try {
+          scan = tracker::LaserScan::uniform(m.ranges, m.angle_min, m.angle_increment,
+                                             m.range_min, m.range_max);
+        } catch (const std::exception&) {
+          base.count("rejected_scan_bad_angles");
+          return;
+        }
+        node->publish(ch::kTracker, toMessage(base.onLaserScan(m.utime, scan)));
+        ++scans;
+        if (base.takeStateChanged() || scans % status_every == 0) publishStatus(m.utime);
+      },
+      common::validateMessage<tether::laser_scan_t>);
+  node->subscribe<tether::odometry_t>(
+      ch::kBaseOdom,
+      [&](const tether::odometry_t& m, const std::string&) {
+        last_utime = std::max(last_utime, m.utime);
+        if (const auto cmd = base.onOdometry(m.utime, common::fromLcm(m.pose))) {
+          tether::velocity_cmd_t c{};
+          c.utime = cmd->utime;
+          c.v = cmd->v;
+          c.omega = cmd->omega;
+          c.stop = cmd->stop;
+          node->publish(ch::kBaseCmd, c);
+        }
+        if (base.takeStateChanged()) publishStatus(m.utime);
+      },
+      common::validateMessage<tether::odometry_t>);
+  node->subscribe<tether::pose_estimate_t>(
+      ch::kExplorerPose,
+      [&](const tether::pose_estimate_t& m, const std::string&) {
+        base.onExplorerPose(m.utime, {common::fromLcm(m.pose), common::covFromArray(m.cov)});
+        if (base.takeStateChanged()) publishStatus(m.utime);
+      },
+      common::validateMessage<tether::pose_estimate_t>);
+  node->subscribe<tether::plan_t>(
+      ch::kPlan, [&](const tether::plan_t& m, const std::string&) {
+        if (m.num_legs != static_cast<int32_t>(m.base_stations.size())) {
+          base.count("rejected_plan");
+          return;
+        }
+        std::vector<common::Pose2> st;
+        for (const auto& p : m.base_stations) {
+          if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) {
+            base.count("rejected_plan");
+            return;
+          }
+          st.push_back(common::fromLcm(p));
+        }
+        base.onPlan(st);
+      });
+  node->subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m,
+                                                     const std::string&) {
+    if (m.process != "explorer") return;
+    if (base.onExplorerStatus(m.utime, m.state, m.detail)) publishStatus(m.utime);
+  });
+  node->subscribe<tether::image_t>(ch::kBaseCamera,
+                                   [&](const tether::image_t&, const std::string&) {
+                                     base.count("images_ignored_laser_mode");
+                                   });
+
+  std::cerr << "tether-base: " << node->url() << " prefix '" << prefix << "', base at "
+            << params.start.pose.x << ", " << params.start.pose.y << ", "
+            << common::rad2deg(params.start.pose.theta) << " deg\n";
+  while (!common::shutdownRequested()) {
+    if (!node->handle(100)) {
+      std::cerr << "tether-base: LCM error\n";
+      return 1;
+    }
+  }
+  publishStatus(last_utime);
+  return 0;
+}
