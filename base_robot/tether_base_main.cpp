@@ -5,6 +5,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <lcm/lcm-cpp.hpp>
+#include <memory>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -84,7 +87,7 @@ int main(int argc, char** argv) {
       "scan, publishes TRACKER (triplet, base pose, explorer pose by eq. 1.1) and STATUS, and "
       "relocates to a new station when the explorer asks (protocol: base_robot/README.md)."};
   std::string lcm_url, prefix, world_name, base_pose_text, base_sigma_text = "0,0,0", params_file;
-  std::string tracker_mode = "laser";
+  std::string tracker_mode = "laser", log_in, log_out;
   int status_every = 10;
   base_robot::BaseNodeParams params;
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or the udpm default)");
@@ -108,6 +111,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--status-every", status_every, "publish STATUS every N laser scans")
       ->capture_default_str();
+  app.add_option("--log", log_in,
+                 "read BASE_LASER, BASE_ODOM, EXPLORER_POSE, PLAN and STATUS from this LCM log "
+                 "instead of the bus (deterministic re-run of a recorded session)");
+  app.add_option("--write", log_out, "with --log: write the TRACKER messages to this LCM log");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -139,17 +146,31 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  common::installShutdownHandlers();
-  std::unique_ptr<common::LcmNode> node;
-  try {
-    node = std::make_unique<common::LcmNode>(lcm_url, prefix);
-  } catch (const std::exception& e) {
-    std::cerr << "tether-base: " << e.what() << "\n";
-    return 2;
-  }
   base_robot::BaseTrackerNode base(params);
   int64_t last_utime = 0;
   int64_t scans = 0;
+  std::unique_ptr<common::LcmNode> node;       // live mode
+  std::unique_ptr<lcm::LogFile> replay_out;   // log mode: where TRACKER goes
+  int64_t replay_events = 0;
+
+  // One way out for every message, whichever the mode: the bus live; in log mode only TRACKER,
+  // into --write.
+  auto publish = [&](const char* name, const auto& msg) {
+    if (node) {
+      node->publish(name, msg);
+      return;
+    }
+    if (!replay_out || std::string(name) != ch::kTracker) return;
+    std::vector<uint8_t> buf(msg.getEncodedSize());
+    msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    lcm::LogEvent ev{};
+    ev.eventnum = replay_events++;
+    ev.timestamp = msg.utime;
+    ev.channel = prefix + name;
+    ev.datalen = static_cast<int32_t>(buf.size());
+    ev.data = buf.data();
+    replay_out->writeEvent(&ev);
+  };
 
   auto publishStatus = [&](int64_t utime) {
     tether::status_t st{};
@@ -165,78 +186,139 @@ int main(int argc, char** argv) {
       st.counter_names.push_back(k);
       st.counter_values.push_back(v);
     }
-    for (const auto& [k, v] : node->decodeErrors()) {
-      st.counter_names.push_back("undecodable_" + k);
-      st.counter_values.push_back(v);
-    }
-    for (const auto& [k, v] : node->invalidMessages()) {
-      st.counter_names.push_back("invalid_" + k);
-      st.counter_values.push_back(v);
+    if (node) {
+      for (const auto& [k, v] : node->decodeErrors()) {
+        st.counter_names.push_back("undecodable_" + k);
+        st.counter_values.push_back(v);
+      }
+      for (const auto& [k, v] : node->invalidMessages()) {
+        st.counter_names.push_back("invalid_" + k);
+        st.counter_values.push_back(v);
+      }
     }
     st.num_counters = static_cast<int32_t>(st.counter_names.size());
-    node->publish(ch::kStatus, st);
+    publish(ch::kStatus, st);
   };
 
+  auto onScan = [&](const tether::laser_scan_t& m) {
+    last_utime = std::max(last_utime, m.utime);
+    tracker::LaserScan scan;
+    try {
+      scan = tracker::LaserScan::uniform(m.ranges, m.angle_min, m.angle_increment, m.range_min,
+                                         m.range_max);
+    } catch (const std::exception&) {
+      base.count("rejected_scan_bad_angles");
+      return;
+    }
+    publish(ch::kTracker, toMessage(base.onLaserScan(m.utime, scan)));
+    ++scans;
+    if (base.takeStateChanged() || scans % status_every == 0) publishStatus(m.utime);
+  };
+  auto onOdometry = [&](const tether::odometry_t& m) {
+    last_utime = std::max(last_utime, m.utime);
+    if (const auto cmd = base.onOdometry(m.utime, common::fromLcm(m.pose))) {
+      tether::velocity_cmd_t c{};
+      c.utime = cmd->utime;
+      c.v = cmd->v;
+      c.omega = cmd->omega;
+      c.stop = cmd->stop;
+      publish(ch::kBaseCmd, c);
+    }
+    if (base.takeStateChanged()) publishStatus(m.utime);
+  };
+  auto onExplorerPose = [&](const tether::pose_estimate_t& m) {
+    base.onExplorerPose(m.utime, {common::fromLcm(m.pose), common::covFromArray(m.cov)});
+    if (base.takeStateChanged()) publishStatus(m.utime);
+  };
+  auto onPlan = [&](const tether::plan_t& m) {
+    if (m.num_legs != static_cast<int32_t>(m.base_stations.size())) {
+      base.count("rejected_plan");
+      return;
+    }
+    std::vector<common::Pose2> st;
+    for (const auto& p : m.base_stations) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) {
+        base.count("rejected_plan");
+        return;
+      }
+      st.push_back(common::fromLcm(p));
+    }
+    base.onPlan(st);
+  };
+  auto onStatus = [&](const tether::status_t& m) {
+    if (m.process != "explorer") return;
+    if (base.onExplorerStatus(m.utime, m.state, m.detail)) publishStatus(m.utime);
+  };
+
+  if (!log_in.empty()) {
+    // Every event of the log in file order, so that the result does not depend on timing.
+    try {
+      lcm::LogFile in(log_in, "r");
+      if (!in.good()) throw std::runtime_error("cannot open LCM log '" + log_in + "'");
+      if (!log_out.empty()) {
+        replay_out = std::make_unique<lcm::LogFile>(log_out, "w");
+        if (!replay_out->good()) throw std::runtime_error("cannot write LCM log '" + log_out + "'");
+      }
+      int64_t bad = 0;
+      auto decode = [&](const lcm::LogEvent* ev, auto& m) {
+        const bool ok = m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+        if (!ok) ++bad;
+        return ok;
+      };
+      while (const lcm::LogEvent* ev = in.readNextEvent()) {
+        if (ev->channel.rfind(prefix, 0) != 0) continue;
+        const std::string name = ev->channel.substr(prefix.size());
+        if (name == ch::kBaseLaser) {
+          tether::laser_scan_t m;
+          if (decode(ev, m) && !common::validate(m)) onScan(m);
+        } else if (name == ch::kBaseOdom) {
+          tether::odometry_t m;
+          if (decode(ev, m) && !common::validate(m)) onOdometry(m);
+        } else if (name == ch::kExplorerPose) {
+          tether::pose_estimate_t m;
+          if (decode(ev, m) && !common::validate(m)) onExplorerPose(m);
+        } else if (name == ch::kPlan) {
+          tether::plan_t m;
+          if (decode(ev, m)) onPlan(m);
+        } else if (name == ch::kStatus) {
+          tether::status_t m;
+          if (decode(ev, m)) onStatus(m);
+        }
+      }
+      std::cerr << "tether-base: replayed " << scans << " scans from " << log_in << ", "
+                << replay_events << " TRACKER messages written, " << bad << " bad events\n";
+    } catch (const std::exception& e) {
+      std::cerr << "tether-base: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
+  }
+
+  common::installShutdownHandlers();
+  try {
+    node = std::make_unique<common::LcmNode>(lcm_url, prefix);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-base: " << e.what() << "\n";
+    return 2;
+  }
+  // Live, only the newest scan is tracked: when the base falls behind (a loaded machine, a fast
+  // simulation) it skips scans, counted, rather than answer ever later.
+  std::optional<tether::laser_scan_t> pending_scan;
   node->subscribe<tether::laser_scan_t>(
       ch::kBaseLaser,
       [&](const tether::laser_scan_t& m, const std::string&) {
-        last_utime = std::max(last_utime, m.utime);
-        tracker::LaserScan scan;
-        try {
-          scan = tracker::LaserScan::uniform(m.ranges, m.angle_min, m.angle_increment,
-                                             m.range_min, m.range_max);
-        } catch (const std::exception&) {
-          base.count("rejected_scan_bad_angles");
-          return;
-        }
-        node->publish(ch::kTracker, toMessage(base.onLaserScan(m.utime, scan)));
-        ++scans;
-        if (base.takeStateChanged() || scans % status_every == 0) publishStatus(m.utime);
+        if (pending_scan) base.count("scans_skipped_behind");
+        pending_scan = m;
       },
       common::validateMessage<tether::laser_scan_t>);
   node->subscribe<tether::odometry_t>(
-      ch::kBaseOdom,
-      [&](const tether::odometry_t& m, const std::string&) {
-        last_utime = std::max(last_utime, m.utime);
-        if (const auto cmd = base.onOdometry(m.utime, common::fromLcm(m.pose))) {
-          tether::velocity_cmd_t c{};
-          c.utime = cmd->utime;
-          c.v = cmd->v;
-          c.omega = cmd->omega;
-          c.stop = cmd->stop;
-          node->publish(ch::kBaseCmd, c);
-        }
-        if (base.takeStateChanged()) publishStatus(m.utime);
-      },
+      ch::kBaseOdom, [&](const tether::odometry_t& m, const std::string&) { onOdometry(m); },
       common::validateMessage<tether::odometry_t>);
   node->subscribe<tether::pose_estimate_t>(
-      ch::kExplorerPose,
-      [&](const tether::pose_estimate_t& m, const std::string&) {
-        base.onExplorerPose(m.utime, {common::fromLcm(m.pose), common::covFromArray(m.cov)});
-        if (base.takeStateChanged()) publishStatus(m.utime);
-      },
+      ch::kExplorerPose, [&](const tether::pose_estimate_t& m, const std::string&) { onExplorerPose(m); },
       common::validateMessage<tether::pose_estimate_t>);
-  node->subscribe<tether::plan_t>(
-      ch::kPlan, [&](const tether::plan_t& m, const std::string&) {
-        if (m.num_legs != static_cast<int32_t>(m.base_stations.size())) {
-          base.count("rejected_plan");
-          return;
-        }
-        std::vector<common::Pose2> st;
-        for (const auto& p : m.base_stations) {
-          if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) {
-            base.count("rejected_plan");
-            return;
-          }
-          st.push_back(common::fromLcm(p));
-        }
-        base.onPlan(st);
-      });
-  node->subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m,
-                                                     const std::string&) {
-    if (m.process != "explorer") return;
-    if (base.onExplorerStatus(m.utime, m.state, m.detail)) publishStatus(m.utime);
-  });
+  node->subscribe<tether::plan_t>(ch::kPlan, [&](const tether::plan_t& m, const std::string&) { onPlan(m); });
+  node->subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m, const std::string&) { onStatus(m); });
   node->subscribe<tether::image_t>(ch::kBaseCamera,
                                    [&](const tether::image_t&, const std::string&) {
                                      base.count("images_ignored_laser_mode");
@@ -245,10 +327,19 @@ int main(int argc, char** argv) {
   std::cerr << "tether-base: " << node->url() << " prefix '" << prefix << "', base at "
             << params.start.pose.x << ", " << params.start.pose.y << ", "
             << common::rad2deg(params.start.pose.theta) << " deg\n";
+  int lcm_errors = 0;
   while (!common::shutdownRequested()) {
-    if (!node->handle(100)) {
-      std::cerr << "tether-base: LCM error\n";
-      return 1;
+    const int handled = node->handleAll(100);
+    if (pending_scan) {
+      onScan(*pending_scan);
+      pending_scan.reset();
+    }
+    if (handled < 0) {
+      if (common::shutdownRequested()) break;  // a signal interrupted the wait
+      if (++lcm_errors > 100) {
+        std::cerr << "tether-base: LCM keeps failing: " << node->url() << "\n";
+        return 1;
+      }
     }
   }
   publishStatus(last_utime);

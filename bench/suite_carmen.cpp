@@ -1,0 +1,106 @@
+// Suite `carmen [LOG ...]`: the laser three-plane detector, default thresholds, whole-scan
+// search, over every FLASER scan of real CARMEN logs (buildings without any target: every
+// detection is false). Default logs: every *.log.gz in ../shared/data/carmen relative to the
+// repository root (found from $TETHER_SHARED_DATA, the working directory, or the executable's
+// build/bin folder).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "bench/suite_registry.h"
+#include "datasets/carmen_log.h"
+#include "tracker/laser_target_tracker.h"
+
+namespace tether::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path findCarmenDir() {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("TETHER_SHARED_DATA")) candidates.push_back(fs::path(env) / "carmen");
+  candidates.push_back(fs::current_path() / ".." / "shared" / "data" / "carmen");
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n > 0) {
+    buf[n] = '\0';
+    // <repo>/<build>/bin/tether-bench -> <repo>/../shared/data/carmen
+    const fs::path repo = fs::path(buf).parent_path().parent_path().parent_path();
+    candidates.push_back(repo / ".." / "shared" / "data" / "carmen");
+  }
+  for (const auto& c : candidates) {
+    if (fs::is_directory(c)) return fs::canonical(c);
+  }
+  throw std::runtime_error(
+      "no CARMEN logs: ../shared/data/carmen not found (give log files as arguments)");
+}
+
+nlohmann::json runCarmen(const BenchOptions& opt) {
+  std::vector<std::string> logs = opt.args;
+  if (logs.empty()) {
+    const fs::path dir = findCarmenDir();
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() > 7 && name.substr(name.size() - 7) == ".log.gz") logs.push_back(e.path().string());
+    }
+    std::sort(logs.begin(), logs.end());
+    if (logs.empty()) throw std::runtime_error("no *.log.gz in " + dir.string());
+  }
+  const tracker::LaserTargetTracker tracker;
+  nlohmann::json per_log = nlohmann::json::array();
+  int64_t scans = 0, detections = 0;
+  double seconds = 0;
+  for (const auto& path : logs) {
+    const datasets::CarmenLog log = datasets::readCarmenLog(path);
+    const int limit = opt.quick ? std::min<int>(200, log.scans.size()) : log.scans.size();
+    int64_t det = 0;
+    std::map<std::string, int64_t> reasons;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < limit; ++k) {
+      const auto& s = log.scans[k];
+      std::vector<float> r = s.ranges;
+      for (auto& v : r) {
+        if (v >= datasets::kCarmenNoReturn) v = 0.0f;
+      }
+      const auto scan = tracker::LaserScan::uniform(std::move(r), s.angle_min, s.angle_increment,
+                                                    0.0, datasets::kCarmenNoReturn);
+      const auto res = tracker.detect(scan);
+      if (res) {
+        ++det;
+      } else {
+        ++reasons[res.reason];
+      }
+    }
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json j;
+    j["log"] = fs::path(path).filename().string();
+    j["scans"] = limit;
+    j["beams_per_scan"] = log.scans.empty() ? 0 : static_cast<int>(log.scans[0].ranges.size());
+    j["detections"] = det;
+    j["false_detections_per_1000"] = limit ? 1000.0 * det / limit : 0.0;
+    j["rejections_by_reason"] = reasons;
+    j["scans_per_s"] = dt > 0 ? limit / dt : 0.0;
+    per_log.push_back(j);
+    std::cerr << "carmen: " << path << ": " << det << " detections in " << limit << " scans\n";
+    scans += limit;
+    detections += det;
+    seconds += dt;
+  }
+  nlohmann::json out;
+  out["logs"] = per_log;
+  out["scans"] = scans;
+  out["false_detections"] = detections;
+  out["false_detections_per_1000"] = scans ? 1000.0 * detections / scans : 0.0;
+  out["scans_per_s"] = seconds > 0 ? scans / seconds : 0.0;
+  return out;
+}
+
+const bool registered = registerSuite(
+    "carmen", "laser target detector on real CARMEN logs (no target): false detections per 1000",
+    runCarmen);
+
+}  // namespace
+}  // namespace tether::bench

@@ -1,0 +1,206 @@
+// Suite `laser_tracker`: accuracy, detection rate, false detections and speed of the laser
+// three-plane tracker on simulated 4096-beam scans (sim/laser_model.h, sigma 3 mm).
+//  - sweep: open floor, target centre at 1 .. 11.75 m (its far fin tips stay within the 12 m
+//    reach) in 0.25 m steps, relative headings every 2°, random bearings; whole-scan search.
+//  - clutter: the `hall` world (or --world), base at its start, target at random free poses
+//    in line of sight; whole-scan and gated search, plus scans with the target absent.
+// A detection farther than 5 cm or 5° from the truth is a false detection.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "bench/suite_registry.h"
+#include "common/angle.h"
+#include "sim/laser_model.h"
+#include "sim/world.h"
+#include "tracker/laser_target_tracker.h"
+
+namespace tether::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using common::Pose2;
+
+struct Tally {
+  int scans = 0, detected = 0, false_detections = 0;
+  double se_pos = 0, se_head = 0;
+  double worst_pos = 0, worst_head = 0;
+  double seconds = 0;
+  std::map<std::string, int> missed_by_reason;
+  void add(const tracker::TrackerResult& r, const Pose2& truth) {
+    ++scans;
+    if (!r) {
+      ++missed_by_reason[r.reason];
+      return;
+    }
+    const double ep = (r.detection->target.translation() - truth.translation()).norm();
+    const double eh = std::abs(common::angleDiff(r.detection->target.theta, truth.theta));
+    if (ep > 0.05 || eh > common::deg2rad(5.0)) {
+      ++false_detections;
+      return;
+    }
+    ++detected;
+    se_pos += ep * ep;
+    se_head += eh * eh;
+    worst_pos = std::max(worst_pos, ep);
+    worst_head = std::max(worst_head, eh);
+  }
+  nlohmann::json json() const {
+    nlohmann::json j;
+    j["scans"] = scans;
+    j["detection_rate"] = scans ? double(detected) / scans : 0.0;
+    j["false_detections"] = false_detections;
+    j["position_rms_cm"] = detected ? 100.0 * std::sqrt(se_pos / detected) : 0.0;
+    j["heading_rms_deg"] = detected ? common::rad2deg(std::sqrt(se_head / detected)) : 0.0;
+    j["position_max_cm"] = 100.0 * worst_pos;
+    j["heading_max_deg"] = common::rad2deg(worst_head);
+    j["scans_per_s"] = seconds > 0 ? scans / seconds : 0.0;
+    j["missed_by_reason"] = missed_by_reason;
+    return j;
+  }
+};
+
+tracker::LaserScan toScan(std::vector<float> r, const sim::LaserParams& lp) {
+  return tracker::LaserScan::uniform(std::move(r), sim::laserAngleMin(), sim::laserIncrement(lp),
+                                     lp.range_min, lp.range_max);
+}
+
+nlohmann::json runLaserTracker(const BenchOptions& opt) {
+  const tracker::LaserTargetTracker tracker;
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  nlohmann::json out;
+
+  // 1. Open-floor sweep of range and relative heading.
+  {
+    const sim::World open;  // no walls: only the target
+    const sim::LaserParams lp = open.laser;
+    const double step_h = opt.quick ? 10.0 : 2.0;
+    const double step_r = opt.quick ? 1.0 : 0.25;
+    Tally all;
+    nlohmann::json per_range = nlohmann::json::array();
+    for (double rho = 1.0; rho <= 11.75 + 1e-9; rho += step_r) {
+      Tally t;
+      for (double h = 0; h < 360.0 - 1e-9; h += step_h) {
+        const double bearing = common::kPi * (2 * u01(rng) - 1);
+        const Pose2 truth(rho * std::cos(bearing), rho * std::sin(bearing),
+                          common::deg2rad(h) + bearing);
+        // Heading relative to the line of sight is what matters; it sweeps all values.
+        const auto scan = toScan(sim::simulateLaserScan(open, Pose2(), {truth}, lp, &rng), lp);
+        const auto t0 = Clock::now();
+        const auto r = tracker.detect(scan);
+        t.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        t.add(r, truth);
+      }
+      all.scans += t.scans;
+      all.detected += t.detected;
+      all.false_detections += t.false_detections;
+      all.se_pos += t.se_pos;
+      all.se_head += t.se_head;
+      all.worst_pos = std::max(all.worst_pos, t.worst_pos);
+      all.worst_head = std::max(all.worst_head, t.worst_head);
+      all.seconds += t.seconds;
+      for (const auto& [k, v] : t.missed_by_reason) all.missed_by_reason[k] += v;
+      if (std::fmod(rho + 1e-9, 1.0) < 1e-6 || rho > 11.7) {
+        nlohmann::json j = t.json();
+        j["range_m"] = rho;
+        per_range.push_back(j);
+      }
+      std::cerr << "laser_tracker: sweep rho " << rho << " detected " << t.detected << "/"
+                << t.scans << "\n";
+    }
+    out = all.json();
+    out["sweep_ranges_m"] = {1.0, 11.75};
+    out["sweep_heading_step_deg"] = step_h;
+    out["sweep_range_step_m"] = step_r;
+    out["per_range"] = per_range;
+    out["scans_per_s_whole_scan_open"] = out["scans_per_s"];
+  }
+
+  // 2. Clutter: a furnished world, whole-scan and gated, and scans without the target.
+  {
+    const std::string name = opt.world.empty() ? "hall" : opt.world;
+    const sim::World world = sim::loadWorld(name);
+    const sim::LaserParams lp = world.laser;
+    const Pose2 base = world.base_start;
+    const auto [lo, hi] = world.bounds();
+    const int n = opt.quick ? 100 : 1500;
+    Tally whole, gated;
+    int empty_scans = 0, empty_false = 0;
+    double empty_seconds = 0;
+    int placed = 0, attempts = 0;
+    while (placed < n && attempts < 100 * n) {
+      ++attempts;
+      const Eigen::Vector2d p(lo.x() + (hi.x() - lo.x()) * u01(rng),
+                              lo.y() + (hi.y() - lo.y()) * u01(rng));
+      const double d = (p - base.translation()).norm();
+      if (d < 1.0 || d > 11.75 || world.roomAt(p) < 0 || world.clearance(p) < 0.35 ||
+          world.insideBox(p) || !world.lineOfSight(base.translation(), p)) {
+        continue;
+      }
+      ++placed;
+      const Pose2 truth_w(p.x(), p.y(), common::kPi * (2 * u01(rng) - 1));
+      const Pose2 truth = base.between(truth_w);  // in the laser (base) frame
+      const auto scan = toScan(sim::simulateLaserScan(world, base, {truth_w}, lp, &rng), lp);
+      auto t0 = Clock::now();
+      const auto r = tracker.detect(scan);
+      whole.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      whole.add(r, truth);
+      // Gated as when tracking: predicted 10-20 cm off.
+      tracker::LaserPrediction pred;
+      const double a = 2 * common::kPi * u01(rng);
+      pred.position = truth.translation() + (0.1 + 0.1 * u01(rng)) *
+                                                Eigen::Vector2d(std::cos(a), std::sin(a));
+      pred.gate_radius = 0.5;
+      t0 = Clock::now();
+      const auto rg = tracker.detect(scan, pred);
+      gated.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      gated.add(rg, truth);
+      // The same view without the target: anything found is false.
+      const auto es = toScan(sim::simulateLaserScan(world, base, {}, lp, &rng), lp);
+      t0 = Clock::now();
+      const bool found = static_cast<bool>(tracker.detect(es));
+      empty_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      ++empty_scans;
+      empty_false += found ? 1 : 0;
+    }
+    // Scans without target from random base poses too (different clutter views).
+    for (int k = 0; k < (opt.quick ? 50 : 500); ++k) {
+      const Eigen::Vector2d p(lo.x() + (hi.x() - lo.x()) * u01(rng),
+                              lo.y() + (hi.y() - lo.y()) * u01(rng));
+      if (world.roomAt(p) < 0 || world.clearance(p) < 0.3 || world.insideBox(p)) continue;
+      const Pose2 b(p.x(), p.y(), common::kPi * (2 * u01(rng) - 1));
+      const auto es = toScan(sim::simulateLaserScan(world, b, {}, lp, &rng), lp);
+      ++empty_scans;
+      empty_false += tracker.detect(es) ? 1 : 0;
+    }
+    nlohmann::json c;
+    c["world"] = name;
+    c["whole_scan"] = whole.json();
+    c["gated"] = gated.json();
+    c["no_target_scans"] = empty_scans;
+    c["no_target_false_detections"] = empty_false;
+    c["no_target_scans_per_s"] = empty_seconds > 0 ? (placed / empty_seconds) : 0.0;
+    out["clutter"] = c;
+    out["false_detections"] = out["false_detections"].get<int>() + whole.false_detections +
+                              gated.false_detections + empty_false;
+    out["scans_per_s"] = gated.seconds > 0 ? gated.scans / gated.seconds : 0.0;
+    out["scans_per_s_whole_scan"] = whole.seconds > 0 ? whole.scans / whole.seconds : 0.0;
+    out["scans_per_s_note"] =
+        "scans_per_s: tracking mode (gated by a prediction, as tether-base runs); "
+        "scans_per_s_whole_scan: no prediction, whole 4096-beam scan in the furnished world";
+  }
+  out["targets"] = {{"position_rms_cm", 0.3}, {"heading_rms_deg", 0.5}, {"detection_rate", 0.99},
+                    {"false_detections", 0}, {"scans_per_s", 2000}};
+  return out;
+}
+
+const bool registered = registerSuite(
+    "laser_tracker",
+    "laser three-plane tracker: accuracy over 1-12 m and all headings, false detections, scans/s",
+    runLaserTracker);
+
+}  // namespace
+}  // namespace tether::bench

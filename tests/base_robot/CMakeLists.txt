@@ -1,0 +1,11 @@
+if(TARGET tether_base_lib AND TARGET tether_sim)
+  tether_test(test_base_robot
+    SOURCES test_base_tracker_node.cpp
+    DEPS tether_base_lib tether_sim)
+endif()
+if(TARGET tether-base AND TARGET tether-sim)
+  tether_test(test_tether_base_process
+    SOURCES test_tether_base_process.cpp
+    DEPS tether_sim tether_common)
+  add_dependencies(test_tether_base_process tether-base tether-sim)
+endif()

@@ -1,0 +1,180 @@
+// tether-base end to end over LCM with tether-sim (a udpm port unique to this test): the
+// explorer stands at its start pose; TRACKER's eq. 1.1 pose must match TRUTH; then this test
+// plays the parked explorer (PLAN, EXPLORER_POSE, STATUS waiting_for_base) and the base must
+// drive to station 1 and re-estimate its pose within the propagated covariance.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/LU>
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/angle.h"
+#include "common/channels.h"
+#include "common/lcm_convert.h"
+#include "common/lcm_node.h"
+#include "sim/world.h"
+#include "tether/plan_t.hpp"
+#include "tether/pose_estimate_t.hpp"
+#include "tether/status_t.hpp"
+#include "tether/tracker_t.hpp"
+#include "tether/truth_t.hpp"
+
+using namespace tether;
+namespace ch = tether::common::channels;
+
+namespace {
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+void stop(pid_t pid) {
+  if (pid <= 0) return;
+  kill(pid, SIGTERM);
+  int status = 0;
+  for (int i = 0; i < 50; ++i) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+}
+
+struct Processes {
+  pid_t sim = -1, base = -1;
+  ~Processes() {
+    stop(base);
+    stop(sim);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("tether-base over LCM with tether-sim: tracking and relocation", "[base_robot][lcm]") {
+  const std::string url = "udpm://239.255.76.67:17643?ttl=0";
+  const std::string bin = std::string(TETHER_BINARY_DIR) + "/bin/";
+  const sim::World world = sim::loadWorld("two_rooms");
+  common::LcmNode node(url, "");
+  std::optional<common::Pose2> truth_base, truth_explorer;
+  std::vector<tether::tracker_t> trackers;
+  std::string base_state, base_detail;
+  node.subscribe<tether::truth_t>(ch::kTruth, [&](const tether::truth_t& m, const std::string&) {
+    for (int i = 0; i < m.num_robots; ++i) {
+      if (m.names[i] == "base") truth_base = common::fromLcm(m.poses[i]);
+      if (m.names[i] == "explorer") truth_explorer = common::fromLcm(m.poses[i]);
+    }
+  });
+  node.subscribe<tether::tracker_t>(ch::kTracker, [&](const tether::tracker_t& m,
+                                                      const std::string&) { trackers.push_back(m); });
+  node.subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m, const std::string&) {
+    if (m.process != "base") return;
+    base_state = m.state;
+    base_detail = m.detail;
+  });
+
+  Processes procs;
+  procs.sim = spawn({bin + "tether-sim", "--world", "two_rooms", "--speed", "4", "--seed", "5",
+                     "--lcm-url", url});
+  const auto& bs = world.base_start;
+  procs.base = spawn({bin + "tether-base", "--lcm-url", url, "--base-pose",
+                      std::to_string(bs.x) + "," + std::to_string(bs.y) + "," +
+                          std::to_string(common::rad2deg(bs.theta)),
+                      "--base-sigma", "0.005,0.005,0.3"});
+  REQUIRE(procs.sim > 0);
+  REQUIRE(procs.base > 0);
+
+  auto runFor = [&](double seconds, const std::function<bool()>& done) {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds) {
+      node.handle(20);
+      if (done && done()) return true;
+    }
+    return false;
+  };
+
+  // 1. Tracking the explorer standing at its start pose.
+  runFor(30.0, [&] {
+    int valid = 0;
+    for (const auto& t : trackers) valid += t.valid ? 1 : 0;
+    return valid >= 20 && truth_explorer.has_value();
+  });
+  REQUIRE(truth_explorer.has_value());
+  int valid = 0;
+  double worst_pos = 0, worst_head = 0;
+  for (const auto& t : trackers) {
+    if (!t.valid) continue;
+    ++valid;
+    const Eigen::Vector3d e = common::poseError(common::fromLcm(t.explorer_pose), *truth_explorer);
+    worst_pos = std::max(worst_pos, e.head<2>().norm());
+    worst_head = std::max(worst_head, std::abs(e.z()));
+    CHECK(t.num_used == static_cast<int>(t.used_beams.size()));
+    const int method = t.method, laser = tether::tracker_t::LASER;
+    CHECK(method == laser);
+  }
+  INFO("valid " << valid << " of " << trackers.size());
+  REQUIRE(valid >= 20);
+  CHECK(valid >= static_cast<int>(0.9 * trackers.size()));
+  CHECK(worst_pos < 0.015);  // 5 mm base sigma + tracker error
+  CHECK(worst_head < common::deg2rad(1.5));
+  CHECK(base_state == "tracking");
+
+  // 2. Relocation: the test plays the parked explorer.
+  tether::plan_t plan{};
+  plan.world = "two_rooms";
+  plan.num_legs = 2;
+  plan.base_stations = {common::toLcm(world.rooms[0].base_station),
+                        common::toLcm(world.rooms[1].base_station)};
+  node.publish(ch::kPlan, plan);
+  tether::pose_estimate_t ex{};
+  ex.pose = common::toLcm(*truth_explorer);
+  const Eigen::Matrix3d ex_cov =
+      Eigen::Vector3d(1e-4, 1e-4, std::pow(common::deg2rad(0.5), 2)).asDiagonal();
+  common::covToArray(ex_cov, ex.cov);
+  ex.odometry_pose = ex.pose;
+  tether::status_t wait{};
+  wait.process = "explorer";
+  wait.state = "waiting_for_base";
+  wait.detail = "leg=1";
+  bool relocated = false;
+  bool saw_relocating = false;
+  for (int k = 0; k < 600 && !relocated; ++k) {
+    ex.utime = trackers.empty() ? 0 : trackers.back().utime;
+    node.publish(ch::kExplorerPose, ex);
+    if (k % 10 == 0) node.publish(ch::kStatus, wait);
+    runFor(0.05, {});
+    saw_relocating = saw_relocating || base_state == "relocating";
+    relocated = saw_relocating && base_state == "tracking" &&
+                base_detail.find("station=1") != std::string::npos;
+  }
+  INFO("base state " << base_state << " detail " << base_detail);
+  REQUIRE(relocated);
+  trackers.clear();
+  runFor(10.0, [&] {
+    int n = 0;
+    for (const auto& t : trackers) n += t.valid ? 1 : 0;
+    return n >= 5;
+  });
+  REQUIRE(truth_base.has_value());
+  REQUIRE_FALSE(trackers.empty());
+  const auto& last = trackers.back();
+  const Eigen::Vector3d e = common::poseError(common::fromLcm(last.base_pose), *truth_base);
+  const Eigen::Matrix3d cov = common::covFromArray(last.base_cov);
+  INFO("base error " << e.transpose() << " sd " << cov.diagonal().cwiseSqrt().transpose());
+  CHECK(std::sqrt(e.dot(cov.inverse() * e)) < 3.5);
+  CHECK((truth_base->translation() - world.rooms[1].base_station.translation()).norm() < 0.15);
+  CHECK(cov(0, 0) > 0.005 * 0.005);
+}

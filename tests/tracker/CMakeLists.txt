@@ -1,0 +1,5 @@
+if(TARGET tether_tracker AND TARGET tether_sim)
+  tether_test(test_tracker
+    SOURCES test_laser_target_tracker.cpp
+    DEPS tether_tracker tether_sim)
+endif()

@@ -1,0 +1,8 @@
+# Robot trackers (library tether_tracker): laser three-plane target, helix visual target.
+find_package(PCL 1.13 REQUIRED COMPONENTS common sample_consensus)
+tether_library(tracker
+  SOURCES tracker_detection.cpp laser_scan.cpp three_plane_model.cpp scan_segmenter.cpp
+          laser_target_tracker.cpp
+  DEPS tether_common Eigen3::Eigen ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_include_directories(tether_tracker SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(tether_tracker PRIVATE ${PCL_DEFINITIONS})
