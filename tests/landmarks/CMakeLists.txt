@@ -3,3 +3,6 @@ tether_test(test_landmarks
           test_training_set.cpp test_tracking.cpp test_capture_log.cpp
           ${TETHER_SOURCE_DIR}/landmarks/capture_log_reader.cpp
   DEPS tether_landmarks tether_sim tether_lcmtypes)
+
+# Single-image localization tests (landmarks/localization.cmake is their library side).
+include(${CMAKE_CURRENT_SOURCE_DIR}/localization.cmake OPTIONAL)

@@ -1,0 +1,220 @@
+// Suite `localization`: cost and accuracy of single-image pose estimation (issue 8) on rendered
+// images of the simulator's `lab`. A map is learned from 9 x 9 poses 12.5 cm apart over
+// [1.5, 2.5] m^2, four headings; test images at random poses inside it, with sensor noise.
+// The learner keeps about 50 landmarks there; for the cost by landmark count the map's
+// landmarks are replicated (copies with new ids, flagged in the output) up to the count, which
+// costs what as many distinct landmarks would (every template is matched).
+// ms are CPU time of the calling thread (OpenCV and Eigen set to one thread), so a loaded
+// machine does not inflate them; wall time is reported beside.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <iostream>
+#include <random>
+
+#include "bench/suite_registry.h"
+#include "common/angle.h"
+#include "landmarks/map_learner.h"
+#include "landmarks/map_localizer.h"
+#include "landmarks/training_set.h"
+#include "sim/camera_renderer.h"
+#include "sim/world.h"
+
+namespace tether::bench {
+namespace {
+
+double threadMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+landmarks::CameraInfo cameraInfo(const sim::CameraModel& m) {
+  const auto k = m.intrinsics();
+  landmarks::CameraInfo c;
+  c.width = m.width;
+  c.height = m.height;
+  c.fx = k.fx;
+  c.fy = k.fy;
+  c.cx = k.cx;
+  c.cy = k.cy;
+  return c;
+}
+
+cv::Mat render(const sim::World& w, const common::Pose2& p, std::mt19937_64* rng) {
+  sim::RenderEffects fx;
+  fx.noise_sigma = 2.0;
+  return sim::renderCamera(w, p, w.explorer_camera, {}, fx, rng);
+}
+
+// `n` landmarks taken from the heading groups in turn; once a group is used up its landmarks
+// are repeated with new ids.
+landmarks::LandmarkMap subsetMap(const landmarks::LandmarkMap& full, int n) {
+  landmarks::LandmarkMap m = full;
+  for (auto& h : m.headings) h.landmarks.clear();
+  std::vector<size_t> next(full.headings.size(), 0);
+  int taken = 0;
+  while (taken < n) {
+    for (size_t g = 0; g < full.headings.size() && taken < n; ++g) {
+      const auto& src = full.headings[g].landmarks;
+      if (src.empty()) continue;
+      landmarks::LandmarkModel lm = src[next[g] % src.size()];
+      lm.id = static_cast<int>(100000 + next[g]++);
+      m.headings[g].landmarks.push_back(lm);
+      ++taken;
+    }
+  }
+  return m;
+}
+
+nlohmann::json runLocalization(const BenchOptions& opt) {
+  const sim::World world = sim::loadWorld(opt.world.empty() ? "lab" : opt.world);
+  const landmarks::CameraInfo cam = cameraInfo(world.explorer_camera);
+  std::mt19937_64 rng(opt.seed);
+  const double x0 = 1.5, x1 = 2.5, y0 = 1.5, y1 = 2.5;
+  const int n = 9;
+  landmarks::TrainingSet set;
+  set.camera = cam;
+  std::uniform_real_distribution<double> jitter(-common::deg2rad(0.5), common::deg2rad(0.5));
+  for (int h = 0; h < 4; ++h)
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix) {
+        landmarks::TrainingImage ti;
+        ti.pose = common::Pose2(x0 + (x1 - x0) * ix / (n - 1), y0 + (y1 - y0) * iy / (n - 1),
+                                h * common::kPi / 2 + jitter(rng));
+        ti.image = render(world, ti.pose, &rng);
+        ti.heading_id = h;
+        set.images.push_back(ti);
+      }
+  landmarks::LearnParams lp;
+
+
+  std::cerr << "localization: learning a map from " << set.images.size() << " images\n";
+  const auto t_learn = std::chrono::steady_clock::now();
+  const landmarks::LandmarkMap full =
+      landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, lp).map;
+  const double learn_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_learn).count();
+
+  // Test positions: 4 images each (headings 0, 90, 180, 270 deg + a small error).
+  const int positions = opt.quick ? 8 : 30;
+  std::uniform_real_distribution<double> ux(x0 + 0.1, x1 - 0.1), uy(y0 + 0.1, y1 - 0.1),
+      ut(-0.04, 0.04);
+  struct Test {
+    common::Pose2 truth;  // of view 0 (heading 90 deg, north)
+    std::vector<cv::Mat> views;  // north, west, south, east
+  };
+  std::vector<Test> tests;
+  for (int k = 0; k < positions; ++k) {
+    Test t;
+    const double x = ux(rng), y = uy(rng), th = common::kPi / 2 + ut(rng);
+    t.truth = common::Pose2(x, y, th);
+    for (int v = 0; v < 4; ++v) t.views.push_back(render(world, common::Pose2(x, y, th + v * common::kPi / 2), &rng));
+    tests.push_back(t);
+  }
+
+  const int eigen_threads = Eigen::nbThreads();
+  const int cv_threads = cv::getNumThreads();
+  Eigen::setNbThreads(1);
+  cv::setNumThreads(1);
+
+  nlohmann::json out;
+  out["seed"] = opt.seed;
+  out["world"] = world.name;
+  out["map"] = {{"landmarks", full.landmarkCount()}, {"training_images", set.images.size()},
+                {"learn_seconds", learn_s}};
+  nlohmann::json per_heading = nlohmann::json::array();
+  for (const auto& h : full.headings) per_heading.push_back(h.landmarks.size());
+  out["map"]["landmarks_per_heading"] = per_heading;
+
+  // Cost against the number of landmarks (no heading hint: every group is searched).
+  nlohmann::json by = nlohmann::json::object();
+  double ms200 = 0.0, wall200 = 0.0;
+  for (int count : {25, 50, 100, 200}) {
+    const landmarks::MapLocalizer loc(subsetMap(full, count));
+    double cpu = 0.0, wall = 0.0;
+    for (const Test& t : tests) {
+      const double c0 = threadMs();
+      const auto w0 = std::chrono::steady_clock::now();
+      loc.localize(t.views[0]);
+      cpu += threadMs() - c0;
+      wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+    }
+    by[std::to_string(count)] = cpu / tests.size();
+    if (count == 200) {
+      ms200 = cpu / tests.size();
+      wall200 = wall / tests.size();
+    }
+    std::cerr << "localization: " << count << " landmarks: " << cpu / tests.size() << " ms\n";
+  }
+  out["ms_by_landmarks"] = by;
+  out["ms_per_image"] = ms200;
+  out["wall_ms_per_image"] = wall200;
+  out["landmarks_replicated_above"] = full.landmarkCount();
+
+  // Accuracy with the whole map: one heading (north, no hint), and the four views fused.
+  const landmarks::MapLocalizer loc(full);
+  auto summarize = [&](bool four) {
+    double sum = 0.0, sx = 0.0, sy = 0.0, mx = 0.0, mn = 1e9, cpu = 0.0;
+    int accepted = 0, rejected = 0;
+    for (const Test& t : tests) {
+      const double c0 = threadMs();
+      landmarks::LocalizationResult r;
+      if (four) {
+        std::vector<landmarks::LocalizationView> v;
+        for (int k = 0; k < 4; ++k) v.push_back({t.views[k], k * common::kPi / 2});
+        r = loc.localizeViews(v);
+      } else {
+        r = loc.localize(t.views[0]);
+      }
+      cpu += threadMs() - c0;
+      if (!r.accepted) {
+        std::cerr << "localization: " << (four ? "four-view" : "single") << " rejected: " << r.reason
+                  << " (matched " << r.landmarks_matched << ", inliers " << r.inliers << ")\n";
+        ++rejected;
+        continue;
+      }
+      ++accepted;
+      const double ex = std::abs(r.pose.x - t.truth.x), ey = std::abs(r.pose.y - t.truth.y);
+      const double e = std::hypot(ex, ey);
+      sum += e;
+      sx += ex;
+      sy += ey;
+      mx = std::max(mx, e);
+      mn = std::min(mn, e);
+    }
+    nlohmann::json j;
+    j["images"] = tests.size();
+    j["rejected"] = rejected;
+    j["mean_cm"] = accepted ? 100 * sum / accepted : -1.0;
+    j["mean_x_cm"] = accepted ? 100 * sx / accepted : -1.0;
+    j["mean_y_cm"] = accepted ? 100 * sy / accepted : -1.0;
+    j["max_cm"] = accepted ? 100 * mx : -1.0;
+    j["min_cm"] = accepted ? 100 * mn : -1.0;
+    j["ms_per_fix"] = cpu / tests.size();
+    return j;
+  };
+  out["single_view"] = summarize(false);
+  out["four_view"] = summarize(true);
+  const double m1 = out["single_view"]["mean_cm"], m4 = out["four_view"]["mean_cm"];
+  out["four_view_gain"] = {
+      {"mean_cm_reduction", m1 > 0 && m4 > 0 ? m1 - m4 : 0.0},
+      {"rejected_reduction",
+       out["single_view"]["rejected"].get<int>() - out["four_view"]["rejected"].get<int>()}};
+
+  Eigen::setNbThreads(eigen_threads);
+  cv::setNumThreads(cv_threads);
+  return out;
+}
+
+const bool registered = registerSuite(
+    "localization",
+    "single-image pose estimation: ms per image by landmark count, accuracy, four-view gain",
+    runLocalization);
+
+}  // namespace
+}  // namespace tether::bench

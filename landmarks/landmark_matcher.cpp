@@ -1,0 +1,203 @@
+#include "landmarks/landmark_matcher.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tether::landmarks {
+namespace {
+
+// Zero mean, unit norm (all zero when flat: it then correlates with nothing).
+void normalise(float* v, int n) {
+  double mean = 0.0;
+  for (int i = 0; i < n; ++i) mean += v[i];
+  mean /= n;
+  double ss = 0.0;
+  for (int i = 0; i < n; ++i) {
+    v[i] = static_cast<float>(v[i] - mean);
+    ss += static_cast<double>(v[i]) * v[i];
+  }
+  const double norm = std::sqrt(ss);
+  const float inv = norm > 1e-6 ? static_cast<float>(1.0 / norm) : 0.0f;
+  for (int i = 0; i < n; ++i) v[i] *= inv;
+}
+
+cv::Mat blurFloat(const cv::Mat& gray8, double sigma) {
+  cv::Mat f;
+  gray8.convertTo(f, CV_32F);
+  if (sigma > 0.0) cv::GaussianBlur(f, f, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+  return f;
+}
+
+}  // namespace
+
+LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const MatcherParams& p)
+    : p_(p), half_(patch_half), landmark_count_(static_cast<int>(group.landmarks.size())) {
+  p_.validate();
+  if (half_ < 2) {
+    throw std::invalid_argument("LandmarkMatcher: patch_half " + std::to_string(half_) +
+                                ": expected >= 2");
+  }
+  // The descriptor keeps clear of the patch border, where blurring the template alone and
+  // blurring the whole image differ.
+  const int inner = std::max(1, half_ - static_cast<int>(std::ceil(p_.descriptor_blur_px)));
+  for (int o = -inner; o <= inner; o += p_.descriptor_stride) offsets_.push_back(o);
+  const int side = 2 * half_ + 1;
+  const int dim = static_cast<int>(offsets_.size() * offsets_.size());
+  int rows = 0;
+  for (const LandmarkModel& lm : group.landmarks) rows += static_cast<int>(lm.templates.size());
+  bank_.resize(rows, dim);
+  int r = 0;
+  for (int l = 0; l < landmark_count_; ++l) {
+    first_row_.push_back(r);
+    for (const LandmarkTemplate& t : group.landmarks[l].templates) {
+      if (t.patch.rows != side || t.patch.cols != side || t.patch.type() != CV_8UC1) {
+        throw std::invalid_argument("LandmarkMatcher: landmark " +
+                                    std::to_string(group.landmarks[l].id) + " of heading " +
+                                    std::to_string(group.heading_id) + " has a " +
+                                    std::to_string(t.patch.cols) + "x" +
+                                    std::to_string(t.patch.rows) + " template, expected " +
+                                    std::to_string(side) + "x" + std::to_string(side));
+      }
+      const cv::Mat b = blurFloat(t.patch, p_.descriptor_blur_px);
+      float* out = bank_.row(r).data();
+      int k = 0;
+      for (int oy : offsets_)
+        for (int ox : offsets_) out[k++] = b.at<float>(half_ + oy, half_ + ox);
+      normalise(out, dim);
+      owner_.push_back(l);
+      patches_.push_back(t.patch);
+      ++r;
+    }
+  }
+  first_row_.push_back(r);
+}
+
+PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray, const AttentionParams& attention,
+                                       const MatcherParams& p) {
+  PreparedImage im;
+  im.gray = gray;
+  im.blurred = blurFloat(gray, p.descriptor_blur_px);
+  im.candidates = detectCandidates(gray, attention);
+  return im;
+}
+
+void LandmarkMatcher::describe(const cv::Mat& blurred, const Eigen::Vector2d& uv,
+                               float* out) const {
+  cv::Mat patch;
+  cv::getRectSubPix(blurred, cv::Size(2 * half_ + 1, 2 * half_ + 1),
+                    cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())), patch,
+                    CV_32F);
+  int k = 0;
+  for (int oy : offsets_)
+    for (int ox : offsets_) out[k++] = patch.at<float>(half_ + oy, half_ + ox);
+  normalise(out, k);
+}
+
+std::optional<LandmarkMatch> LandmarkMatcher::refine(const cv::Mat& gray, int t,
+                                                     const Eigen::Vector2d& uv,
+                                                     int radius) const {
+  const int h = half_, side = 2 * h + 1;
+  const int cu = static_cast<int>(std::lround(uv.x())), cv_ = static_cast<int>(std::lround(uv.y()));
+  const int x0 = std::max(0, cu - h - radius), y0 = std::max(0, cv_ - h - radius);
+  const int x1 = std::min(gray.cols, cu + h + radius + 1);
+  const int y1 = std::min(gray.rows, cv_ + h + radius + 1);
+  if (x1 - x0 < side || y1 - y0 < side) return std::nullopt;
+  cv::Mat score;
+  cv::matchTemplate(gray(cv::Rect(x0, y0, x1 - x0, y1 - y0)), patches_[t], score,
+                    cv::TM_CCOEFF_NORMED);
+  double best = 0.0;
+  cv::Point at;
+  cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+  if (!std::isfinite(best)) return std::nullopt;
+  // Sub-pixel peak by a parabola through the neighbouring scores (as the tracker).
+  double du = 0.0, dv = 0.0;
+  if (at.x > 0 && at.x + 1 < score.cols) {
+    const double l = score.at<float>(at.y, at.x - 1), r = score.at<float>(at.y, at.x + 1);
+    const double den = l - 2.0 * best + r;
+    if (den < 0.0) du = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+  }
+  if (at.y > 0 && at.y + 1 < score.rows) {
+    const double u = score.at<float>(at.y - 1, at.x), d = score.at<float>(at.y + 1, at.x);
+    const double den = u - 2.0 * best + d;
+    if (den < 0.0) dv = std::clamp(0.5 * (u - d) / den, -0.5, 0.5);
+  }
+  LandmarkMatch m;
+  m.landmark = owner_[t];
+  m.uv = {x0 + at.x + h + du, y0 + at.y + h + dv};
+  m.correlation = best;
+  return m;
+}
+
+std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image) const {
+  std::vector<LandmarkMatch> out;
+  const int n = static_cast<int>(image.candidates.size());
+  if (n == 0 || bank_.rows() == 0) return out;
+  const int dim = static_cast<int>(bank_.cols());
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> q(n, dim);
+  for (int j = 0; j < n; ++j) describe(image.blurred, image.candidates[j].uv, q.row(j).data());
+  const Eigen::MatrixXf s = q * bank_.transpose();  // n x templates, stage-1 correlations
+
+  std::vector<LandmarkMatch> per_landmark(landmark_count_);
+  std::vector<std::pair<float, int>> best_row(landmark_count_);  // (score, bank row)
+  std::vector<int> order(landmark_count_);
+  for (int j = 0; j < n; ++j) {
+    for (int l = 0; l < landmark_count_; ++l) {
+      best_row[l] = {-2.0f, -1};
+      for (int r = first_row_[l]; r < first_row_[l + 1]; ++r)
+        if (s(j, r) > best_row[l].first) best_row[l] = {s(j, r), r};
+    }
+    const int k = std::min(p_.shortlist, landmark_count_);
+    for (int l = 0; l < landmark_count_; ++l) order[l] = l;
+    std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                      [&](int a, int b) { return best_row[a].first > best_row[b].first; });
+    // The best refined landmark against the runner-up; an unrefined landmark's stage-1 score
+    // is a lower bound of its refined one, so it counts as a rival too.
+    double second = k < landmark_count_ ? best_row[order[k]].first : -1.0;
+    std::optional<LandmarkMatch> best;
+    for (int i = 0; i < k; ++i) {
+      const int l = order[i];
+      if (best_row[l].first < p_.min_prescore || best_row[l].second < 0) break;
+      const auto m = refine(image.gray, best_row[l].second, image.candidates[j].uv,
+                            p_.refine_radius_px);
+      if (!m) continue;
+      if (!best || m->correlation > best->correlation) {
+        if (best) second = std::max(second, best->correlation);
+        best = m;
+      } else {
+        second = std::max(second, m->correlation);
+      }
+    }
+    if (!best || best->correlation < p_.min_correlation) continue;
+    best->margin = best->correlation - std::max(second, -1.0);
+    if (best->margin < p_.min_margin) continue;
+    best->candidate = j;
+    LandmarkMatch& slot = per_landmark[best->landmark];
+    if (slot.landmark < 0 || best->correlation > slot.correlation) slot = *best;
+  }
+  for (const LandmarkMatch& m : per_landmark)
+    if (m.landmark >= 0) out.push_back(m);
+  return out;
+}
+
+std::optional<LandmarkMatch> LandmarkMatcher::matchNear(const cv::Mat& gray, int landmark,
+                                                        int template_index,
+                                                        const Eigen::Vector2d& predicted,
+                                                        int radius) const {
+  if (landmark < 0 || landmark >= landmark_count_) {
+    throw std::out_of_range("LandmarkMatcher::matchNear: landmark " + std::to_string(landmark));
+  }
+  const int t = first_row_[landmark] + template_index;
+  if (template_index < 0 || t >= first_row_[landmark + 1]) {
+    throw std::out_of_range("LandmarkMatcher::matchNear: template " +
+                            std::to_string(template_index));
+  }
+  auto m = refine(gray, t, predicted, radius);
+  if (!m || m->correlation < p_.min_correlation) return std::nullopt;
+  return m;
+}
+
+}  // namespace tether::landmarks

@@ -1,0 +1,13 @@
+# Single-image Bayesian pose estimation with a learned map (issue 8): included by
+# landmarks/CMakeLists.txt. Library code joins tether_landmarks; the program is tether-localize.
+target_sources(tether_landmarks PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/landmark_predictor.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/landmark_matcher.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_params.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pose_posterior.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/map_localizer.cpp)
+
+if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp)
+  tether_program(tether-localize SOURCES ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp
+    DEPS tether_landmarks tether_common tether_lcmtypes CLI11::CLI11 nlohmann_json::nlohmann_json)
+endif()

@@ -1,0 +1,189 @@
+// tether-localize: single-image Bayesian pose estimation with a learned landmark map (paper
+// §1.5, issue 8). File mode prints one JSON object per image; --lcm mode subscribes
+// EXPLORER_CAMERA and publishes VISUAL_FIX for every image, stamped with the image's utime.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/channels.h"
+#include "common/image_codec.h"
+#include "common/lcm_node.h"
+#include "common/shutdown_signal.h"
+#include "landmarks/map_file.h"
+#include "landmarks/map_localizer.h"
+#include "tether/image_t.hpp"
+#include "tether/visual_fix_t.hpp"
+
+using namespace tether;
+using landmarks::LocalizationResult;
+
+namespace {
+
+std::vector<double> parseList(const std::string& text, size_t n, const std::string& option) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw std::invalid_argument(option + " '" + text + "': '" + item + "' is not a number");
+    }
+    if (!std::isfinite(v.back())) throw std::invalid_argument(option + " '" + text + "': not finite");
+  }
+  if (v.size() != n) {
+    throw std::invalid_argument(option + " '" + text + "': expected " + std::to_string(n) +
+                                " comma-separated numbers");
+  }
+  return v;
+}
+
+nlohmann::json toJson(const LocalizationResult& r) {
+  nlohmann::json j;
+  j["pose"] = {{"x", r.pose.x}, {"y", r.pose.y}, {"theta", r.pose.theta}};
+  std::vector<double> cov(9);
+  for (int i = 0; i < 9; ++i) cov[i] = r.covariance(i / 3, i % 3);
+  j["covariance"] = cov;
+  j["log_likelihood"] = r.log_likelihood;
+  j["log_likelihood_ratio"] = r.log_likelihood_ratio;
+  j["landmarks_matched"] = r.landmarks_matched;
+  j["inliers"] = r.inliers;
+  j["candidates"] = r.candidates;
+  j["heading_id"] = r.heading_id;
+  j["accepted"] = r.accepted;
+  if (!r.accepted) j["reason"] = r.reason;
+  return j;
+}
+
+visual_fix_t toFix(const LocalizationResult& r, int64_t utime) {
+  visual_fix_t m{};
+  m.utime = utime;
+  m.pose.x = r.pose.x;
+  m.pose.y = r.pose.y;
+  m.pose.theta = r.pose.theta;
+  for (int i = 0; i < 9; ++i) m.cov[i] = r.covariance(i / 3, i % 3);
+  m.log_likelihood = r.log_likelihood;
+  m.landmarks_matched = r.landmarks_matched;
+  m.accepted = r.accepted;
+  return m;
+}
+
+int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions& options,
+           const std::string& url, const std::string& prefix) {
+  common::installShutdownHandlers();
+  common::LcmNode node(common::resolveLcmUrl(url), prefix);
+  int64_t images = 0, accepted = 0, failed = 0;
+  node.subscribe<image_t>(common::channels::kExplorerCamera,
+                          [&](const image_t& msg, const std::string& channel) {
+                            try {
+                              const cv::Mat gray = common::decodeImage(msg);
+                              const LocalizationResult r = loc.localize(gray, options);
+                              node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
+                              ++images;
+                              accepted += r.accepted;
+                            } catch (const std::exception& e) {
+                              // One bad image never stops the process: count and report it.
+                              ++failed;
+                              std::cerr << "tether-localize: " << channel << " utime "
+                                        << msg.utime << ": " << e.what() << "\n";
+                            }
+                          });
+  std::cerr << "tether-localize: " << node.url() << ", listening on "
+            << node.channel(common::channels::kExplorerCamera) << ", publishing "
+            << node.channel(common::channels::kVisualFix) << "\n";
+  while (!common::shutdownRequested()) {
+    if (!node.handle(200)) {
+      std::cerr << "tether-localize: LCM error: " << node.lastError() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "tether-localize: " << images << " images, " << accepted << " accepted, "
+            << failed << " failed, " << node.badMessageCount() << " bad messages\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tether-localize: estimate the robot pose from single images with a learned landmark map "
+      "(tether-learn). Prints one JSON object per image: pose (m, rad), covariance (3x3 "
+      "row-major), log_likelihood, landmarks_matched, accepted (false: under the likelihood "
+      "threshold, do not use). With --lcm, subscribes EXPLORER_CAMERA and publishes VISUAL_FIX."};
+  std::string map_file, prior_text, sigma_text, url, prefix;
+  std::vector<std::string> images;
+  std::optional<double> heading_hint;
+  bool lcm_mode = false;
+  app.add_option("--map", map_file, "map file (format tether-landmark-map)")->required();
+  app.add_option("images", images, "images to localize (any format OpenCV reads, as grey)");
+  app.add_option("--prior", prior_text, "Gaussian prior mean x,y,theta (m, m, rad)");
+  app.add_option("--prior-sigma", sigma_text, "prior standard deviations s_xy,s_theta (m, rad)");
+  app.add_option("--heading-hint", heading_hint,
+                 "rad: the camera looks roughly this way (restricts the heading search)");
+  app.add_flag("--lcm", lcm_mode, "process mode: EXPLORER_CAMERA -> VISUAL_FIX");
+  app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL or the project's)");
+  app.add_option("--prefix", prefix, "channel prefix");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (lcm_mode == !images.empty()) {
+      throw std::invalid_argument(lcm_mode ? "--lcm takes no image arguments"
+                                           : "give at least one IMAGE, or --lcm");
+    }
+    if (prior_text.empty() != sigma_text.empty()) {
+      throw std::invalid_argument("--prior and --prior-sigma go together");
+    }
+    landmarks::LocalizeOptions options;
+    options.heading_hint = heading_hint;
+    if (!prior_text.empty()) {
+      const auto m = parseList(prior_text, 3, "--prior");
+      const auto s = parseList(sigma_text, 2, "--prior-sigma");
+      if (!(s[0] > 0.0 && s[1] > 0.0)) {
+        throw std::invalid_argument("--prior-sigma '" + sigma_text + "': expected positive values");
+      }
+      landmarks::PosePrior p;
+      p.mean = Eigen::Vector3d(m[0], m[1], m[2]);
+      p.information = Eigen::Vector3d(1 / (s[0] * s[0]), 1 / (s[0] * s[0]), 1 / (s[1] * s[1]))
+                          .asDiagonal();
+      options.prior = p;
+    }
+    const landmarks::MapLocalizer loc(landmarks::loadMap(map_file));
+    if (lcm_mode) return runLcm(loc, options, url, prefix);
+
+    int failures = 0;
+    for (const std::string& file : images) {
+      nlohmann::json j;
+      j["image"] = file;
+      try {
+        const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
+        if (gray.empty()) {
+          throw landmarks::LocalizerInputError("cannot read the image (missing, empty or not an "
+                                               "image format OpenCV reads)");
+        }
+        loc.checkImage(gray, "image " + file);
+        j.update(toJson(loc.localize(gray, options)));
+      } catch (const landmarks::LocalizerInputError& e) {
+        const std::string msg = std::string(e.what()).rfind("image ", 0) == 0
+                                    ? e.what()
+                                    : "image " + file + ": " + e.what();
+        std::cerr << "tether-localize: " << msg << "\n";
+        j["error"] = msg;
+        ++failures;
+      }
+      std::cout << j.dump() << std::endl;
+    }
+    return failures ? 2 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tether-localize: " << e.what() << "\n";
+    return 1;
+  }
+}

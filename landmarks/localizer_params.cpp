@@ -1,0 +1,64 @@
+#include "landmarks/localizer_params.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tether::landmarks {
+namespace {
+
+[[noreturn]] void bad(const char* group, const char* field, double v, const char* want) {
+  throw std::invalid_argument(std::string(group) + " parameter " + field + " = " +
+                              std::to_string(v) + ": expected " + want);
+}
+
+}  // namespace
+
+void MatcherParams::validate() const {
+  const char* g = "matcher";
+  if (!(descriptor_blur_px >= 0.0 && descriptor_blur_px <= 10.0))
+    bad(g, "descriptor_blur_px", descriptor_blur_px, "0 <= value <= 10");
+  if (descriptor_stride < 1 || descriptor_stride > 4)
+    bad(g, "descriptor_stride", descriptor_stride, "1..4");
+  if (shortlist < 1) bad(g, "shortlist", shortlist, ">= 1");
+  if (!(min_prescore >= -1.0 && min_prescore <= 1.0))
+    bad(g, "min_prescore", min_prescore, "-1..1");
+  if (refine_radius_px < 0 || refine_radius_px > 50)
+    bad(g, "refine_radius_px", refine_radius_px, "0..50");
+  if (!(min_correlation > 0.0 && min_correlation <= 1.0))
+    bad(g, "min_correlation", min_correlation, "0 < value <= 1");
+  if (!(min_margin >= 0.0 && min_margin < 1.0)) bad(g, "min_margin", min_margin, "0..1");
+}
+
+void LocalizerParams::validate() const {
+  matcher.validate();
+  const char* g = "localizer";
+  if (!(outlier_fraction > 0.0 && outlier_fraction < 1.0))
+    bad(g, "outlier_fraction", outlier_fraction, "0 < value < 1");
+  if (!(min_sigma_px >= 0.0 && min_sigma_px < 100.0))
+    bad(g, "min_sigma_px", min_sigma_px, "0 <= value < 100");
+  if (!(support_radius_m >= 0.0 && std::isfinite(support_radius_m)))
+    bad(g, "support_radius_m", support_radius_m, ">= 0 (0: automatic)");
+  if (!(grid_spacing_m >= 0.0 && std::isfinite(grid_spacing_m)))
+    bad(g, "grid_spacing_m", grid_spacing_m, ">= 0 (0: automatic)");
+  if (grid_cells < 4 || grid_cells > 1000000) bad(g, "grid_cells", grid_cells, "4..1e6");
+  if (!(grid_min_spacing_m > 0.0)) bad(g, "grid_min_spacing_m", grid_min_spacing_m, "> 0");
+  if (!(bounds_margin_m >= 0.0 && bounds_margin_m < 10.0))
+    bad(g, "bounds_margin_m", bounds_margin_m, "0 <= value < 10");
+  if (!(heading_search_deg >= 0.0 && heading_search_deg <= 45.0))
+    bad(g, "heading_search_deg", heading_search_deg, "0..45");
+  if (!(heading_step_deg > 0.0 && heading_step_deg <= 45.0))
+    bad(g, "heading_step_deg", heading_step_deg, "0 < value <= 45");
+  if (!(grid_sigma_px >= 0.0)) bad(g, "grid_sigma_px", grid_sigma_px, ">= 0");
+  if (!(anneal_sigma_px >= 0.0)) bad(g, "anneal_sigma_px", anneal_sigma_px, ">= 0");
+  if (starts < 1) bad(g, "starts", starts, ">= 1");
+  if (!(start_gap > 0.0)) bad(g, "start_gap", start_gap, "> 0");
+  if (max_evaluations < 5) bad(g, "max_evaluations", max_evaluations, ">= 5");
+  if (guided_radius_px < 1 || guided_radius_px > 50)
+    bad(g, "guided_radius_px", guided_radius_px, "1..50");
+  if (min_inliers < 0) bad(g, "min_inliers", min_inliers, ">= 0");
+  if (!std::isfinite(min_log_likelihood_ratio))
+    bad(g, "min_log_likelihood_ratio", min_log_likelihood_ratio, "finite");
+}
+
+}  // namespace tether::landmarks

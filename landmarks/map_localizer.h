@@ -1,0 +1,140 @@
+#pragma once
+// Single-image Bayesian pose estimation with a learned landmark map (paper §1.5, Fig. 1.6).
+//
+//   image -> attention candidates -> unambiguous matches to the learned landmarks
+//   (landmark_matcher.h) -> robust posterior over the pose (pose_posterior.h) -> coarse grid
+//   over the map's pose bounds and headings -> NLopt LBFGS (analytic Jacobians) from the best
+//   separated cells, so a multi-modal posterior is handled -> guided matching of every landmark
+//   predicted in view -> refined MAP -> pose, covariance (inverse Gauss-Newton Hessian),
+//   log-likelihood, landmarks matched, accepted or rejected.
+//
+// Viewing directions: without a heading hint or prior every heading group of the map is a
+// hypothesis (its heading +- heading_search_deg); with one, only the group nearest it. Several
+// images taken at one position with known heading offsets (e.g. the four capture headings)
+// are fused: their likelihoods multiply over the same pose (beyond the paper).
+//
+// An estimate is rejected (accepted = false) when too few matches are inliers or the
+// likelihood ratio against "all matches are outliers" is under the threshold; an image with
+// nothing the map knows (a blank wall, another room) gives a rejected estimate. Then the pose
+// is the prior's mean (or the centre of the searched bounds) with a covariance as wide as the
+// bounds, never a confident wild guess.
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/pose2.h"
+#include "landmarks/landmark_map.h"
+#include "landmarks/landmark_matcher.h"
+#include "landmarks/landmark_predictor.h"
+#include "landmarks/localizer_params.h"
+#include "landmarks/pose_posterior.h"
+
+namespace tether::landmarks {
+
+// Input that does not fit the map (wrong image size or type, empty image, bad options).
+class LocalizerInputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct LocalizeOptions {
+  std::optional<double> heading_hint;  // rad, world frame: view 0 looks roughly this way
+  std::optional<PosePrior> prior;      // Gaussian prior on the pose (e.g. from odometry)
+};
+
+// One image of a multi-view fix: its heading is the pose's theta + heading_offset.
+struct LocalizationView {
+  cv::Mat image;  // 8-bit grey, the map's camera size
+  double heading_offset = 0.0;  // rad
+};
+
+// Matches of one view against one heading group (index into map.headings), for
+// localizeMatches.
+struct ViewMatches {
+  int heading_index = 0;
+  double heading_offset = 0.0;
+  std::vector<LandmarkMatch> matches;
+};
+
+struct LocalizationResult {
+  common::Pose2 pose;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // m^2, m rad, rad^2
+  double log_likelihood = 0.0;        // sum_i log p(z_i | pose), px^-2 densities
+  double log_likelihood_ratio = 0.0;  // against every match being an outlier
+  int landmarks_matched = 0;          // observations in the final posterior
+  int inliers = 0;                    // of them, explained by the landmark model
+  int candidates = 0;                 // attention candidates, all views
+  bool accepted = false;
+  std::string reason;                 // why rejected (empty when accepted)
+  int heading_id = -1;                // view 0's heading group id (-1: none)
+  std::vector<int> matched_per_view;
+  int starts = 0;                     // optimisations run
+};
+
+class MapLocalizer {
+ public:
+  // Precomputes templates, the landmark models' fast evaluators and their predictions on the
+  // coarse grid. Throws std::invalid_argument for a map without landmarks or valid camera, or
+  // bad parameters.
+  explicit MapLocalizer(LandmarkMap map, const LocalizerParams& params = {});
+
+  LocalizationResult localize(const cv::Mat& image, const LocalizeOptions& options = {}) const;
+  LocalizationResult localizeViews(const std::vector<LocalizationView>& views,
+                                   const LocalizeOptions& options = {}) const;
+  // The bottom-up matches of one image against heading group `heading_index`.
+  std::vector<LandmarkMatch> matchImage(const cv::Mat& image, int heading_index) const;
+  // The pose search from given matches (no guided matching: there is no image).
+  LocalizationResult localizeMatches(const std::vector<ViewMatches>& views,
+                                     const LocalizeOptions& options = {}) const;
+
+  // Throws LocalizerInputError unless `image` is a non-empty 8-bit grey image of the map's
+  // camera size; `what` names it in the message.
+  void checkImage(const cv::Mat& image, const std::string& what = "image") const;
+
+  const LandmarkMap& map() const { return map_; }
+  const LocalizerParams& params() const { return params_; }
+  double gridSpacing() const { return step_; }
+  double supportRadius(int heading_index) const { return groups_.at(heading_index).support; }
+  const LandmarkPredictor& predictor(int heading_index, int landmark) const {
+    return groups_.at(heading_index).predictors.at(landmark);
+  }
+
+ private:
+  struct Group {
+    LandmarkMatcher matcher;
+    std::vector<LandmarkPredictor> predictors;
+    double support = 0.3;  // m
+    // Per landmark, per grid cell: (u, v) at the reference heading and log visibility.
+    std::vector<float> u, v, logv;
+  };
+  struct Hypothesis {
+    int g0 = 0;                   // view 0's group
+    double theta_center = 0.0;
+    std::vector<int> view_group;  // group of each view
+  };
+  struct Search;
+
+  std::vector<Hypothesis> hypotheses(const std::vector<double>& offsets,
+                                     const LocalizeOptions& o) const;
+  LocalizationResult solve(const std::vector<double>& offsets,
+                           const std::vector<Hypothesis>& hyps,
+                           const std::vector<std::vector<std::vector<LandmarkMatch>>>& matches,
+                           const std::vector<const cv::Mat*>& images,
+                           const LocalizeOptions& o) const;
+  LocalizationResult rejected(const std::vector<Hypothesis>& hyps, const LocalizeOptions& o,
+                              const std::string& reason) const;
+  void checkOptions(const LocalizeOptions& o) const;
+
+  LandmarkMap map_;
+  LocalizerParams params_;
+  std::vector<Group> groups_;
+  double x0_ = 0.0, y0_ = 0.0, step_ = 0.1;  // grid origin and spacing (m)
+  int nx_ = 1, ny_ = 1;
+};
+
+}  // namespace tether::landmarks

@@ -1,0 +1,67 @@
+#pragma once
+// The posterior over the robot pose x = (x, y, theta) given landmark matches (paper eq. 1.2-1.3)
+// made robust to wrong matches. Each match i of landmark model f_i seen at z_i contributes
+//   p(z_i | x) = (1 - eps) v_i(x) N(z_i; f_i(x), S_i) + eps / A,   S_i = C_i + s^2 I,
+// a mixture of the paper's Gaussian (k = the Gaussian's normalization) with a uniform density
+// over the image (area A): a wrong match costs at most log(eps) instead of an unbounded
+// quadratic. v_i is the landmark's visibility: 1 within r of a training pose that saw it,
+// exp(-(d - r)^2 / 2 r^2) beyond, since far from its support the model only returns its mean.
+// The matches of several images taken at one position (views with known heading offsets, each
+// evaluated at theta + offset) multiply, as does an optional Gaussian prior.
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <vector>
+
+#include "landmarks/landmark_predictor.h"
+
+namespace tether::landmarks {
+
+struct PosePrior {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();         // x, y (m), theta (rad)
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  // inverse covariance
+};
+
+struct PoseObservation {
+  const LandmarkPredictor* model = nullptr;  // not owned
+  Eigen::Vector2d z = Eigen::Vector2d::Zero();  // px
+  double heading_offset = 0.0;  // rad: the view's heading is theta + offset
+};
+
+struct PosteriorSummary {
+  double log_likelihood = 0.0;        // sum_i log p(z_i | x), densities in px^-2
+  double log_likelihood_ratio = 0.0;  // against every match being an outlier (sum log(A p_i))
+  double log_prior = 0.0;
+  int inliers = 0;                    // responsibility of the Gaussian term > 0.5
+  std::vector<double> responsibility; // per observation
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  // Gauss-Newton, incl. the prior
+};
+
+class PosePosterior {
+ public:
+  PosePosterior(std::vector<PoseObservation> observations, double outlier_fraction,
+                double image_area_px2, double min_sigma_px, double support_radius_m,
+                std::optional<PosePrior> prior = std::nullopt);
+
+  // log p(x | Z) up to a constant, with every S_i widened by extra_sigma_px (for a coarse to
+  // fine optimisation); grad = d/dx if given.
+  double logPosterior(const Eigen::Vector3d& x, Eigen::Vector3d* grad = nullptr,
+                      double extra_sigma_px = 0.0) const;
+  PosteriorSummary summarize(const Eigen::Vector3d& x) const;
+
+  const std::vector<PoseObservation>& observations() const { return obs_; }
+  const std::optional<PosePrior>& prior() const { return prior_; }
+  double outlierDensity() const { return eps_ / area_; }
+
+ private:
+  // One term: log p_i, its gradient, and the Gaussian's responsibility and J^T S^-1 J.
+  double term(const PoseObservation& o, const Eigen::Vector3d& x, double var_extra,
+              Eigen::Vector3d* grad, double* resp, Eigen::Matrix3d* info) const;
+
+  std::vector<PoseObservation> obs_;
+  double eps_, area_, min_var_, support_;
+  std::optional<PosePrior> prior_;
+};
+
+}  // namespace tether::landmarks
