@@ -89,7 +89,9 @@ int main(int argc, char** argv) {
     int base_station = -1;
     bool base_tracking = false;
     int64_t now = 0, last_pose_pub = 0, last_status_pub = 0;
-    int64_t pending_request = -1, next_request = 1;
+    // Requests of the capture in progress are [first_request, next_request): a late answer to an
+    // earlier request of the same capture is as good as the latest.
+    int64_t first_request = -1, next_request = 1;
     MissionOutputs pending_capture;
     std::optional<Pose2> latest_odom;
     int64_t latest_odom_utime = 0;
@@ -148,7 +150,7 @@ int main(int argc, char** argv) {
     node.subscribe<tether::image_t>(
         ch::kExplorerCamera,
         [&](const tether::image_t& m, const std::string&) {
-          if (m.request_id != pending_request || pending_request < 0) return;
+          if (first_request < 0 || m.request_id < first_request || m.request_id >= next_request) return;
           cv::Mat img;
           try {
             img = tether::common::decodeImage(m);
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
           if (last_tracker) std::copy(last_tracker->explorer_cov, last_tracker->explorer_cov + 9, c.tracker_cov);
           node.publish(ch::kCapture, c);
           ++counters["captures"];
-          pending_request = -1;
+          first_request = -1;
           mission.captureStored();
         },
         tether::common::validateMessage<tether::image_t>);
@@ -216,11 +218,12 @@ int main(int argc, char** argv) {
       node.publish(ch::kExplorerCmd, cmd);
 
       if (out.request_capture) {
+        if (first_request < 0) first_request = next_request;
         pending_capture = out;
-        pending_request = next_request++;
+        const int64_t request = next_request++;
         tether::camera_request_t req;
         req.utime = now;
-        req.request_id = pending_request;
+        req.request_id = request;
         req.camera = "explorer";
         req.action = tether::camera_request_t::CAPTURE;
         req.pan = 0.0;
@@ -247,6 +250,7 @@ int main(int argc, char** argv) {
         node.publish(ch::kPlan, plan_msg);
         counters["bad_messages"] = node.badMessageCount();
         counters["lost_events"] = mission.lostEvents();
+        counters["capture_retries"] = mission.captureRetries();
         std::string detail = "leg=" + std::to_string(std::max(0, mission.currentLeg()));
         if (out.wants_base_at) detail = "leg=" + std::to_string(*out.wants_base_at);
         node.publish(ch::kStatus, makeStatus(now, Mission::stateName(mission.state()), detail,

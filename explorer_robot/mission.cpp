@@ -161,9 +161,7 @@ MissionOutputs Mission::step(const MissionInputs& in) {
           enter(State::kTurning, in.utime);
           break;
         }
-        capture_attempts_ = 0;
         out.request_capture = true;
-        ++capture_attempts_;
         enter(State::kCapturing, in.utime);
       } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
         ++lost_events_;
@@ -174,15 +172,9 @@ MissionOutputs Mission::step(const MissionInputs& in) {
 
     case State::kCapturing:
       if (seconds(in.utime - state_since_) > p_.capture_timeout_s) {
-        if (capture_attempts_ >= p_.capture_retries) {
-          // Give up on this image: leave it for a resumed run rather than block the session.
-          ++heading_;
-          advanceToNextWork(in);
-        } else {
-          ++capture_attempts_;
-          out.request_capture = true;
-          state_since_ = in.utime;
-        }
+        ++capture_retries_;
+        out.request_capture = true;
+        state_since_ = in.utime;
       }
       break;
 

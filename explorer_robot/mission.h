@@ -35,8 +35,8 @@ struct MissionParams {
   double fix_timeout_s = 2.0;     // s without a fix while moving: stop and wait
   double lost_wait_s = 6.0;       // s waiting for the tracker before backing up
   double backup_step_m = 0.3;     // m, how far back towards the last tracked pose
-  double capture_timeout_s = 3.0; // s waiting for an image before asking again
-  int capture_retries = 3;
+  double capture_timeout_s = 3.0; // s waiting for an image before asking again (no limit: a
+                                  // camera that never answers shows as a stalled session)
 };
 
 struct MissionInputs {
@@ -80,6 +80,7 @@ class Mission {
   int capturesPending() const;
   int currentLeg() const;
   int lostEvents() const { return lost_events_; }
+  int captureRetries() const { return capture_retries_; }
 
  private:
   void advanceToNextWork(const MissionInputs& in);
@@ -100,7 +101,7 @@ class Mission {
   int active_leg_ = -1;       // leg whose station the base has confirmed
   int waypoints_done_ = 0;
   bool via_reached_ = false;  // the current via-point has been reached
-  int capture_attempts_ = 0;
+  int capture_retries_ = 0;
   int lost_events_ = 0;
   common::Pose2 backup_target_;
 };

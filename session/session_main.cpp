@@ -153,7 +153,8 @@ int main(int argc, char** argv) {
     auto start = [&](const std::string& name, std::vector<std::string> args) {
       children.push_back(std::make_unique<ChildProcess>(name, std::move(args), logs + "/" + name + ".log"));
     };
-    start("lcm-logger", {"lcm-logger", "--lcm-url=" + url, "--flush-interval=200", "-f", log_path});
+    // The logger gets the large receive buffer too: it records every image.
+    start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url), "--flush-interval=200", "-f", log_path});
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
     const std::string seed_s = std::to_string(seed);
     start("tether-sim", {bin + "/tether-sim", "--world", world_name, "--speed", std::to_string(speed),

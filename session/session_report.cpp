@@ -27,7 +27,8 @@ void drawTrack(cv::Mat& img, const sim::MapTransform& t, const std::vector<commo
   }
 }
 
-void writeTrajectoryMap(const SessionLog& log, const sim::World& world, const std::string& png) {
+void writeTrajectoryMap(const SessionLog& log, const std::vector<explorer_robot::CaptureRecord>& captures,
+                        const sim::World& world, const std::string& png) {
   const sim::MapTransform t = sim::mapTransformFor(world, 120.0, 30);
   cv::Mat img = sim::drawTopDownMap(world, t);
   std::vector<common::Pose2> truth, fused, odo;
@@ -40,9 +41,9 @@ void writeTrajectoryMap(const SessionLog& log, const sim::World& world, const st
   drawTrack(img, t, odo, kOdo, 2);
   drawTrack(img, t, truth, kTruth, 3);
   drawTrack(img, t, fused, kFused, 1);
-  for (const auto& c : log.captures) {
-    cv::circle(img, t.point(common::fromLcm(c.fused_pose).translation()), 4, kFused, 1, cv::LINE_AA);
-    cv::drawMarker(img, t.point(common::fromLcm(c.odometry_pose).translation()), kOdo,
+  for (const auto& c : captures) {
+    cv::circle(img, t.point(c.fused.translation()), 4, kFused, 1, cv::LINE_AA);
+    cv::drawMarker(img, t.point(c.odometry.translation()), kOdo,
                    cv::MARKER_TILTED_CROSS, 7, 1, cv::LINE_AA);
   }
   if (!log.truth_base.empty()) sim::drawPose(img, t, log.truth_base.back().pose, 0.2, cv::Scalar(120, 0, 120));
@@ -67,7 +68,8 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   const std::string log_path = (fs::path(session_dir) / "session.lcmlog").string();
   if (!fs::exists(log_path)) throw std::runtime_error("no session log at " + log_path);
   const SessionLog log = readSessionLog(log_path);
-  const SessionSummary s = summarize(log);
+  const explorer_robot::CaptureStore store(session_dir);
+  const SessionSummary s = summarize(log, store.records());
 
   nlohmann::json j = toJson(s);
   j["world"] = world.name;
@@ -85,7 +87,7 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   }
   std::ofstream(fs::path(session_dir) / "summary.json") << j.dump(2) << "\n";
 
-  writeTrajectoryMap(log, world, (fs::path(session_dir) / "trajectories.png").string());
+  writeTrajectoryMap(log, store.records(), world, (fs::path(session_dir) / "trajectories.png").string());
   Chart chart;
   chart.title = "Explorer position error against distance travelled (" + world.name + ")";
   chart.xlabel = "distance travelled (m)";

@@ -21,7 +21,8 @@ void ErrorStats::finish() {
   rms = std::sqrt(rms / n);
 }
 
-SessionSummary summarize(const SessionLog& log) {
+SessionSummary summarize(const SessionLog& log,
+                         const std::vector<explorer_robot::CaptureRecord>& captures) {
   if (log.truth_explorer.size() < 2) throw std::runtime_error("the log has no TRUTH of the explorer");
   SessionSummary s;
   const auto& tr = log.truth_explorer;
@@ -47,10 +48,12 @@ SessionSummary summarize(const SessionLog& log) {
     return it == distance_at.end() ? s.distance_m : it->second;
   };
 
-  s.captures = static_cast<int>(log.captures.size());
-  for (const auto& c : log.captures) {
+  s.captures = static_cast<int>(captures.size());
+  s.captures_logged = static_cast<int>(log.captures.size());
+  for (const auto& c : captures) {
     const common::Pose2 truth = poseAt(tr, c.utime);
-    const common::Pose2 fused = common::fromLcm(c.fused_pose), odo = common::fromLcm(c.odometry_pose);
+    const common::Pose2& fused = c.fused;
+    const common::Pose2& odo = c.odometry;
     s.fused.add(std::hypot(fused.x - truth.x, fused.y - truth.y));
     s.odometry.add(std::hypot(odo.x - truth.x, odo.y - truth.y));
     s.fused_heading_deg.add(std::abs(common::rad2deg(common::angleDiff(fused.theta, truth.theta))));
@@ -102,6 +105,7 @@ nlohmann::json toJson(const SessionSummary& s) {
   j["rotation_rad"] = s.rotation_rad;
   j["in_place_rotations"] = s.in_place_rotations;
   j["captures"] = s.captures;
+  j["captures_in_log"] = s.captures_logged;
   j["tracker"] = {{"messages", s.tracker_messages}, {"valid", s.tracker_valid},
                   {"fixes_used", s.fixes_used}, {"fixes_rejected", s.fixes_rejected}};
   j["base"] = {{"relocations", s.base_relocations}, {"sigma_m_by_station", s.base_sigma_by_station}};

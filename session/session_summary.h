@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "explorer_robot/capture_store.h"
 #include "session/session_log.h"
 
 namespace tether::session {
@@ -23,7 +24,8 @@ struct SessionSummary {
   double distance_m = 0.0;            // true path length of the explorer
   double rotation_rad = 0.0;          // total absolute turning of the explorer
   int in_place_rotations = 0;         // turning episodes while standing
-  int captures = 0;
+  int captures = 0;                   // in the session's capture index
+  int captures_logged = 0;            // CAPTURE messages the log holds
   int tracker_messages = 0, tracker_valid = 0;
   int fixes_used = 0, fixes_rejected = 0;   // by the explorer's filter (gate)
   int base_relocations = 0;
@@ -36,8 +38,11 @@ struct SessionSummary {
   std::vector<std::pair<double, double>> fused_error_by_distance;
 };
 
+// Capture figures come from the session's capture index (what is on disk), not from the CAPTURE
+// messages of the log: a large UDP message can be lost, a file written atomically cannot.
 // Throws std::runtime_error when the log lacks ground truth.
-SessionSummary summarize(const SessionLog& log);
+SessionSummary summarize(const SessionLog& log,
+                         const std::vector<explorer_robot::CaptureRecord>& captures);
 nlohmann::json toJson(const SessionSummary& s);
 
 }  // namespace tether::session

@@ -1,0 +1,219 @@
+#include "session/experiment_plots.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "session/experiment_stats.h"
+#include "session/gnuplot.h"
+#include "sim/top_down_map.h"
+
+namespace tether::session {
+
+namespace {
+
+const cv::Scalar kTracker(200, 60, 0);    // blue (BGR)
+const cv::Scalar kVision(0, 0, 210);      // red
+const cv::Scalar kFourView(0, 150, 0);    // green
+const cv::Scalar kOdometry(0, 140, 230);  // orange
+const cv::Scalar kFused(160, 0, 160);     // purple
+const cv::Scalar kTruth(90, 90, 90);      // grey
+const cv::Scalar kRejected(150, 150, 150);
+
+void cross(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) {
+  cv::line(img, c + cv::Point(-r, -r), c + cv::Point(r, r), col, th, cv::LINE_AA);
+  cv::line(img, c + cv::Point(-r, r), c + cv::Point(r, -r), col, th, cv::LINE_AA);
+}
+void plus(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) {
+  cv::line(img, c + cv::Point(-r, 0), c + cv::Point(r, 0), col, th, cv::LINE_AA);
+  cv::line(img, c + cv::Point(0, -r), c + cv::Point(0, r), col, th, cv::LINE_AA);
+}
+void triangle(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) {
+  std::vector<cv::Point> p{c + cv::Point(0, -r), c + cv::Point(r, r), c + cv::Point(-r, r)};
+  cv::polylines(img, p, true, col, th, cv::LINE_AA);
+}
+void star(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col) {
+  plus(img, c, r, col);
+  cross(img, c, r * 3 / 4, col);
+}
+
+// A polyline with a dash pattern (lengths in px, alternately drawn and skipped).
+void patterned(cv::Mat& img, const std::vector<cv::Point2d>& pts, const std::vector<double>& dash,
+               const cv::Scalar& col, int th) {
+  if (dash.empty()) {
+    for (size_t i = 1; i < pts.size(); ++i) cv::line(img, pts[i - 1], pts[i], col, th, cv::LINE_AA);
+    return;
+  }
+  size_t k = 0;
+  double left = dash[0];
+  for (size_t i = 1; i < pts.size(); ++i) {
+    cv::Point2d a = pts[i - 1];
+    const cv::Point2d b = pts[i];
+    double seg = std::hypot(b.x - a.x, b.y - a.y);
+    while (seg > 1e-9) {
+      const double step = std::min(seg, left);
+      const cv::Point2d c = a + (b - a) * (step / seg);
+      if (k % 2 == 0) cv::line(img, a, c, col, th, cv::LINE_AA);
+      a = c;
+      seg -= step;
+      left -= step;
+      if (left <= 1e-9) {
+        k = (k + 1) % dash.size();
+        left = dash[k];
+      }
+    }
+  }
+}
+
+cv::Point2d px(const sim::MapTransform& t, const common::Pose2& p) {
+  const Eigen::Vector2d v = t.toPixel(p.translation());
+  return {v.x(), v.y()};
+}
+
+// A band under the map with the title and the legend entries.
+cv::Mat withLegend(const cv::Mat& map, const std::string& title,
+                   const std::vector<std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>>&
+                       entries) {
+  const int rows = 1 + static_cast<int>((entries.size() + 1) / 2);
+  cv::Mat band(22 * rows + 10, map.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(band, title, {10, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const int col = static_cast<int>(i % 2), row = 1 + static_cast<int>(i / 2);
+    const cv::Point at(20 + col * map.cols / 2, 18 + 22 * row);
+    entries[i].second(band, at + cv::Point(0, -5));
+    cv::putText(band, entries[i].first, at + cv::Point(22, 0), cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  cv::Mat out;
+  cv::vconcat(map, band, out);
+  return out;
+}
+
+}  // namespace
+
+cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionTrial>& trials,
+                            const std::string& title, bool four_view) {
+  const sim::MapTransform t = sim::mapTransformFor(world, 100.0, 20);
+  sim::MapStyle style;
+  style.labels = false;
+  style.starts = false;
+  cv::Mat img = sim::drawTopDownMap(world, t, style);
+  for (const auto& tr : trials) {
+    const cv::Point2d ref = tr.tracker.explorer ? px(t, tr.tracker.explorer->pose) : px(t, tr.truth);
+    cv::circle(img, px(t, tr.truth), 2, kTruth, -1, cv::LINE_AA);
+    if (four_view && tr.four_view && tr.four_view->accepted) {
+      const cv::Point2d f = px(t, tr.four_view->pose);
+      cv::line(img, ref, f, kFourView, 1, cv::LINE_AA);
+      cv::rectangle(img, f - cv::Point2d(4, 4), f + cv::Point2d(4, 4), kFourView, 1, cv::LINE_AA);
+    }
+    const cv::Point2d v = px(t, tr.vision.pose);
+    const cv::Scalar vc = tr.vision.accepted ? kVision : kRejected;
+    cv::line(img, ref, v, vc, 1, cv::LINE_AA);
+    cross(img, v, 5, vc);
+    cv::circle(img, ref, 6, tr.tracker.explorer ? kTracker : kTruth, 2, cv::LINE_AA);
+  }
+  using Entry = std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>;
+  std::vector<Entry> legend{
+      {"tracker estimate (o)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 6, kTracker, 2); }},
+      {"vision estimate, one view (x)", [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kVision); }},
+      {"rejected by the likelihood threshold", [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejected); }},
+      {"truth (dot)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 2, kTruth, -1); }}};
+  if (four_view) {
+    legend.push_back({"four views fused", [](cv::Mat& m, cv::Point p) {
+                        cv::rectangle(m, p - cv::Point(4, 4), p + cv::Point(4, 4), kFourView, 1);
+                      }});
+  }
+  return withLegend(img, title, legend);
+}
+
+cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const std::string& title) {
+  const sim::MapTransform t = sim::mapTransformFor(world, 100.0, 20);
+  sim::MapStyle style;
+  style.labels = false;
+  style.starts = false;
+  cv::Mat img = sim::drawTopDownMap(world, t, style);
+  std::vector<cv::Point2d> odo, trk, vis, fus, tru;
+  for (const auto& s : walk.stops) {
+    odo.push_back(px(t, s.odometry));
+    if (s.tracker) trk.push_back(px(t, s.tracker->pose));
+    vis.push_back(px(t, s.vision.pose));
+    fus.push_back(px(t, s.fused));
+    tru.push_back(px(t, s.truth));
+  }
+  patterned(img, tru, {2, 4}, kTruth, 1);
+  patterned(img, odo, {10, 6}, kOdometry, 2);
+  patterned(img, trk, {}, kTracker, 2);
+  patterned(img, vis, {10, 4, 2, 4}, kVision, 2);
+  patterned(img, fus, {}, kFused, 1);
+  for (size_t i = 0; i < walk.stops.size(); ++i) {
+    triangle(img, odo[i], 5, kOdometry);
+    cv::circle(img, vis[i], 5, walk.stops[i].vision.accepted ? kVision : kRejected, 2, cv::LINE_AA);
+    cv::circle(img, fus[i], 3, kFused, -1, cv::LINE_AA);
+  }
+  for (const auto& p : trk) plus(img, p, 6, kTracker);
+  if (!walk.stops.empty()) {
+    star(img, walk.stops.front().tracker ? trk.front() : tru.front(), 9, cv::Scalar(0, 0, 0));
+  }
+  using Entry = std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>;
+  const std::vector<Entry> legend{
+      {"odometry (triangles, dashed)", [](cv::Mat& m, cv::Point p) { triangle(m, p, 5, kOdometry); }},
+      {"robot tracker (+, solid)", [](cv::Mat& m, cv::Point p) { plus(m, p, 6, kTracker); }},
+      {"vision (o, dash-dotted)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 5, kVision, 2); }},
+      {"vision + odometry EKF (dots)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 3, kFused, -1); }},
+      {"truth (dotted)", [](cv::Mat& m, cv::Point p) { cv::line(m, p - cv::Point(8, 0), p + cv::Point(8, 0), kTruth, 1); }},
+      {"start (*)", [](cv::Mat& m, cv::Point p) { star(m, p, 8, cv::Scalar(0, 0, 0)); }}};
+  return withLegend(img, title, legend);
+}
+
+bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::string& png,
+                          std::string* error) {
+  auto cdf = [](std::vector<double> e, const std::string& name) {
+    Series s;
+    s.title = name;
+    std::sort(e.begin(), e.end());
+    for (size_t i = 0; i < e.size(); ++i) {
+      s.points.push_back({e[i], static_cast<double>(i + 1) / e.size()});
+    }
+    s.style = "steps lw 2";
+    return s;
+  };
+  std::vector<double> v, f, n, o;
+  for (const auto& t : trials) {
+    if (t.vision.accepted) v.push_back(positionErrorCm(t.vision.pose, t.truth));
+    if (t.four_view && t.four_view->accepted) f.push_back(positionErrorCm(t.four_view->pose, t.truth));
+    if (t.retrieval.index >= 0) n.push_back(positionErrorCm(t.retrieval.pose, t.truth));
+    o.push_back(positionErrorCm(t.odometry, t.truth));
+  }
+  Chart c;
+  c.title = "Position error against the truth (accepted estimates)";
+  c.xlabel = "error (cm)";
+  c.ylabel = "fraction of positions";
+  if (!v.empty()) c.series.push_back(cdf(v, "vision, one view"));
+  if (!f.empty()) c.series.push_back(cdf(f, "vision, four views fused"));
+  if (!n.empty()) c.series.push_back(cdf(n, "nearest-neighbour retrieval"));
+  if (!o.empty()) c.series.push_back(cdf(o, "odometry only"));
+  return plotChart(c, png, error);
+}
+
+bool plotWalkErrors(const WalkResult& walk, const std::string& png, std::string* error) {
+  Chart c;
+  c.title = "Random walk: position error against the truth at each stop";
+  c.xlabel = "stop (0 = start)";
+  c.ylabel = "error (cm)";
+  Series o{"odometry", {}, "linespoints lw 2"}, v{"vision", {}, "linespoints lw 2"},
+      f{"vision + odometry (EKF)", {}, "linespoints lw 2"}, t{"robot tracker", {}, "linespoints"};
+  for (size_t i = 0; i < walk.stops.size(); ++i) {
+    const auto& s = walk.stops[i];
+    const double k = static_cast<double>(i);
+    o.points.push_back({k, positionErrorCm(s.odometry, s.truth)});
+    v.points.push_back({k, positionErrorCm(s.vision.pose, s.truth)});
+    f.points.push_back({k, positionErrorCm(s.fused, s.truth)});
+    if (s.tracker) t.points.push_back({k, positionErrorCm(s.tracker->pose, s.truth)});
+  }
+  c.series = {o, v, f, t};
+  return plotChart(c, png, error);
+}
+
+}  // namespace tether::session

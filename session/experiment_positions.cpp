@@ -1,0 +1,230 @@
+#include "session/experiment_positions.h"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "common/angle.h"
+#include "planner/random_poses.h"
+#include "session/experiment_odometry_tour.h"
+
+namespace tether::session {
+
+namespace {
+
+double nearestDistance(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& p) {
+  double best = 1e18;
+  for (const auto& q : pts) best = std::min(best, (q - p).squaredNorm());
+  return std::sqrt(best);
+}
+
+nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, double clearance,
+                                                 uint32_t seed) {
+  if (!area.floor) throw std::invalid_argument("randomTestPositions: no floor map");
+  if (area.training_positions.empty()) {
+    throw std::runtime_error("randomTestPositions: no training positions (empty map area)");
+  }
+  std::vector<Eigen::Vector2d> out;
+  // Batches of free poses from the planner's sampler, filtered to the mapped area; each batch
+  // has its own seed derived from `seed`, so the result depends on the seed only.
+  for (uint32_t batch = 0; static_cast<int>(out.size()) < n; ++batch) {
+    if (batch > 200) {
+      throw std::runtime_error("randomTestPositions: found only " + std::to_string(out.size()) +
+                               " of " + std::to_string(n) +
+                               " positions in the mapped area (clearance " +
+                               std::to_string(clearance) + " m)");
+    }
+    const auto poses =
+        planner::randomFreePoses(*area.floor, std::max(4 * n, 20), clearance, seed + 7919 * batch);
+    for (const auto& p : poses) {
+      if (static_cast<int>(out.size()) >= n) break;
+      if (nearestDistance(area.training_positions, p.translation()) <= area.max_distance) {
+        out.push_back(p.translation());
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
+                                             const NearestImageRetrieval* retrieval,
+                                             ExperimentObserver& observer, const TestArea& area,
+                                             const ExperimentSpec& spec,
+                                             const TrialProgress& progress) {
+  const auto& map = localizer.map();
+  std::vector<double> headings;  // map groups a view may be evaluated in
+  for (const auto& h : map.headings) {
+    if (h.landmarks.size() >= 5) headings.push_back(h.reference_theta);
+  }
+  if (headings.empty()) throw std::runtime_error("runPositionTrials: the map has no usable heading");
+  const auto positions = randomTestPositions(area, spec.positions, spec.clearance, spec.seed);
+  std::mt19937_64 rng(spec.seed * 6364136223846793005ULL + 1442695040888963407ULL);
+  std::normal_distribution<double> jitter(0.0, common::deg2rad(spec.heading_jitter_deg));
+  // Turns between the four views are measured by odometry: small errors only.
+  std::normal_distribution<double> turn_error(0.0, common::deg2rad(0.3));
+  std::uniform_int_distribution<size_t> pick(0, headings.size() - 1);
+
+  std::vector<PositionTrial> trials;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    PositionTrial t;
+    t.nominal_heading = spec.evaluated_heading ? *spec.evaluated_heading : headings[pick(rng)];
+    const double theta = t.nominal_heading + jitter(rng);
+    t.truth = common::Pose2(positions[i].x(), positions[i].y(), theta);
+    const int station = observer.stationFor(positions[i]);
+    const cv::Mat image = observer.image(t.truth, station);
+    t.tracker = observer.trackerFix(t.truth, station);
+
+    landmarks::LocalizeOptions opt;
+    opt.heading_hint = t.nominal_heading;
+    const auto t0 = std::chrono::steady_clock::now();
+    t.vision = localizer.localize(image, opt);
+    t.seconds_vision =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (retrieval) t.retrieval = retrieval->query(image, t.nominal_heading);
+    if (spec.four_views) {
+      std::vector<landmarks::LocalizationView> views{{image, 0.0}};
+      for (int k = 1; k < 4; ++k) {
+        const double off = k * common::kPi / 2;
+        const common::Pose2 pose(t.truth.x, t.truth.y, theta + off + turn_error(rng));
+        views.push_back({observer.image(pose, station), off});
+      }
+      t.four_view = localizer.localizeViews(views, opt);
+    }
+    trials.push_back(std::move(t));
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(positions.size()));
+  }
+  if (!trials.empty()) {
+    std::vector<common::Pose2> truth;
+    for (const auto& t : trials) truth.push_back(t.truth);
+    const auto& first = trials.front().tracker.explorer;
+    const auto odo = odometryTour(truth, first ? first->pose : truth.front(),
+                                  observer.world().explorer, spec.seed + 17);
+    for (size_t i = 0; i < trials.size(); ++i) trials[i].odometry = odo[i];
+  }
+  return trials;
+}
+
+PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
+  PositionSummary s;
+  s.positions = static_cast<int>(trials.size());
+  std::vector<common::Pose2> vt_e, vt_r, vg_e, vg_r, all_e, all_r, ft_e, ft_r, fg_e, fg_r, rt_e,
+      rt_r, rg_e, rg_r, tt_e, tt_r, ot_e, ot_r, og_e, og_r;
+  for (const auto& t : trials) {
+    const bool tracked = t.tracker.explorer.has_value();
+    if (!tracked) ++s.no_tracker;
+    og_e.push_back(t.odometry);
+    og_r.push_back(t.truth);
+    if (tracked) {
+      tt_e.push_back(t.tracker.explorer->pose);
+      tt_r.push_back(t.truth);
+      ot_e.push_back(t.odometry);
+      ot_r.push_back(t.tracker.explorer->pose);
+    }
+    all_e.push_back(t.vision.pose);
+    all_r.push_back(t.truth);
+    if (t.vision.accepted) {
+      vg_e.push_back(t.vision.pose);
+      vg_r.push_back(t.truth);
+      if (tracked) {
+        vt_e.push_back(t.vision.pose);
+        vt_r.push_back(t.tracker.explorer->pose);
+      }
+    } else {
+      ++s.rejected;
+    }
+    if (t.four_view) {
+      if (t.four_view->accepted) {
+        fg_e.push_back(t.four_view->pose);
+        fg_r.push_back(t.truth);
+        if (tracked) {
+          ft_e.push_back(t.four_view->pose);
+          ft_r.push_back(t.tracker.explorer->pose);
+        }
+      } else {
+        ++s.four_view_rejected;
+      }
+    }
+    if (t.retrieval.index >= 0) {
+      rg_e.push_back(t.retrieval.pose);
+      rg_r.push_back(t.truth);
+      if (tracked) {
+        rt_e.push_back(t.retrieval.pose);
+        rt_r.push_back(t.tracker.explorer->pose);
+      }
+    }
+  }
+  s.vision_vs_tracker = errorStats(vt_e, vt_r);
+  s.vision_vs_truth = errorStats(vg_e, vg_r);
+  s.all_vs_truth = errorStats(all_e, all_r);
+  s.four_view_vs_tracker = errorStats(ft_e, ft_r);
+  s.four_view_vs_truth = errorStats(fg_e, fg_r);
+  s.retrieval_vs_tracker = errorStats(rt_e, rt_r);
+  s.retrieval_vs_truth = errorStats(rg_e, rg_r);
+  s.tracker_vs_truth = errorStats(tt_e, tt_r);
+  s.odometry_vs_tracker = errorStats(ot_e, ot_r);
+  s.odometry_vs_truth = errorStats(og_e, og_r);
+  return s;
+}
+
+nlohmann::json toJson(const PositionSummary& s) {
+  return {{"positions", s.positions},
+          {"rejected", s.rejected},
+          {"no_tracker", s.no_tracker},
+          {"vision_vs_tracker", toJson(s.vision_vs_tracker)},
+          {"vision_vs_truth", toJson(s.vision_vs_truth)},
+          {"all_estimates_vs_truth", toJson(s.all_vs_truth)},
+          {"four_view_vs_tracker", toJson(s.four_view_vs_tracker)},
+          {"four_view_vs_truth", toJson(s.four_view_vs_truth)},
+          {"four_view_rejected", s.four_view_rejected},
+          {"nn_retrieval_vs_tracker", toJson(s.retrieval_vs_tracker)},
+          {"nn_retrieval_vs_truth", toJson(s.retrieval_vs_truth)},
+          {"odometry_vs_tracker", toJson(s.odometry_vs_tracker)},
+          {"odometry_vs_truth", toJson(s.odometry_vs_truth)},
+          {"tracker_vs_truth", toJson(s.tracker_vs_truth)}};
+}
+
+nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& t : trials) {
+    nlohmann::json j;
+    j["truth"] = poseJson(t.truth);
+    j["nominal_heading"] = t.nominal_heading;
+    j["station"] = t.tracker.station;
+    if (t.tracker.explorer) {
+      j["tracker"] = poseJson(t.tracker.explorer->pose);
+    } else {
+      j["tracker"] = nullptr;
+      j["tracker_reason"] = t.tracker.reason;
+    }
+    auto loc = [](const landmarks::LocalizationResult& r) {
+      return nlohmann::json{{"pose", poseJson(r.pose)},
+                            {"accepted", r.accepted},
+                            {"reason", r.reason},
+                            {"log_likelihood", r.log_likelihood},
+                            {"log_likelihood_ratio", r.log_likelihood_ratio},
+                            {"landmarks_matched", r.landmarks_matched},
+                            {"inliers", r.inliers},
+                            {"sigma_xy_cm", 100.0 * std::sqrt(std::max(
+                                                0.0, r.covariance(0, 0) + r.covariance(1, 1)))}};
+    };
+    j["odometry"] = poseJson(t.odometry);
+    j["vision"] = loc(t.vision);
+    j["vision"]["ms"] = 1000.0 * t.seconds_vision;
+    if (t.four_view) j["four_view"] = loc(*t.four_view);
+    if (t.retrieval.index >= 0) {
+      j["nn_retrieval"] = {{"pose", poseJson(t.retrieval.pose)},
+                           {"correlation", t.retrieval.correlation},
+                           {"index", t.retrieval.index}};
+    }
+    a.push_back(j);
+  }
+  return a;
+}
+
+}  // namespace tether::session

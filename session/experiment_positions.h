@@ -1,0 +1,80 @@
+#pragma once
+// Localization at random test positions (paper §1.6.1 "21 random positions", §1.6.2 "93 random
+// positions ... images along the four orthogonal viewing directions"): the explorer stands at
+// each position, turns to a viewing direction of the map and takes an image (and, for the
+// four-view fusion, three more after turns of 90 degrees); the base's tracker measures it; the
+// image is localized with the map (one view, and the four views fused), and the nearest-neighbour
+// retrieval baseline answers too. Errors are summarized against the tracker's estimate (as the
+// paper does) and against the truth.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "common/pose2.h"
+#include "landmarks/map_localizer.h"
+#include "planner/floor_map.h"
+#include "session/experiment_observer.h"
+#include "session/experiment_retrieval.h"
+#include "session/experiment_spec.h"
+#include "session/experiment_stats.h"
+
+namespace tether::session {
+
+struct PositionTrial {
+  common::Pose2 truth;           // of view 0
+  double nominal_heading = 0.0;  // the map heading the robot turned to (its heading hint)
+  TrackerFix tracker;
+  landmarks::LocalizationResult vision;                    // view 0 alone
+  std::optional<landmarks::LocalizationResult> four_view;  // the four views fused
+  RetrievalResult retrieval;                               // baseline, view 0
+  common::Pose2 odometry;        // baseline: dead reckoning over the tour of the positions
+  double seconds_vision = 0.0;   // wall time of the one-view localization (diagnostic)
+};
+
+// Where test positions may be: the free space (rooms minus obstacles, `clearance` from
+// everything) within `max_distance` of a training position — the mapped area.
+struct TestArea {
+  const planner::FloorMap* floor = nullptr;
+  std::vector<Eigen::Vector2d> training_positions;
+  double max_distance = 0.4;  // m
+};
+
+// `n` positions uniform over the test area (seeded rejection sampling over the free space).
+// Throws std::runtime_error if the area looks empty.
+std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, double clearance,
+                                                 uint32_t seed);
+
+using TrialProgress = std::function<void(int done, int total)>;
+
+// Runs spec.positions trials (spec: evaluated_heading, four_views, heading_jitter_deg, seed).
+// `retrieval` may be null (no baseline). The odometry baseline (experiment_odometry_tour.h)
+// starts at the first position's tracker estimate (its truth if the tracker missed it).
+std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
+                                             const NearestImageRetrieval* retrieval,
+                                             ExperimentObserver& observer, const TestArea& area,
+                                             const ExperimentSpec& spec,
+                                             const TrialProgress& progress = {});
+
+struct PositionSummary {
+  int positions = 0;
+  int rejected = 0;          // one-view estimates under the likelihood threshold
+  int no_tracker = 0;        // positions the tracker did not see
+  ErrorStats vision_vs_tracker, vision_vs_truth;  // accepted one-view estimates
+  ErrorStats all_vs_truth;                        // every one-view estimate, rejected included
+  ErrorStats four_view_vs_tracker, four_view_vs_truth;  // accepted fused estimates
+  int four_view_rejected = 0;
+  ErrorStats retrieval_vs_tracker, retrieval_vs_truth;  // every position
+  ErrorStats odometry_vs_tracker, odometry_vs_truth;    // every position
+  ErrorStats tracker_vs_truth;
+};
+
+PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials);
+nlohmann::json toJson(const PositionSummary& s);
+// One object per trial (truth, tracker, estimates, likelihoods) for results.json.
+nlohmann::json trialsJson(const std::vector<PositionTrial>& trials);
+
+}  // namespace tether::session
