@@ -62,7 +62,7 @@ int64_t counter(const tether::status_t& m, const std::string& name) {
 int main(int argc, char** argv) {
   CLI::App app{"tether-session: run a simulated two-robot mapping session end to end"};
   std::string world_name = "tiny", tracker = "laser", out_dir;
-  double spacing = 0.4, speed = 20.0, stall_s = 60.0;
+  double spacing = 0.4, speed = 20.0, stall_s = 60.0, max_sim_s = 0.0;
   int headings = 1;
   unsigned seed = 1;
   bool force = false, view = false, report_only = false;
@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   app.add_flag("--view", view, "Also start tether-view on the session");
   app.add_flag("--report-only", report_only,
                "Only (re)write the report of the existing session in --out from its log");
+  app.add_option("--max-sim-s", max_sim_s,
+                 "End the session after this much simulation time, keeping what it has (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--stall-timeout", stall_s, "Wall seconds without explorer progress before giving up")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -189,6 +192,11 @@ int main(int argc, char** argv) {
     }
     if (prog.finished) {
       stop_reason = "plan done";
+      break;
+    }
+    if (max_sim_s > 0 && prog.first_sim_utime > 0 &&
+        (prog.sim_utime - prog.first_sim_utime) * 1e-6 >= max_sim_s) {
+      stop_reason = "simulation time limit";
       break;
     }
     bool died = false;
