@@ -153,6 +153,22 @@ std::vector<HeadingGroup> groupByHeading(const std::vector<TrainingImage>& image
   if (world_headings < 1) throw std::invalid_argument("groupByHeading: world_headings < 1");
   bool all_ids = !images.empty();
   for (const auto& im : images) all_ids = all_ids && im.heading_id >= 0;
+  // A heading id names a viewing direction only if its images look one way: a session that
+  // captures "forward" at each waypoint has heading_id 0 in every direction of travel.
+  if (all_ids) {
+    std::map<int, std::pair<double, double>> sums;  // id -> (sum sin, sum cos)
+    for (const auto& im : images) {
+      sums[im.heading_id].first += std::sin(im.pose.theta);
+      sums[im.heading_id].second += std::cos(im.pose.theta);
+    }
+    for (const auto& im : images) {
+      const auto& [sn, cs] = sums[im.heading_id];
+      if (std::abs(common::angleDiff(im.pose.theta, std::atan2(sn, cs))) > common::deg2rad(25.0)) {
+        all_ids = false;
+        break;
+      }
+    }
+  }
   std::map<int, HeadingGroup> groups;
   const double step = 2.0 * common::kPi / world_headings;
   for (size_t i = 0; i < images.size(); ++i) {

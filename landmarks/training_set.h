@@ -50,8 +50,9 @@ struct HeadingGroup {
   std::vector<int> members;      // indices into the image list
 };
 
-// Groups by heading_id when every image has one, otherwise by the nearest of `world_headings`
-// equally spaced world headings (0, 2 pi / n, ...; the id is that index). Sorted by id.
+// Groups by heading_id when every image has one and each id's images look one way (within
+// 25°), otherwise by the nearest of `world_headings` equally spaced world headings (0,
+// 2 pi / n, ...; the id is that index). Sorted by id.
 std::vector<HeadingGroup> groupByHeading(const std::vector<TrainingImage>& images,
                                          int world_headings = 4);
 

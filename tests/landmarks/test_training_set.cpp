@@ -95,9 +95,18 @@ TEST_CASE("captures are grouped by viewing direction", "[training_set]") {
   CHECK(g[2].members == std::vector<int>{3, 4});
   CHECK(std::abs(tether::common::angleDiff(g[2].reference_theta, deg2rad(179.5))) < 1e-9);
   CHECK(g[3].heading_id == 3);
-  // With ids the ids decide.
-  for (int i = 0; i < 6; ++i) v[i].heading_id = i % 2;
-  g = groupByHeading(v, 4);
+  // With ids that each look one way, the ids decide (here: a custom split of one direction).
+  std::vector<TrainingImage> w(4);
+  for (int i = 0; i < 4; ++i) {
+    w[i].pose.theta = deg2rad(90 + i);
+    w[i].heading_id = i % 2;
+  }
+  g = groupByHeading(w, 4);
   REQUIRE(g.size() == 2);
-  CHECK(g[1].members == std::vector<int>{1, 3, 5});
+  CHECK(g[1].members == std::vector<int>{1, 3});
+  // Ids that mix directions (one "forward" capture per waypoint) do not: world headings decide.
+  for (int i = 0; i < 6; ++i) v[i].heading_id = 0;
+  g = groupByHeading(v, 4);
+  REQUIRE(g.size() == 4);
+  CHECK(g[2].members == std::vector<int>{3, 4});
 }
