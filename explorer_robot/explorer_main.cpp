@@ -251,6 +251,8 @@ int main(int argc, char** argv) {
         counters["bad_messages"] = node.badMessageCount();
         counters["lost_events"] = mission.lostEvents();
         counters["capture_retries"] = mission.captureRetries();
+        counters["captures_without_fresh_fix"] = mission.unfixedCaptures();
+        counters["stops_without_fresh_fix"] = mission.unfixedStops();
         std::string detail = "leg=" + std::to_string(std::max(0, mission.currentLeg()));
         if (out.wants_base_at) detail = "leg=" + std::to_string(*out.wants_base_at);
         node.publish(ch::kStatus, makeStatus(now, Mission::stateName(mission.state()), detail,

@@ -27,6 +27,7 @@ const char* Mission::stateName(State s) {
     case State::kCapturing: return "capturing";
     case State::kLost: return "lost";
     case State::kBackingUp: return "backing_up";
+    case State::kSearchTurn: return "search_turn";
     case State::kDone: return "done";
   }
   return "unknown";
@@ -141,9 +142,10 @@ MissionOutputs Mission::step(const MissionInputs& in) {
           enter(State::kDriving, in.utime);
         }
       } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
-        ++lost_events_;
-        resume_state_ = State::kSettling;
-        enter(State::kLost, in.utime);
+        // Arrived on fresh fixes but none since stopping (at this heading the target may show
+        // the tracker a single fin): turn to the first capture heading, which may show two.
+        ++unfixed_stops_;
+        enter(State::kTurning, in.utime);
       }
       break;
 
@@ -164,9 +166,11 @@ MissionOutputs Mission::step(const MissionInputs& in) {
         out.request_capture = true;
         enter(State::kCapturing, in.utime);
       } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
-        ++lost_events_;
-        resume_state_ = State::kSettlingForCapture;
-        enter(State::kLost, in.utime);
+        // Standing where the last fix was taken, only turned on the spot since: take the image
+        // at the filter's pose (its covariance says how good) rather than wait for ever.
+        ++unfixed_captures_;
+        out.request_capture = true;
+        enter(State::kCapturing, in.utime);
       }
       break;
 
@@ -182,10 +186,16 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       if (fixFresh(in, p_.fix_timeout_s)) {
         enter(resume_state_, in.utime);
       } else if (seconds(in.utime - state_since_) > p_.lost_wait_s && in.last_fixed_pose) {
-        // Back up part of the way towards where the tracker last saw us.
+        // Back up part of the way towards where the tracker last saw us; once there, turn on
+        // the spot: another heading shows the tracker other fins.
         const common::Pose2 last = *in.last_fixed_pose;
         const double dx = last.x - in.pose.x, dy = last.y - in.pose.y;
         const double d = std::hypot(dx, dy);
+        if (d < 2 * ctrl_.params().position_tol) {
+          turn_target_ = in.pose.theta + p_.search_turn;
+          enter(State::kSearchTurn, in.utime);
+          break;
+        }
         const double f = d > p_.backup_step_m ? p_.backup_step_m / d : 1.0;
         backup_target_ = {in.pose.x + f * dx, in.pose.y + f * dy, in.pose.theta};
         enter(State::kBackingUp, in.utime);
@@ -204,6 +214,15 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       if (arrived) enter(State::kLost, in.utime);
       break;
     }
+
+    case State::kSearchTurn:
+      if (fixFresh(in, p_.fix_timeout_s)) {
+        enter(resume_state_, in.utime);
+        break;
+      }
+      out.cmd = ctrl_.turnTo(in.pose, turn_target_, &arrived);
+      if (arrived) enter(State::kLost, in.utime);
+      break;
 
     case State::kDone:
       break;

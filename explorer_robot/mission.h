@@ -3,7 +3,8 @@
 // base station), waypoints, capture headings. At each waypoint the robot stops, waits for a
 // tracker fix taken after it stopped, turns to each capture heading and asks for an image.
 // When tracker fixes stop arriving it stops and waits; if they stay away it backs up towards
-// the last pose at which it was tracked. Between legs it parks and waits for the base to report
+// the last pose at which it was tracked, and turns on the spot if that does not help (some
+// headings show the laser a single fin). Between legs it parks and waits for the base to report
 // that it tracks from the next station. Knows nothing of LCM: the process feeds it inputs and
 // carries out its outputs.
 
@@ -35,6 +36,7 @@ struct MissionParams {
   double fix_timeout_s = 2.0;     // s without a fix while moving: stop and wait
   double lost_wait_s = 6.0;       // s waiting for the tracker before backing up
   double backup_step_m = 0.3;     // m, how far back towards the last tracked pose
+  double search_turn = 0.8;       // rad, turn on the spot when backing up did not help
   double capture_timeout_s = 3.0; // s waiting for an image before asking again (no limit: a
                                   // camera that never answers shows as a stalled session)
 };
@@ -59,7 +61,7 @@ class Mission {
  public:
   enum class State {
     kWaitingForFix, kWaitingForBase, kDriving, kSettling, kTurning, kSettlingForCapture,
-    kCapturing, kLost, kBackingUp, kDone
+    kCapturing, kLost, kBackingUp, kSearchTurn, kDone
   };
 
   Mission(std::vector<MissionWaypoint> waypoints, MissionParams params = {},
@@ -81,6 +83,9 @@ class Mission {
   int currentLeg() const;
   int lostEvents() const { return lost_events_; }
   int captureRetries() const { return capture_retries_; }
+  // Images taken, and waypoints left, with no fix since the robot stopped there.
+  int unfixedCaptures() const { return unfixed_captures_; }
+  int unfixedStops() const { return unfixed_stops_; }
 
  private:
   void advanceToNextWork(const MissionInputs& in);
@@ -102,6 +107,9 @@ class Mission {
   int waypoints_done_ = 0;
   bool via_reached_ = false;  // the current via-point has been reached
   int capture_retries_ = 0;
+  int unfixed_captures_ = 0;
+  int unfixed_stops_ = 0;
+  double turn_target_ = 0.0;
   int lost_events_ = 0;
   common::Pose2 backup_target_;
 };

@@ -118,3 +118,26 @@ TEST_CASE("a resumed mission keeps the via-points before its remaining work", "[
   // The trailing via-point leads to no work: the robot stops at the last capture waypoint.
   CHECK(std::hypot(h.pose.x, h.pose.y - 0.4) < 0.03);
 }
+
+TEST_CASE("at a capture heading the tracker cannot see, the image is still taken", "[mission]") {
+  // Fixes while driving and stopping, none once the robot stands at its capture heading.
+  std::vector<MissionWaypoint> w = {{0, 0, 0.5, 0.0, {tether::common::kPi / 2}}};
+  Harness h(w);
+  for (int i = 0; i < 3000 && h.mission.state() != Mission::State::kSettlingForCapture; ++i) h.run(0.02);
+  REQUIRE(h.mission.state() == Mission::State::kSettlingForCapture);
+  h.tracked = false;
+  h.run(20.0);
+  CHECK(h.mission.done());
+  CHECK(h.taken.size() == 1);
+  CHECK(h.mission.unfixedCaptures() == 1);
+}
+
+TEST_CASE("lost where it was last tracked, the explorer turns on the spot", "[mission]") {
+  std::vector<MissionWaypoint> w = {{0, 0, 2.0, 0.0, {0.0}}};
+  Harness h(w);
+  h.run(2.0);
+  h.tracked = false;
+  h.run(30.0);
+  // It backed up to the last tracked position and then turned to look for the tracker.
+  CHECK(std::abs(tether::common::angleDiff(h.pose.theta, 0.0)) > 0.5);
+}
