@@ -13,6 +13,7 @@
 
 #include "base_robot/base_tracker_node.h"
 #include "common/channels.h"
+#include "common/number_list.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
@@ -34,23 +35,11 @@ using namespace tether;
 namespace {
 
 std::vector<double> parseList(const std::string& text, size_t n, const std::string& option) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError(option, "'" + text + "': '" + item + "' is not a number");
-    }
+  try {
+    return common::parseNumberList(text, n, option);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(option, e.what());
   }
-  if (v.size() != n) {
-    throw CLI::ValidationError(option, "'" + text + "': expected " + std::to_string(n) +
-                                           " comma-separated numbers");
-  }
-  return v;
 }
 
 tether::tracker_t toMessage(const base_robot::TrackerReport& r) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/channels.h"
+#include "common/number_list.h"
 #include "common/image_codec.h"
 #include "common/lcm_node.h"
 #include "common/shutdown_signal.h"
@@ -26,26 +27,6 @@ using landmarks::LocalizationResult;
 
 namespace {
 
-std::vector<double> parseList(const std::string& text, size_t n, const std::string& option) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw std::invalid_argument(option + " '" + text + "': '" + item + "' is not a number");
-    }
-    if (!std::isfinite(v.back())) throw std::invalid_argument(option + " '" + text + "': not finite");
-  }
-  if (v.size() != n) {
-    throw std::invalid_argument(option + " '" + text + "': expected " + std::to_string(n) +
-                                " comma-separated numbers");
-  }
-  return v;
-}
 
 nlohmann::json toJson(const LocalizationResult& r) {
   nlohmann::json j;
@@ -145,8 +126,8 @@ int main(int argc, char** argv) {
     landmarks::LocalizeOptions options;
     options.heading_hint = heading_hint;
     if (!prior_text.empty()) {
-      const auto m = parseList(prior_text, 3, "--prior");
-      const auto s = parseList(sigma_text, 2, "--prior-sigma");
+      const auto m = common::parseNumberList(prior_text, 3, "--prior");
+      const auto s = common::parseNumberList(sigma_text, 2, "--prior-sigma");
       if (!(s[0] > 0.0 && s[1] > 0.0)) {
         throw std::invalid_argument("--prior-sigma '" + sigma_text + "': expected positive values");
       }
