@@ -191,13 +191,15 @@ MissionOutputs Mission::step(const MissionInputs& in) {
         const common::Pose2 last = *in.last_fixed_pose;
         const double dx = last.x - in.pose.x, dy = last.y - in.pose.y;
         const double d = std::hypot(dx, dy);
-        if (d < 2 * ctrl_.params().position_tol) {
+        if (d < 2 * ctrl_.params().position_tol || backups_in_a_row_ >= 2) {
+          backups_in_a_row_ = 0;
           turn_target_ = in.pose.theta + p_.search_turn;
           enter(State::kSearchTurn, in.utime);
           break;
         }
         const double f = d > p_.backup_step_m ? p_.backup_step_m / d : 1.0;
         backup_target_ = {in.pose.x + f * dx, in.pose.y + f * dy, in.pose.theta};
+        ++backups_in_a_row_;
         enter(State::kBackingUp, in.utime);
       }
       break;
@@ -211,7 +213,8 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       const common::Pose2 flipped{in.pose.x, in.pose.y, in.pose.theta + common::kPi};
       VelocityCommand c = ctrl_.driveTo(flipped, backup_target_.x, backup_target_.y, &arrived);
       out.cmd = {-c.v, c.omega};
-      if (arrived) enter(State::kLost, in.utime);
+      // Arrived, or blocked (something behind us): wait again, then turn on the spot.
+      if (arrived || seconds(in.utime - state_since_) > p_.lost_wait_s) enter(State::kLost, in.utime);
       break;
     }
 

@@ -110,6 +110,7 @@ class Mission {
   int unfixed_captures_ = 0;
   int unfixed_stops_ = 0;
   double turn_target_ = 0.0;
+  int backups_in_a_row_ = 0;  // a blocked back-up must not repeat for ever
   int lost_events_ = 0;
   common::Pose2 backup_target_;
 };
