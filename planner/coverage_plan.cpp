@@ -55,6 +55,10 @@ std::string visibilityProblem(const FloorMap& map, const common::Pose2& station,
 
 namespace {
 
+// The capture headings of the four-heading plans: the world axes.
+const std::vector<double> kFourHeadings{0.0, 0.5 * common::kPi, common::kPi, -0.5 * common::kPi};
+
+
 // Free-space grid of one room for via-point paths (8-connected A*).
 struct Grid {
   Vector2d origin;
@@ -302,9 +306,9 @@ Plan planCoverage(const FloorMap& map, const CoverageParams& p) {
       }
       Waypoint w{next_id++, leg_id, kept[k], {}};
       if (p.headings == 1) {
-        w.headings = {kept_heading[k]};
+        w.headings.assign(1, kept_heading[k]);
       } else {
-        w.headings = {0.0, 0.5 * common::kPi, common::kPi, -0.5 * common::kPi};
+        w.headings = kFourHeadings;
       }
       leg.waypoints.push_back(std::move(w));
     }
@@ -315,7 +319,7 @@ Plan planCoverage(const FloorMap& map, const CoverageParams& p) {
         if (!wps[k].isCapture() || wps.size() < 2) continue;
         const Vector2d dir = k + 1 < wps.size() ? wps[k + 1].position - wps[k].position
                                                 : wps[k].position - wps[k - 1].position;
-        if (dir.norm() > 1e-9) wps[k].headings = {std::atan2(dir.y(), dir.x())};
+        if (dir.norm() > 1e-9) wps[k].headings.assign(1, std::atan2(dir.y(), dir.x()));
       }
     }
     plan.legs.push_back(std::move(leg));
