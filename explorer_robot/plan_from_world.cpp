@@ -1,5 +1,6 @@
 #include "explorer_robot/plan_from_world.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "common/lcm_convert.h"
@@ -13,7 +14,16 @@ PlannedMission planMission(const sim::World& world, double spacing, int headings
   params.spacing = spacing;
   params.headings = headings;
   params.tracker_range = world.laser.range_max;
-  const planner::Plan plan = planner::planCoverage(planner::floorMapFromWorld(world), params);
+  // Each room is planned on its own, with the base standing at that room's station as a disc
+  // the explorer must drive around (it does not block the tracker's line of sight).
+  const planner::FloorMap full = planner::floorMapFromWorld(world);
+  planner::Plan plan;
+  for (const auto& room : full.rooms) {
+    planner::FloorMap leg_map = full;
+    leg_map.rooms = {room};
+    leg_map.keep_out = {{room.base_station.translation(), world.base.radius}};
+    for (auto& leg : planner::planCoverage(leg_map, params).legs) plan.legs.push_back(std::move(leg));
+  }
   PlannedMission out;
   for (const auto& leg : plan.legs) {
     out.stations.push_back(leg.base_station);
@@ -27,7 +37,8 @@ PlannedMission planMission(const sim::World& world, double spacing, int headings
       out.waypoints.push_back(m);
     }
   }
-  if (plan.numCaptures() == 0) {
+  if (std::none_of(out.waypoints.begin(), out.waypoints.end(),
+                   [](const MissionWaypoint& w) { return !w.headings.empty(); })) {
     throw std::runtime_error("world '" + world.name + "': the plan at spacing " +
                              std::to_string(spacing) + " m has no capture waypoint");
   }

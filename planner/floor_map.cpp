@@ -74,6 +74,9 @@ double FloorMap::clearance(const Eigen::Vector2d& p) const {
 }
 
 bool FloorMap::isFree(const Eigen::Vector2d& p, double min_clearance) const {
+  for (const auto& k : keep_out) {
+    if ((p - k.centre).norm() < k.radius + min_clearance) return false;
+  }
   return roomAt(p) >= 0 && !insideObstacle(p) && clearance(p) >= min_clearance;
 }
 

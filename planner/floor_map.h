@@ -24,18 +24,27 @@ struct Room {
   common::Pose2 base_station;  // where the base stands while this room is mapped
 };
 
+// A disc the explorer must keep out of without it blocking line of sight: the base robot
+// standing at its station.
+struct KeepOut {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;  // m
+};
+
 struct FloorMap {
   std::string name;
   std::vector<Room> rooms;           // in mapping order
   std::vector<Segment> blocking;     // walls and obstacle edges
   std::vector<Polygon> obstacles;    // footprints (their edges should also be in `blocking`)
+  std::vector<KeepOut> keep_out;     // no motion within radius + clearance; sight unaffected
 
   // Index of the first room containing p, or -1.
   int roomAt(const Eigen::Vector2d& p) const;
   bool insideObstacle(const Eigen::Vector2d& p) const;
   // Distance from p to the nearest blocking segment or obstacle edge.
   double clearance(const Eigen::Vector2d& p) const;
-  // In a room, outside every obstacle, at least `min_clearance` from everything blocking.
+  // In a room, outside every obstacle, at least `min_clearance` from everything blocking and
+  // from every keep-out disc.
   bool isFree(const Eigen::Vector2d& p, double min_clearance) const;
   // True when the open segment a-b crosses no blocking segment or obstacle edge.
   bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
