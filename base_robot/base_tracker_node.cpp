@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace tether::base_robot {
 
@@ -23,8 +24,22 @@ const char* stateName(BaseState s) {
   return "unknown";
 }
 
+TrackerMode trackerModeFromName(const std::string& name) {
+  if (name == "laser") return TrackerMode::kLaser;
+  if (name == "helix") return TrackerMode::kHelix;
+  if (name == "both") return TrackerMode::kBoth;
+  throw std::invalid_argument("tracker mode '" + name + "': expected laser, helix or both");
+}
+
 BaseTrackerNode::BaseTrackerNode(const BaseNodeParams& p)
-    : p_(p), laser_(p.laser), base_(p.start), station_(p.station) {}
+    : p_(p), laser_(p.laser), base_(p.start), station_(p.station) {
+  if (p_.helix_calibration) {
+    helix_.emplace(p_.helix, *p_.helix_calibration);
+  } else if (p_.mode != TrackerMode::kLaser) {
+    throw std::invalid_argument("BaseTrackerNode: tracker mode helix or both needs a helix "
+                                "calibration table");
+  }
+}
 
 void BaseTrackerNode::setState(BaseState s) {
   if (s != state_) state_changed_ = true;
@@ -89,25 +104,113 @@ TrackerReport BaseTrackerNode::onLaserScan(int64_t utime, const tracker::LaserSc
     ++misses_;
     r.reason = res.reason;
     ++counters_["rejected_scan_" + res.reason];
-    if (state_ == BaseState::kTracking && misses_ >= p_.lost_after) setState(BaseState::kLost);
+    lostCheck();
     return r;
   }
   misses_ = 0;
+  // The laser has the target again: in laser mode the helix fallback stops.
+  if (p_.mode == TrackerMode::kLaser) helix_misses_ = 1 << 20;
+  accept(utime, *res.detection, &r);
+  return r;
+}
+
+void BaseTrackerNode::accept(int64_t utime, const tracker::TrackerDetection& d,
+                             TrackerReport* r) {
   last_detection_utime_ = utime;
-  last_target_ = res.detection->target.translation();
+  last_target_ = d.target.translation();
+  ever_detected_ = true;
+  images_since_detection_ = 0;
   ++counters_["detections"];
   if (state_ == BaseState::kAwaitingFix) {
-    fix_.push_back(*res.detection);
+    fix_.push_back(d);
     if (static_cast<int>(fix_.size()) >= p_.fix_scans && explorer_pose_) finishFix();
-    r.base = base_;
     // Until the fix the base pose is dead-reckoned: report the detection with it.
   } else {
     setState(BaseState::kTracking);
   }
-  r.valid = true;
-  r.detection = *res.detection;
+  r->valid = true;
+  r->detection = d;
+  r->base = base_;
+  r->explorer = common::explorerFromBase(base_, d.triplet, d.cov);
+}
+
+void BaseTrackerNode::lostCheck() {
+  if (state_ != BaseState::kTracking) return;
+  const bool laser_lost = !laserActive() || misses_ >= p_.lost_after;
+  const bool helix_lost = !helix_ || helix_misses_ >= p_.lost_after;
+  if (laser_lost && helix_lost) setState(BaseState::kLost);
+}
+
+bool BaseTrackerNode::helixActive() const {
+  if (!helix_ || state_ == BaseState::kRelocating) return false;
+  if (p_.mode != TrackerMode::kLaser) return true;
+  // Laser mode: only once the laser has failed on lost_after scans in a row (not at start-up,
+  // before it has seen any scan).
+  const auto scans = counters_.find("scans");
+  return misses_ >= p_.lost_after && scans != counters_.end() && scans->second >= p_.lost_after;
+}
+
+std::optional<CameraRequest> BaseTrackerNode::cameraRequest(int64_t utime) {
+  if (!helixActive()) {
+    pending_request_ = -1;
+    return std::nullopt;
+  }
+  const auto us = [](double s) { return static_cast<int64_t>(std::llround(s * 1e6)); };
+  if (pending_request_ >= 0) {
+    if (utime - pending_utime_ < us(p_.camera_timeout)) return std::nullopt;
+    ++counters_["camera_requests_unanswered"];
+    pending_request_ = -1;
+  }
+  if (utime - last_request_utime_ < us(p_.camera_period)) return std::nullopt;
+  CameraRequest q;
+  q.utime = utime;
+  q.request_id = ++request_counter_;
+  // Point the camera at the predicted explorer: its own estimate when newer than our last
+  // detection, else that detection; with neither, sweep the pan head round.
+  std::optional<Eigen::Vector2d> at;
+  if (explorer_pose_ && explorer_pose_utime_ > last_detection_utime_) {
+    at = base_.pose.inverseTransformPoint(explorer_pose_->pose.translation());
+  } else if (ever_detected_ && images_since_detection_ < p_.lost_after) {
+    at = last_target_;
+  }
+  if (at && at->norm() > 1e-6) {
+    q.pan = std::atan2(at->y(), at->x());
+  } else {
+    q.pan = search_pan_;
+    search_pan_ = common::wrapAngle(search_pan_ + p_.search_pan_step);
+  }
+  pending_request_ = q.request_id;
+  pending_utime_ = utime;
+  last_request_utime_ = utime;
+  ++counters_["camera_requests"];
+  return q;
+}
+
+std::optional<TrackerReport> BaseTrackerNode::onCameraImage(
+    int64_t utime, const cv::Mat& gray, const tracker::HelixCameraIntrinsics& k, double pan,
+    int64_t request_id) {
+  if (request_id >= 0 && request_id == pending_request_) pending_request_ = -1;
+  if (!helixActive()) {
+    ++counters_["images_unused"];
+    return std::nullopt;
+  }
+  ++counters_["images"];
+  TrackerReport r;
+  r.utime = utime;
+  r.method = TrackerMethod::kHelix;
   r.base = base_;
-  r.explorer = common::explorerFromBase(base_, r.detection.triplet, r.detection.cov);
+  const tracker::TrackerResult res = helix_->detect(gray, k, pan);
+  if (!res) {
+    ++helix_misses_;
+    ++images_since_detection_;
+    r.reason = res.reason;
+    ++counters_["rejected_image_" + res.reason];
+    lostCheck();
+    return r;
+  }
+  helix_misses_ = 0;
+  ++counters_["helix_detections"];
+  accept(utime, *res.detection, &r);
   return r;
 }
 

@@ -5,6 +5,12 @@
 // base to a new station on request, re-estimating its own pose from the stationary explorer
 // with the inverse of eq. 1.1 (paper 1.7: the base's uncertainty grows with every move).
 //
+// Trackers (TrackerMode): "laser" runs the laser tracker on every scan and falls back to the
+// helix visual tracker (base camera) while the laser has lost the target; "helix" uses only the
+// helix tracker; "both" runs both, each detection giving its own report. The helix tracker needs
+// base-camera images: cameraRequest() says when to ask for one and where to point the pan head
+// (the predicted explorer bearing, or a sweep while there is no prediction).
+//
 // Everything is driven by message time (utime): feeding the same messages in the same order
 // gives the same outputs, live or from a log.
 //
@@ -19,8 +25,10 @@
 //                            "tracking" with detail "station=K".
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +37,8 @@
 #include "common/angle.h"
 #include "common/pose2.h"
 #include "common/tracker_relation.h"
+#include "tracker/helix_calibration.h"
+#include "tracker/helix_tracker.h"
 #include "tracker/laser_scan.h"
 #include "tracker/laser_target_tracker.h"
 #include "tracker/tracker_detection.h"
@@ -37,6 +47,11 @@ namespace tether::base_robot {
 
 enum class BaseState { kTracking, kLost, kRelocating, kAwaitingFix };
 const char* stateName(BaseState s);
+
+enum class TrackerMode { kLaser, kHelix, kBoth };
+// "laser", "helix" or "both"; throws std::invalid_argument naming the text otherwise.
+TrackerMode trackerModeFromName(const std::string& name);
+enum class TrackerMethod { kLaser, kHelix };
 
 struct BaseNodeParams {
   tracker::LaserTrackerParams laser;
@@ -53,11 +68,26 @@ struct BaseNodeParams {
   double odom_sigma_per_m = 0.02;                // m of position std per m driven
   double odom_heading_sigma_per_m = common::deg2rad(1.5);  // rad per m driven
   double odom_heading_sigma_per_rad = 0.02;      // rad per rad turned
+  // Helix visual tracker. Without a calibration it is off (and "laser" has no fallback).
+  TrackerMode mode = TrackerMode::kLaser;
+  tracker::HelixTrackerParams helix;
+  std::optional<tracker::HelixCalibration> helix_calibration;
+  double camera_period = 0.2;   // s of message time between camera requests
+  double camera_timeout = 1.0;  // s, an unanswered request is given up after this
+  double search_pan_step = common::deg2rad(40.0);  // rad, pan sweep step with no prediction
+};
+
+// A base-camera image to ask for (CAMERA_REQUEST, action PAN_AND_CAPTURE).
+struct CameraRequest {
+  int64_t utime = 0;
+  int64_t request_id = 0;
+  double pan = 0.0;  // rad, in the base frame
 };
 
 // One TRACKER message's content.
 struct TrackerReport {
   int64_t utime = 0;
+  TrackerMethod method = TrackerMethod::kLaser;
   bool valid = false;
   std::string reason;  // empty when valid
   tracker::TrackerDetection detection;
@@ -75,8 +105,20 @@ class BaseTrackerNode {
  public:
   explicit BaseTrackerNode(const BaseNodeParams& p);
 
-  // Every laser scan gives one report (valid or with the reason it is not).
+  // Every laser scan gives one report (valid or with the reason it is not). In "helix" mode the
+  // laser is not used: call only when laserActive().
   TrackerReport onLaserScan(int64_t utime, const tracker::LaserScan& scan);
+  bool laserActive() const { return p_.mode != TrackerMode::kHelix; }
+  // Whether the helix tracker is in use now ("helix", "both", or "laser" with the target lost
+  // by the laser), given a calibration.
+  bool helixActive() const;
+  // Called with the time of every input message: the camera request due now, if any.
+  std::optional<CameraRequest> cameraRequest(int64_t utime);
+  // A base-camera image (pan: the pan-head angle it was taken at, rad, base frame). One report
+  // (method HELIX) while the helix tracker is active, else nothing (counted).
+  std::optional<TrackerReport> onCameraImage(int64_t utime, const cv::Mat& gray,
+                                             const tracker::HelixCameraIntrinsics& k, double pan,
+                                             int64_t request_id);
   // Base odometry; while relocating returns the next velocity command.
   std::optional<DriveCommand> onOdometry(int64_t utime, const common::Pose2& odom_pose);
   // The explorer's fused pose (EXPLORER_POSE): a prediction for gating, and the reference for
@@ -100,9 +142,13 @@ class BaseTrackerNode {
   std::optional<tracker::LaserPrediction> prediction() const;
   void setState(BaseState s);
   void finishFix();
+  // The common part of a detection by either tracker.
+  void accept(int64_t utime, const tracker::TrackerDetection& d, TrackerReport* r);
+  void lostCheck();
 
   BaseNodeParams p_;
   tracker::LaserTargetTracker laser_;
+  std::optional<tracker::HelixTracker> helix_;
   BaseState state_ = BaseState::kLost;
   bool state_changed_ = true;
   common::PoseWithCovariance base_;
@@ -114,6 +160,15 @@ class BaseTrackerNode {
   std::optional<common::PoseWithCovariance> explorer_pose_;
   int64_t explorer_pose_utime_ = 0;
   int64_t last_detection_utime_ = 0;
+  bool ever_detected_ = false;
+  // Helix tracking and camera requests.
+  int helix_misses_ = 1 << 20;
+  int images_since_detection_ = 0;  // failed images since the last detection (either tracker)
+  int64_t request_counter_ = 0;
+  int64_t pending_request_ = -1;
+  int64_t pending_utime_ = 0;
+  int64_t last_request_utime_ = std::numeric_limits<int64_t>::min() / 2;
+  double search_pan_ = 0.0;
   // Plan and relocation.
   std::vector<common::Pose2> stations_;
   int goal_station_ = -1;

@@ -1,7 +1,9 @@
 // tether-base: the base robot process. Subscribes BASE_LASER, BASE_ODOM, BASE_CAMERA,
-// EXPLORER_POSE, PLAN and STATUS; publishes TRACKER (one per laser scan), STATUS and, while
-// relocating, BASE_CMD. All logic is in BaseTrackerNode (message time only), so replaying a
-// session log's sensor channels reproduces the TRACKER messages.
+// EXPLORER_POSE, PLAN and STATUS; publishes TRACKER (one per laser scan with the laser tracker,
+// one per base-camera image with the helix tracker), STATUS, CAMERA_REQUEST (while the helix
+// tracker is in use: pan at the predicted explorer and capture) and, while relocating, BASE_CMD.
+// All logic is in BaseTrackerNode (message time only), so replaying a session log's sensor
+// channels reproduces the TRACKER messages.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 
 #include "base_robot/base_tracker_node.h"
 #include "common/channels.h"
+#include "common/image_codec.h"
 #include "common/number_list.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_node.h"
@@ -20,6 +23,7 @@
 #include "common/param_reader.h"
 #include "common/shutdown_signal.h"
 #include "sim/world.h"
+#include "tether/camera_request_t.hpp"
 #include "tether/image_t.hpp"
 #include "tether/laser_scan_t.hpp"
 #include "tether/odometry_t.hpp"
@@ -45,7 +49,8 @@ std::vector<double> parseList(const std::string& text, size_t n, const std::stri
 tether::tracker_t toMessage(const base_robot::TrackerReport& r) {
   tether::tracker_t m{};
   m.utime = r.utime;
-  m.method = tether::tracker_t::LASER;
+  m.method = r.method == base_robot::TrackerMethod::kHelix ? tether::tracker_t::HELIX
+                                                            : tether::tracker_t::LASER;
   m.valid = r.valid;
   m.reason = r.reason;
   common::covToArray(r.base.cov, m.base_cov);
@@ -77,6 +82,7 @@ int main(int argc, char** argv) {
       "relocates to a new station when the explorer asks (protocol: base_robot/README.md)."};
   std::string lcm_url, prefix, world_name, base_pose_text, base_sigma_text = "0,0,0", params_file;
   std::string tracker_mode = "laser", log_in, log_out;
+  std::string helix_calibration = tracker::HelixCalibration::defaultPath(), helix_params_file;
   int status_every = 10;
   base_robot::BaseNodeParams params;
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or the udpm default)");
@@ -89,8 +95,18 @@ int main(int argc, char** argv) {
                  "standard deviations of that pose: SX,SY,STHETA_DEG (default 0,0,0)");
   app.add_option("--station", params.station, "index of the station the base starts at")
       ->capture_default_str();
-  app.add_option("--tracker", tracker_mode, "laser | helix | both (only laser is implemented)")
+  app.add_option("--tracker", tracker_mode,
+                 "laser (helix tracker only while the laser has lost the target) | helix | both")
       ->check(CLI::IsMember({"laser", "helix", "both"}))
+      ->capture_default_str();
+  app.add_option("--helix-calibration", helix_calibration,
+                 "helix tracker look-up table (tether-calibrate-helix); with --tracker laser a "
+                 "table that cannot be loaded only disables the fallback")
+      ->capture_default_str();
+  app.add_option("--helix-params", helix_params_file,
+                 "YAML file of helix tracker parameters (keys of HelixTrackerParams)");
+  app.add_option("--camera-period", params.camera_period,
+                 "s of message time between base-camera requests while the helix tracker is used")
       ->capture_default_str();
   app.add_option("--params", params_file,
                  "YAML file of laser tracker parameters (keys of LaserTrackerParams)");
@@ -101,15 +117,24 @@ int main(int argc, char** argv) {
   app.add_option("--status-every", status_every, "publish STATUS every N laser scans")
       ->capture_default_str();
   app.add_option("--log", log_in,
-                 "read BASE_LASER, BASE_ODOM, EXPLORER_POSE, PLAN and STATUS from this LCM log "
+                 "read BASE_LASER, BASE_ODOM, BASE_CAMERA, EXPLORER_POSE, PLAN and STATUS from "
+                 "this LCM log "
                  "instead of the bus (deterministic re-run of a recorded session)");
   app.add_option("--write", log_out, "with --log: write the TRACKER messages to this LCM log");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (tracker_mode != "laser") {
-      throw std::runtime_error("--tracker " + tracker_mode +
-                               ": the helix tracker is not implemented yet; use --tracker laser");
+    params.mode = base_robot::trackerModeFromName(tracker_mode);
+    try {
+      params.helix_calibration = tracker::HelixCalibration::load(helix_calibration);
+    } catch (const std::exception& e) {
+      if (params.mode != base_robot::TrackerMode::kLaser) throw;
+      std::cerr << "tether-base: " << e.what() << "; no helix fallback\n";
+    }
+    if (!helix_params_file.empty()) {
+      common::ParamReader r = common::ParamReader::fromFile(helix_params_file);
+      params.helix.read(r);
+      r.finish();
     }
     if (!base_pose_text.empty()) {
       const auto v = parseList(base_pose_text, 3, "--base-pose");
@@ -135,7 +160,14 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  base_robot::BaseTrackerNode base(params);
+  std::optional<base_robot::BaseTrackerNode> base_node;
+  try {
+    base_node.emplace(params);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-base: " << e.what() << "\n";
+    return 2;
+  }
+  base_robot::BaseTrackerNode& base = *base_node;
   int64_t last_utime = 0;
   int64_t scans = 0;
   std::unique_ptr<common::LcmNode> node;       // live mode
@@ -189,8 +221,49 @@ int main(int argc, char** argv) {
     publish(ch::kStatus, st);
   };
 
+  // Asks for a base-camera image when the helix tracker wants one (live only: in log mode the
+  // log's images are the answers of the recorded run).
+  auto requestCamera = [&](int64_t utime) {
+    const auto q = base.cameraRequest(utime);
+    if (!q || !node) return;
+    tether::camera_request_t c{};
+    c.utime = q->utime;
+    c.request_id = q->request_id;
+    c.camera = "base";
+    c.action = tether::camera_request_t::PAN_AND_CAPTURE;
+    c.pan = q->pan;
+    publish(ch::kCameraRequest, c);
+  };
+  auto onImage = [&](const tether::image_t& m) {
+    last_utime = std::max(last_utime, m.utime);
+    cv::Mat gray;
+    try {
+      gray = common::decodeImage(m);
+    } catch (const std::exception&) {
+      base.count("rejected_image_undecodable");
+      return;
+    }
+    if (!(m.fx > 0) || !(m.fy > 0) || !std::isfinite(m.cx) || !std::isfinite(m.cy) ||
+        !std::isfinite(m.pan)) {
+      base.count("rejected_image_bad_intrinsics");
+      return;
+    }
+    const auto r = base.onCameraImage(m.utime, gray, {m.fx, m.fy, m.cx, m.cy}, m.pan,
+                                      m.request_id);
+    if (r) publish(ch::kTracker, toMessage(*r));
+    if (base.takeStateChanged()) publishStatus(m.utime);
+    requestCamera(m.utime);
+  };
+
   auto onScan = [&](const tether::laser_scan_t& m) {
     last_utime = std::max(last_utime, m.utime);
+    if (!base.laserActive()) {
+      ++scans;
+      base.count("scans_unused_helix_mode");
+      requestCamera(m.utime);
+      if (base.takeStateChanged() || scans % status_every == 0) publishStatus(m.utime);
+      return;
+    }
     tracker::LaserScan scan;
     try {
       scan = tracker::LaserScan::uniform(m.ranges, m.angle_min, m.angle_increment, m.range_min,
@@ -202,6 +275,7 @@ int main(int argc, char** argv) {
     publish(ch::kTracker, toMessage(base.onLaserScan(m.utime, scan)));
     ++scans;
     if (base.takeStateChanged() || scans % status_every == 0) publishStatus(m.utime);
+    requestCamera(m.utime);
   };
   auto onOdometry = [&](const tether::odometry_t& m) {
     last_utime = std::max(last_utime, m.utime);
@@ -214,6 +288,7 @@ int main(int argc, char** argv) {
       publish(ch::kBaseCmd, c);
     }
     if (base.takeStateChanged()) publishStatus(m.utime);
+    requestCamera(m.utime);
   };
   auto onExplorerPose = [&](const tether::pose_estimate_t& m) {
     base.onExplorerPose(m.utime, {common::fromLcm(m.pose), common::covFromArray(m.cov)});
@@ -260,6 +335,9 @@ int main(int argc, char** argv) {
         if (name == ch::kBaseLaser) {
           tether::laser_scan_t m;
           if (decode(ev, m) && !common::validate(m)) onScan(m);
+        } else if (name == ch::kBaseCamera) {
+          tether::image_t m;
+          if (decode(ev, m) && !common::validate(m)) onImage(m);
         } else if (name == ch::kBaseOdom) {
           tether::odometry_t m;
           if (decode(ev, m) && !common::validate(m)) onOdometry(m);
@@ -308,14 +386,14 @@ int main(int argc, char** argv) {
       common::validateMessage<tether::pose_estimate_t>);
   node->subscribe<tether::plan_t>(ch::kPlan, [&](const tether::plan_t& m, const std::string&) { onPlan(m); });
   node->subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m, const std::string&) { onStatus(m); });
-  node->subscribe<tether::image_t>(ch::kBaseCamera,
-                                   [&](const tether::image_t&, const std::string&) {
-                                     base.count("images_ignored_laser_mode");
-                                   });
+  node->subscribe<tether::image_t>(
+      ch::kBaseCamera, [&](const tether::image_t& m, const std::string&) { onImage(m); },
+      common::validateMessage<tether::image_t>);
 
   std::cerr << "tether-base: " << node->url() << " prefix '" << prefix << "', base at "
             << params.start.pose.x << ", " << params.start.pose.y << ", "
-            << common::rad2deg(params.start.pose.theta) << " deg\n";
+            << common::rad2deg(params.start.pose.theta) << " deg, tracker " << tracker_mode
+            << (params.helix_calibration ? "" : " (no helix calibration)") << "\n";
   int lcm_errors = 0;
   while (!common::shutdownRequested()) {
     const int handled = node->handleAll(100);

@@ -1,0 +1,484 @@
+#include "tracker/helix_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+namespace tether::tracker {
+
+using common::kPi;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Standard deviation of a uniformly quantised row (±0.5 px).
+constexpr double kQuantSigma = 0.2887;
+
+enum Label : uint8_t { kUnknown = 0, kLight = 1, kDark = 2 };
+
+// How far a candidate got; the reason reported is the furthest stage's.
+int stageOf(const std::string& reason) {
+  static const char* order[] = {"too_few_columns", "width",    "out_of_range",
+                                "span_mismatch",   "no_helix", "helix_inconsistent"};
+  for (int i = 0; i < 6; ++i) {
+    if (reason == order[i]) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
+struct HelixTracker::Planes {
+  cv::Mat img, mx, mn;  // transposed: row u is image column u
+};
+
+struct HelixTracker::Run {
+  Label label;
+  int j0, j1;          // first and last pixel (rows)
+  double top, bottom;  // sub-pixel edges (row of the boundary), NaN if undefined
+};
+
+struct HelixTracker::ColumnFit {
+  int u = 0;
+  double p = 0, s = 0;  // row = p - s z
+  double vmean = 0;     // mean edge row
+  double rms = 0;       // px
+};
+
+struct HelixTracker::Pattern {
+  std::vector<ColumnFit> fits;  // ascending u
+  HelixPatternMeasurement m;
+  double scale = 0;  // px per m at the central columns (axis-corrected)
+};
+
+void HelixTrackerParams::read(common::ParamReader& r) {
+  r.read("threshold_half_window", threshold_half_window, 2, 200);
+  r.read("min_contrast", min_contrast, 1.0, 255.0);
+  r.read("max_edge_residual", max_edge_residual, 0.05, 10.0);
+  r.read("min_stripe_px", min_stripe_px, 0.1, 100.0);
+  r.read("min_columns", min_columns, 2, 10000);
+  r.read("max_row_jump", max_row_jump, 0.1, 100.0);
+  r.read("max_scale_jump", max_scale_jump, 0.0, 1.0);
+  r.read("min_width_ratio", min_width_ratio, 0.0, 10.0);
+  r.read("max_width_ratio", max_width_ratio, 0.0, 10.0);
+  r.read("central_fraction", central_fraction, 0.05, 1.0);
+  r.read("max_span_disagreement", max_span_disagreement, 0.0, 10.0);
+  r.read("helix_band_tolerance", helix_band_tolerance, 0.0, 10.0);
+  r.read("min_helix_columns", min_helix_columns, 1, 10000);
+  r.read("max_helix_spread", max_helix_spread, 0.0, kPi);
+  r.read("max_azimuth_offset", max_azimuth_offset, 0.0, 0.5 * kPi);
+  if (min_width_ratio >= max_width_ratio) {
+    r.fail("min_width_ratio", "must be below max_width_ratio");
+  }
+}
+
+HelixTracker::HelixTracker(const HelixTrackerParams& p, std::optional<HelixCalibration> cal)
+    : p_(p), cal_(std::move(cal)) {
+  if (p_.target.stripes.size() < 2) {
+    throw std::invalid_argument("HelixTracker: the target needs at least 2 stripes");
+  }
+  auto st = p_.target.stripes;
+  std::sort(st.begin(), st.end(), [](const auto& a, const auto& b) { return a[0] > b[0]; });
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    edge_z_.push_back(st[i][1]);
+    if (i + 1 < st.size()) edge_z_.push_back(st[i][0]);  // the bottom stripe's lower edge: no
+  }
+  double sum = 0;
+  for (double z : edge_z_) sum += z;
+  edge_mean_ = sum / edge_z_.size();
+  if (cal_) cal_->validate("HelixTracker calibration");
+}
+
+std::optional<double> HelixTracker::azimuthOffset(double d, double r, double delta, double* range) {
+  const double sd = d * std::sin(delta);
+  if (std::abs(sd) > r || d <= r) return std::nullopt;
+  // Law of sines in (camera, centre, hit point): the angle at the centre between the direction
+  // to the camera and the hit point is asin(d sin δ / r) − δ, on the side opposite to δ.
+  const double q = std::asin(sd / r);
+  if (range) *range = d * std::cos(delta) - std::sqrt(r * r - sd * sd);
+  return delta - q;
+}
+
+HelixTracker::Planes HelixTracker::prepare(const cv::Mat& gray) const {
+  Planes pl;
+  cv::transpose(gray, pl.img);
+  const cv::Mat kernel = cv::Mat::ones(1, 2 * p_.threshold_half_window + 1, CV_8U);
+  cv::dilate(pl.img, pl.mx, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  cv::erode(pl.img, pl.mn, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  return pl;
+}
+
+void HelixTracker::columnRuns(const Planes& pl, int u, int j_begin, std::vector<Run>* runs) const {
+  runs->clear();
+  const uint8_t* I = pl.img.ptr<uint8_t>(u);
+  const uint8_t* mx = pl.mx.ptr<uint8_t>(u);
+  const uint8_t* mn = pl.mn.ptr<uint8_t>(u);
+  const int H = pl.img.cols;
+  const int min_c = static_cast<int>(std::ceil(p_.min_contrast));
+  auto labelAt = [&](int j) -> Label {
+    const int c = mx[j] - mn[j];
+    if (c < min_c) return kUnknown;
+    return 2 * I[j] < mx[j] + mn[j] ? kDark : kLight;
+  };
+  j_begin = std::clamp(j_begin, 0, H - 1);
+  Label prev = labelAt(j_begin);
+  Run cur{prev, j_begin, j_begin, kNaN, kNaN};
+  for (int j = j_begin + 1; j < H; ++j) {
+    const Label l = labelAt(j);
+    if (l == prev) continue;
+    // Boundary between rows j-1 and j.
+    double edge = kNaN;
+    if (prev != kUnknown && l != kUnknown) {
+      const double t0 = 0.5 * (mx[j - 1] + mn[j - 1]), t1 = 0.5 * (mx[j] + mn[j]);
+      const double T = 0.5 * (t0 + t1);
+      const double a = I[j - 1], b = I[j];
+      const double f = std::abs(b - a) > 1e-9 ? std::clamp((T - a) / (b - a), 0.0, 1.0) : 0.5;
+      edge = (j - 1) + f;
+    }
+    cur.j1 = j - 1;
+    cur.bottom = edge;
+    runs->push_back(cur);
+    cur = Run{l, j, j, edge, kNaN};
+    prev = l;
+  }
+  cur.j1 = H - 1;
+  runs->push_back(cur);
+}
+
+std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
+                                                              const HelixCameraIntrinsics& k,
+                                                              int j_begin) const {
+  const int W = pl.img.rows;
+  const int n_stripes = static_cast<int>(p_.target.stripes.size());
+  const int n_edges = static_cast<int>(edge_z_.size());
+  double szz = 0;
+  for (double z : edge_z_) szz += (z - edge_mean_) * (z - edge_mean_);
+  double thinnest = 1e9;
+  for (const auto& st : p_.target.stripes) thinnest = std::min(thinnest, st[1] - st[0]);
+
+  // Step 1: signature matches per column.
+  std::vector<ColumnFit> fits;
+  std::vector<Run> runs;
+  std::vector<double> v(n_edges);
+  for (int u = 0; u < W; ++u) {
+    columnRuns(pl, u, j_begin, &runs);
+    const int nr = static_cast<int>(runs.size());
+    // Runs alternate dark / light between the first and last stripe: dark at i, i+2, ...
+    for (int i = 0; i + 2 * (n_stripes - 1) < nr; ++i) {
+      if (runs[i].label != kDark) continue;
+      bool ok = true;
+      int e = 0;
+      for (int q = 0; q < n_stripes && ok; ++q) {
+        const Run& d = runs[i + 2 * q];
+        if (d.label != kDark) {
+          ok = false;
+          break;
+        }
+        if (q > 0 && runs[i + 2 * q - 1].label != kLight) ok = false;
+        v[e++] = d.top;
+        if (q + 1 < n_stripes) v[e++] = d.bottom;
+      }
+      if (!ok) continue;
+      double vm = 0;
+      for (int q = 0; q < n_edges && ok; ++q) {
+        if (std::isnan(v[q])) ok = false;
+        vm += v[q];
+      }
+      if (!ok) continue;
+      vm /= n_edges;
+      double szv = 0;
+      for (int q = 0; q < n_edges; ++q) szv += (edge_z_[q] - edge_mean_) * (v[q] - vm);
+      const double s = -szv / szz;
+      if (!(s * thinnest >= p_.min_stripe_px)) continue;
+      const double p = vm + s * edge_mean_;
+      double ss = 0, worst = 0;
+      for (int q = 0; q < n_edges; ++q) {
+        const double r = v[q] - (p - s * edge_z_[q]);
+        ss += r * r;
+        worst = std::max(worst, std::abs(r));
+      }
+      if (worst > p_.max_edge_residual) continue;
+      // The bottom stripe may merge with what is below it, but must not be thinner (within
+      // a pixel's quantisation).
+      const Run& last = runs[i + 2 * (n_stripes - 1)];
+      if (!std::isnan(last.bottom) && last.bottom - last.top < 0.6 * thinnest * s - 0.6) {
+        continue;
+      }
+      ColumnFit f;
+      f.u = u;
+      f.p = p;
+      f.s = s;
+      f.vmean = vm;
+      f.rms = std::sqrt(ss / n_edges);
+      fits.push_back(f);
+    }
+  }
+
+  // Step 2: chain adjacent columns with consistent rows and scale (fits are in ascending u).
+  std::vector<Pattern> pats;
+  for (const ColumnFit& f : fits) {
+    Pattern* best = nullptr;
+    for (auto& pt : pats) {
+      const ColumnFit& l = pt.fits.back();
+      if (f.u - l.u < 1 || f.u - l.u > 2) continue;
+      if (std::abs(f.vmean - l.vmean) > p_.max_row_jump) continue;
+      if (std::abs(f.s - l.s) > p_.max_scale_jump * l.s) continue;
+      best = &pt;
+      break;
+    }
+    if (best) {
+      best->fits.push_back(f);
+    } else {
+      pats.push_back(Pattern{});
+      pats.back().fits.push_back(f);
+    }
+  }
+  for (auto& pt : pats) {
+    HelixPatternMeasurement& m = pt.m;
+    m.columns = static_cast<int>(pt.fits.size());
+    m.u_left = pt.fits.front().u - 0.5;
+    m.u_right = pt.fits.back().u + 0.5;
+    m.width_px = static_cast<int>(std::lround(m.u_right - m.u_left));
+    const double psi_l = std::atan2(k.cx - m.u_left, k.fx);
+    const double psi_r = std::atan2(k.cx - m.u_right, k.fx);
+    m.bearing = 0.5 * (psi_l + psi_r);
+    const double uc = 0.5 * (m.u_left + m.u_right);
+    const double half = 0.5 * p_.central_fraction * (m.u_right - m.u_left);
+    double row = 0, span = 0, rms = 0;
+    int n = 0;
+    for (const auto& f : pt.fits) {
+      rms += f.rms * f.rms;
+      if (std::abs(f.u - uc) > std::max(half, 0.6)) continue;
+      const double c = std::cos(std::atan2(k.cx - f.u, k.fx));
+      row += (f.vmean - k.cy) * c;
+      span += f.s * edgeSpan() * c;
+      ++n;
+    }
+    m.fit_rms = std::sqrt(rms / pt.fits.size());
+    if (n > 0) {
+      m.row_px = row / n;
+      m.span_px = span / n;
+      pt.scale = m.span_px / edgeSpan();
+    }
+  }
+  return pats;
+}
+
+std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern& pat,
+                                                 const HelixCameraIntrinsics& k, double rho,
+                                                 int* used, std::string* reason) const {
+  const common::HelixTarget& tg = p_.target;
+  const double h = cal_->camera_height;
+  double top_stripe = 0;
+  for (const auto& st : tg.stripes) top_stripe = std::max(top_stripe, st[1]);
+  const double z_lo = top_stripe + 0.25 * (tg.helix_bottom - 0.5 * tg.helix_band - top_stripe);
+  const double z_hi = tg.top - 0.002;
+  const double uc = 0.5 * (pat.m.u_left + pat.m.u_right);
+  const double half = 0.5 * p_.central_fraction * (pat.m.u_right - pat.m.u_left);
+  std::vector<Run> runs;
+  std::vector<double> az;
+  int found_any = 0;
+  for (const auto& f : pat.fits) {
+    if (std::abs(f.u - uc) > std::max(half, 0.6)) continue;
+    const double psi = std::atan2(k.cx - f.u, k.fx);
+    double range = 0;
+    const auto beta = azimuthOffset(rho, tg.radius, psi - pat.m.bearing, &range);
+    if (!beta || std::abs(*beta) > p_.max_azimuth_offset) continue;
+    const double scale = k.fy / (range * std::cos(psi));  // px per m at this column's depth
+    const double row_lo = k.cy + (h - z_hi) * scale, row_hi = k.cy + (h - z_lo) * scale;
+    const double band = tg.helix_band * scale;
+    columnRuns(pl, f.u, 0, &runs);
+    int count = 0;
+    double centre = 0;
+    for (const Run& r : runs) {
+      if (r.label != kDark || std::isnan(r.top) || std::isnan(r.bottom)) continue;
+      if (r.top < row_lo || r.bottom > row_hi) continue;
+      const double th = r.bottom - r.top;
+      if (std::abs(th - band) > p_.helix_band_tolerance * band + 1.0) continue;
+      ++count;
+      centre = 0.5 * (r.top + r.bottom);
+    }
+    if (count != 1) continue;
+    ++found_any;
+    const double z = h - (centre - k.cy) / scale;
+    const double a = std::clamp(tg.azimuthAtHeight(z), 0.0, 2 * kPi);
+    az.push_back(a - *beta);
+  }
+  *used = 0;
+  if (static_cast<int>(az.size()) < p_.min_helix_columns) {
+    *reason = "no_helix";
+    return std::nullopt;
+  }
+  auto circMean = [](const std::vector<double>& a, const std::vector<bool>* keep) {
+    double c = 0, s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (keep && !(*keep)[i]) continue;
+      c += std::cos(a[i]);
+      s += std::sin(a[i]);
+    }
+    return std::atan2(s, c);
+  };
+  double mean = circMean(az, nullptr);
+  // Drop columns far from the mean (a band misread), then average again.
+  std::vector<bool> keep(az.size());
+  int n = 0;
+  for (int iter = 0; iter < 2; ++iter) {
+    n = 0;
+    for (std::size_t i = 0; i < az.size(); ++i) {
+      keep[i] = std::abs(common::angleDiff(az[i], mean)) <= p_.max_helix_spread;
+      n += keep[i] ? 1 : 0;
+    }
+    if (n == 0) break;
+    mean = circMean(az, &keep);
+  }
+  if (n < p_.min_helix_columns || n < 0.6 * static_cast<double>(az.size())) {
+    *reason = "helix_inconsistent";
+    return std::nullopt;
+  }
+  *used = n;
+  (void)found_any;
+  return mean;
+}
+
+std::optional<HelixPatternMeasurement> HelixTracker::measurePattern(const cv::Mat& gray,
+                                                                    const HelixCameraIntrinsics& k,
+                                                                    std::string* reason) const {
+  auto fail = [reason](const char* why) -> std::optional<HelixPatternMeasurement> {
+    if (reason) *reason = why;
+    return std::nullopt;
+  };
+  if (gray.empty() || gray.type() != CV_8UC1) return fail("bad_image");
+  const Planes pl = prepare(gray);
+  const auto pats = findPatterns(pl, k, 0);
+  const Pattern* best = nullptr;
+  std::string why = "no_pattern";
+  for (const auto& pt : pats) {
+    std::string r;
+    if (pt.m.columns < p_.min_columns) {
+      r = "too_few_columns";
+    } else {
+      const double ratio = pt.m.width_px / (2 * p_.target.radius * pt.scale);
+      if (ratio < p_.min_width_ratio || ratio > p_.max_width_ratio ||
+          pt.m.columns < 0.7 * pt.m.width_px) {
+        r = "width";
+      }
+    }
+    if (r.empty()) {
+      if (!best || pt.m.columns > best->m.columns) best = &pt;
+    } else if (stageOf(r) > stageOf(why)) {
+      why = r;
+    }
+  }
+  if (!best) return fail(why.c_str());
+  if (reason) reason->clear();
+  return best->m;
+}
+
+TrackerResult HelixTracker::detect(const cv::Mat& gray, const HelixCameraIntrinsics& k,
+                                   double pan) const {
+  TrackerResult res;
+  if (gray.empty() || gray.type() != CV_8UC1) {
+    res.reason = "bad_image";
+    return res;
+  }
+  if (!cal_) {
+    res.reason = "not_calibrated";
+    return res;
+  }
+  const HelixCalibration& cal = *cal_;
+  auto near = [](double a, double b, double tol) { return std::abs(a - b) <= tol; };
+  if (gray.cols != cal.width || gray.rows != cal.height ||
+      !near(k.fx, cal.intrinsics.fx, 1e-3 * cal.intrinsics.fx) ||
+      !near(k.fy, cal.intrinsics.fy, 1e-3 * cal.intrinsics.fy) ||
+      !near(k.cx, cal.intrinsics.cx, 0.5) || !near(k.cy, cal.intrinsics.cy, 0.5)) {
+    res.reason = "camera_mismatch";
+    return res;
+  }
+  const Planes pl = prepare(gray);
+  // A level camera above the stripes sees them below the horizon row only.
+  double top_stripe = 0;
+  for (const auto& st : p_.target.stripes) top_stripe = std::max(top_stripe, st[1]);
+  const int j_begin = cal.camera_height > top_stripe ? static_cast<int>(std::floor(k.cy)) - 1 : 0;
+  const auto pats = findPatterns(pl, k, j_begin);
+  res.hypotheses = static_cast<int>(pats.size());
+  std::string why = "no_pattern";
+  std::vector<TrackerDetection> accepted;
+  std::vector<double> accepted_bearing;
+  for (const auto& pt : pats) {
+    const HelixPatternMeasurement& m = pt.m;
+    auto reject = [&why](const char* r) {
+      if (stageOf(r) > stageOf(why)) why = r;
+    };
+    if (m.columns < p_.min_columns) {
+      reject("too_few_columns");
+      continue;
+    }
+    const double ratio = m.width_px / (2 * p_.target.radius * pt.scale);
+    if (ratio < p_.min_width_ratio || ratio > p_.max_width_ratio || m.columns < 0.7 * m.width_px) {
+      reject("width");
+      continue;
+    }
+    double slope = 0;
+    const auto rho = cal.distanceFromRow(m.row_px, &slope);
+    if (!rho) {
+      reject("out_of_range");
+      continue;
+    }
+    const auto rho_span = cal.distanceFromSpan(m.span_px);
+    if (!rho_span || std::abs(*rho_span - *rho) > p_.max_span_disagreement * *rho + 0.03) {
+      reject("span_mismatch");
+      continue;
+    }
+    int used = 0;
+    std::string hr;
+    const auto a_f = helixAzimuth(pl, pt, k, *rho, &used, &hr);
+    if (!a_f) {
+      reject(hr.c_str());
+      continue;
+    }
+    TrackerDetection d;
+    const double phi = common::wrapAngle(pan + m.bearing);
+    d.triplet = {*rho, phi, common::wrapAngle(phi + kPi - *a_f)};
+    // Covariance: calibration residuals, floored by quantisation noise propagated.
+    const HelixCalibrationEntry e = cal.at(*rho);
+    int central = 0;
+    const double uc = 0.5 * (m.u_left + m.u_right);
+    for (const auto& f : pt.fits) {
+      if (std::abs(f.u - uc) <= std::max(0.5 * p_.central_fraction * m.width_px, 0.6)) ++central;
+    }
+    central = std::max(central, 1);
+    const double s_rho = std::max(
+        e.sigma_rho, std::abs(slope) * kQuantSigma / std::sqrt(double(edge_z_.size()) * central));
+    const double s_phi = std::max(e.sigma_phi, kQuantSigma / k.fx);
+    const double turn = 2 * kPi / (p_.target.helix_top - p_.target.helix_bottom);  // rad / m
+    const double s_helix = turn * kQuantSigma / (pt.scale * std::sqrt(2.0 * used));
+    const double s_theta = std::max(e.sigma_theta, std::hypot(s_phi, s_helix));
+    d.cov.setZero();
+    d.cov(0, 0) = s_rho * s_rho;
+    d.cov(1, 1) = s_phi * s_phi;
+    d.cov(2, 2) = s_theta * s_theta;
+    d.cov(1, 2) = d.cov(2, 1) = s_phi * s_phi;  // θ = φ + π − a_f
+    setTargetFromTriplet(&d);
+    d.quality = std::clamp(static_cast<double>(m.columns) / std::max(1, m.width_px), 0.0, 1.0) *
+                std::clamp(static_cast<double>(used) / central, 0.0, 1.0);
+    d.residual_rms = 0.0;
+    accepted.push_back(d);
+    accepted_bearing.push_back(phi);
+  }
+  if (accepted.empty()) {
+    res.reason = why;
+    return res;
+  }
+  for (std::size_t i = 1; i < accepted.size(); ++i) {
+    if ((accepted[i].target.translation() - accepted[0].target.translation()).norm() >
+        2 * p_.target.radius) {
+      res.reason = "ambiguous";
+      return res;
+    }
+  }
+  res.detection = accepted.front();
+  return res;
+}
+
+}  // namespace tether::tracker
