@@ -1,5 +1,7 @@
 #include "session/experiment_mapping.h"
 
+#include <sys/wait.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -8,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "landmarks/learn_params_reader.h"
 #include "landmarks/learning_report.h"
 #include "landmarks/map_file.h"
 #include "landmarks/map_learner.h"
@@ -88,9 +91,10 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
         << options.stall_timeout_s << " --out " << shellQuote(dir.string()) << " 1>&2";
     say("mapping session: " + cmd.str());
     const auto t0 = std::chrono::steady_clock::now();
-    const int rc = std::system(cmd.str().c_str());
+    const int status = std::system(cmd.str().c_str());
     env.seconds_session = secondsSince(t0);
-    if (rc != 0) {
+    if (status != 0) {
+      const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       env.warnings.push_back("the mapping session exited with status " + std::to_string(rc));
     }
   }
@@ -109,9 +113,8 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
       env.warnings.push_back(w.str());
     }
   }
-  const std::string world_name = env.session_summary.is_object()
-                                     ? env.session_summary.value("world", spec.world)
-                                     : spec.world;
+  const std::string world_name =
+      env.session_summary.is_object() ? env.session_summary.value("world", spec.world) : spec.world;
   env.world = sim::loadWorld(world_name);
 
   if (!fs::exists(dir / "captures" / "index.csv")) {
@@ -126,7 +129,8 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   if (regroupSingleHeading(env.training)) {
     say("single-heading session: captures grouped by the nearest world heading");
   }
-  for (const auto& im : env.training.images) env.training_positions.push_back(im.pose.translation());
+  for (const auto& im : env.training.images)
+    env.training_positions.push_back(im.pose.translation());
 
   if (options.reuse_map) {
     say("loading the map " + options.map_file);
@@ -144,6 +148,9 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   }
   if (groups.empty()) throw std::runtime_error("no heading group has enough training images");
   landmarks::LearnParams params;
+  if (!options.learn_params_file.empty()) {
+    params = landmarks::readLearnParams(options.learn_params_file);
+  }
   params.seed = spec.seed;
   say("learning the map from " + std::to_string(env.training.images.size()) + " images in " +
       std::to_string(groups.size()) + " heading group(s)");

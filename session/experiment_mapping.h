@@ -13,9 +13,8 @@
 // nearest of the four world headings so that each learned group has one viewing direction.
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
-
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -27,13 +26,14 @@
 namespace tether::session {
 
 struct MappingOptions {
-  std::string session_dir;  // where the session is (or is to be) recorded
-  std::string map_file;     // where the map is (or is to be) written
-  bool reuse_session = false;  // session_dir holds a finished session: do not map again
-  bool reuse_map = false;      // map_file exists: do not learn again
-  std::string bin_dir;         // where tether-session is (empty: this program's directory)
-  int min_group_images = 15;   // heading groups with fewer images are not learned
+  std::string session_dir;        // where the session is (or is to be) recorded
+  std::string map_file;           // where the map is (or is to be) written
+  bool reuse_session = false;     // session_dir holds a finished session: do not map again
+  bool reuse_map = false;         // map_file exists: do not learn again
+  std::string bin_dir;            // where tether-session is (empty: this program's directory)
+  int min_group_images = 15;      // heading groups with fewer images are not learned
   double stall_timeout_s = 30.0;  // passed to tether-session
+  std::string learn_params_file;  // YAML learning parameters (landmarks/README.md); empty: defaults
 };
 
 struct MappedEnvironment {

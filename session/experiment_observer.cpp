@@ -68,14 +68,15 @@ TrackerFix ExperimentObserver::trackerFix(const common::Pose2& explorer, int sta
   if (station < 0) station = stationFor(explorer.translation());
   std::vector<std::vector<float>> scans;
   for (int k = 0; k < options_.scans_per_fix; ++k) {
-    scans.push_back(
-        sim::simulateLaserScan(world_, stationPose(station), {explorer}, world_.laser, &rng_laser_));
+    scans.push_back(sim::simulateLaserScan(world_, stationPose(station), {explorer}, world_.laser,
+                                           &rng_laser_));
   }
   return trackerFromScans(scans, station, explorer.translation());
 }
 
 TrackerFix ExperimentObserver::trackerFromScans(const std::vector<std::vector<float>>& scans,
-                                                int station, const Eigen::Vector2d& expected) const {
+                                                int station,
+                                                const Eigen::Vector2d& expected) const {
   TrackerFix fix;
   fix.station = station;
   fix.base = stationPose(station);

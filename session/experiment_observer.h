@@ -7,9 +7,8 @@
 // in, takes a laser scan of the three-plane target, the real laser tracker finds it, and eq. 1.1
 // turns the triplet into the explorer's pose. The truth is used only to place the robots.
 
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <random>
 #include <string>
@@ -30,11 +29,11 @@ struct TrackerFix {
 };
 
 struct ObserverOptions {
-  double gain_jitter = 0.08;    // per-image gain ~ 1 + N(0, gain_jitter^2) (as the simulator)
-  double offset_jitter = 6.0;   // grey levels
-  double image_noise = 2.0;     // grey levels per pixel
-  bool draw_base = true;        // the base robot stands at its station in the explorer's view
-  int scans_per_fix = 1;        // laser scans averaged into one tracker fix
+  double gain_jitter = 0.08;   // per-image gain ~ 1 + N(0, gain_jitter^2) (as the simulator)
+  double offset_jitter = 6.0;  // grey levels
+  double image_noise = 2.0;    // grey levels per pixel
+  bool draw_base = true;       // the base robot stands at its station in the explorer's view
+  int scans_per_fix = 1;       // laser scans averaged into one tracker fix
 };
 
 class ExperimentObserver {

@@ -1,9 +1,10 @@
 #include "session/experiment_plots.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "session/experiment_stats.h"
 #include "session/gnuplot.h"
@@ -66,21 +67,29 @@ void patterned(cv::Mat& img, const std::vector<cv::Point2d>& pts, const std::vec
   }
 }
 
+// At least 100 px per metre, and at least ~640 px wide so that small worlds stay readable.
+sim::MapTransform figureTransform(const sim::World& world) {
+  const auto [lo, hi] = world.bounds();
+  const double w = std::max(hi.x() - lo.x(), 0.5);
+  return sim::mapTransformFor(world, std::max(100.0, 600.0 / w), 20);
+}
+
 cv::Point2d px(const sim::MapTransform& t, const common::Pose2& p) {
   const Eigen::Vector2d v = t.toPixel(p.translation());
   return {v.x(), v.y()};
 }
 
 // A band under the map with the title and the legend entries.
-cv::Mat withLegend(const cv::Mat& map, const std::string& title,
-                   const std::vector<std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>>&
-                       entries) {
-  const int rows = 1 + static_cast<int>((entries.size() + 1) / 2);
+cv::Mat withLegend(
+    const cv::Mat& map, const std::string& title,
+    const std::vector<std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>>& entries) {
+  const int cols = map.cols >= 700 ? 2 : 1;  // one column on narrow maps: labels never overlap
+  const int rows = 1 + static_cast<int>((entries.size() + cols - 1) / cols);
   cv::Mat band(22 * rows + 10, map.cols, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(band, title, {10, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
               cv::LINE_AA);
   for (size_t i = 0; i < entries.size(); ++i) {
-    const int col = static_cast<int>(i % 2), row = 1 + static_cast<int>(i / 2);
+    const int col = static_cast<int>(i % cols), row = 1 + static_cast<int>(i / cols);
     const cv::Point at(20 + col * map.cols / 2, 18 + 22 * row);
     entries[i].second(band, at + cv::Point(0, -5));
     cv::putText(band, entries[i].first, at + cv::Point(22, 0), cv::FONT_HERSHEY_SIMPLEX, 0.42,
@@ -95,13 +104,14 @@ cv::Mat withLegend(const cv::Mat& map, const std::string& title,
 
 cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionTrial>& trials,
                             const std::string& title, bool four_view) {
-  const sim::MapTransform t = sim::mapTransformFor(world, 100.0, 20);
+  const sim::MapTransform t = figureTransform(world);
   sim::MapStyle style;
   style.labels = false;
   style.starts = false;
   cv::Mat img = sim::drawTopDownMap(world, t, style);
   for (const auto& tr : trials) {
-    const cv::Point2d ref = tr.tracker.explorer ? px(t, tr.tracker.explorer->pose) : px(t, tr.truth);
+    const cv::Point2d ref =
+        tr.tracker.explorer ? px(t, tr.tracker.explorer->pose) : px(t, tr.truth);
     cv::circle(img, px(t, tr.truth), 2, kTruth, -1, cv::LINE_AA);
     if (four_view && tr.four_view && tr.four_view->accepted) {
       const cv::Point2d f = px(t, tr.four_view->pose);
@@ -118,7 +128,8 @@ cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionT
   std::vector<Entry> legend{
       {"tracker estimate (o)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 6, kTracker, 2); }},
       {"vision estimate, one view (x)", [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kVision); }},
-      {"rejected by the likelihood threshold", [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejected); }},
+      {"rejected by the likelihood threshold",
+       [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejected); }},
       {"truth (dot)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 2, kTruth, -1); }}};
   if (four_view) {
     legend.push_back({"four views fused", [](cv::Mat& m, cv::Point p) {
@@ -129,7 +140,7 @@ cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionT
 }
 
 cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const std::string& title) {
-  const sim::MapTransform t = sim::mapTransformFor(world, 100.0, 20);
+  const sim::MapTransform t = figureTransform(world);
   sim::MapStyle style;
   style.labels = false;
   style.starts = false;
@@ -138,7 +149,7 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
   for (const auto& s : walk.stops) {
     odo.push_back(px(t, s.odometry));
     if (s.tracker) trk.push_back(px(t, s.tracker->pose));
-    vis.push_back(px(t, s.vision.pose));
+    if (s.vision.accepted) vis.push_back(px(t, s.vision.pose));  // rejected: not an estimate
     fus.push_back(px(t, s.fused));
     tru.push_back(px(t, s.truth));
   }
@@ -149,20 +160,26 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
   patterned(img, fus, {}, kFused, 1);
   for (size_t i = 0; i < walk.stops.size(); ++i) {
     triangle(img, odo[i], 5, kOdometry);
-    cv::circle(img, vis[i], 5, walk.stops[i].vision.accepted ? kVision : kRejected, 2, cv::LINE_AA);
     cv::circle(img, fus[i], 3, kFused, -1, cv::LINE_AA);
   }
+  for (const auto& p : vis) cv::circle(img, p, 5, kVision, 2, cv::LINE_AA);
   for (const auto& p : trk) plus(img, p, 6, kTracker);
   if (!walk.stops.empty()) {
     star(img, walk.stops.front().tracker ? trk.front() : tru.front(), 9, cv::Scalar(0, 0, 0));
   }
   using Entry = std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>;
   const std::vector<Entry> legend{
-      {"odometry (triangles, dashed)", [](cv::Mat& m, cv::Point p) { triangle(m, p, 5, kOdometry); }},
+      {"odometry (triangles, dashed)",
+       [](cv::Mat& m, cv::Point p) { triangle(m, p, 5, kOdometry); }},
       {"robot tracker (+, solid)", [](cv::Mat& m, cv::Point p) { plus(m, p, 6, kTracker); }},
-      {"vision (o, dash-dotted)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 5, kVision, 2); }},
-      {"vision + odometry EKF (dots)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 3, kFused, -1); }},
-      {"truth (dotted)", [](cv::Mat& m, cv::Point p) { cv::line(m, p - cv::Point(8, 0), p + cv::Point(8, 0), kTruth, 1); }},
+      {"vision, accepted fixes (o, dash-dotted)",
+       [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 5, kVision, 2); }},
+      {"vision + odometry EKF (dots)",
+       [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 3, kFused, -1); }},
+      {"truth (dotted)",
+       [](cv::Mat& m, cv::Point p) {
+         cv::line(m, p - cv::Point(8, 0), p + cv::Point(8, 0), kTruth, 1);
+       }},
       {"start (*)", [](cv::Mat& m, cv::Point p) { star(m, p, 8, cv::Scalar(0, 0, 0)); }}};
   return withLegend(img, title, legend);
 }
@@ -182,7 +199,8 @@ bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::s
   std::vector<double> v, f, n, o;
   for (const auto& t : trials) {
     if (t.vision.accepted) v.push_back(positionErrorCm(t.vision.pose, t.truth));
-    if (t.four_view && t.four_view->accepted) f.push_back(positionErrorCm(t.four_view->pose, t.truth));
+    if (t.four_view && t.four_view->accepted)
+      f.push_back(positionErrorCm(t.four_view->pose, t.truth));
     if (t.retrieval.index >= 0) n.push_back(positionErrorCm(t.retrieval.pose, t.truth));
     o.push_back(positionErrorCm(t.odometry, t.truth));
   }

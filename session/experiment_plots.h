@@ -7,7 +7,6 @@
 // go through gnuplot (session/gnuplot.h).
 
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
 

@@ -24,6 +24,13 @@ nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
 
 }  // namespace
 
+bool TestArea::contains(const Eigen::Vector2d& p) const {
+  for (const auto& s : stations) {
+    if ((s - p).norm() < min_station_distance) return false;
+  }
+  return nearestDistance(training_positions, p) <= max_distance;
+}
+
 std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, double clearance,
                                                  uint32_t seed) {
   if (!area.floor) throw std::invalid_argument("randomTestPositions: no floor map");
@@ -44,7 +51,7 @@ std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, do
         planner::randomFreePoses(*area.floor, std::max(4 * n, 20), clearance, seed + 7919 * batch);
     for (const auto& p : poses) {
       if (static_cast<int>(out.size()) >= n) break;
-      if (nearestDistance(area.training_positions, p.translation()) <= area.max_distance) {
+      if (area.contains(p.translation())) {
         out.push_back(p.translation());
       }
     }
@@ -62,7 +69,11 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
   for (const auto& h : map.headings) {
     if (h.landmarks.size() >= 5) headings.push_back(h.reference_theta);
   }
-  if (headings.empty()) throw std::runtime_error("runPositionTrials: the map has no usable heading");
+  if (headings.empty())
+    throw std::runtime_error(
+        "runPositionTrials: no viewing direction of the map has 5 landmarks or more (" +
+        std::to_string(map.landmarkCount()) + " landmarks in " +
+        std::to_string(map.headings.size()) + " group(s))");
   const auto positions = randomTestPositions(area, spec.positions, spec.clearance, spec.seed);
   std::mt19937_64 rng(spec.seed * 6364136223846793005ULL + 1442695040888963407ULL);
   std::normal_distribution<double> jitter(0.0, common::deg2rad(spec.heading_jitter_deg));
@@ -84,16 +95,26 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     opt.heading_hint = t.nominal_heading;
     const auto t0 = std::chrono::steady_clock::now();
     t.vision = localizer.localize(image, opt);
-    t.seconds_vision =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t.seconds_vision = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (retrieval) t.retrieval = retrieval->query(image, t.nominal_heading);
     if (spec.four_views) {
       std::vector<landmarks::LocalizationView> views{{image, 0.0}};
       for (int k = 1; k < 4; ++k) {
         const double off = k * common::kPi / 2;
+        // Only directions the map has learned (a view without its group would be matched
+        // against another direction's landmarks).
+        bool known = false;
+        for (const auto& h : map.headings) {
+          known =
+              known || (!h.landmarks.empty() &&
+                        std::abs(common::angleDiff(h.reference_theta, t.nominal_heading + off)) <
+                            common::deg2rad(20.0));
+        }
+        if (!known) continue;
         const common::Pose2 pose(t.truth.x, t.truth.y, theta + off + turn_error(rng));
         views.push_back({observer.image(pose, station), off});
       }
+      t.views_fused = static_cast<int>(views.size());
       t.four_view = localizer.localizeViews(views, opt);
     }
     trials.push_back(std::move(t));
@@ -139,6 +160,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
       ++s.rejected;
     }
     if (t.four_view) {
+      s.mean_views_fused += static_cast<double>(t.views_fused) / trials.size();
       if (t.four_view->accepted) {
         fg_e.push_back(t.four_view->pose);
         fg_r.push_back(t.truth);
@@ -182,6 +204,7 @@ nlohmann::json toJson(const PositionSummary& s) {
           {"four_view_vs_tracker", toJson(s.four_view_vs_tracker)},
           {"four_view_vs_truth", toJson(s.four_view_vs_truth)},
           {"four_view_rejected", s.four_view_rejected},
+          {"mean_views_fused", s.mean_views_fused},
           {"nn_retrieval_vs_tracker", toJson(s.retrieval_vs_tracker)},
           {"nn_retrieval_vs_truth", toJson(s.retrieval_vs_truth)},
           {"odometry_vs_tracker", toJson(s.odometry_vs_tracker)},
@@ -203,20 +226,24 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
       j["tracker_reason"] = t.tracker.reason;
     }
     auto loc = [](const landmarks::LocalizationResult& r) {
-      return nlohmann::json{{"pose", poseJson(r.pose)},
-                            {"accepted", r.accepted},
-                            {"reason", r.reason},
-                            {"log_likelihood", r.log_likelihood},
-                            {"log_likelihood_ratio", r.log_likelihood_ratio},
-                            {"landmarks_matched", r.landmarks_matched},
-                            {"inliers", r.inliers},
-                            {"sigma_xy_cm", 100.0 * std::sqrt(std::max(
-                                                0.0, r.covariance(0, 0) + r.covariance(1, 1)))}};
+      return nlohmann::json{
+          {"pose", poseJson(r.pose)},
+          {"accepted", r.accepted},
+          {"reason", r.reason},
+          {"log_likelihood", r.log_likelihood},
+          {"log_likelihood_ratio", r.log_likelihood_ratio},
+          {"landmarks_matched", r.landmarks_matched},
+          {"inliers", r.inliers},
+          {"sigma_xy_cm",
+           100.0 * std::sqrt(std::max(0.0, r.covariance(0, 0) + r.covariance(1, 1)))}};
     };
     j["odometry"] = poseJson(t.odometry);
     j["vision"] = loc(t.vision);
     j["vision"]["ms"] = 1000.0 * t.seconds_vision;
-    if (t.four_view) j["four_view"] = loc(*t.four_view);
+    if (t.four_view) {
+      j["four_view"] = loc(*t.four_view);
+      j["four_view"]["views"] = t.views_fused;
+    }
     if (t.retrieval.index >= 0) {
       j["nn_retrieval"] = {{"pose", poseJson(t.retrieval.pose)},
                            {"correlation", t.retrieval.correlation},

@@ -8,9 +8,8 @@
 // paper does) and against the truth.
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
-
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
@@ -28,11 +27,13 @@ struct PositionTrial {
   common::Pose2 truth;           // of view 0
   double nominal_heading = 0.0;  // the map heading the robot turned to (its heading hint)
   TrackerFix tracker;
-  landmarks::LocalizationResult vision;                    // view 0 alone
-  std::optional<landmarks::LocalizationResult> four_view;  // the four views fused
-  RetrievalResult retrieval;                               // baseline, view 0
-  common::Pose2 odometry;        // baseline: dead reckoning over the tour of the positions
-  double seconds_vision = 0.0;   // wall time of the one-view localization (diagnostic)
+  landmarks::LocalizationResult vision;  // view 0 alone
+  // The four views fused (those whose direction the map has learned; views_fused of them).
+  std::optional<landmarks::LocalizationResult> four_view;
+  int views_fused = 0;
+  RetrievalResult retrieval;    // baseline, view 0
+  common::Pose2 odometry;       // baseline: dead reckoning over the tour of the positions
+  double seconds_vision = 0.0;  // wall time of the one-view localization (diagnostic)
 };
 
 // Where test positions may be: the free space (rooms minus obstacles, `clearance` from
@@ -41,6 +42,11 @@ struct TestArea {
   const planner::FloorMap* floor = nullptr;
   std::vector<Eigen::Vector2d> training_positions;
   double max_distance = 0.4;  // m
+  // Base stations: the explorer keeps this far from them (the base's body and the tracker's
+  // minimum range), as the mapping plan does.
+  std::vector<Eigen::Vector2d> stations;
+  double min_station_distance = 0.6;  // m
+  bool contains(const Eigen::Vector2d& p) const;
 };
 
 // `n` positions uniform over the test area (seeded rejection sampling over the free space).
@@ -61,12 +67,13 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
 
 struct PositionSummary {
   int positions = 0;
-  int rejected = 0;          // one-view estimates under the likelihood threshold
-  int no_tracker = 0;        // positions the tracker did not see
+  int rejected = 0;    // one-view estimates under the likelihood threshold
+  int no_tracker = 0;  // positions the tracker did not see
   ErrorStats vision_vs_tracker, vision_vs_truth;  // accepted one-view estimates
   ErrorStats all_vs_truth;                        // every one-view estimate, rejected included
   ErrorStats four_view_vs_tracker, four_view_vs_truth;  // accepted fused estimates
   int four_view_rejected = 0;
+  double mean_views_fused = 0.0;  // views per fused estimate (4 when the map has every direction)
   ErrorStats retrieval_vs_tracker, retrieval_vs_truth;  // every position
   ErrorStats odometry_vs_tracker, odometry_vs_truth;    // every position
   ErrorStats tracker_vs_truth;

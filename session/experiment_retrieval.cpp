@@ -1,8 +1,7 @@
 #include "session/experiment_retrieval.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -20,8 +19,8 @@ NearestImageRetrieval::NearestImageRetrieval(const landmarks::TrainingSet& set,
   }
   size_ = set.images.front().image.size();
   const int tw = std::min(params_.thumb_width, size_.width);
-  thumb_ = cv::Size(tw, std::max(1, static_cast<int>(std::lround(
-                                        static_cast<double>(tw) * size_.height / size_.width))));
+  thumb_ = cv::Size(tw, std::max(1, static_cast<int>(std::lround(static_cast<double>(tw) *
+                                                                 size_.height / size_.width))));
   bank_.create(static_cast<int>(set.images.size()), thumb_.area(), CV_32F);
   for (size_t i = 0; i < set.images.size(); ++i) {
     const auto& ti = set.images[i];

@@ -6,7 +6,6 @@
 // was trained at, so its error is bounded below by about half the training spacing.
 
 #include <opencv2/core.hpp>
-
 #include <optional>
 #include <vector>
 
@@ -16,14 +15,14 @@
 namespace tether::session {
 
 struct RetrievalParams {
-  int thumb_width = 80;          // px; height keeps the aspect ratio
-  double heading_window = 0.785; // rad: with a heading hint, only training images this close
+  int thumb_width = 80;           // px; height keeps the aspect ratio
+  double heading_window = 0.785;  // rad: with a heading hint, only training images this close
 };
 
 struct RetrievalResult {
-  common::Pose2 pose;        // of the best training image
-  double correlation = -1.0; // its normalized correlation with the query, [-1, 1]
-  int index = -1;            // into the training set (-1: no candidate)
+  common::Pose2 pose;         // of the best training image
+  double correlation = -1.0;  // its normalized correlation with the query, [-1, 1]
+  int index = -1;             // into the training set (-1: no candidate)
 };
 
 class NearestImageRetrieval {

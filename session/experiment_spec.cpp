@@ -10,14 +10,21 @@ ExperimentKind parseExperimentKind(const std::string& name) {
   if (name == "exp1") return ExperimentKind::kExp1;
   if (name == "exp2") return ExperimentKind::kExp2;
   if (name == "walk") return ExperimentKind::kWalk;
-  throw std::invalid_argument("unknown experiment '" + name + "' (expected exp1, exp2 or walk)");
+  if (name == "demo") return ExperimentKind::kDemo;
+  throw std::invalid_argument("unknown experiment '" + name +
+                              "' (expected exp1, exp2, walk or demo)");
 }
 
 std::string experimentName(ExperimentKind kind) {
   switch (kind) {
-    case ExperimentKind::kExp1: return "exp1";
-    case ExperimentKind::kExp2: return "exp2";
-    case ExperimentKind::kWalk: return "walk";
+    case ExperimentKind::kExp1:
+      return "exp1";
+    case ExperimentKind::kExp2:
+      return "exp2";
+    case ExperimentKind::kWalk:
+      return "walk";
+    case ExperimentKind::kDemo:
+      return "demo";
   }
   return "?";
 }
@@ -30,24 +37,32 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
   switch (kind) {
     case ExperimentKind::kExp1:
       s.title = "Experiment 1 (paper 1.6.1): two rooms, 40 cm spacing, 1 heading";
-      s.world = "two_rooms";
-      s.spacing = quick ? 0.6 : 0.4;
+      // Quick: the small `tiny` world, mapped in about 20 s (two_rooms takes minutes).
+      s.world = quick ? "tiny" : "two_rooms";
+      s.spacing = quick ? 0.15 : 0.4;
       s.headings = 1;
       s.positions = quick ? 8 : 21;
       s.paper = {{"mean_cm", "mean error", 33.0, "cm"}};
+      s.paper_positions = 21;
       break;
     case ExperimentKind::kExp2:
     case ExperimentKind::kWalk:
-      s.world = "lab";
-      s.spacing = quick ? 0.5 : 0.25;
+    case ExperimentKind::kDemo:
+      // Quick: the small `tiny` world at 20 cm, mapped in about 45 s (the lab takes many
+      // minutes; coarser spacing there leaves too few landmarks for the learner).
+      s.world = quick ? "tiny" : "lab";
+      s.spacing = quick ? 0.2 : 0.25;
       s.headings = 4;
       // The paper evaluated the view along +y (its camera "pointed parallel to the positive y
       // axis").
       s.evaluated_heading = common::kPi / 2;
-      if (kind == ExperimentKind::kExp2) {
-        s.title = "Experiment 2 (paper 1.6.2): lab, 25 cm spacing, 4 headings";
-        s.positions = quick ? 20 : 93;
+      if (kind == ExperimentKind::kExp2 || kind == ExperimentKind::kDemo) {
+        s.title = kind == ExperimentKind::kDemo
+                      ? "Demo: Experiment 2's evaluation (paper 1.6.2) on the session's map"
+                      : "Experiment 2 (paper 1.6.2): lab, 25 cm spacing, 4 headings";
+        s.positions = quick || kind == ExperimentKind::kDemo ? 20 : 93;
         s.four_views = true;
+        s.paper_positions = 93;
         s.paper = {{"mean_cm", "mean error", 17.0, "cm"},
                    {"mean_x_cm", "mean |x| error", 7.7, "cm"},
                    {"mean_y_cm", "mean |y| error", 15.0, "cm"},
@@ -63,7 +78,11 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
       }
       break;
   }
-  if (quick) s.title += " (quick)";
+  if (quick) {
+    s.title += " (quick: world " + s.world + ", " +
+               std::to_string(static_cast<int>(100 * s.spacing + 0.5)) + " cm)";
+    s.session_speed = 40.0;
+  }
   return s;
 }
 

@@ -10,9 +10,11 @@
 
 namespace tether::session {
 
-enum class ExperimentKind { kExp1, kExp2, kWalk };
+// kDemo: Experiment 2's evaluation, reduced, on any session (scripts/demo runs it after its own
+// mapping session).
+enum class ExperimentKind { kExp1, kExp2, kWalk, kDemo };
 
-// "exp1" | "exp2" | "walk"; throws std::invalid_argument naming the value otherwise.
+// "exp1" | "exp2" | "walk" | "demo"; throws std::invalid_argument naming the value otherwise.
 ExperimentKind parseExperimentKind(const std::string& name);
 std::string experimentName(ExperimentKind kind);
 
@@ -21,7 +23,7 @@ struct PaperFigure {
   std::string key;    // our results key, e.g. "mean_cm"
   std::string label;  // e.g. "mean error"
   double value = 0.0;
-  std::string unit;   // "cm", "" (counts)
+  std::string unit;  // "cm", "" (counts)
 };
 
 struct ExperimentSpec {
@@ -33,17 +35,18 @@ struct ExperimentSpec {
   int headings = 1;      // 1 or 4
   double session_speed = 30.0;
   // Evaluation.
-  int positions = 21;        // random test positions (exp1, exp2)
-  int walk_steps = 7;        // random steps (walk)
-  double clearance = 0.35;   // m, test positions and walk steps keep this from obstacles
+  int positions = 21;       // random test positions (exp1, exp2)
+  int walk_steps = 7;       // random steps (walk)
+  double clearance = 0.35;  // m, test positions and walk steps keep this from obstacles
   // World heading (rad) of the one view evaluated; nullopt: a heading group of the map drawn at
   // random per position (exp1's single-heading map has the directions of travel).
   std::optional<double> evaluated_heading;
-  bool four_views = false;   // also fuse the four orthogonal views at each position
+  bool four_views = false;          // also fuse the four orthogonal views at each position
   double heading_jitter_deg = 1.5;  // robot's heading error when it turns to a view, sigma
-  uint32_t seed = 1;         // positions, rendering noise, the walk; reported
+  uint32_t seed = 1;                // positions, rendering noise, the walk; reported
   bool quick = false;
   std::vector<PaperFigure> paper;
+  int paper_positions = 0;  // how many positions the paper evaluated (0: not a position test)
 };
 
 // The specification of `kind`; `quick` gives the reduced version (coarser spacing, fewer

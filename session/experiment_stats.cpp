@@ -48,9 +48,15 @@ ErrorStats errorStats(const std::vector<common::Pose2>& estimates,
 }
 
 nlohmann::json toJson(const ErrorStats& s) {
-  return {{"n", s.n},           {"mean_cm", s.mean_cm},   {"mean_x_cm", s.mean_x_cm},
-          {"mean_y_cm", s.mean_y_cm}, {"median_cm", s.median_cm}, {"rms_cm", s.rms_cm},
-          {"min_cm", s.min_cm}, {"max_cm", s.max_cm}, {"mean_heading_deg", s.mean_heading_deg}};
+  return {{"n", s.n},
+          {"mean_cm", s.mean_cm},
+          {"mean_x_cm", s.mean_x_cm},
+          {"mean_y_cm", s.mean_y_cm},
+          {"median_cm", s.median_cm},
+          {"rms_cm", s.rms_cm},
+          {"min_cm", s.min_cm},
+          {"max_cm", s.max_cm},
+          {"mean_heading_deg", s.mean_heading_deg}};
 }
 
 }  // namespace tether::session

@@ -3,7 +3,6 @@
 // estimate, as the paper does, or the truth), in centimetres as the paper reports them.
 
 #include <nlohmann/json.hpp>
-
 #include <vector>
 
 #include "common/pose2.h"

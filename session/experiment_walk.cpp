@@ -19,13 +19,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
 
-bool inArea(const TestArea& area, const Eigen::Vector2d& p) {
-  for (const auto& q : area.training_positions) {
-    if ((q - p).norm() <= area.max_distance) return true;
-  }
-  return false;
-}
-
 // A visual fix as the EKF takes it: the localizer's covariance with a floor for what its
 // curvature does not know (model error), so one fix cannot collapse the filter.
 common::PoseWithCovariance visualFix(const landmarks::LocalizationResult& r) {
@@ -50,11 +43,15 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
   for (const auto& h : map.headings) {
     if (h.landmarks.size() >= 5) headings.push_back(h.reference_theta);
   }
-  if (headings.empty()) throw std::runtime_error("runRandomWalk: the map has no usable heading");
+  if (headings.empty())
+    throw std::runtime_error(
+        "runRandomWalk: no viewing direction of the map has 5 landmarks or more (" +
+        std::to_string(map.landmarkCount()) + " landmarks)");
   auto nearestHeading = [&](double theta) {
     double best = headings.front();
     for (double h : headings) {
-      if (std::abs(common::angleDiff(h, theta)) < std::abs(common::angleDiff(best, theta))) best = h;
+      if (std::abs(common::angleDiff(h, theta)) < std::abs(common::angleDiff(best, theta)))
+        best = h;
     }
     return best;
   };
@@ -70,7 +67,16 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
     walk.planned = planner::randomWalk(*area.floor, walk.start, spec.walk_steps, wp,
                                        spec.seed + 2000 + 31 * k);
     bool ok = true;
-    for (const auto& p : walk.planned) ok = ok && inArea(area, p.translation());
+    Eigen::Vector2d from = walk.start.translation();
+    for (const auto& p : walk.planned) {
+      ok = ok && area.contains(p.translation());
+      // The base's body blocks the way too (randomWalk knows only walls and obstacles).
+      for (const auto& st : area.stations) {
+        ok = ok && planner::pointSegmentDistance(st, from, p.translation()) >=
+                       area.min_station_distance - 0.1;
+      }
+      from = p.translation();
+    }
     if (ok) break;
     if (k == 99) walk.warning = "no walk found that stays in the mapped area; using the last one";
   }
@@ -87,7 +93,7 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
 
   fusion::PoseEkf ekf;
   common::Pose2 odom = simu.odometry(kExp).pose;  // latest odometry sample
-  common::Pose2 anchor;  // world <- odometry frame, set at the start fix
+  common::Pose2 anchor;                           // world <- odometry frame, set at the start fix
   auto controlPose = [&] { return anchor.compose(odom); };
   auto advance = [&](const common::VelocityCommand& c) {
     simu.command(kExp, {c.v, c.omega});
@@ -153,7 +159,8 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
       }
       advance(controller.driveTo(controlPose(), goal.x, goal.y, &arrived));
     }
-    const double nominal = nearestHeading(controlPose().theta);
+    // The step's own heading (a step may be a turn on the spot) decides the view.
+    const double nominal = nearestHeading(goal.theta);
     arrived = false;
     for (int i = 0; !arrived && i < 30 * so.physics_rate_hz; ++i) {
       advance(controller.turnTo(controlPose(), nominal, &arrived));

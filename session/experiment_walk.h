@@ -9,9 +9,8 @@
 // explorer drives on its odometry, as a robot that has no other estimate while it moves.
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
-
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,22 +28,22 @@ namespace tether::session {
 struct WalkStop {
   int64_t utime = 0;
   common::Pose2 truth;
-  double nominal_heading = 0.0;            // map heading turned to (by odometry)
+  double nominal_heading = 0.0;  // map heading turned to (by odometry)
   std::optional<common::PoseWithCovariance> tracker;
-  common::Pose2 odometry;                  // odometry only, world frame
+  common::Pose2 odometry;  // odometry only, world frame
   landmarks::LocalizationResult vision;
-  RetrievalResult retrieval;               // nearest-neighbour baseline on the same image
-  common::Pose2 fused;                     // EKF after this stop's visual fix
+  RetrievalResult retrieval;  // nearest-neighbour baseline on the same image
+  common::Pose2 fused;        // EKF after this stop's visual fix
   Eigen::Matrix3d fused_cov = Eigen::Matrix3d::Zero();
-  bool fix_used = false;                   // the EKF accepted the visual fix
-  bool reached = true;                     // the step's goal was reached (not blocked)
+  bool fix_used = false;  // the EKF accepted the visual fix
+  bool reached = true;    // the step's goal was reached (not blocked)
 };
 
 struct WalkResult {
-  common::Pose2 start;                     // true start pose
-  std::vector<common::Pose2> planned;      // the random steps (goals)
-  std::vector<WalkStop> stops;             // stop 0 = the start, then one per step
-  std::string warning;                     // e.g. a blocked step
+  common::Pose2 start;                 // true start pose
+  std::vector<common::Pose2> planned;  // the random steps (goals)
+  std::vector<WalkStop> stops;         // stop 0 = the start, then one per step
+  std::string warning;                 // e.g. a blocked step
 };
 
 struct WalkEnd {  // errors at the last stop, cm (NaN when the reference or estimate is missing)

@@ -1,0 +1,140 @@
+// Suite `experiments`: the paper's experiments (§1.6) end to end, each a tether-experiment
+// subprocess (mapping session, learning, evaluation): exp1, exp2, and the random walk in exp2's
+// map. Reports the headline numbers from their results.json. Arguments: any of exp1, exp2, walk
+// to run only those (walk needs exp2), and "keep" to keep the output directory.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <set>
+
+#include "bench/suite_registry.h"
+
+namespace tether::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string programDir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+nlohmann::json runExperiment(const std::string& name, const fs::path& out, const BenchOptions& opt,
+                             const std::string& extra, double* wall_s) {
+  const std::string cmd = programDir() + "/tether-experiment " + name + " --out '" + out.string() +
+                          "' --seed " + std::to_string(opt.seed) + (opt.quick ? " --quick" : "") +
+                          extra + " 1>&2";
+  std::cerr << "bench: " << cmd << "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = std::system(cmd.c_str());
+  *wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rc != 0) {
+    throw std::runtime_error("tether-experiment " + name + " failed (status " + std::to_string(rc) +
+                             ")");
+  }
+  std::ifstream in(out / "results.json");
+  if (!in) throw std::runtime_error("no results.json in " + out.string());
+  return nlohmann::json::parse(in);
+}
+
+nlohmann::json pick(const nlohmann::json& m, const char* key) {
+  return m.contains(key) ? m[key] : nlohmann::json();
+}
+
+nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
+  std::set<std::string> which(opt.args.begin(), opt.args.end());
+  const bool keep = which.erase("keep") > 0;
+  if (which.empty()) which = {"exp1", "exp2", "walk"};
+  if (which.count("walk")) which.insert("exp2");
+  const fs::path root =
+      fs::temp_directory_path() / ("tether_bench_experiments_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  nlohmann::json out;
+  out["seed"] = opt.seed;
+  nlohmann::json warnings = nlohmann::json::array();
+  auto note = [&](const std::string& name, const nlohmann::json& r) {
+    for (const auto& w : r.value("warnings", nlohmann::json::array())) {
+      warnings.push_back(name + ": " + w.get<std::string>());
+    }
+  };
+  double wall = 0.0;
+  // One experiment failing (e.g. its mapping session stalls with too few captures) is
+  // reported under its key; the others still run.
+  auto guarded = [&](const std::string& key, const std::function<void()>& fn) {
+    try {
+      fn();
+    } catch (const std::exception& e) {
+      out[key] = {{"error", e.what()}};
+      warnings.push_back(key + ": " + e.what());
+    }
+  };
+  if (which.count("exp1"))
+    guarded("exp1", [&] {
+      const auto r = runExperiment("exp1", root / "exp1", opt, "", &wall);
+      const auto& m = r["metrics"];
+      out["exp1"] = {{"mean_cm", pick(m, "mean_cm")},     {"rejected", pick(m, "rejected")},
+                     {"positions", pick(m, "positions")}, {"truth_mean_cm", m["truth"]["mean_cm"]},
+                     {"landmarks", r["landmarks"]},       {"wall_s", wall}};
+      out["nn_retrieval"]["exp1_mean_cm"] = pick(m, "nn_retrieval_mean_cm");
+      note("exp1", r);
+    });
+  if (which.count("exp2"))
+    guarded("exp2", [&] {
+      const auto r = runExperiment("exp2", root / "exp2", opt, "", &wall);
+      const auto& m = r["metrics"];
+      nlohmann::json e;
+      for (const char* k :
+           {"mean_cm", "mean_x_cm", "mean_y_cm", "min_cm", "max_cm", "rejected", "positions",
+            "four_view_mean_cm", "four_view_rejected", "odometry_mean_cm"}) {
+        e[k] = pick(m, k);
+      }
+      e["truth_mean_cm"] = m["truth"]["mean_cm"];
+      e["truth_four_view_mean_cm"] = m["truth"]["four_view_mean_cm"];
+      e["landmarks"] = r["landmarks"];
+      e["median_ms_per_image"] = r["median_ms_per_image"];
+      e["wall_s"] = wall;
+      out["exp2"] = e;
+      out["nn_retrieval"]["exp2_mean_cm"] = pick(m, "nn_retrieval_mean_cm");
+      note("exp2", r);
+    });
+  if (which.count("walk") && !out["exp2"].contains("error"))
+    guarded("walk", [&] {
+      const fs::path e2 = root / "exp2";
+      const auto r = runExperiment("walk", root / "walk", opt,
+                                   " --session '" + (e2 / "session").string() + "' --map '" +
+                                       (e2 / "map.tlm").string() + "'",
+                                   &wall);
+      const auto& m = r["metrics"];
+      out["walk"] = {{"vision_end_cm", pick(m, "vision_end_cm")},
+                     {"odometry_end_cm", pick(m, "odometry_end_cm")},
+                     {"fused_end_cm", pick(m, "fused_end_cm")},
+                     {"vision_end_accepted", pick(m, "vision_end_accepted")},
+                     {"truth", m["truth"]},
+                     {"wall_s", wall}};
+      out["nn_retrieval"]["walk_end_cm"] = pick(m, "nn_retrieval_end_cm");
+      note("walk", r);
+    });
+  out["warnings"] = warnings;
+  if (keep) {
+    out["output_dir"] = root.string();
+  } else {
+    fs::remove_all(root);
+  }
+  return out;
+}
+
+const bool registered = registerSuite(
+    "experiments",
+    "the paper's experiments end to end (exp1, exp2, random walk): errors in cm [args: exp1 "
+    "exp2 walk keep]",
+    runExperimentsSuite);
+
+}  // namespace
+}  // namespace tether::bench

@@ -1,0 +1,72 @@
+// tether-experiment: the paper's experiments (§1.6) in the simulator, each from a mapping
+// session to a table: exp1 (two rooms, 40 cm, 21 random positions), exp2 (lab, 25 cm, four
+// headings, 93 random positions) and walk (7 random steps in the exp2 map). Writes
+// OUT/results.md (our numbers beside the paper's), OUT/results.json and the figures.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "session/experiment_runner.h"
+#include "session/experiment_spec.h"
+
+int main(int argc, char** argv) {
+  using namespace tether::session;
+  CLI::App app{
+      "tether-experiment: reproduce the paper's experiments (sec. 1.6) in the simulator: a "
+      "two-robot mapping session (tether-session), the learning stage, then localization at "
+      "random positions (exp1, exp2) or a random walk (walk), with errors against the tracker's "
+      "estimate and the truth, odometry and nearest-neighbour retrieval baselines, results.md, "
+      "results.json and figures in OUT"};
+  std::string name, out, session, map, learn_params;
+  unsigned seed = 1;
+  bool quick = false;
+  int positions = 0;
+  double speed = 0.0;
+  app.add_option("experiment", name,
+                 "exp1 | exp2 | walk | demo (exp2's evaluation, reduced, on the --session given)")
+      ->required()
+      ->check(CLI::IsMember({"exp1", "exp2", "walk", "demo"}));
+  app.add_option("--out", out, "output directory (results.md, results.json, figures)")->required();
+  app.add_flag("--quick", quick,
+               "reduced version: coarser spacing and fewer positions (about a minute after its "
+               "mapping session)");
+  app.add_option("--session", session,
+                 "reuse this mapping session directory instead of running one (the world is "
+                 "read from its summary.json)");
+  app.add_option("--map", map,
+                 "reuse this map file instead of learning (needs --session too, "
+                 "for the training images of the retrieval baseline)");
+  app.add_option("--learn-params", learn_params,
+                 "YAML learning parameters for the map (as tether-learn --params)");
+  app.add_option("--seed", seed, "seed of the session, the positions, the noise and the walk")
+      ->capture_default_str();
+  app.add_option("--positions", positions, "override the number of random test positions");
+  app.add_option("--speed", speed, "override the mapping session's simulation speed");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (!map.empty() && session.empty()) {
+      throw std::invalid_argument("--map needs --session (the training images of the map)");
+    }
+    ExperimentOptions o;
+    o.spec = experimentSpec(parseExperimentKind(name), quick, seed);
+    if (positions > 0) o.spec.positions = positions;
+    if (speed > 0) o.spec.session_speed = speed;
+    o.out_dir = out;
+    o.session_dir = session;
+    o.map_file = map;
+    o.learn_params_file = learn_params;
+    o.log = [&](const std::string& s) {
+      std::cerr << "tether-experiment " << name << ": " << s << "\n";
+    };
+    o.log(o.spec.title + ", seed " + std::to_string(seed));
+    const ExperimentOutcome r = runExperiment(o);
+    std::cerr << "\n" << r.markdown << "\n";
+    for (const auto& f : r.files)
+      std::cerr << "tether-experiment " << name << ": wrote " << f << "\n";
+    std::cout << r.metrics.dump() << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tether-experiment " << name << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,215 @@
+#include "session/experiment_report.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "common/angle.h"
+
+namespace tether::session {
+
+namespace {
+
+std::string num(double v, int prec = 1) {
+  if (!std::isfinite(v)) return "–";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(prec) << v;
+  return os.str();
+}
+
+const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& key) {
+  for (const auto& f : spec.paper) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+std::string paperValue(const ExperimentSpec& spec, const std::string& key, int prec = 1) {
+  const PaperFigure* f = paperFigure(spec, key);
+  return f ? num(f->value, prec) : "–";
+}
+
+void header(std::ostringstream& md, const ExperimentSpec& spec, const ReportContext& ctx) {
+  md << "# " << spec.title << "\n\n";
+  md << "- world `" << ctx.world << "`, seed-spreader spacing " << num(100 * spec.spacing, 0)
+     << " cm, " << spec.headings << " capture heading(s); mapping session `" << ctx.session_dir
+     << "`";
+  if (!ctx.session_stopped.empty()) md << " (stopped: " << ctx.session_stopped << ")";
+  md << "\n";
+  md << "- map `" << ctx.map_file << "`: " << ctx.landmarks << " landmarks learned from "
+     << ctx.training_images << " images";
+  if (!ctx.landmarks_by_heading.empty()) {
+    md << " (";
+    for (size_t i = 0; i < ctx.landmarks_by_heading.size(); ++i) {
+      md << (i ? ", " : "") << ctx.landmarks_by_heading[i].second << " at "
+         << num(common::rad2deg(ctx.landmarks_by_heading[i].first), 0) << "°";
+    }
+    md << ")";
+  }
+  md << "\n- seed " << spec.seed << (spec.quick ? " (quick version)" : "") << "\n";
+  for (const auto& w : ctx.warnings) md << "- **warning:** " << w << "\n";
+  md << "\n";
+}
+
+void statsRow(std::ostringstream& md, const std::string& name, const ErrorStats& s,
+              const std::string& rejected) {
+  md << "| " << name << " | " << s.n << " | " << rejected << " | " << (s.n ? num(s.mean_cm) : "–")
+     << " | " << (s.n ? num(s.mean_x_cm) : "–") << " | " << (s.n ? num(s.mean_y_cm) : "–") << " | "
+     << (s.n ? num(s.median_cm) : "–") << " | " << (s.n ? num(s.min_cm, 2) : "–") << " | "
+     << (s.n ? num(s.max_cm) : "–") << " | " << (s.n ? num(s.mean_heading_deg, 2) : "–") << " |\n";
+}
+
+const char* kStatsHeader =
+    "| estimate | n | rejected | mean (cm) | mean \\|x\\| (cm) | mean \\|y\\| (cm) | median (cm) "
+    "| min (cm) | max (cm) | mean \\|θ\\| (°) |\n"
+    "|---|---|---|---|---|---|---|---|---|---|\n";
+
+}  // namespace
+
+std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
+                              const PositionSummary& s) {
+  std::ostringstream md;
+  header(md, spec, ctx);
+  md << s.positions << " random test positions, uniform over the free space of the mapped area"
+     << " (within one spacing of a training position, " << num(100 * spec.clearance, 0)
+     << " cm from obstacles); ";
+  if (spec.evaluated_heading) {
+    md << "one view evaluated, looking at " << num(common::rad2deg(*spec.evaluated_heading), 0)
+       << "°";
+  } else {
+    md << "one view per position, in a viewing direction of the map drawn at random";
+  }
+  md << " (the robot's heading error when it turns: σ = " << num(spec.heading_jitter_deg, 1)
+     << "°). Estimates under the likelihood threshold are rejected. The tracker missed "
+     << s.no_tracker << " position(s). One-view localization took "
+     << num(ctx.median_ms_per_image, 1) << " ms per image (median, wall time).\n\n";
+
+  md << "## Against the tracker's estimate (as the paper)\n\n" << kStatsHeader;
+  const PaperFigure* rej = paperFigure(spec, "rejected");
+  const std::string paper_n = num(spec.paper_positions - (rej ? rej->value : 0.0), 0);
+  md << "| **paper** (vision) | " << paper_n << " | "
+     << (rej ? num(rej->value, 0) + " of " + std::to_string(spec.paper_positions)
+             : std::string("–"))
+     << " | " << paperValue(spec, "mean_cm") << " | " << paperValue(spec, "mean_x_cm") << " | "
+     << paperValue(spec, "mean_y_cm") << " | – | " << paperValue(spec, "min_cm", 2) << " | "
+     << paperValue(spec, "max_cm") << " | – |\n";
+  const std::string rej_one = std::to_string(s.rejected) + " of " + std::to_string(s.positions);
+  statsRow(md, "vision, one view", s.vision_vs_tracker, rej_one);
+  if (spec.four_views) {
+    statsRow(md, "vision, " + num(s.mean_views_fused, 1) + " views fused (beyond the paper)",
+             s.four_view_vs_tracker,
+             std::to_string(s.four_view_rejected) + " of " + std::to_string(s.positions));
+  }
+  statsRow(md, "baseline: nearest-neighbour image retrieval", s.retrieval_vs_tracker, "–");
+  statsRow(md, "baseline: odometry only (tour of the positions)", s.odometry_vs_tracker, "–");
+
+  md << "\n## Against the truth\n\n" << kStatsHeader;
+  statsRow(md, "vision, one view (accepted)", s.vision_vs_truth, rej_one);
+  statsRow(md, "vision, one view (all, rejected included)", s.all_vs_truth, "–");
+  if (spec.four_views) {
+    statsRow(md, "vision, four views fused", s.four_view_vs_truth,
+             std::to_string(s.four_view_rejected) + " of " + std::to_string(s.positions));
+  }
+  statsRow(md, "baseline: nearest-neighbour image retrieval", s.retrieval_vs_truth, "–");
+  statsRow(md, "baseline: odometry only", s.odometry_vs_truth, "–");
+  statsRow(md, "the tracker's estimate", s.tracker_vs_truth, "–");
+  if (!ctx.figures.empty()) {
+    md << "\n## Figures\n\n";
+    for (const auto& f : ctx.figures) md << "- [" << f << "](" << f << ")\n";
+  }
+  return md.str();
+}
+
+std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
+                         const WalkResult& walk, const WalkEnd& e) {
+  std::ostringstream md;
+  header(md, spec, ctx);
+  int accepted = 0, used = 0;
+  for (const auto& s : walk.stops) {
+    accepted += s.vision.accepted;
+    used += s.fix_used;
+  }
+  md << walk.planned.size() << " random steps from a random start (" << num(walk.start.x, 2) << ", "
+     << num(walk.start.y, 2) << ") m; an image at each of the " << walk.stops.size()
+     << " stops after turning to the nearest viewing direction of the map. The odometry estimate "
+     << "starts at the tracker's estimate. Vision accepted at " << accepted << " of "
+     << walk.stops.size() << " stops; the EKF took " << used << " fixes.\n";
+  if (!walk.warning.empty()) md << "\n**warning:** " << walk.warning << "\n";
+  md << "\n## End of the walk\n\n"
+     << "| estimate | paper, vs tracker (cm) | vs tracker (cm) | vs truth (cm) |\n"
+     << "|---|---|---|---|\n";
+  md << "| odometry only | " << paperValue(spec, "odometry_end_cm") << " | "
+     << num(e.odometry_vs_tracker) << " | " << num(e.odometry_vs_truth) << " |\n";
+  md << "| vision" << (e.vision_accepted ? "" : " (rejected)") << " | "
+     << paperValue(spec, "vision_end_cm") << " | " << num(e.vision_vs_tracker) << " | "
+     << num(e.vision_vs_truth) << " |\n";
+  md << "| vision + odometry (EKF) | – | " << num(e.fused_vs_tracker) << " | "
+     << num(e.fused_vs_truth) << " |\n";
+  md << "| baseline: nearest-neighbour retrieval | – | " << num(e.retrieval_vs_tracker) << " | "
+     << num(e.retrieval_vs_truth) << " |\n";
+  md << "| the tracker's estimate | – | – | " << num(e.tracker_vs_truth) << " |\n";
+
+  md << "\n## Every stop (errors against the truth, cm)\n\n"
+     << "| stop | truth x, y (m) | odometry | vision | EKF | NN retrieval | tracker |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < walk.stops.size(); ++i) {
+    const auto& s = walk.stops[i];
+    md << "| " << i << " | " << num(s.truth.x, 2) << ", " << num(s.truth.y, 2) << " | "
+       << num(positionErrorCm(s.odometry, s.truth)) << " | "
+       << num(positionErrorCm(s.vision.pose, s.truth)) << (s.vision.accepted ? "" : " (rej.)")
+       << " | " << num(positionErrorCm(s.fused, s.truth)) << " | "
+       << (s.retrieval.index >= 0 ? num(positionErrorCm(s.retrieval.pose, s.truth)) : "–") << " | "
+       << (s.tracker ? num(positionErrorCm(s.tracker->pose, s.truth)) : "–") << " |\n";
+  }
+  if (!ctx.figures.empty()) {
+    md << "\n## Figures\n\n";
+    for (const auto& f : ctx.figures) md << "- [" << f << "](" << f << ")\n";
+  }
+  return md.str();
+}
+
+nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummary& s) {
+  auto mean = [](const ErrorStats& e) {
+    return e.n ? nlohmann::json(e.mean_cm) : nlohmann::json();
+  };
+  nlohmann::json m;
+  m["positions"] = s.positions;
+  m["mean_cm"] = mean(s.vision_vs_tracker);
+  m["nn_retrieval_mean_cm"] = mean(s.retrieval_vs_tracker);
+  m["odometry_mean_cm"] = mean(s.odometry_vs_tracker);
+  m["rejected"] = s.rejected;
+  if (spec.kind == ExperimentKind::kExp2 || spec.kind == ExperimentKind::kDemo) {
+    m["mean_x_cm"] = s.vision_vs_tracker.mean_x_cm;
+    m["mean_y_cm"] = s.vision_vs_tracker.mean_y_cm;
+    m["min_cm"] = s.vision_vs_tracker.min_cm;
+    m["max_cm"] = s.vision_vs_tracker.max_cm;
+  }
+  if (spec.four_views) {
+    m["four_view_mean_cm"] = mean(s.four_view_vs_tracker);
+    m["four_view_rejected"] = s.four_view_rejected;
+  }
+  m["truth"] = {{"mean_cm", mean(s.vision_vs_truth)},
+                {"max_cm", s.vision_vs_truth.max_cm},
+                {"four_view_mean_cm", mean(s.four_view_vs_truth)},
+                {"nn_retrieval_mean_cm", mean(s.retrieval_vs_truth)},
+                {"odometry_mean_cm", mean(s.odometry_vs_truth)},
+                {"tracker_mean_cm", mean(s.tracker_vs_truth)}};
+  return m;
+}
+
+nlohmann::json walkMetrics(const WalkEnd& e) {
+  auto n = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"vision_end_cm", n(e.vision_vs_tracker)},
+          {"odometry_end_cm", n(e.odometry_vs_tracker)},
+          {"fused_end_cm", n(e.fused_vs_tracker)},
+          {"nn_retrieval_end_cm", n(e.retrieval_vs_tracker)},
+          {"vision_end_accepted", e.vision_accepted},
+          {"truth",
+           {{"vision_end_cm", n(e.vision_vs_truth)},
+            {"odometry_end_cm", n(e.odometry_vs_truth)},
+            {"fused_end_cm", n(e.fused_vs_truth)},
+            {"nn_retrieval_end_cm", n(e.retrieval_vs_truth)},
+            {"tracker_end_cm", n(e.tracker_vs_truth)}}}};
+}
+
+}  // namespace tether::session

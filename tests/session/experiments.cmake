@@ -1,0 +1,8 @@
+# Tests of the experiments library (session/experiments.cmake), included from
+# tests/session/CMakeLists.txt.
+if(TARGET tether_experiments)
+  tether_test(test_experiment
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_experiment_parts.cpp
+            ${CMAKE_CURRENT_LIST_DIR}/test_experiment_pipeline.cpp
+    DEPS tether_experiments)
+endif()
