@@ -13,5 +13,5 @@ endif()
 tether_program(tether-learn SOURCES learn_main.cpp capture_log_reader.cpp
   DEPS tether_landmarks tether_common tether_lcmtypes CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-# Single-image localization (its own engineer; see landmarks/localization.cmake).
+# Single-image localization, declared in its own fragment.
 include(${CMAKE_CURRENT_SOURCE_DIR}/localization.cmake OPTIONAL)

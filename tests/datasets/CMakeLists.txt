@@ -8,7 +8,7 @@ tether_test(test_mrclam_realdata
 if(TARGET tether-mrclam)
   add_dependencies(test_mrclam_realdata tether-mrclam)
 endif()
-# Another engineer's CARMEN reader test slots in here when it exists.
+# The CARMEN reader's test (it needs the tracker library for its false-detection check).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_carmen_log.cpp)
   set(carmen_deps tether_datasets)
   if(TARGET tether_tracker)

@@ -1,7 +1,6 @@
 // The helix tracker inside the base node (base_robot/base_tracker_node.h): in laser mode it
 // takes over while the laser has lost the target, with the camera pointed at the last known
 // explorer position, and hands back to the laser when the laser sees the target again.
-// (Kept with the helix tests; it belongs with tests/base_robot if the lead prefers.)
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
