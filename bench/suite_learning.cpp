@@ -64,14 +64,7 @@ nlohmann::json runLearning(const BenchOptions& opt) {
     ti.heading_id = i / (n * n);
   }
   const double seconds_render = secondsSince(t0);
-  const auto k = model.intrinsics();
-  landmarks::CameraInfo cam;
-  cam.width = model.width;
-  cam.height = model.height;
-  cam.fx = k.fx;
-  cam.fy = k.fy;
-  cam.cx = k.cx;
-  cam.cy = k.cy;
+  const auto cam = landmarks::CameraInfo::fromHfov(model.width, model.height, model.hfov);
   landmarks::LearnParams params;
   params.seed = opt.seed;
   const auto groups = landmarks::groupByHeading(set.images);

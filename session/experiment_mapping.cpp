@@ -38,15 +38,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 landmarks::CameraInfo cameraOf(const sim::CameraModel& m) {
-  const auto k = m.intrinsics();
-  landmarks::CameraInfo c;
-  c.width = m.width;
-  c.height = m.height;
-  c.fx = k.fx;
-  c.fy = k.fy;
-  c.cx = k.cx;
-  c.cy = k.cy;
-  return c;
+  // The simulator's camera is a centred pinhole with square pixels.
+  return landmarks::CameraInfo::fromHfov(m.width, m.height, m.hfov);
 }
 
 nlohmann::json readJson(const fs::path& file) {

@@ -8,15 +8,8 @@
 namespace tether::testing {
 
 landmarks::CameraInfo cameraInfo(const sim::CameraModel& m) {
-  const auto k = m.intrinsics();
-  landmarks::CameraInfo c;
-  c.width = m.width;
-  c.height = m.height;
-  c.fx = k.fx;
-  c.fy = k.fy;
-  c.cx = k.cx;
-  c.cy = k.cy;
-  return c;
+  // The simulator's camera is a centred pinhole with square pixels.
+  return landmarks::CameraInfo::fromHfov(m.width, m.height, m.hfov);
 }
 
 cv::Mat renderAt(const sim::World& world, const common::Pose2& pose, std::mt19937_64* rng) {

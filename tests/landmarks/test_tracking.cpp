@@ -21,15 +21,8 @@ using tether::common::Pose2;
 namespace {
 
 CameraInfo cameraInfo(const tether::sim::CameraModel& m) {
-  const auto k = m.intrinsics();
-  CameraInfo c;
-  c.width = m.width;
-  c.height = m.height;
-  c.fx = k.fx;
-  c.fy = k.fy;
-  c.cx = k.cx;
-  c.cy = k.cy;
-  return c;
+  // The simulator's camera is a centred pinhole with square pixels.
+  return CameraInfo::fromHfov(m.width, m.height, m.hfov);
 }
 
 // The 3-D point a pixel sees, if it lies on a wall (not a box, floor or ceiling): the ground
