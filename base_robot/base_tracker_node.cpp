@@ -216,20 +216,8 @@ std::optional<TrackerReport> BaseTrackerNode::onCameraImage(
 
 void BaseTrackerNode::finishFix() {
   // Average the triplets of the still explorer (independent scan noise).
-  const int n = static_cast<int>(fix_.size());
-  double rho = 0, sp = 0, cp = 0, st = 0, ct = 0;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& d : fix_) {
-    rho += d.triplet.rho;
-    sp += std::sin(d.triplet.phi);
-    cp += std::cos(d.triplet.phi);
-    st += std::sin(d.triplet.theta);
-    ct += std::cos(d.triplet.theta);
-    cov += d.cov;
-  }
-  const common::TrackerTriplet t{rho / n, std::atan2(sp, cp), std::atan2(st, ct)};
-  cov /= static_cast<double>(n) * n;
-  base_ = common::baseFromExplorer(*explorer_pose_, t, cov);
+  const tracker::TrackerDetection mean = tracker::averageDetections(fix_);
+  base_ = common::baseFromExplorer(*explorer_pose_, mean.triplet, mean.cov);
   station_ = goal_station_;
   goal_station_ = -1;
   fix_.clear();

@@ -101,21 +101,10 @@ TrackerFix ExperimentObserver::trackerFromScans(const std::vector<std::vector<fl
   }
   if (dets.empty()) return fix;
   // Average the triplets (independent scan noise), as the base does for a still explorer.
-  const double n = static_cast<double>(dets.size());
-  double rho = 0, sp = 0, cp = 0, st = 0, ct = 0;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& d : dets) {
-    rho += d.triplet.rho;
-    sp += std::sin(d.triplet.phi);
-    cp += std::cos(d.triplet.phi);
-    st += std::sin(d.triplet.theta);
-    ct += std::cos(d.triplet.theta);
-    cov += d.cov;
-  }
-  const common::TrackerTriplet t{rho / n, std::atan2(sp, cp), std::atan2(st, ct)};
+  const tracker::TrackerDetection mean = tracker::averageDetections(dets);
   common::PoseWithCovariance base;
   base.pose = fix.base;
-  fix.explorer = common::explorerFromBase(base, t, cov / (n * n));
+  fix.explorer = common::explorerFromBase(base, mean.triplet, mean.cov);
   fix.reason.clear();
   return fix;
 }

@@ -28,4 +28,23 @@ void setTargetFromTriplet(TrackerDetection* d) {
   d->target_cov = J * d->cov * J.transpose();
 }
 
+TrackerDetection averageDetections(const std::vector<TrackerDetection>& ds) {
+  const double n = static_cast<double>(ds.size());
+  double rho = 0, sp = 0, cp = 0, st = 0, ct = 0;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& d : ds) {
+    rho += d.triplet.rho;
+    sp += std::sin(d.triplet.phi);
+    cp += std::cos(d.triplet.phi);
+    st += std::sin(d.triplet.theta);
+    ct += std::cos(d.triplet.theta);
+    cov += d.cov;
+  }
+  TrackerDetection out = ds.back();
+  out.triplet = {rho / n, std::atan2(sp, cp), std::atan2(st, ct)};
+  out.cov = cov / (n * n);
+  setTargetFromTriplet(&out);
+  return out;
+}
+
 }  // namespace tether::tracker

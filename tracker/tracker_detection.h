@@ -32,6 +32,10 @@ struct TrackerResult {
   explicit operator bool() const { return detection.has_value(); }
 };
 
+// The mean of detections of a still target (angles averaged on the circle) and the covariance of
+// that mean, assuming independent noise: sum of covariances / n². `ds` must not be empty.
+TrackerDetection averageDetections(const std::vector<TrackerDetection>& ds);
+
 // Converts the target pose in the sensor frame and its covariance into [ρ φ θ] with covariance.
 void setTripletFromTarget(TrackerDetection* d);
 // The reverse: fills target and target_cov from triplet and cov.
