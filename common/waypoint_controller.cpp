@@ -18,9 +18,13 @@ VelocityCommand WaypointController::driveTo(const Pose2& pose, double x, double 
                                             bool* arrived) const {
   const double dx = x - pose.x, dy = y - pose.y;
   const double dist = std::hypot(dx, dy);
-  *arrived = dist < p_.position_tol;
-  if (*arrived) return {};
   const double bearing_err = angleDiff(std::atan2(dy, dx), pose.theta);
+  const double along = dist * std::cos(bearing_err);
+  // Near the point without spinning on the spot the robot can only move along its heading:
+  // once the point is abeam or behind, this is as close as it gets (else it would creep back
+  // and forth past a point just off its line for ever).
+  *arrived = dist < p_.position_tol || (dist < 3 * p_.position_tol && along <= 0.0);
+  if (*arrived) return {};
   VelocityCommand c;
   c.omega = clampMagnitude(p_.k_omega * bearing_err, 0.0, p_.omega_max);
   // Close to the point a large bearing error just means we overshot sideways: creep, don't spin.
@@ -28,7 +32,6 @@ VelocityCommand WaypointController::driveTo(const Pose2& pose, double x, double 
     c.omega = clampMagnitude(p_.k_omega * bearing_err, p_.min_omega, p_.omega_max);
     return c;
   }
-  const double along = dist * std::cos(bearing_err);
   c.v = std::clamp(p_.k_v * along, -p_.v_max, p_.v_max);
   if (std::abs(c.v) < p_.min_v) c.v = along >= 0 ? p_.min_v : -p_.min_v;
   if (dist < 3 * p_.position_tol) c.omega = 0.0;  // no spinning on the spot at arrival

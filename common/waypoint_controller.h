@@ -29,7 +29,8 @@ class WaypointController {
   explicit WaypointController(ControllerParams p = {}) : p_(p) {}
   const ControllerParams& params() const { return p_; }
 
-  // Command towards (x, y); sets *arrived when within position_tol (command then zero).
+  // Command towards (x, y); sets *arrived (command then zero) within position_tol, or within
+  // 3 position_tol once the point is abeam or behind.
   VelocityCommand driveTo(const Pose2& pose, double x, double y, bool* arrived) const;
   // Command turning towards world heading `theta`; sets *arrived within heading_tol.
   VelocityCommand turnTo(const Pose2& pose, double theta, bool* arrived) const;

@@ -10,20 +10,8 @@
 namespace tether::explorer_robot {
 
 PlannedMission planMission(const sim::World& world, double spacing, int headings) {
-  planner::CoverageParams params;
-  params.spacing = spacing;
-  params.headings = headings;
-  params.tracker_range = world.laser.range_max;
-  // Each room is planned on its own, with the base standing at that room's station as a disc
-  // the explorer must drive around (it does not block the tracker's line of sight).
-  const planner::FloorMap full = planner::floorMapFromWorld(world);
-  planner::Plan plan;
-  for (const auto& room : full.rooms) {
-    planner::FloorMap leg_map = full;
-    leg_map.rooms = {room};
-    leg_map.keep_out = {{room.base_station.translation(), world.base.radius}};
-    for (auto& leg : planner::planCoverage(leg_map, params).legs) plan.legs.push_back(std::move(leg));
-  }
+  const planner::Plan plan = planner::planCoverage(
+      planner::floorMapFromWorld(world), planner::coverageParamsFor(world, spacing, headings));
   PlannedMission out;
   for (const auto& leg : plan.legs) {
     out.stations.push_back(leg.base_station);

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 
@@ -74,10 +76,11 @@ struct Grid {
   }
 };
 
-// A path of free grid cells from a to b (both free), shortcut by straight free moves; empty if
+using MoveOk = std::function<bool(const Vector2d&, const Vector2d&)>;
+
+// A path of free grid cells from a to b, shortcut by straight moves that `ok` allows; empty if
 // none. The returned points exclude a and b.
-std::vector<Vector2d> viaPath(const FloorMap& map, const Grid& g, const Vector2d& a,
-                              const Vector2d& b, double clearance) {
+std::vector<Vector2d> viaPath(const Grid& g, const Vector2d& a, const Vector2d& b, const MoveOk& ok) {
   int ai = 0, aj = 0, bi = 0, bj = 0;
   if (!g.cell(a, ai, aj) || !g.cell(b, bi, bj)) return {};
   // Nearest free cells to a and b that a and b can reach straight.
@@ -88,7 +91,7 @@ std::vector<Vector2d> viaPath(const FloorMap& map, const Grid& g, const Vector2d
         const int i = i0 + di, j = j0 + dj;
         if (i < 0 || j < 0 || i >= g.nx || j >= g.ny || !g.free[g.index(i, j)]) continue;
         const double d = (g.center(i, j) - p).norm();
-        if (d < best && map.segmentFree(p, g.center(i, j), clearance)) {
+        if (d < best && ok(p, g.center(i, j))) {
           best = d;
           oi = i;
           oj = j;
@@ -139,10 +142,10 @@ std::vector<Vector2d> viaPath(const FloorMap& map, const Grid& g, const Vector2d
   std::vector<Vector2d> out;
   Vector2d cur = a;
   size_t k = 0;
-  while (!map.segmentFree(cur, b, clearance) && k < cells.size()) {
+  while (!ok(cur, b) && k < cells.size()) {
     size_t best = k;
     for (size_t m = cells.size(); m-- > k;) {
-      if (map.segmentFree(cur, cells[m], clearance)) {
+      if (ok(cur, cells[m])) {
         best = m;
         break;
       }
@@ -152,6 +155,125 @@ std::vector<Vector2d> viaPath(const FloorMap& map, const Grid& g, const Vector2d
     k = best + 1;
   }
   return out;
+}
+
+double gridResolution(const CoverageParams& p) {
+  return std::max(0.05, std::min(p.spacing / 2.0, 0.5 * p.clearance + 0.05));
+}
+
+template <typename FreeFn>
+Grid makeGrid(const Vector2d& lo, const Vector2d& hi, double res, const FreeFn& isFree) {
+  Grid g;
+  g.res = res;
+  g.origin = lo;
+  g.nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / g.res)));
+  g.ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / g.res)));
+  g.free.assign(g.nx * g.ny, 0);
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) g.free[g.index(i, j)] = isFree(g.center(i, j));
+  }
+  return g;
+}
+
+// Ways between points of one leg: kept in the tracker's view of the leg's station where the
+// free space allows (losing the tracker mid-way stops the explorer), merely free otherwise.
+class Router {
+ public:
+  Router(const FloorMap& map, const common::Pose2& station, const CoverageParams& p,
+         const std::function<bool(const Vector2d&)>& free_here)
+      : map_(map), station_(station), p_(p) {
+    const auto [lo, hi] = map.bounds();
+    free_ = makeGrid(lo, hi, gridResolution(p), free_here);
+    tracked_ = makeGrid(lo, hi, gridResolution(p),
+                        [&](const Vector2d& q) { return free_here(q) && visible(q); });
+  }
+  bool freeMove(const Vector2d& a, const Vector2d& b) const {
+    return map_.segmentFree(a, b, p_.clearance);
+  }
+  bool trackedMove(const Vector2d& a, const Vector2d& b) const {
+    if (!freeMove(a, b)) return false;
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
+    for (int k = 0; k <= n; ++k) {
+      if (!visible(a + (b - a) * (double(k) / n))) return false;
+    }
+    return true;
+  }
+  // Via-points from a to b (excluding both); nullopt when no free way exists.
+  std::optional<std::vector<Vector2d>> way(const Vector2d& a, const Vector2d& b) const {
+    if (trackedMove(a, b)) return std::vector<Vector2d>{};
+    auto t = viaPath(tracked_, a, b, [&](const Vector2d& u, const Vector2d& v) { return trackedMove(u, v); });
+    if (!t.empty()) return t;
+    if (freeMove(a, b)) return std::vector<Vector2d>{};
+    auto f = viaPath(free_, a, b, [&](const Vector2d& u, const Vector2d& v) { return freeMove(u, v); });
+    if (!f.empty()) return f;
+    return std::nullopt;
+  }
+
+ private:
+  bool visible(const Vector2d& q) const { return visibilityProblem(map_, station_, q, p_).empty(); }
+  const FloorMap& map_;
+  common::Pose2 station_;
+  CoverageParams p_;
+  Grid free_, tracked_;
+};
+
+FloorMap withBaseAt(const FloorMap& map, const common::Pose2& station, double base_radius) {
+  FloorMap m = map;
+  if (base_radius > 0.0) m.keep_out.push_back({station.translation(), base_radius});
+  return m;
+}
+
+// Moves the explorer into the next room before the base leaves its station (see the header):
+// appends to `from` the way to a transfer point T and T itself, and prepends to `to` the way
+// from T to its first waypoint. Without a usable T the legs stay as they are.
+void addTransfer(const FloorMap& map, const CoverageParams& p, Leg& from, Leg& to) {
+  if (from.waypoints.empty() || to.waypoints.empty()) return;
+  const Vector2d start = from.waypoints.back().position;
+  const Vector2d first = to.waypoints.front().position;
+  const Vector2d s0 = from.base_station.translation(), s1 = to.base_station.translation();
+  const int next_room = map.roomAt(first);
+  const FloorMap old_map = withBaseAt(map, from.base_station, p.base_radius);
+  const FloorMap new_map = withBaseAt(map, to.base_station, p.base_radius);
+  // Out of the base's way (its body passes within base_radius of the straight drive s0 -> s1),
+  // with room for it to stop short or overshoot.
+  const double corridor = p.base_radius + p.clearance + 0.2;
+  auto usable = [&](const Vector2d& q) {
+    return map.roomAt(q) == next_room && old_map.isFree(q, p.clearance) &&
+           new_map.isFree(q, p.clearance) && pointSegmentDistance(q, s0, s1) >= corridor &&
+           visibilityProblem(map, from.base_station, q, p).empty() &&
+           visibilityProblem(map, to.base_station, q, p).empty();
+  };
+  const auto [lo, hi] = map.bounds();
+  const double res = gridResolution(p);
+  std::vector<std::pair<double, Vector2d>> candidates;
+  for (double y = lo.y() + 0.5 * res; y < hi.y(); y += res) {
+    for (double x = lo.x() + 0.5 * res; x < hi.x(); x += res) {
+      const Vector2d q(x, y);
+      if (usable(q)) candidates.push_back({(q - start).norm() + (first - q).norm(), q});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  // The way there may use any room but must keep clear of the base at the old station.
+  const Router there_router(old_map, from.base_station, p,
+                            [&](const Vector2d& q) { return old_map.isFree(q, p.clearance); });
+  const Router onwards_router(new_map, to.base_station, p, [&](const Vector2d& q) {
+    return map.roomAt(q) == next_room && new_map.isFree(q, p.clearance);
+  });
+  constexpr size_t kTries = 40;
+  for (size_t k = 0; k < std::min(kTries, candidates.size()); ++k) {
+    const Vector2d t = candidates[k].second;
+    const auto there = there_router.way(start, t);
+    const auto onwards = onwards_router.way(t, first);
+    if (!there || !onwards) continue;
+    const int from_leg = from.waypoints.back().leg, to_leg = to.waypoints.front().leg;
+    for (const Vector2d& v : *there) from.waypoints.push_back({0, from_leg, v, {}});
+    from.waypoints.push_back({0, from_leg, t, {}});
+    std::vector<Waypoint> ahead;
+    for (const Vector2d& v : *onwards) ahead.push_back({0, to_leg, v, {}});
+    to.waypoints.insert(to.waypoints.begin(), ahead.begin(), ahead.end());
+    return;
+  }
 }
 
 }  // namespace
@@ -178,9 +300,10 @@ Plan planCoverage(const FloorMap& map, const CoverageParams& p) {
     const Room& room = map.rooms[leg_index];
     const int leg_id = static_cast<int>(leg_index);
     Leg leg{room.name, room.base_station, {}};
+    const FloorMap leg_map = withBaseAt(map, room.base_station, p.base_radius);
     // Free in this room (the first room containing a point owns it).
     auto freeHere = [&](const Vector2d& q) {
-      return map.roomAt(q) == leg_id && !map.insideObstacle(q) && map.clearance(q) >= p.clearance;
+      return map.roomAt(q) == leg_id && leg_map.isFree(q, p.clearance);
     };
     Vector2d lo = Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const auto& q : room.polygon) {
@@ -289,18 +412,11 @@ Plan planCoverage(const FloorMap& map, const CoverageParams& p) {
       }
     }
     // Route with via-points where the straight move is blocked.
-    Grid g;
-    g.res = std::max(0.05, std::min(d / 2.0, 0.5 * p.clearance + 0.05));
-    g.origin = lo;
-    g.nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / g.res)));
-    g.ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / g.res)));
-    g.free.assign(g.nx * g.ny, 0);
-    for (int j = 0; j < g.ny; ++j) {
-      for (int i = 0; i < g.nx; ++i) g.free[g.index(i, j)] = freeHere(g.center(i, j));
-    }
+    const Router router(leg_map, room.base_station, p, freeHere);
     for (size_t k = 0; k < kept.size(); ++k) {
-      if (k > 0 && !map.segmentFree(kept[k - 1], kept[k], p.clearance)) {
-        for (const Vector2d& via : viaPath(map, g, kept[k - 1], kept[k], p.clearance)) {
+      if (k > 0) {
+        // No free way at all (an unreachable pocket) leaves the straight move.
+        for (const Vector2d& via : router.way(kept[k - 1], kept[k]).value_or(std::vector<Vector2d>{})) {
           leg.waypoints.push_back({next_id++, leg_id, via, {}});
         }
       }
@@ -323,6 +439,11 @@ Plan planCoverage(const FloorMap& map, const CoverageParams& p) {
       }
     }
     plan.legs.push_back(std::move(leg));
+  }
+  for (size_t k = 0; k + 1 < plan.legs.size(); ++k) addTransfer(map, p, plan.legs[k], plan.legs[k + 1]);
+  int id = 0;
+  for (auto& leg : plan.legs) {
+    for (auto& w : leg.waypoints) w.id = id++;
   }
   return plan;
 }

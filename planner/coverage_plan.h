@@ -13,6 +13,12 @@
 // along a grid path. Capture waypoints must be visible from the leg's base station: within
 // [min_range, tracker_range] and in line of sight; the others are dropped and reported.
 // Capture headings: 1 = the direction of travel, 4 = the world headings 0, pi/2, pi, -pi/2.
+//
+// The base's body (base_radius > 0) is kept clear of like an obstacle on each leg. Between legs
+// the explorer moves ahead into the next room before the base relocates: the last via-point of
+// a leg is a transfer point in the next room, visible from both stations, out of the way of the
+// base's straight drive between them (a base standing in a doorway would block the explorer's
+// way through it). Reaching it is tracked from the old station; the next leg starts there.
 
 #include <Eigen/Core>
 
@@ -30,6 +36,9 @@ struct CoverageParams {
   double clearance = 0.3;       // m, robot radius plus a margin
   double tracker_range = 12.0;  // m, farthest a waypoint may be from its base station
   double min_range = 0.6;       // m, nearest (the base's own body and the tracker's minimum)
+  // The base standing at a leg's station is a disc of this radius the explorer keeps `clearance`
+  // away from while that leg is mapped (it does not block the tracker's sight). 0: ignored.
+  double base_radius = 0.0;     // m
 };
 
 struct Waypoint {

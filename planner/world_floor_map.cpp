@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/top_down_map.h"
@@ -15,6 +16,16 @@ FloorMap floorMapFromWorld(const sim::World& world) {
   for (const auto& [a, b] : world.blockingSegments()) m.blocking.push_back({a, b});
   for (const auto& b : world.boxes) m.obstacles.push_back(b.corners());
   return m;
+}
+
+CoverageParams coverageParamsFor(const sim::World& world, double spacing, int headings) {
+  CoverageParams p;
+  p.spacing = spacing;
+  p.headings = headings;
+  p.tracker_range = world.laser.range_max;
+  p.base_radius = world.base.radius;
+  p.clearance = std::max(p.clearance, world.explorer.radius + 0.1);
+  return p;
 }
 
 cv::Mat drawPlan(const sim::World& world, const Plan& plan, double px_per_m) {

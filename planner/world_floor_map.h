@@ -14,6 +14,10 @@ namespace tether::planner {
 // obstacles = the boxes' footprints.
 FloorMap floorMapFromWorld(const sim::World& world);
 
+// Coverage parameters for the world's robots: tracker range = the base laser's range, the
+// base's body radius kept clear of, clearance = explorer radius + 10 cm.
+CoverageParams coverageParamsFor(const sim::World& world, double spacing, int headings);
+
 // The world's top-down map with the plan over it: each leg's route (a colour per leg), capture
 // waypoints (dots, with heading ticks), via-points (small rings), dropped waypoints (red
 // crosses) and the base stations.
