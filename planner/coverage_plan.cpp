@@ -52,6 +52,15 @@ std::string visibilityProblem(const FloorMap& map, const common::Pose2& station,
   if (r > params.tracker_range) return "out_of_range";
   if (r < params.min_range) return "too_close";
   if (!map.lineOfSight(station.translation(), p)) return "occluded";
+  if (params.sight_margin > 0.0 && r > 0.0) {
+    // The target has a width: a ray grazing an obstacle corner shows the tracker only part of it.
+    const Vector2d dir = (p - station.translation()) / r;
+    const Vector2d side = params.sight_margin * Vector2d(-dir.y(), dir.x());
+    if (!map.lineOfSight(station.translation(), p + side) ||
+        !map.lineOfSight(station.translation(), p - side)) {
+      return "occluded";
+    }
+  }
   return "";
 }
 

@@ -39,6 +39,9 @@ struct CoverageParams {
   // The base standing at a leg's station is a disc of this radius the explorer keeps `clearance`
   // away from while that leg is mapped (it does not block the tracker's sight). 0: ignored.
   double base_radius = 0.0;     // m
+  // Sight lines passing this far either side of a waypoint must be clear too (the tracked
+  // target's half-width: grazing an obstacle hides part of it). 0: the centre only.
+  double sight_margin = 0.0;    // m
 };
 
 struct Waypoint {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/target_geometry.h"
 #include "sim/top_down_map.h"
 
 namespace tether::planner {
@@ -24,6 +25,7 @@ CoverageParams coverageParamsFor(const sim::World& world, double spacing, int he
   p.headings = headings;
   p.tracker_range = world.laser.range_max;
   p.base_radius = world.base.radius;
+  p.sight_margin = common::ThreePlaneTarget{}.fin_length;
   p.clearance = std::max(p.clearance, world.explorer.radius + 0.1);
   return p;
 }

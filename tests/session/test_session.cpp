@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "explorer_robot/capture_store.h"
@@ -23,7 +24,9 @@ std::string freshDir(const std::string& name) {
   return d.string();
 }
 
-pid_t startSession(const std::string& out, unsigned seed, const std::string& extra = "") {
+pid_t startSession(const std::string& out, unsigned seed, const std::string& extra = "",
+                   const std::string& world = "tiny", const std::string& spacing = "0.5",
+                   const std::string& speed = "40") {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string log = out + ".launcher.log";
@@ -31,8 +34,8 @@ pid_t startSession(const std::string& out, unsigned seed, const std::string& ext
     freopen(log.c_str(), "a", stdout);
     const std::string exe = kBin + "/tether-session";
     const std::string seed_s = std::to_string(seed);
-    std::vector<std::string> args = {exe, "--world", "tiny", "--speed", "40", "--seed", seed_s,
-                                     "--spacing", "0.5", "--out", out};
+    std::vector<std::string> args = {exe, "--world", world, "--speed", speed, "--seed", seed_s,
+                                     "--spacing", spacing, "--out", out};
     if (!extra.empty()) args.push_back(extra);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -91,6 +94,35 @@ TEST_CASE("a tiny session completes with accurate fused capture poses", "[sessio
   tether::explorer_robot::CaptureStore store(out);
   CHECK(static_cast<int>(store.size()) == s["captures"].get<int>());
   for (pid_t c : childPids(out)) CHECK_FALSE(alive(c));
+}
+
+TEST_CASE("a two-room session moves the explorer ahead, relocates the base and maps both rooms",
+          "[session][multiprocess]") {
+  const std::string out = freshDir("tether_session_two_rooms");
+  const pid_t pid = startSession(out, 2, "", "two_rooms", "0.8", "60");
+  const int rc = waitExit(pid, 150.0);
+  INFO("launcher log: " << out << ".launcher.log");
+  REQUIRE(rc == 0);
+  const auto s = readSummary(out);
+  INFO(s.dump(2));
+  CHECK(s["stopped_because"] == "plan done");
+  CHECK(s["waypoints"]["done"] == s["waypoints"]["total"]);
+  CHECK(s["base"]["relocations"].get<int>() == 1);
+  // The robots never touch (the base stands in the doorway the explorer must pass).
+  CHECK(s["processes"]["sim"]["counters"]["collisions_explorer"].get<int>() == 0);
+  CHECK(s["processes"]["sim"]["counters"]["collisions_base"].get<int>() == 0);
+  // Room 2's captures carry the relocated base's uncertainty, still a few cm at most.
+  CHECK(s["capture_error"]["fused_cm"]["max"].get<double>() <= 5.0);
+  CHECK(s["capture_error"]["fused_cm"]["mean"].get<double>() <
+        s["capture_error"]["odometry_cm"]["mean"].get<double>());
+  const auto sigma = s["base"]["sigma_m_by_station"];
+  REQUIRE(sigma.size() == 2);
+  CHECK(sigma[1].get<double>() > 0.0);
+  CHECK(sigma[1].get<double>() < 0.15);
+  tether::explorer_robot::CaptureStore store(out);
+  std::set<int> legs;
+  for (const auto& r : store.records()) legs.insert(r.leg);
+  CHECK(legs == std::set<int>{0, 1});
 }
 
 TEST_CASE("two sessions on one host do not interfere", "[session][multiprocess]") {
