@@ -1,7 +1,7 @@
 if(TARGET tether_base_lib AND TARGET tether_sim)
   tether_test(test_base_robot
-    SOURCES test_base_tracker_node.cpp
-    DEPS tether_base_lib tether_sim)
+    SOURCES test_base_tracker_node.cpp test_helix_base_fallback.cpp
+    DEPS tether_base_lib tether_tracker tether_sim)
 endif()
 if(TARGET tether-base AND TARGET tether-sim)
   tether_test(test_tether_base_process

@@ -8,8 +8,3 @@ if(TARGET tether_tracker AND TARGET tether_sim)
     SOURCES test_helix_tracker.cpp
     DEPS tether_tracker tether_sim)
 endif()
-if(TARGET tether_base_lib AND TARGET tether_sim)
-  tether_test(test_helix_base_fallback
-    SOURCES test_helix_base_fallback.cpp
-    DEPS tether_base_lib tether_tracker tether_sim)
-endif()
