@@ -187,7 +187,7 @@ std::optional<CameraRequest> BaseTrackerNode::cameraRequest(int64_t utime) {
 }
 
 std::optional<TrackerReport> BaseTrackerNode::onCameraImage(
-    int64_t utime, const cv::Mat& gray, const tracker::HelixCameraIntrinsics& k, double pan,
+    int64_t utime, const cv::Mat& gray, const common::CameraIntrinsics& k, double pan,
     int64_t request_id) {
   if (request_id >= 0 && request_id == pending_request_) pending_request_ = -1;
   if (!helixActive()) {

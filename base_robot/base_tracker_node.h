@@ -117,7 +117,7 @@ class BaseTrackerNode {
   // A base-camera image (pan: the pan-head angle it was taken at, rad, base frame). One report
   // (method HELIX) while the helix tracker is active, else nothing (counted).
   std::optional<TrackerReport> onCameraImage(int64_t utime, const cv::Mat& gray,
-                                             const tracker::HelixCameraIntrinsics& k, double pan,
+                                             const common::CameraIntrinsics& k, double pan,
                                              int64_t request_id);
   // Base odometry; while relocating returns the next velocity command.
   std::optional<DriveCommand> onOdometry(int64_t utime, const common::Pose2& odom_pose);

@@ -100,7 +100,7 @@ struct HelixTally {
 struct Scene {
   sim::World world;
   Pose2 base;
-  tracker::HelixCameraIntrinsics k;
+  common::CameraIntrinsics k;
 };
 
 cv::Mat renderView(const Scene& s, const Pose2& camera, const std::vector<sim::RobotBody>& bodies,

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/camera_intrinsics.h"
 #include "tether/image_t.hpp"
 
 namespace tether::common {
@@ -14,10 +15,6 @@ namespace tether::common {
 class ImageCodecError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-struct CameraIntrinsics {
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  // px
 };
 
 // Encodes an 8-bit single-channel image. JPEG quality 0..100.

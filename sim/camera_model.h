@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "common/angle.h"
-#include "common/image_codec.h"
+#include "common/camera_intrinsics.h"
 
 namespace tether::sim {
 

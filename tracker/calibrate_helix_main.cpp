@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     s.base = clearBase(s.world, max_d, s.bearing_spread);
     const auto& cam = s.world.base_camera;
     const auto ki = cam.intrinsics();
-    const tr::HelixCameraIntrinsics k{ki.fx, ki.fy, ki.cx, ki.cy};
+    const tether::common::CameraIntrinsics k{ki.fx, ki.fy, ki.cx, ki.cy};
     std::mt19937_64 rng(seed);
     std::cerr << "tether-calibrate-helix: world " << s.world.name << ", camera " << cam.width << "x"
               << cam.height << " at " << cam.height_m << " m, base at " << s.base.x << " "

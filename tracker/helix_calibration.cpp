@@ -40,7 +40,7 @@ std::string fmt(double v, int precision) {
 
 HelixCalibration HelixCalibration::fromSamples(const std::vector<HelixCalibrationSample>& samples,
                                                int width, int height,
-                                               const HelixCameraIntrinsics& k,
+                                               const CameraIntrinsics& k,
                                                double pattern_mean_height, double pattern_span_m) {
   std::vector<HelixCalibrationSample> s = samples;
   std::sort(s.begin(), s.end(),

@@ -23,12 +23,12 @@
 #include <string>
 #include <vector>
 
+#include "common/camera_intrinsics.h"
+
 namespace tether::tracker {
 
-// Pinhole intrinsics of the image the tracker is given (px; pixel centres at integers).
-struct HelixCameraIntrinsics {
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
-};
+// Pinhole intrinsics of the image the tracker is given.
+using common::CameraIntrinsics;
 
 struct HelixCalibrationEntry {
   double distance = 0.0;     // m, ρ: camera (pan axis) to the target's axis
@@ -53,7 +53,7 @@ class HelixCalibration {
   static constexpr int kVersion = 1;
 
   int width = 0, height = 0;  // px, image size it was made for
-  HelixCameraIntrinsics intrinsics;
+  CameraIntrinsics intrinsics;
   double camera_height = 0.0;  // m, optical centre above the floor (estimated)
   std::vector<HelixCalibrationEntry> entries;
 
@@ -63,7 +63,7 @@ class HelixCalibration {
   // Throws std::invalid_argument if fewer than two distances remain or the table is not
   // monotonic. The sigmas are left 0 (setValidation fills them).
   static HelixCalibration fromSamples(const std::vector<HelixCalibrationSample>& samples, int width,
-                                      int height, const HelixCameraIntrinsics& k,
+                                      int height, const CameraIntrinsics& k,
                                       double pattern_mean_height, double pattern_span_m);
 
   // Distance for a measured row offset (interpolated linearly in 1/row, which is how the row

@@ -147,7 +147,7 @@ void HelixTracker::columnRuns(const Planes& pl, int u, int j_begin, std::vector<
 }
 
 std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
-                                                              const HelixCameraIntrinsics& k,
+                                                              const CameraIntrinsics& k,
                                                               int j_begin) const {
   const int W = pl.img.rows;
   const int n_stripes = static_cast<int>(p_.target.stripes.size());
@@ -266,7 +266,7 @@ std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
 }
 
 std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern& pat,
-                                                 const HelixCameraIntrinsics& k, double rho,
+                                                 const CameraIntrinsics& k, double rho,
                                                  int* used, std::string* reason) const {
   const common::HelixTarget& tg = p_.target;
   const double h = cal_->camera_height;
@@ -342,7 +342,7 @@ std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern
 }
 
 std::optional<HelixPatternMeasurement> HelixTracker::measurePattern(const cv::Mat& gray,
-                                                                    const HelixCameraIntrinsics& k,
+                                                                    const CameraIntrinsics& k,
                                                                     std::string* reason) const {
   auto fail = [reason](const char* why) -> std::optional<HelixPatternMeasurement> {
     if (reason) *reason = why;
@@ -375,7 +375,7 @@ std::optional<HelixPatternMeasurement> HelixTracker::measurePattern(const cv::Ma
   return best->m;
 }
 
-TrackerResult HelixTracker::detect(const cv::Mat& gray, const HelixCameraIntrinsics& k,
+TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& k,
                                    double pan) const {
   TrackerResult res;
   if (gray.empty() || gray.type() != CV_8UC1) {

@@ -101,12 +101,12 @@ class HelixTracker {
   // "no_pattern" (no column matches), then the best candidate's: "too_few_columns", "width",
   // "out_of_range" (row outside the table), "span_mismatch", "no_helix",
   // "helix_inconsistent"; or "ambiguous" (two accepted candidates).
-  TrackerResult detect(const cv::Mat& gray, const HelixCameraIntrinsics& k, double pan) const;
+  TrackerResult detect(const cv::Mat& gray, const CameraIntrinsics& k, double pan) const;
 
   // Steps 1-2 only: the best pattern candidate's measurement (no table needed), or nullopt.
   // `reason` (optional) gets why there is none.
   std::optional<HelixPatternMeasurement> measurePattern(const cv::Mat& gray,
-                                                        const HelixCameraIntrinsics& k,
+                                                        const CameraIntrinsics& k,
                                                         std::string* reason = nullptr) const;
 
   // Heights of the edges used (top of the top stripe first, downwards; 2 per stripe but one
@@ -129,11 +129,11 @@ class HelixTracker {
   void columnRuns(const Planes& pl, int u, int j_begin, std::vector<Run>* runs) const;
   // Candidates; the stripes are searched from row j_begin down (below the horizon when the
   // camera is above them).
-  std::vector<Pattern> findPatterns(const Planes& pl, const HelixCameraIntrinsics& k,
+  std::vector<Pattern> findPatterns(const Planes& pl, const CameraIntrinsics& k,
                                     int j_begin) const;
   // Step 4 for one pattern at distance rho: the body azimuth facing the camera, or the reason.
   std::optional<double> helixAzimuth(const Planes& pl, const Pattern& pat,
-                                     const HelixCameraIntrinsics& k, double rho, int* used,
+                                     const CameraIntrinsics& k, double rho, int* used,
                                      std::string* reason) const;
 
   HelixTrackerParams p_;

@@ -24,7 +24,7 @@ tracker::LaserScan scanOf(const std::vector<float>& r, const sim::LaserParams& l
                                      lp.range_max);
 }
 
-tracker::HelixCameraIntrinsics intrinsicsOf(const sim::CameraModel& m) {
+common::CameraIntrinsics intrinsicsOf(const sim::CameraModel& m) {
   const auto k = m.intrinsics();
   return {k.fx, k.fy, k.cx, k.cy};
 }

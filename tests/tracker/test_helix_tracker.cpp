@@ -20,7 +20,7 @@ using common::deg2rad;
 using common::kPi;
 using common::Pose2;
 using tracker::HelixCalibration;
-using tracker::HelixCameraIntrinsics;
+using common::CameraIntrinsics;
 using tracker::HelixTracker;
 
 namespace {
@@ -30,7 +30,7 @@ const sim::World& hall() {
   return w;
 }
 
-HelixCameraIntrinsics intrinsicsOf(const sim::CameraModel& m) {
+CameraIntrinsics intrinsicsOf(const sim::CameraModel& m) {
   const auto k = m.intrinsics();
   return {k.fx, k.fy, k.cx, k.cy};
 }
@@ -62,7 +62,7 @@ cv::Mat view(const sim::World& w, const Pose2& camera, const std::vector<Pose2>&
 // A synthetic image of a flat-fronted striped cylinder silhouette at distance d straight ahead,
 // with the given stripes, a helix band consistent with body azimuth a_f facing the camera and
 // a silhouette `width_scale` times the cylinder's.
-cv::Mat syntheticTarget(const HelixCameraIntrinsics& k, double cam_h, double d,
+cv::Mat syntheticTarget(const CameraIntrinsics& k, double cam_h, double d,
                         const std::vector<std::array<double, 2>>& stripes, double a_f,
                         double width_scale) {
   const common::HelixTarget tg;
@@ -378,7 +378,7 @@ TEST_CASE("helix tracker input checks", "[tracker][helix]") {
   CHECK(t.detect(cv::Mat(), k, 0.0).reason == "bad_image");
   CHECK(t.detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0)), k, 0.0).reason == "bad_image");
   CHECK(t.detect(cv::Mat(240, 320, CV_8U, cv::Scalar(0)), k, 0.0).reason == "camera_mismatch");
-  HelixCameraIntrinsics other = k;
+  CameraIntrinsics other = k;
   other.fx *= 1.1;
   CHECK(t.detect(cv::Mat(480, 640, CV_8U, cv::Scalar(0)), other, 0.0).reason == "camera_mismatch");
   CHECK(HelixTracker().detect(cv::Mat(480, 640, CV_8U, cv::Scalar(0)), k, 0.0).reason ==
