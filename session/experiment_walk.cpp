@@ -7,6 +7,7 @@
 #include "common/angle.h"
 #include "common/waypoint_controller.h"
 #include "fusion/pose_ekf.h"
+#include "fusion/visual_fix_noise.h"
 #include "planner/random_poses.h"
 #include "session/experiment_stats.h"
 #include "sim/simulation.h"
@@ -22,13 +23,7 @@ nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
 // A visual fix as the EKF takes it: the localizer's covariance with a floor for what its
 // curvature does not know (model error), so one fix cannot collapse the filter.
 common::PoseWithCovariance visualFix(const landmarks::LocalizationResult& r) {
-  common::PoseWithCovariance z;
-  z.pose = r.pose;
-  z.cov = 0.5 * (r.covariance + r.covariance.transpose());
-  z.cov(0, 0) += 0.03 * 0.03;
-  z.cov(1, 1) += 0.03 * 0.03;
-  z.cov(2, 2) += std::pow(common::deg2rad(1.0), 2);
-  return z;
+  return fusion::visualFixObservation(r.pose, r.covariance);
 }
 
 }  // namespace

@@ -1,0 +1,271 @@
+// The single-robot localization walk (explorer_robot/localization_walk.h) without LCM: a
+// unicycle whose odometry over-reads distance and rotation, an image answered at once, and a
+// visual fix from the truth (or a bad one, or none) a little later.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "common/angle.h"
+#include "explorer_robot/localization_walk.h"
+#include "fusion/visual_fix_noise.h"
+
+using namespace tether::explorer_robot;
+using tether::common::kPi;
+using tether::common::Pose2;
+using tether::common::PoseWithCovariance;
+
+namespace {
+
+// A square-ish route in a 2 m room (heading = direction of the move, as randomWalk gives).
+std::vector<Pose2> route(int steps) {
+  std::vector<Pose2> g;
+  Pose2 p(0.5, 0.5, 0.0);
+  const double turns[] = {0.0, 1.2, 0.9, -0.6, 1.4, 0.8, -1.0, 1.1};
+  for (int k = 0; k < steps; ++k) {
+    const double h = tether::common::wrapAngle(p.theta + turns[k % 8]);
+    const Eigen::Vector2d to = p.translation() + 0.5 * Eigen::Vector2d(std::cos(h), std::sin(h));
+    p = Pose2(std::clamp(to.x(), 0.3, 1.7), std::clamp(to.y(), 0.3, 1.7), h);
+    g.push_back(p);
+  }
+  return g;
+}
+
+PoseWithCovariance startAt(const Pose2& p) {
+  return {p, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal()};
+}
+
+struct Harness {
+  LocalizationWalk walk;
+  Pose2 truth, odom;
+  int64_t t = 1'000'000;
+  double dist_scale = 1.03, turn_scale = 1.08;  // odometry over-reads: drift grows
+  double fix_delay_s = 0.2;
+  // Makes the fix for an image taken at the truth pose; nothing: no fix is sent.
+  std::function<std::optional<std::pair<PoseWithCovariance, bool>>(const Pose2&)> fixer;
+  std::optional<int64_t> image_at;
+  Pose2 image_truth;
+  bool answer_images = true;
+  std::vector<WalkStopRecord> stops;
+  std::vector<Pose2> truth_at_stop;
+  std::vector<int64_t> requests;
+
+  Harness(std::vector<Pose2> goals, LocalizationWalkParams p = {},
+          std::vector<double> views = {0.0, kPi / 2, kPi, -kPi / 2})
+      : walk(std::move(goals), std::move(views), startAt({0.5, 0.5, 0.0}), p),
+        truth(0.5, 0.5, 0.0),
+        odom(0.0, 0.0, 0.0) {
+    fixer = [](const Pose2& at) {
+      return std::make_optional(std::make_pair(
+          PoseWithCovariance{at, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal()}, true));
+    };
+  }
+
+  void run(double seconds) {
+    const double dt = 0.02;
+    walk.addOdometry(t, odom);
+    for (int i = 0; i < static_cast<int>(seconds / dt) && !walk.done(); ++i) {
+      const WalkOutputs out = walk.step(t);
+      if (out.request_image) {
+        requests.push_back(*out.request_image);
+        if (answer_images) {
+          walk.imageArrived(*out.request_image, t);
+          image_at = t;
+          image_truth = truth;
+        }
+      }
+      if (out.stop) {
+        stops.push_back(*out.stop);
+        truth_at_stop.push_back(truth);
+      }
+      if (image_at && t - *image_at >= static_cast<int64_t>(fix_delay_s * 1e6)) {
+        if (const auto f = fixer(image_truth)) walk.visualFix(*image_at, f->first, f->second);
+        image_at.reset();
+      }
+      const Pose2 step{out.cmd.v * dt, 0.0, out.cmd.omega * dt};
+      truth = truth.compose(step);
+      odom = odom.compose({step.x * dist_scale, 0.0, step.theta * turn_scale});
+      t += static_cast<int64_t>(dt * 1e6);
+      walk.addOdometry(t, odom);
+    }
+  }
+};
+
+double err(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+
+TEST_CASE("visual fixes keep the walk's estimate on the truth while odometry drifts",
+          "[localization_walk]") {
+  Harness h(route(8));
+  h.run(600.0);
+  REQUIRE(h.walk.done());
+  REQUIRE(h.stops.size() == 8);
+  CHECK(h.walk.counters().fixes_used == 8);
+  CHECK(h.walk.stepsDone() == 8);
+  double max_fused = 0.0;
+  for (std::size_t k = 0; k < h.stops.size(); ++k) {
+    const auto& s = h.stops[k];
+    INFO("stop " << s.step);
+    CHECK(s.outcome == FixOutcome::kUsed);
+    CHECK(s.step == static_cast<int>(k) + 1);
+    CHECK(s.reached);
+    CHECK(s.mahalanobis2 >= 0.0);
+    REQUIRE(s.fix);
+    max_fused = std::max(max_fused, err(s.fused, h.truth_at_stop[k]));
+    // The robot looked along the map's viewing direction nearest its step's heading.
+    // (Within the heading error the odometry gathered since the last fix.)
+    CHECK(std::abs(tether::common::angleDiff(h.truth_at_stop[k].theta, s.view_heading)) < 0.15);
+    CHECK(std::fmod(std::abs(s.view_heading) + 1e-9, kPi / 2) < 1e-6);
+    CHECK(std::abs(tether::common::angleDiff(s.view_heading, s.goal.theta)) <= kPi / 4 + 1e-9);
+  }
+  const double odo_end = err(h.stops.back().odometry, h.truth_at_stop.back());
+  INFO("largest fused error " << max_fused << " m, odometry at the end " << odo_end << " m");
+  // Each fix (exact, but weighted as 3 cm by the noise floor) pulls the estimate most of the
+  // way back; measured 3.6 cm and 17 cm.
+  CHECK(max_fused < 0.05);
+  CHECK(odo_end > 0.12);
+  CHECK(err(h.stops.back().fused, h.truth_at_stop.back()) < odo_end / 4);
+}
+
+TEST_CASE("without usable fixes the walk's estimate is odometry alone", "[localization_walk]") {
+  Harness h(route(6));
+  h.fixer = [](const Pose2& at) {
+    return std::make_optional(
+        std::make_pair(PoseWithCovariance{at, Eigen::Matrix3d::Identity() * 1e-4}, false));
+  };
+  h.run(600.0);
+  REQUIRE(h.walk.done());
+  REQUIRE(h.stops.size() == 6);
+  CHECK(h.walk.counters().fixes_rejected_by_localizer == 6);
+  CHECK(h.walk.counters().fixes_used == 0);
+  for (const auto& s : h.stops) {
+    CHECK(s.outcome == FixOutcome::kRejectedByLocalizer);
+    CHECK(err(s.fused, s.odometry) < 1e-9);
+  }
+  CHECK(err(h.stops.back().fused, h.truth_at_stop.back()) > 0.1);
+}
+
+TEST_CASE("a wild fix is gated and leaves the estimate alone", "[localization_walk]") {
+  Harness h(route(3));
+  int n = 0;
+  h.fixer = [&n](const Pose2& at) {
+    Pose2 p = at;
+    if (++n == 2) p.x += 1.0;  // the second fix is 1 m off
+    return std::make_optional(
+        std::make_pair(PoseWithCovariance{p, Eigen::Matrix3d::Identity() * 1e-4}, true));
+  };
+  h.run(600.0);
+  REQUIRE(h.stops.size() == 3);
+  CHECK(h.stops[1].outcome == FixOutcome::kGated);
+  CHECK(h.stops[1].mahalanobis2 > 100.0);
+  CHECK(err(h.stops[1].fused, h.truth_at_stop[1]) < 0.05);
+  CHECK(h.walk.counters().fixes_gated == 1);
+  CHECK(h.walk.counters().fixes_used == 2);
+}
+
+TEST_CASE("a fix that never comes times out and the walk goes on", "[localization_walk]") {
+  LocalizationWalkParams p;
+  p.fix_timeout_s = 2.0;
+  Harness h(route(3), p);
+  h.fixer = [](const Pose2&) { return std::optional<std::pair<PoseWithCovariance, bool>>(); };
+  h.run(600.0);
+  REQUIRE(h.walk.done());
+  REQUIRE(h.stops.size() == 3);
+  CHECK(h.walk.counters().fixes_timed_out == 3);
+  for (const auto& s : h.stops) {
+    CHECK(s.outcome == FixOutcome::kTimedOut);
+    CHECK(s.image_utime > 0);
+    // Stopped for the whole timeout after the image.
+    CHECK(s.utime - s.image_utime >= 2'000'000);
+    CHECK(s.utime - s.image_utime < 2'200'000);
+  }
+}
+
+TEST_CASE("a camera that does not answer is asked again, then the stop is skipped",
+          "[localization_walk]") {
+  LocalizationWalkParams p;
+  p.capture_attempts = 3;
+  p.capture_timeout_s = 1.0;
+  Harness h(route(2), p);
+  h.answer_images = false;
+  h.run(600.0);
+  REQUIRE(h.walk.done());
+  CHECK(h.requests.size() == 6);
+  CHECK(h.walk.counters().image_retries == 4);
+  CHECK(h.walk.counters().stops_without_image == 2);
+  for (const auto& s : h.stops) {
+    CHECK(s.outcome == FixOutcome::kNoImage);
+    CHECK(s.image_utime == -1);
+    CHECK_FALSE(s.fix);
+  }
+  // Every request of a stop has a new id; a late answer to the first one still counts.
+  for (std::size_t i = 1; i < h.requests.size(); ++i) CHECK(h.requests[i] > h.requests[i - 1]);
+}
+
+TEST_CASE("images and fixes nobody waits for are counted, not used", "[localization_walk]") {
+  LocalizationWalk walk(route(1), {0.0}, startAt({0.5, 0.5, 0.0}));
+  const PoseWithCovariance z{{0.5, 0.5, 0.0}, Eigen::Matrix3d::Identity() * 1e-4};
+  CHECK_FALSE(walk.imageArrived(1, 10));
+  CHECK_FALSE(walk.visualFix(10, z, true));
+  CHECK(walk.counters().images_unmatched == 1);
+  CHECK(walk.counters().fixes_unmatched == 1);
+  CHECK(walk.state() == LocalizationWalk::State::kWaitingForOdometry);
+  CHECK_FALSE(walk.ekf().initialized());
+  // The first odometry starts the filter at the start pose, whatever the odometry frame.
+  CHECK(walk.addOdometry(100, {3.0, -2.0, 1.0}));
+  CHECK(walk.ekf().initialized());
+  CHECK(err(walk.pose(), {0.5, 0.5, 0.0}) < 1e-12);
+  CHECK_FALSE(walk.addOdometry(100, {3.0, -2.0, 1.0}));
+}
+
+TEST_CASE("bad walk parameters are refused", "[localization_walk]") {
+  const auto start = startAt({0.5, 0.5, 0.0});
+  LocalizationWalkParams p;
+  p.fix_timeout_s = p.ekf.buffer_horizon_s;
+  CHECK_THROWS_WITH(LocalizationWalk(route(1), {}, start, p),
+                    Catch::Contains("fix_timeout_s") && Catch::Contains("buffer_horizon_s"));
+  p = {};
+  p.capture_attempts = 0;
+  CHECK_THROWS_AS(LocalizationWalk(route(1), {}, start, p), std::invalid_argument);
+  PoseWithCovariance bad = start;
+  bad.cov(2, 2) = -1.0;
+  CHECK_THROWS_WITH(LocalizationWalk(route(1), {}, bad), Catch::Contains("positive definite"));
+  CHECK_THROWS_AS(LocalizationWalk({Pose2(NAN, 0, 0)}, {}, start), std::invalid_argument);
+}
+
+TEST_CASE("a walk stop is one CSV line with the header's columns", "[localization_walk]") {
+  auto columns = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
+  WalkStopRecord r;
+  r.step = 3;
+  r.outcome = FixOutcome::kTimedOut;
+  const std::string no_fix = walkStopCsvLine(r);
+  CHECK(columns(no_fix) == columns(walkStopCsvHeader()));
+  CHECK(no_fix.find('\n') == std::string::npos);
+  CHECK(no_fix.rfind(",timed_out") == no_fix.size() - 10);
+  r.fix = PoseWithCovariance{{1.25, 0.5, 0.1}, Eigen::Matrix3d::Identity()};
+  r.fix_accepted = true;
+  r.mahalanobis2 = 2.5;
+  r.outcome = FixOutcome::kUsed;
+  const std::string with_fix = walkStopCsvLine(r);
+  CHECK(columns(with_fix) == columns(walkStopCsvHeader()));
+  CHECK(with_fix.find(",1.25,0.5,0.1,1,2.5,used") != std::string::npos);
+}
+
+TEST_CASE("a visual fix gets the model-error floor on its covariance", "[localization_walk]") {
+  Eigen::Matrix3d c;
+  c << 1e-4, 2e-5, 0, 0, 4e-4, 0, 0, 0, 1e-5;  // not symmetric: made so
+  const auto z = tether::fusion::visualFixObservation({1, 2, 0.5}, c);
+  CHECK(z.pose.x == 1.0);
+  CHECK(z.cov(0, 0) == Approx(1e-4 + 0.03 * 0.03));
+  CHECK(z.cov(1, 1) == Approx(4e-4 + 0.03 * 0.03));
+  CHECK(z.cov(2, 2) == Approx(1e-5 + std::pow(tether::common::deg2rad(1.0), 2)));
+  CHECK(z.cov(0, 1) == Approx(1e-5));
+  CHECK(z.cov(1, 0) == Approx(1e-5));
+  tether::fusion::VisualFixNoise none{0.0, 0.0};
+  CHECK(tether::fusion::visualFixObservation({1, 2, 0.5}, c, none).cov(0, 0) == Approx(1e-4));
+  tether::fusion::VisualFixNoise bad{-0.01, 0.0};
+  CHECK_THROWS_AS(tether::fusion::visualFixObservation({1, 2, 0.5}, c, bad), std::invalid_argument);
+}

@@ -1,0 +1,190 @@
+// Single-robot mode over LCM (issue 8): tether-sim (tiny), tether-localize --lcm with a map of
+// tiny learned from rendered images at known poses, and tether-explorer --single-robot, each a
+// process on one unique udpm URL. At every stop of the walk the explorer's fused pose
+// (EXPLORER_POSE) is compared with TRUTH: it must stay close, while the odometry-only pose in
+// the same messages drifts away.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/channels.h"
+#include "common/lcm_convert.h"
+#include "common/lcm_node.h"
+#include "landmarks/map_file.h"
+#include "session/child_process.h"
+#include "tests/explorer_robot/tiny_map_fixture.h"
+#include "tether/pose_estimate_t.hpp"
+#include "tether/status_t.hpp"
+#include "tether/truth_t.hpp"
+
+namespace fs = std::filesystem;
+namespace ch = tether::common::channels;
+using tether::common::Pose2;
+using tether::session::ChildProcess;
+
+namespace {
+
+const std::string kBin = std::string(TETHER_BINARY_DIR) + "/bin";
+
+struct Row {
+  int step = 0;
+  int64_t utime = 0;
+  std::string outcome;
+};
+
+std::vector<Row> readStops(const std::string& csv) {
+  std::ifstream in(csv);
+  REQUIRE(in.good());
+  std::string line;
+  std::getline(in, line);
+  REQUIRE(line.rfind("step,utime,", 0) == 0);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    REQUIRE(f.size() == 26);
+    rows.push_back({std::stoi(f[0]), std::stoll(f[1]), f.back()});
+  }
+  return rows;
+}
+
+bool logSays(const ChildProcess& p, const std::string& text) {
+  std::ifstream in(p.logPath());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str().find(text) != std::string::npos;
+}
+
+double dist(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+
+TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odometry drifts",
+          "[explorer][single_robot][multiprocess]") {
+  const fs::path dir = fs::temp_directory_path() / "tether_single_robot";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const tether::testing::TinyMap tiny = tether::testing::learnTinyMap();
+  INFO("map: " << tiny.images << " images, " << tiny.landmarks << " landmarks, learned in "
+               << tiny.seconds << " s");
+  REQUIRE(tiny.landmarks >= 40);
+  const std::string map_file = (dir / "tiny.tlm").string();
+  tether::landmarks::saveMap(tiny.map, map_file);
+
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(tether::session::pickFreeUdpPort()) + "?ttl=0";
+  const int steps = 30;
+  tether::common::LcmNode node(url, "");
+  std::map<int64_t, Pose2> truth;
+  std::map<int64_t, tether::pose_estimate_t> poses;
+  std::optional<tether::status_t> status;
+  node.subscribe<tether::truth_t>(ch::kTruth, [&](const tether::truth_t& m, const std::string&) {
+    for (int i = 0; i < m.num_robots; ++i)
+      if (m.names[i] == "explorer") truth[m.utime] = tether::common::fromLcm(m.poses[i]);
+  });
+  node.subscribe<tether::pose_estimate_t>(
+      ch::kExplorerPose,
+      [&](const tether::pose_estimate_t& m, const std::string&) { poses[m.utime] = m; });
+  node.subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m, const std::string&) {
+    if (m.process == "explorer") status = m;
+  });
+
+  // The localizer first: it must be listening before the first image is taken.
+  ChildProcess localize("localize",
+                        {kBin + "/tether-localize", "--lcm", "--map", map_file, "--lcm-url", url},
+                        (dir / "localize.log").string());
+  const auto until_ready = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!logSays(localize, "listening on") && localize.running() &&
+         std::chrono::steady_clock::now() < until_ready)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  INFO("localizer log:\n" << localize.logTail());
+  REQUIRE(logSays(localize, "listening on"));
+
+  ChildProcess sim(
+      "sim",
+      {kBin + "/tether-sim", "--world", "tiny", "--speed", "10", "--seed", "3", "--lcm-url", url},
+      (dir / "sim.log").string());
+  ChildProcess explorer(
+      "explorer",
+      {kBin + "/tether-explorer", "--single-robot", "--world", "tiny", "--walk-steps",
+       std::to_string(steps), "--seed", "2", "--out", (dir / "walk").string(), "--lcm-url", url},
+      (dir / "explorer.log").string());
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < until && !(status && status->state == "done")) {
+    node.handle(50);
+    if (!sim.running() || !explorer.running() || !localize.running()) break;
+  }
+  for (int i = 0; i < 10; ++i) node.handle(20);
+  INFO("explorer log:\n" << explorer.logTail(30));
+  INFO("sim log:\n" << sim.logTail(5));
+  REQUIRE(status);
+  REQUIRE(status->state == "done");
+  std::map<std::string, int64_t> counters;
+  for (int i = 0; i < status->num_counters; ++i)
+    counters[status->counter_names[i]] = status->counter_values[i];
+  explorer.stop();
+  localize.stop();
+  sim.stop();
+
+  const auto rows = readStops((dir / "walk" / "localization_walk.csv").string());
+  REQUIRE(rows.size() == static_cast<std::size_t>(steps));
+
+  // At each stop: the EXPLORER_POSE published with the stop's fused pose, against the truth of
+  // the same simulation time.
+  double max_fused = 0.0, sum_fused = 0.0;
+  std::vector<double> fused, odo;
+  std::ostringstream table;
+  for (const Row& r : rows) {
+    const auto pe = poses.find(r.utime);
+    const auto tr = truth.find(r.utime);
+    REQUIRE(pe != poses.end());
+    REQUIRE(tr != truth.end());
+    fused.push_back(dist(tether::common::fromLcm(pe->second.pose), tr->second));
+    odo.push_back(dist(tether::common::fromLcm(pe->second.odometry_pose), tr->second));
+    table << "stop " << r.step << " " << r.outcome << ": fused " << 100 * fused.back()
+          << " cm, odometry " << 100 * odo.back() << " cm\n";
+    max_fused = std::max(max_fused, fused.back());
+    sum_fused += fused.back();
+  }
+  INFO(table.str() << "counters: fixes_used " << counters["fixes_used"] << ", gated "
+                   << counters["fixes_gated"] << ", rejected by the localizer "
+                   << counters["fixes_rejected_by_localizer"]);
+  CHECK(status->done == steps);
+  CHECK(counters["fixes_timed_out"] == 0);
+  CHECK(counters["stops_without_image"] == 0);
+  CHECK(counters["steps_blocked"] == 0);
+  // The second half of the walk, where odometry has drifted.
+  const std::size_t half = rows.size() / 2;
+  double fused_late = 0.0, odo_late = 0.0;
+  for (std::size_t k = half; k < rows.size(); ++k) {
+    fused_late += fused[k] / (rows.size() - half);
+    odo_late += odo[k] / (rows.size() - half);
+  }
+  const double mean_fused = sum_fused / rows.size();
+  INFO("fused: largest " << 100 * max_fused << " cm, mean " << 100 * mean_fused
+                         << " cm, second half " << 100 * fused_late << " cm; odometry: second half "
+                         << 100 * odo_late << " cm");
+  // Bounds from measurements, 30 steps (see explorer_robot/README.md): fused mean 0.4-2.3 cm,
+  // largest 1.2-12.7 cm (a fix the localizer got ~10 cm wrong can pass the gate), second half
+  // 0.4-3.0 cm; odometry second half 5.8-9.9 cm; 7-22 fixes used, the rest rejected by the
+  // localizer or gated (the spread is the learner's: maps of 51 to 281 landmarks). With the
+  // fixes not fused the fused pose is the odometry's and the last three checks fail.
+  CHECK(counters["fixes_used"] >= steps / 6);
+  CHECK(max_fused < 0.15);
+  CHECK(odo_late > 0.04);
+  CHECK(mean_fused < 0.035);
+  CHECK(fused_late < 0.045);
+  CHECK(odo_late > 1.5 * fused_late);
+  CHECK((poses.rbegin()->second.sources & tether::pose_estimate_t::VISUAL) != 0);
+}
