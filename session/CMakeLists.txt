@@ -1,7 +1,10 @@
 if(TARGET tether_sim)
   tether_library(session_lib
-    SOURCES child_process.cpp session_log.cpp session_summary.cpp gnuplot.cpp session_report.cpp
-    DEPS tether_common tether_sim tether_explorer_lib nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+    SOURCES child_process.cpp session_launcher.cpp session_log.cpp session_summary.cpp gnuplot.cpp
+            trajectory_figure.cpp session_report.cpp walk_stops.cpp localization_summary.cpp
+            localization_report.cpp map_check.cpp
+    DEPS tether_common tether_sim tether_explorer_lib tether_landmarks nlohmann_json::nlohmann_json
+         ${OpenCV_LIBS})
   tether_program(tether-session SOURCES session_main.cpp DEPS tether_session_lib CLI11::CLI11)
 endif()
 

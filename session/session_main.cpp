@@ -1,91 +1,99 @@
-// tether-session: one command from a world to a recorded, reported two-robot mapping session.
-// Starts lcm-logger, tether-sim, tether-base and tether-explorer on an LCM URL of its own, shows
-// progress from STATUS, ends every child cleanly when the plan is done (or on Ctrl-C, keeping
-// what was captured), then writes summary.json and plots into the session directory.
-#include <CLI/CLI.hpp>
+// tether-session: one command from a world to a recorded, reported session.
+// Mapping (default): starts lcm-logger, tether-sim, tether-base and tether-explorer on an LCM
+// URL of its own and ends them cleanly when the plan is done (or on Ctrl-C, keeping what was
+// captured). Single-robot localization (--single-robot --map MAP): lcm-logger,
+// tether-localize --lcm, tether-sim and tether-explorer --single-robot, ended when the walk is
+// done. Both show progress from STATUS, then write summary.json and plots into the session
+// directory (session_launcher.h does the processes, the reports the rest).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <memory>
-#include <sstream>
 #include <thread>
 
-#include "common/channels.h"
 #include "common/lcm_node.h"
-#include "common/shutdown_signal.h"
-#include "session/child_process.h"
+#include "session/localization_report.h"
+#include "session/map_check.h"
+#include "session/session_launcher.h"
 #include "session/session_report.h"
+#include "session/walk_stops.h"
 #include "sim/world.h"
-#include "tether/status_t.hpp"
 
 namespace fs = std::filesystem;
-using tether::session::ChildProcess;
+using tether::session::LaunchOptions;
+using tether::session::SessionLauncher;
 
 namespace {
 
-std::string programDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : exe.parent_path().string();
-}
+// The localizer runs in wall time, the walk waits for a fix in message time: a fix may take this
+// many wall seconds, whatever the simulation's speed.
+constexpr double kFixWallSeconds = 5.0;
 
-std::string formatDuration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  std::ostringstream os;
-  const int m = static_cast<int>(s) / 60;
-  if (m > 0) os << m << "m";
-  os << static_cast<int>(s) % 60 << "s";
-  return os.str();
-}
-
-struct Progress {
-  int done = 0, total = 0;
-  int64_t captures = 0;
-  std::string explorer_state = "starting", base_state = "starting";
-  int64_t sim_utime = 0, first_sim_utime = 0;
-  bool finished = false;
-  std::chrono::steady_clock::time_point last_explorer_status = std::chrono::steady_clock::now();
-};
-
-int64_t counter(const tether::status_t& m, const std::string& name) {
-  for (int i = 0; i < m.num_counters; ++i)
-    if (m.counter_names[i] == name) return m.counter_values[i];
-  return -1;
+std::string writeReport(bool single_robot, const std::string& out_dir,
+                        const tether::sim::World& world, const std::string& stop_reason,
+                        const std::string& map_file) {
+  return single_robot
+             ? tether::session::writeLocalizationReport(out_dir, world, stop_reason, map_file)
+             : tether::session::writeSessionReport(out_dir, world, stop_reason);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"tether-session: run a simulated two-robot mapping session end to end"};
-  std::string world_name = "tiny", tracker = "laser", out_dir;
+  CLI::App app{
+      "tether-session: run a simulated session end to end — a two-robot mapping session, or "
+      "with --single-robot a single-robot localization walk with a learned map"};
+  std::string world_name = "tiny", tracker = "laser", out_dir, map_file;
   double spacing = 0.4, speed = 20.0, stall_s = 60.0, max_sim_s = 0.0;
-  int headings = 1;
+  int headings = 1, walk_steps = 20;
   unsigned seed = 1;
-  bool force = false, view = false, report_only = false;
+  bool force = false, view = false, report_only = false, single_robot = false;
   app.add_option("--world", world_name, "World name (sim/worlds/NAME.yaml) or path")
       ->capture_default_str();
-  app.add_option("--spacing", spacing, "Seed-spreader lane and waypoint spacing, m")
-      ->check(CLI::Range(0.05, 5.0))->capture_default_str();
-  app.add_option("--headings", headings, "Capture headings per waypoint: 1 or 4")
-      ->check(CLI::IsMember({1, 4}))->capture_default_str();
-  app.add_option("--tracker", tracker, "Robot tracker: laser, helix or both")
-      ->check(CLI::IsMember({"laser", "helix", "both"}))->capture_default_str();
+  auto* o_spacing =
+      app.add_option("--spacing", spacing, "Mapping: seed-spreader lane and waypoint spacing, m")
+          ->check(CLI::Range(0.05, 5.0))
+          ->capture_default_str();
+  auto* o_headings =
+      app.add_option("--headings", headings, "Mapping: capture headings per waypoint: 1 or 4")
+          ->check(CLI::IsMember({1, 4}))
+          ->capture_default_str();
+  auto* o_tracker =
+      app.add_option("--tracker", tracker, "Mapping: robot tracker: laser, helix or both")
+          ->check(CLI::IsMember({"laser", "helix", "both"}))
+          ->capture_default_str();
+  auto* f_single = app.add_flag(
+      "--single-robot", single_robot,
+      "Single-robot localization: the explorer alone drives a random walk, fusing odometry with "
+      "the visual fixes tether-localize computes from its images with --map");
+  auto* o_map =
+      app.add_option("--map", map_file, "Single-robot: the learned landmark map (tether-learn)");
+  auto* o_steps = app.add_option("--walk-steps", walk_steps, "Single-robot: random-walk steps")
+                      ->check(CLI::Range(1, 10000))
+                      ->capture_default_str();
+  o_map->needs(f_single);
+  o_steps->needs(f_single);
+  f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker);
   app.add_option("--speed", speed, "Simulation time per wall time")
-      ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
-  app.add_option("--seed", seed, "Random seed of the simulator")->capture_default_str();
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "Random seed of the simulator (and of the single-robot walk)")
+      ->capture_default_str();
   app.add_option("--out", out_dir, "Session directory, e.g. runs/NAME")->required();
   app.add_flag("--force", force, "Write into an existing session directory (its log is replaced)");
   app.add_flag("--view", view, "Also start tether-view on the session");
   app.add_flag("--report-only", report_only,
-               "Only (re)write the report of the existing session in --out from its log");
-  app.add_option("--max-sim-s", max_sim_s,
-                 "End the session after this much simulation time, keeping what it has (0: no limit)")
+               "Only (re)write the report of the existing session in --out from its log (a "
+               "directory with a localization_walk.csv is reported as a single-robot session)");
+  app.add_option(
+         "--max-sim-s", max_sim_s,
+         "End the session after this much simulation time, keeping what it has (0: no limit)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--stall-timeout", stall_s, "Wall seconds without explorer progress before giving up")
+  app.add_option("--stall-timeout", stall_s,
+                 "Wall seconds without explorer progress before giving up")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -99,11 +107,25 @@ int main(int argc, char** argv) {
   }
   if (report_only) {
     try {
-      std::cerr << "tether-session: " << tether::session::writeSessionReport(out_dir, world, "report only") << "\n";
+      const bool walk =
+          single_robot || fs::exists(fs::path(out_dir) / tether::session::kWalkStopsFile);
+      std::cerr << "tether-session: " << writeReport(walk, out_dir, world, "report only", map_file)
+                << "\n";
       return 0;
     } catch (const std::exception& e) {
       std::cerr << "tether-session: " << e.what() << "\n";
       return 1;
+    }
+  }
+  int landmarks = 0;
+  if (single_robot) {
+    try {
+      if (map_file.empty())
+        throw std::runtime_error("--single-robot needs --map MAP (tether-learn)");
+      landmarks = tether::session::loadMapForWorld(map_file, world).landmarkCount();
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: " << e.what() << "\n";
+      return 2;
     }
   }
   if (fs::exists(out_dir) && !force) {
@@ -117,137 +139,79 @@ int main(int argc, char** argv) {
     std::cerr << "tether-session: cannot write to output directory '" << out_dir << "'\n";
     return 2;
   }
-  const std::string bin = programDir();
+  const std::string bin = tether::session::programDir();
   const std::string log_path = (fs::path(out_dir) / "session.lcmlog").string();
   fs::remove(log_path, ec);
 
-  const int port = tether::session::pickFreeUdpPort();
-  const std::string url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
-  std::cerr << "tether-session: world " << world.name << ", spacing " << spacing << " m, "
-            << headings << " heading(s), tracker " << tracker << ", speed x" << speed
-            << ", seed " << seed << "\n  LCM " << url << "\n  session " << out_dir << "\n";
+  LaunchOptions lo;
+  lo.out_dir = out_dir;
+  lo.url = tether::session::freshSessionUrl();
+  lo.stall_s = stall_s;
+  lo.max_sim_s = max_sim_s;
+  if (single_robot) {
+    lo.unit = "steps";
+    lo.shown_counters = {{"fixes used", "fixes_used"}, {"timed out", "fixes_timed_out"}};
+    lo.done_reason = "walk done";
+    std::cerr << "tether-session: single-robot localization in world " << world.name << ", map "
+              << map_file << " (" << landmarks << " landmarks), " << walk_steps << " steps";
+  } else {
+    lo.shown_counters = {{"captures", "captures"}};
+    lo.peer = "base";
+    std::cerr << "tether-session: world " << world.name << ", spacing " << spacing << " m, "
+              << headings << " heading(s), tracker " << tracker;
+  }
+  const std::string& url = lo.url;
+  std::cerr << ", speed x" << speed << ", seed " << seed << "\n  LCM " << url << "\n  session "
+            << out_dir << "\n";
 
-  tether::common::installShutdownHandlers();
-  tether::common::LcmNode node(url, "");
-  Progress prog;
-  node.subscribe<tether::status_t>(
-      tether::common::channels::kStatus, [&](const tether::status_t& m, const std::string&) {
-        prog.sim_utime = std::max(prog.sim_utime, m.utime);
-        if (prog.first_sim_utime == 0) prog.first_sim_utime = m.utime;
-        if (m.process == "explorer") {
-          const int64_t captures = std::max<int64_t>(0, counter(m, "captures"));
-          if (m.done != prog.done || captures != prog.captures)
-            prog.last_explorer_status = std::chrono::steady_clock::now();
-          prog.done = m.done;
-          prog.total = m.total;
-          prog.explorer_state = m.state;
-          prog.captures = std::max<int64_t>(prog.captures, captures);
-          if (m.state == "done") prog.finished = true;
-        } else if (m.process == "base") {
-          prog.base_state = m.state;
-        }
-      });
-
-  const std::string logs = (fs::path(out_dir) / "logs").string();
-  std::vector<std::unique_ptr<ChildProcess>> children;
-  int rc = 0;
-  std::string stop_reason;
+  SessionLauncher launcher(lo);
   try {
-    auto start = [&](const std::string& name, std::vector<std::string> args) {
-      children.push_back(std::make_unique<ChildProcess>(name, std::move(args), logs + "/" + name + ".log"));
-    };
     // The logger gets the large receive buffer too: it records every image.
-    start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url), "--flush-interval=200", "-f", log_path});
+    launcher.start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url),
+                                  "--flush-interval=200", "-f", log_path});
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
     const std::string seed_s = std::to_string(seed);
-    start("tether-sim", {bin + "/tether-sim", "--world", world_name, "--speed", std::to_string(speed),
-                         "--seed", seed_s, "--lcm-url", url});
-    start("tether-base", {bin + "/tether-base", "--world", world_name, "--tracker", tracker,
-                          "--lcm-url", url});
-    start("tether-explorer", {bin + "/tether-explorer", "--world", world_name, "--spacing",
-                              std::to_string(spacing), "--headings", std::to_string(headings),
-                              "--out", out_dir, "--lcm-url", url});
+    if (single_robot) {
+      // Listening before the first image is taken.
+      auto& loc = launcher.start("tether-localize", {bin + "/tether-localize", "--lcm", "--map",
+                                                     map_file, "--lcm-url", url});
+      launcher.waitUntilLogged(loc, "listening on", 60.0);
+    }
+    launcher.start("tether-sim", {bin + "/tether-sim", "--world", world_name, "--speed",
+                                  std::to_string(speed), "--seed", seed_s, "--lcm-url", url});
+    if (single_robot) {
+      const double fix_timeout = std::clamp(kFixWallSeconds * speed, 10.0, 600.0);
+      launcher.start("tether-explorer",
+                     {bin + "/tether-explorer", "--single-robot", "--world", world_name,
+                      "--walk-steps", std::to_string(walk_steps), "--seed", seed_s, "--fix-timeout",
+                      std::to_string(fix_timeout), "--out", out_dir, "--lcm-url", url});
+    } else {
+      launcher.start("tether-base", {bin + "/tether-base", "--world", world_name, "--tracker",
+                                     tracker, "--lcm-url", url});
+      launcher.start(
+          "tether-explorer",
+          {bin + "/tether-explorer", "--world", world_name, "--spacing", std::to_string(spacing),
+           "--headings", std::to_string(headings), "--out", out_dir, "--lcm-url", url});
+    }
     if (view) {
-      start("tether-view", {bin + "/tether-view", "--world", world_name, "--lcm-url", url,
-                            "--record", (fs::path(out_dir) / "session.mp4").string()});
+      launcher.start("tether-view", {bin + "/tether-view", "--world", world_name, "--lcm-url", url,
+                                     "--record", (fs::path(out_dir) / "session.mp4").string()});
     }
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 1;
   }
+  // Which processes belong to this session, for a person (or a test) checking after it.
+  launcher.writeChildList();
 
-  {
-    // Which processes belong to this session, for a person (or a test) checking after it.
-    std::ofstream pids(fs::path(out_dir) / "logs" / "children.txt");
-    for (const auto& c : children) pids << c->name() << " " << c->pid() << "\n";
-  }
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto last_print = wall0;
-  while (true) {
-    node.handle(100);
-    if (tether::common::shutdownRequested()) {
-      stop_reason = "interrupted";
-      rc = 130;
-      break;
-    }
-    if (prog.finished) {
-      stop_reason = "plan done";
-      break;
-    }
-    if (max_sim_s > 0 && prog.first_sim_utime > 0 &&
-        (prog.sim_utime - prog.first_sim_utime) * 1e-6 >= max_sim_s) {
-      stop_reason = "simulation time limit";
-      break;
-    }
-    bool died = false;
-    for (auto& c : children) {
-      if (auto how = c->poll()) {
-        std::cerr << "\ntether-session: " << c->name() << " ended unexpectedly (" << *how
-                  << "); last lines of " << c->logPath() << ":\n" << c->logTail();
-        died = true;
-      }
-    }
-    if (died) {
-      stop_reason = "a child process died";
-      rc = 1;
-      break;
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - prog.last_explorer_status).count() > stall_s) {
-      std::cerr << "\ntether-session: no progress from the explorer for " << stall_s
-                << " s (state " << prog.explorer_state << ", base " << prog.base_state
-                << "); stopping\n";
-      for (auto& c : children) std::cerr << "  " << c->name() << " log tail:\n" << c->logTail(5);
-      stop_reason = "stalled";
-      rc = 1;
-      break;
-    }
-    if (now - last_print > std::chrono::seconds(1)) {
-      last_print = now;
-      const double wall = std::chrono::duration<double>(now - wall0).count();
-      const double sim = (prog.sim_utime - prog.first_sim_utime) * 1e-6;
-      const double eta = prog.done > 0 ? wall * (prog.total - prog.done) / prog.done : NAN;
-      std::fprintf(stderr, "\r  waypoints %d/%d  captures %lld  sim %.1f s (x%.1f)  %s / base %s  ETA %s   ",
-                   prog.done, prog.total, static_cast<long long>(prog.captures), sim,
-                   wall > 0 ? sim / wall : 0.0, prog.explorer_state.c_str(), prog.base_state.c_str(),
-                   formatDuration(eta).c_str());
-      std::fflush(stderr);
-    }
-  }
-  std::cerr << "\ntether-session: " << stop_reason << "; stopping processes\n";
-  // The robots first, the simulator next, the logger last so that it records their final words.
-  for (auto it = children.rbegin(); it != children.rend(); ++it) {
-    if ((*it)->name() == "lcm-logger") continue;
-    const std::string how = (*it)->stop(5.0);
-    if (stop_reason == "plan done" && how != "exit 0")
-      std::cerr << "  " << (*it)->name() << " ended with " << how << "\n";
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  children.front()->stop(5.0);
-  children.clear();
+  const tether::session::LaunchOutcome end = launcher.run();
+  std::cerr << "\ntether-session: " << end.stop_reason << "; stopping processes\n";
+  launcher.stopAll(end.stop_reason == lo.done_reason);
 
+  int rc = end.rc;
   try {
-    const std::string summary = tether::session::writeSessionReport(out_dir, world, stop_reason);
+    const std::string summary =
+        writeReport(single_robot, out_dir, world, end.stop_reason, map_file);
     std::cerr << "tether-session: report in " << out_dir << " (" << summary << ")\n";
   } catch (const std::exception& e) {
     std::cerr << "tether-session: could not write the report: " << e.what() << "\n";

@@ -7,11 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/lcm_convert.h"
 #include "session/gnuplot.h"
 #include "session/session_log.h"
 #include "session/session_summary.h"
-#include "sim/top_down_map.h"
+#include "session/trajectory_figure.h"
 
 namespace tether::session {
 
@@ -19,46 +18,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void drawTrack(cv::Mat& img, const sim::MapTransform& t, const std::vector<common::Pose2>& track,
-               const cv::Scalar& color, int thickness) {
-  for (std::size_t i = 1; i < track.size(); ++i) {
-    cv::line(img, t.point(track[i - 1].translation()), t.point(track[i].translation()), color,
-             thickness, cv::LINE_AA);
-  }
-}
-
 void writeTrajectoryMap(const SessionLog& log, const std::vector<explorer_robot::CaptureRecord>& captures,
                         const sim::World& world, const std::string& png) {
-  const sim::MapTransform t = sim::mapTransformFor(world, 120.0, 30);
-  cv::Mat img = sim::drawTopDownMap(world, t);
-  std::vector<common::Pose2> truth, fused, odo;
-  for (const auto& p : log.truth_explorer) truth.push_back(p.pose);
-  for (const auto& p : log.explorer_poses) {
-    fused.push_back(common::fromLcm(p.pose));
-    odo.push_back(common::fromLcm(p.odometry_pose));
-  }
-  const cv::Scalar kTruth(0, 160, 0), kFused(200, 80, 0), kOdo(0, 0, 220);
-  drawTrack(img, t, odo, kOdo, 2);
-  drawTrack(img, t, truth, kTruth, 3);
-  drawTrack(img, t, fused, kFused, 1);
-  for (const auto& c : captures) {
-    cv::circle(img, t.point(c.fused.translation()), 4, kFused, 1, cv::LINE_AA);
-    cv::drawMarker(img, t.point(c.odometry.translation()), kOdo,
+  TrajectoryCanvas c = trajectoryCanvas(world);
+  drawExplorerTracks(c, log);
+  for (const auto& r : captures) {
+    cv::circle(c.image, c.transform.point(r.fused.translation()), 4, kFusedColor, 1, cv::LINE_AA);
+    cv::drawMarker(c.image, c.transform.point(r.odometry.translation()), kOdometryColor,
                    cv::MARKER_TILTED_CROSS, 7, 1, cv::LINE_AA);
   }
-  if (!log.truth_base.empty()) sim::drawPose(img, t, log.truth_base.back().pose, 0.2, cv::Scalar(120, 0, 120));
-  // Legend in a band under the map, so that it never hides a track.
-  cv::Mat band(70, img.cols, img.type(), cv::Scalar(255, 255, 255));
-  int y = 18;
-  for (const auto& [label, color] : {std::pair<const char*, cv::Scalar>{"odometry only (x: captures)", kOdo},
-                                     {"tracker-corrected (o: captures)", kFused},
-                                     {"ground truth", kTruth}}) {
-    cv::line(band, {10, y - 4}, {40, y - 4}, color, 2, cv::LINE_AA);
-    cv::putText(band, label, {46, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    y += 20;
-  }
-  cv::vconcat(img, band, img);
-  cv::imwrite(png, img);
+  appendLegend(c.image, {{"odometry only (x: captures)", kOdometryColor},
+                         {"tracker-corrected (o: captures)", kFusedColor},
+                         {"ground truth", kTruthColor}});
+  cv::imwrite(png, c.image);
 }
 
 }  // namespace
@@ -76,11 +48,7 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   j["stopped_because"] = stop_reason;
   j["bad_log_events"] = log.bad_events;
   // Every process's last word: its state and counters (rejections, bad messages, ...).
-  for (const auto& [process, st] : log.last_status) {
-    nlohmann::json c;
-    for (int i = 0; i < st.num_counters; ++i) c[st.counter_names[i]] = st.counter_values[i];
-    j["processes"][process] = {{"state", st.state}, {"detail", st.detail}, {"counters", c}};
-  }
+  j["processes"] = processesJson(log);
   if (log.last_status.count("explorer")) {
     const auto& st = log.last_status.at("explorer");
     j["waypoints"] = {{"done", st.done}, {"total", st.total}};

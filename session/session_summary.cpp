@@ -1,5 +1,6 @@
 #include "session/session_summary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,7 @@ void ErrorStats::add(double e) {
   ++n;
   mean += e;
   rms += e * e;
+  last = e;
   max = std::max(max, e);
 }
 
@@ -21,15 +23,21 @@ void ErrorStats::finish() {
   rms = std::sqrt(rms / n);
 }
 
-SessionSummary summarize(const SessionLog& log,
-                         const std::vector<explorer_robot::CaptureRecord>& captures) {
-  if (log.truth_explorer.size() < 2) throw std::runtime_error("the log has no TRUTH of the explorer");
-  SessionSummary s;
-  const auto& tr = log.truth_explorer;
-  s.sim_s = (tr.back().utime - tr.front().utime) * 1e-6;
+nlohmann::json ErrorStats::json(double scale) const {
+  return {{"n", n}, {"mean", mean * scale}, {"rms", rms * scale}, {"max", max * scale},
+          {"final", last * scale}};
+}
 
-  // Distance, rotation and in-place turning episodes from the true track.
-  std::vector<std::pair<int64_t, double>> distance_at;  // utime -> distance so far
+double TrueTrack::distanceAt(int64_t t) const {
+  auto it = std::lower_bound(distance_at.begin(), distance_at.end(), std::make_pair(t, -1.0));
+  return it == distance_at.end() ? distance_m : it->second;
+}
+
+TrueTrack measureTrack(const SessionLog& log) {
+  if (log.truth_explorer.size() < 2) throw std::runtime_error("the log has no TRUTH of the explorer");
+  const auto& tr = log.truth_explorer;
+  TrueTrack s;
+  s.sim_s = (tr.back().utime - tr.front().utime) * 1e-6;
   bool turning = false;
   for (std::size_t i = 1; i < tr.size(); ++i) {
     const double dt = (tr[i].utime - tr[i - 1].utime) * 1e-6;
@@ -37,27 +45,51 @@ SessionSummary summarize(const SessionLog& log,
     const double dth = std::abs(common::angleDiff(tr[i].pose.theta, tr[i - 1].pose.theta));
     s.distance_m += d;
     s.rotation_rad += dth;
-    distance_at.push_back({tr[i].utime, s.distance_m});
+    s.distance_at.push_back({tr[i].utime, s.distance_m});
     if (dt <= 0) continue;
     const bool now = dth / dt > 0.1 && d / dt < 0.01;
     if (now && !turning) ++s.in_place_rotations;
     turning = now;
   }
-  auto distanceAt = [&](int64_t t) {
-    auto it = std::lower_bound(distance_at.begin(), distance_at.end(), std::make_pair(t, -1.0));
-    return it == distance_at.end() ? s.distance_m : it->second;
-  };
+  return s;
+}
+
+double positionError(const common::Pose2& e, const common::Pose2& truth) {
+  return std::hypot(e.x - truth.x, e.y - truth.y);
+}
+
+double headingErrorDeg(const common::Pose2& e, const common::Pose2& truth) {
+  return std::abs(common::rad2deg(common::angleDiff(e.theta, truth.theta)));
+}
+
+nlohmann::json processesJson(const SessionLog& log) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [process, st] : log.last_status) {
+    nlohmann::json c = nlohmann::json::object();
+    for (int i = 0; i < st.num_counters; ++i) c[st.counter_names[i]] = st.counter_values[i];
+    j[process] = {{"state", st.state}, {"detail", st.detail}, {"counters", c}};
+  }
+  return j;
+}
+
+SessionSummary summarize(const SessionLog& log,
+                         const std::vector<explorer_robot::CaptureRecord>& captures) {
+  const TrueTrack track = measureTrack(log);
+  const auto& tr = log.truth_explorer;
+  SessionSummary s;
+  s.sim_s = track.sim_s;
+  s.distance_m = track.distance_m;
+  s.rotation_rad = track.rotation_rad;
+  s.in_place_rotations = track.in_place_rotations;
 
   s.captures = static_cast<int>(captures.size());
   s.captures_logged = static_cast<int>(log.captures.size());
   for (const auto& c : captures) {
     const common::Pose2 truth = poseAt(tr, c.utime);
-    const common::Pose2& fused = c.fused;
-    const common::Pose2& odo = c.odometry;
-    s.fused.add(std::hypot(fused.x - truth.x, fused.y - truth.y));
-    s.odometry.add(std::hypot(odo.x - truth.x, odo.y - truth.y));
-    s.fused_heading_deg.add(std::abs(common::rad2deg(common::angleDiff(fused.theta, truth.theta))));
-    s.odometry_heading_deg.add(std::abs(common::rad2deg(common::angleDiff(odo.theta, truth.theta))));
+    s.fused.add(positionError(c.fused, truth));
+    s.odometry.add(positionError(c.odometry, truth));
+    s.fused_heading_deg.add(headingErrorDeg(c.fused, truth));
+    s.odometry_heading_deg.add(headingErrorDeg(c.odometry, truth));
   }
   for (ErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg}) e->finish();
 
@@ -67,7 +99,7 @@ SessionSummary summarize(const SessionLog& log,
     if (last != 0 && p.utime - last < 500000) continue;
     last = p.utime;
     const common::Pose2 truth = poseAt(tr, p.utime);
-    const double dist = distanceAt(p.utime);
+    const double dist = track.distanceAt(p.utime);
     s.odometry_error_by_distance.push_back(
         {dist, std::hypot(p.odometry_pose.x - truth.x, p.odometry_pose.y - truth.y)});
     s.fused_error_by_distance.push_back({dist, std::hypot(p.pose.x - truth.x, p.pose.y - truth.y)});
@@ -96,9 +128,6 @@ SessionSummary summarize(const SessionLog& log,
 }
 
 nlohmann::json toJson(const SessionSummary& s) {
-  auto stats = [](const ErrorStats& e, double scale) {
-    return nlohmann::json{{"n", e.n}, {"mean", e.mean * scale}, {"rms", e.rms * scale}, {"max", e.max * scale}};
-  };
   nlohmann::json j;
   j["sim_s"] = s.sim_s;
   j["distance_m"] = s.distance_m;
@@ -109,10 +138,10 @@ nlohmann::json toJson(const SessionSummary& s) {
   j["tracker"] = {{"messages", s.tracker_messages}, {"valid", s.tracker_valid},
                   {"fixes_used", s.fixes_used}, {"fixes_rejected", s.fixes_rejected}};
   j["base"] = {{"relocations", s.base_relocations}, {"sigma_m_by_station", s.base_sigma_by_station}};
-  j["capture_error"] = {{"fused_cm", stats(s.fused, 100.0)},
-                        {"odometry_cm", stats(s.odometry, 100.0)},
-                        {"fused_heading_deg", stats(s.fused_heading_deg, 1.0)},
-                        {"odometry_heading_deg", stats(s.odometry_heading_deg, 1.0)}};
+  j["capture_error"] = {{"fused_cm", s.fused.json(100.0)},
+                        {"odometry_cm", s.odometry.json(100.0)},
+                        {"fused_heading_deg", s.fused_heading_deg.json(1.0)},
+                        {"odometry_heading_deg", s.odometry_heading_deg.json(1.0)}};
   return j;
 }
 

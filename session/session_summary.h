@@ -1,7 +1,9 @@
 #pragma once
 // The figures of a mapping session (summary.json): distance and rotations, captures, tracker
 // fixes used and rejected, base relocations and the base's accumulated uncertainty, and the
-// pose error at capture times — fused and odometry-only, each against ground truth.
+// pose error at capture times — fused and odometry-only, each against ground truth. The pieces
+// every session's summary shares (error statistics, the true track, the processes' counters)
+// come first.
 
 #include <nlohmann/json.hpp>
 
@@ -16,9 +18,31 @@ namespace tether::session {
 struct ErrorStats {
   int n = 0;
   double mean = 0.0, rms = 0.0, max = 0.0;  // m
+  double last = 0.0;                        // the last one added (the final error)
   void add(double e);
   void finish();
+  // {n, mean, rms, max, final}, the errors multiplied by `scale` (100: m to cm).
+  nlohmann::json json(double scale) const;
 };
+
+// The explorer's true track, measured: length, turning, and the distance travelled by each time.
+struct TrueTrack {
+  double sim_s = 0.0;
+  double distance_m = 0.0;     // path length
+  double rotation_rad = 0.0;   // total absolute turning
+  int in_place_rotations = 0;  // turning episodes while standing
+  std::vector<std::pair<int64_t, double>> distance_at;  // (utime, distance so far)
+  double distanceAt(int64_t utime) const;
+};
+// Throws std::runtime_error when the log lacks ground truth of the explorer.
+TrueTrack measureTrack(const SessionLog& log);
+
+// Position error (m) and absolute heading error (deg) of an estimate against the truth.
+double positionError(const common::Pose2& estimate, const common::Pose2& truth);
+double headingErrorDeg(const common::Pose2& estimate, const common::Pose2& truth);
+
+// Every process's last STATUS: {process: {state, detail, counters}} (rejections, bad messages).
+nlohmann::json processesJson(const SessionLog& log);
 
 struct SessionSummary {
   double distance_m = 0.0;            // true path length of the explorer

@@ -1,10 +1,23 @@
 if(TARGET tether-session AND TARGET tether-base AND TARGET tether-explorer)
   # Whole sessions: several processes each, so they run one at a time.
-  tether_test(test_session SERIAL SOURCES test_session.cpp
+  tether_test(test_session SERIAL SOURCES test_session.cpp session_runs.cpp
     DEPS tether_explorer_lib nlohmann_json::nlohmann_json)
   add_dependencies(test_session tether-session tether-sim tether-base tether-explorer)
   tether_test(test_replay SERIAL SOURCES test_replay.cpp DEPS tether_common)
   add_dependencies(test_replay tether-base)
+endif()
+if(TARGET tether_session_lib AND TARGET tether_explorer_walk)
+  tether_test(test_session_localization_summary SOURCES test_session_localization_summary.cpp
+    DEPS tether_session_lib tether_explorer_walk)
+endif()
+if(TARGET tether-session AND TARGET tether-explorer AND TARGET tether-localize)
+  # A single-robot session on a map learned by the explorer tests' fixture.
+  tether_test(test_session_single_robot SERIAL
+    SOURCES test_session_single_robot.cpp session_runs.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/../explorer_robot/tiny_map_fixture.cpp
+    DEPS tether_landmarks tether_planner_world tether_sim nlohmann_json::nlohmann_json)
+  add_dependencies(test_session_single_robot tether-session tether-sim tether-explorer
+                   tether-localize)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/experiments.cmake OPTIONAL)

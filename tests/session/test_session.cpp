@@ -1,8 +1,6 @@
 #include <catch2/catch.hpp>
 
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -12,68 +10,26 @@
 #include <thread>
 
 #include "explorer_robot/capture_store.h"
+#include "tests/session/session_runs.h"
 
 namespace fs = std::filesystem;
+using tether::testing::alive;
+using tether::testing::childPids;
+using tether::testing::freshDir;
+using tether::testing::readSummary;
+using tether::testing::waitExit;
 
 namespace {
-const std::string kBin = std::string(TETHER_BINARY_DIR) + "/bin";
-
-std::string freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / name;
-  fs::remove_all(d);
-  return d.string();
-}
 
 pid_t startSession(const std::string& out, unsigned seed, const std::string& extra = "",
                    const std::string& world = "tiny", const std::string& spacing = "0.5",
                    const std::string& speed = "40") {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string log = out + ".launcher.log";
-    freopen(log.c_str(), "w", stderr);
-    freopen(log.c_str(), "a", stdout);
-    const std::string exe = kBin + "/tether-session";
-    const std::string seed_s = std::to_string(seed);
-    std::vector<std::string> args = {exe, "--world", world, "--speed", speed, "--seed", seed_s,
-                                     "--spacing", spacing, "--out", out};
-    if (!extra.empty()) args.push_back(extra);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
+  std::vector<std::string> args = {"--world", world, "--speed", speed, "--seed",
+                                   std::to_string(seed), "--spacing", spacing, "--out", out};
+  if (!extra.empty()) args.push_back(extra);
+  return tether::testing::startSessionProgram(args, out + ".launcher.log");
 }
 
-int waitExit(pid_t pid, double timeout_s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  int status = 0;
-  while (std::chrono::steady_clock::now() < until) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1;
-}
-
-nlohmann::json readSummary(const std::string& dir) {
-  std::ifstream in(fs::path(dir) / "summary.json");
-  REQUIRE(in.good());
-  return nlohmann::json::parse(in);
-}
-
-std::vector<pid_t> childPids(const std::string& dir) {
-  std::ifstream in(fs::path(dir) / "logs" / "children.txt");
-  std::vector<pid_t> out;
-  std::string name;
-  pid_t pid;
-  while (in >> name >> pid) out.push_back(pid);
-  return out;
-}
-
-bool alive(pid_t pid) { return kill(pid, 0) == 0; }
 }  // namespace
 
 TEST_CASE("a tiny session completes with accurate fused capture poses", "[session][multiprocess]") {

@@ -1,0 +1,155 @@
+// tether-session --single-robot: the launcher of a single-robot localization session. A map of
+// tiny learned from rendered images at known poses (the fixture of the explorer's single-robot
+// test), then the whole session — logger, localizer, simulator, explorer — on its own port,
+// judged by its summary.json against ground truth; and the input errors it must report before
+// it starts anything.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "landmarks/camera_info.h"
+#include "landmarks/map_file.h"
+#include "tests/explorer_robot/tiny_map_fixture.h"
+#include "tests/session/session_runs.h"
+
+namespace fs = std::filesystem;
+using namespace tether::testing;
+
+namespace {
+
+// The tiny map, learned once per test process.
+const std::string& tinyMapFile() {
+  static const std::string file = [] {
+    const fs::path dir = fs::path(freshDir("tether_session_single_robot_map"));
+    fs::create_directories(dir);
+    const TinyMap tiny = learnTinyMap();
+    INFO("map: " << tiny.images << " images, " << tiny.landmarks << " landmarks, learned in "
+                 << tiny.seconds << " s");
+    REQUIRE(tiny.landmarks >= 40);
+    const std::string f = (dir / "tiny.tlm").string();
+    tether::landmarks::saveMap(tiny.map, f);
+    return f;
+  }();
+  return file;
+}
+
+double stat(const nlohmann::json& s, const std::string& which, const std::string& what) {
+  return s["stop_error"][which][what].get<double>();
+}
+
+}  // namespace
+
+TEST_CASE("a single-robot session localizes with the learned map and beats odometry",
+          "[session][single_robot][multiprocess]") {
+  const std::string map = tinyMapFile();
+  const std::string out = freshDir("tether_session_single_robot");
+  const int steps = 20;
+  const int rc =
+      runSessionProgram({"--single-robot", "--map", map, "--world", "tiny", "--walk-steps",
+                         std::to_string(steps), "--seed", "1", "--speed", "30", "--out", out},
+                        out + ".launcher.log", 90.0);
+  INFO("launcher log:\n" << readText(out + ".launcher.log"));
+  INFO("explorer log:\n" << readText(out + "/logs/tether-explorer.log"));
+  REQUIRE(rc == 0);
+  const nlohmann::json s = readSummary(out);
+  INFO(s.dump(2));
+  CHECK(s["mode"] == "single_robot");
+  CHECK(s["stopped_because"] == "walk done");
+  CHECK(s["steps"]["done"].get<int>() == steps);
+  CHECK(s["steps"]["planned"].get<int>() == steps);
+  CHECK(s["steps"]["blocked"].get<int>() == 0);
+  CHECK(s["stop_error"]["fused_cm"]["n"].get<int>() == steps);
+  // A timed-out fix means the fix timeout the launcher set does not cover the localizer's time.
+  CHECK(s["fixes"]["timed_out"].get<int>() == 0);
+  CHECK(s["fixes"]["no_image"].get<int>() == 0);
+  // Measured (session/README.md), this seed: 9-11 fixes used, fused mean 0.8-1.2 cm, largest
+  // 2-3 cm, final 0.3-0.7 cm; odometry mean 10-12 cm (other seeds drift 3-5 cm). A fix the
+  // localizer got ~10 cm wrong can pass the gate (explorer_robot/README.md), hence the room left
+  // on the largest error. Without fused fixes the fused pose is the odometry's: the comparison
+  // with odometry and (at this seed's drift) the bound on the mean fail.
+  CHECK(s["fixes"]["used"].get<int>() >= steps / 5);
+  CHECK(stat(s, "fused_cm", "mean") < 4.0);
+  CHECK(stat(s, "fused_cm", "max") < 15.0);
+  CHECK(stat(s, "fused_cm", "mean") < 0.7 * stat(s, "odometry_cm", "mean"));
+  CHECK(stat(s, "fused_cm", "final") < 10.0);
+  CHECK(s["distance_m"].get<double>() > 2.0);
+  // The explorer's and the simulator's last words are in the log.
+  CHECK(s["processes"]["explorer"]["state"] == "done");
+  CHECK(s["processes"].contains("sim"));
+  for (pid_t c : childPids(out)) CHECK_FALSE(alive(c));
+  CHECK(childPids(out).size() == 4);
+  for (const char* f : {"trajectories.png", "localization_error.png", "session.lcmlog"}) {
+    INFO(f);
+    CHECK(fs::exists(fs::path(out) / f));
+    CHECK(fs::file_size(fs::path(out) / f) > 1000);
+  }
+
+  // The report rewritten from the directory alone says the same.
+  REQUIRE(runSessionProgram({"--report-only", "--out", out}, out + ".report.log", 30.0) == 0);
+  const nlohmann::json again = readSummary(out);
+  CHECK(again["mode"] == "single_robot");
+  CHECK(again["stop_error"] == s["stop_error"]);
+  CHECK(again["fixes"] == s["fixes"]);
+}
+
+TEST_CASE("a single-robot session refuses a missing or unfit map and mapping options up front",
+          "[session][single_robot][multiprocess]") {
+  const fs::path dir = fs::path(freshDir("tether_session_single_robot_errors"));
+  fs::create_directories(dir);
+  const std::string out = (dir / "run").string();
+  const std::string log = (dir / "launcher.log").string();
+  auto run = [&](std::vector<std::string> args) {
+    args.insert(args.end(), {"--world", "tiny", "--out", out});
+    return runSessionProgram(args, log, 30.0);
+  };
+
+  const std::string missing = (dir / "no_such.tlm").string();
+  CHECK(run({"--single-robot", "--map", missing}) == 2);
+  CHECK(readText(log).find("'" + missing + "' does not exist") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+
+  const std::string corrupt = (dir / "corrupt.tlm").string();
+  std::ofstream(corrupt) << "not a map\n";
+  CHECK(run({"--single-robot", "--map", corrupt}) == 2);
+  CHECK(readText(log).find(corrupt) != std::string::npos);
+  CHECK(readText(log).find("tether-landmark-map") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+
+  // A map of another camera (tiny's explorer camera is 320x240).
+  tether::landmarks::LandmarkMap other;
+  other.camera = tether::landmarks::CameraInfo::fromHfov(640, 480, 1.0);
+  const std::string unfit = (dir / "other_camera.tlm").string();
+  tether::landmarks::saveMap(other, unfit);
+  CHECK(run({"--single-robot", "--map", unfit}) == 2);
+  const std::string said = readText(log);
+  INFO(said);
+  CHECK(said.find("'" + unfit + "' does not fit") != std::string::npos);
+  CHECK(said.find("640x480") != std::string::npos);
+  CHECK(said.find("320x240") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+
+  // Same size, another lens.
+  other.camera = tether::landmarks::CameraInfo::fromHfov(320, 240, 1.4);
+  tether::landmarks::saveMap(other, unfit);
+  CHECK(run({"--single-robot", "--map", unfit}) == 2);
+  CHECK(readText(log).find("focal length") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+
+  // Options of the other mode, and a single-robot session without a map.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--single-robot", "--map", missing, "--spacing", "0.5"},
+           {"--single-robot", "--map", missing, "--headings", "4"},
+           {"--single-robot", "--map", missing, "--tracker", "helix"},
+           {"--map", missing},
+           {"--walk-steps", "5"},
+           {"--single-robot"}}) {
+    std::string line;
+    for (const auto& a : args) line += a + " ";
+    INFO(line);
+    CHECK(run(args) != 0);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
