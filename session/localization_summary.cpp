@@ -37,7 +37,7 @@ LocalizationSummary summarizeLocalization(const SessionLog& log,
     if (!r.reached) ++s.steps_blocked;
     s.stops.push_back(st);
   }
-  for (ErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg,
+  for (RunningErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg,
                         &s.fix_used, &s.fix_not_used})
     e->finish();
   return s;

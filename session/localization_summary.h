@@ -32,9 +32,9 @@ struct LocalizationSummary {
   int steps_planned = -1;            // from the explorer's last STATUS (-1: none in the log)
   int steps_blocked = 0;             // steps given up before their goal
   std::map<std::string, int> fixes;  // stops by fix outcome (every outcome listed)
-  ErrorStats fused, odometry;        // position error at the stops, m
-  ErrorStats fused_heading_deg, odometry_heading_deg;
-  ErrorStats fix_used, fix_not_used;  // position error of the fixes fused / not fused, m
+  RunningErrorStats fused, odometry;        // position error at the stops, m
+  RunningErrorStats fused_heading_deg, odometry_heading_deg;
+  RunningErrorStats fix_used, fix_not_used;  // position error of the fixes fused / not fused, m
   std::vector<LocalizationStop> stops;
 };
 

@@ -9,7 +9,7 @@
 
 namespace tether::session {
 
-void ErrorStats::add(double e) {
+void RunningErrorStats::add(double e) {
   ++n;
   mean += e;
   rms += e * e;
@@ -17,13 +17,13 @@ void ErrorStats::add(double e) {
   max = std::max(max, e);
 }
 
-void ErrorStats::finish() {
+void RunningErrorStats::finish() {
   if (n == 0) return;
   mean /= n;
   rms = std::sqrt(rms / n);
 }
 
-nlohmann::json ErrorStats::json(double scale) const {
+nlohmann::json RunningErrorStats::json(double scale) const {
   return {{"n", n}, {"mean", mean * scale}, {"rms", rms * scale}, {"max", max * scale},
           {"final", last * scale}};
 }
@@ -91,7 +91,7 @@ SessionSummary summarize(const SessionLog& log,
     s.fused_heading_deg.add(headingErrorDeg(c.fused, truth));
     s.odometry_heading_deg.add(headingErrorDeg(c.odometry, truth));
   }
-  for (ErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg}) e->finish();
+  for (RunningErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg}) e->finish();
 
   // Error against distance, sampled from the explorer's published estimates (about 2 Hz).
   int64_t last = 0;

@@ -15,7 +15,9 @@
 
 namespace tether::session {
 
-struct ErrorStats {
+// Mean, RMS, max and last of a stream of errors (experiment_stats.h has the experiments' richer
+// ErrorStats; distinct names: both are linked into tether-experiment).
+struct RunningErrorStats {
   int n = 0;
   double mean = 0.0, rms = 0.0, max = 0.0;  // m
   double last = 0.0;                        // the last one added (the final error)
@@ -54,8 +56,8 @@ struct SessionSummary {
   int fixes_used = 0, fixes_rejected = 0;   // by the explorer's filter (gate)
   int base_relocations = 0;
   std::vector<double> base_sigma_by_station;  // m, sqrt(σx² + σy²) of the base at each station
-  ErrorStats fused, odometry;                 // position error at capture times
-  ErrorStats fused_heading_deg, odometry_heading_deg;
+  RunningErrorStats fused, odometry;                 // position error at capture times
+  RunningErrorStats fused_heading_deg, odometry_heading_deg;
   double sim_s = 0.0;
   // Odometry-only position error against distance travelled (Fig. 1.8b / 1.11b).
   std::vector<std::pair<double, double>> odometry_error_by_distance;
