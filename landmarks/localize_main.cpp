@@ -83,6 +83,7 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
             << node.channel(common::channels::kVisualFix) << "\n";
   while (!common::shutdownRequested()) {
     if (!node.handle(200)) {
+      if (common::shutdownRequested()) break;  // the signal interrupted the wait: not an error
       std::cerr << "tether-localize: LCM error: " << node.lastError() << "\n";
       return 1;
     }
