@@ -36,11 +36,15 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
   s.quick = quick;
   switch (kind) {
     case ExperimentKind::kExp1:
-      s.title = "Experiment 1 (paper 1.6.1): two rooms, 40 cm spacing, 1 heading";
+      s.title = "Experiment 1 (paper 1.6.1): two rooms, 40 cm spacing, 4 headings, +y evaluated";
       // Quick: the small `tiny` world, mapped in about 20 s (two_rooms takes minutes).
       s.world = quick ? "tiny" : "two_rooms";
       s.spacing = quick ? 0.15 : 0.4;
-      s.headings = 1;
+      // The paper does not say where its camera looked. One "forward" heading alternates lane
+      // by lane, leaving each viewing direction with lanes 80 cm apart, too sparse for the
+      // learner to track landmarks across: capture four, evaluate one (as Experiment 2).
+      s.headings = 4;
+      s.evaluated_heading = common::kPi / 2;
       s.positions = quick ? 8 : 21;
       s.paper = {{"mean_cm", "mean error", 33.0, "cm"}};
       s.paper_positions = 21;

@@ -38,7 +38,8 @@ TEST_CASE("experiment specs carry the paper's setups and numbers", "[experiment]
   const auto e1 = experimentSpec(ExperimentKind::kExp1, false);
   CHECK(e1.world == "two_rooms");
   CHECK(e1.spacing == Approx(0.4));
-  CHECK(e1.headings == 1);
+  CHECK(e1.headings == 4);  // one forward heading leaves each direction too sparse (spec)
+  REQUIRE(e1.evaluated_heading);
   CHECK(e1.positions == 21);
   const auto e2 = experimentSpec(ExperimentKind::kExp2, false);
   CHECK(e2.world == "lab");
