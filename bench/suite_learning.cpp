@@ -109,9 +109,11 @@ nlohmann::json runLearning(const BenchOptions& opt) {
   nlohmann::json per = nlohmann::json::array();
   for (const auto& h : summary["headings"]) {
     per.push_back({{"heading_id", h["heading_id"]},
+                   {"bootstrap_images", h["bootstrap_images"].size()},
                    {"candidates_bootstrap", h["candidates_bootstrap"]},
                    {"tracked", h["tracked"]},
-                   {"kept", h["kept"]}});
+                   {"kept", h["kept"]},
+                   {"min_coverage", h["min_coverage"]}});
   }
   out["per_heading"] = per;
   out["map_bytes"] = map_bytes;

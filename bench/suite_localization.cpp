@@ -1,9 +1,9 @@
 // Suite `localization`: cost and accuracy of single-image pose estimation (issue 8) on rendered
-// images of the simulator's `lab`. A map is learned from 9 x 9 poses 12.5 cm apart over
-// [1.5, 2.5] m^2, four headings; test images at random poses inside it, with sensor noise.
-// The learner keeps about 50 landmarks there; for the cost by landmark count the map's
-// landmarks are replicated (copies with new ids, flagged in the output) up to the count, which
-// costs what as many distinct landmarks would (every template is matched).
+// images of the simulator's `lab`. A map is learned from a grid of poses 25 cm apart (the
+// paper's Experiment 2 spacing) over [1, 4] x [1, 4] m, four headings, free space only (quick:
+// [1.5, 3.5]^2); test images at random free poses inside it, with sensor noise. For the cost by
+// landmark count the map's landmarks are taken from the heading groups in turn; only counts
+// above the map's (flagged in the output) replicate landmarks.
 // ms are CPU time of the calling thread (OpenCV and Eigen set to one thread), so a loaded
 // machine does not inflate them; wall time is reported beside.
 #include <Eigen/Core>
@@ -68,23 +68,29 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   const sim::World world = sim::loadWorld(opt.world.empty() ? "lab" : opt.world);
   const landmarks::CameraInfo cam = cameraInfo(world.explorer_camera);
   std::mt19937_64 rng(opt.seed);
-  const double x0 = 1.5, x1 = 2.5, y0 = 1.5, y1 = 2.5;
-  const int n = 9;
+  const double x0 = opt.quick ? 1.5 : 1.0, x1 = opt.quick ? 3.5 : 4.0;
+  const double y0 = x0, y1 = x1, spacing = 0.25, clearance = 0.35;
+  auto free = [&](double x, double y) {
+    const Eigen::Vector2d p(x, y);
+    return world.clearance(p) >= clearance && !world.insideBox(p);
+  };
   landmarks::TrainingSet set;
   set.camera = cam;
   std::uniform_real_distribution<double> jitter(-common::deg2rad(0.5), common::deg2rad(0.5));
+  const int n = static_cast<int>(std::lround((x1 - x0) / spacing)) + 1;
   for (int h = 0; h < 4; ++h)
     for (int iy = 0; iy < n; ++iy)
       for (int ix = 0; ix < n; ++ix) {
+        const double x = x0 + spacing * ix, y = y0 + spacing * iy;
+        if (!free(x, y)) continue;
         landmarks::TrainingImage ti;
-        ti.pose = common::Pose2(x0 + (x1 - x0) * ix / (n - 1), y0 + (y1 - y0) * iy / (n - 1),
-                                h * common::kPi / 2 + jitter(rng));
+        ti.pose = common::Pose2(x, y, h * common::kPi / 2 + jitter(rng));
         ti.image = render(world, ti.pose, &rng);
         ti.heading_id = h;
         set.images.push_back(ti);
       }
   landmarks::LearnParams lp;
-
+  lp.seed = opt.seed;
 
   std::cerr << "localization: learning a map from " << set.images.size() << " images\n";
   const auto t_learn = std::chrono::steady_clock::now();
@@ -104,7 +110,9 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   std::vector<Test> tests;
   for (int k = 0; k < positions; ++k) {
     Test t;
-    const double x = ux(rng), y = uy(rng), th = common::kPi / 2 + ut(rng);
+    double x = ux(rng), y = uy(rng);
+    while (!free(x, y)) x = ux(rng), y = uy(rng);
+    const double th = common::kPi / 2 + ut(rng);
     t.truth = common::Pose2(x, y, th);
     for (int v = 0; v < 4; ++v) t.views.push_back(render(world, common::Pose2(x, y, th + v * common::kPi / 2), &rng));
     tests.push_back(t);
@@ -126,27 +134,36 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
 
   // Cost against the number of landmarks (no heading hint: every group is searched).
   nlohmann::json by = nlohmann::json::object();
-  double ms200 = 0.0, wall200 = 0.0;
+  double ms200 = 0.0, wall200 = 0.0, hinted200 = 0.0;
   for (int count : {25, 50, 100, 200}) {
     const landmarks::MapLocalizer loc(subsetMap(full, count));
-    double cpu = 0.0, wall = 0.0;
+    double cpu = 0.0, wall = 0.0, hinted = 0.0;
     for (const Test& t : tests) {
       const double c0 = threadMs();
       const auto w0 = std::chrono::steady_clock::now();
       loc.localize(t.views[0]);
       cpu += threadMs() - c0;
       wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+      // With a heading hint (as the experiments): one group searched.
+      landmarks::LocalizeOptions o;
+      o.heading_hint = common::kPi / 2;
+      const double h0 = threadMs();
+      loc.localize(t.views[0], o);
+      hinted += threadMs() - h0;
     }
     by[std::to_string(count)] = cpu / tests.size();
     if (count == 200) {
       ms200 = cpu / tests.size();
       wall200 = wall / tests.size();
+      hinted200 = hinted / tests.size();
     }
-    std::cerr << "localization: " << count << " landmarks: " << cpu / tests.size() << " ms\n";
+    std::cerr << "localization: " << count << " landmarks: " << cpu / tests.size() << " ms ("
+              << hinted / tests.size() << " ms with a heading hint)\n";
   }
   out["ms_by_landmarks"] = by;
   out["ms_per_image"] = ms200;
   out["wall_ms_per_image"] = wall200;
+  out["ms_per_image_heading_hint"] = hinted200;
   out["landmarks_replicated_above"] = full.landmarkCount();
 
   // Accuracy with the whole map: one heading (north, no hint), and the four views fused.

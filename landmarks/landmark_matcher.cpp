@@ -70,18 +70,44 @@ LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const 
       normalise(out, dim);
       owner_.push_back(l);
       patches_.push_back(t.patch);
+      // Zero-mean template and its norm, for the correlation in refine().
+      std::vector<float> z(static_cast<size_t>(side) * side);
+      double mean = 0.0;
+      for (int yy = 0; yy < side; ++yy)
+        for (int xx = 0; xx < side; ++xx) mean += t.patch.at<uint8_t>(yy, xx);
+      mean /= z.size();
+      double ss = 0.0;
+      for (int yy = 0; yy < side; ++yy)
+        for (int xx = 0; xx < side; ++xx) {
+          const double d = t.patch.at<uint8_t>(yy, xx) - mean;
+          z[static_cast<size_t>(yy) * side + xx] = static_cast<float>(d);
+          ss += d * d;
+        }
+      zero_mean_.push_back(std::move(z));
+      norms_.push_back(std::sqrt(ss));
       ++r;
     }
   }
   first_row_.push_back(r);
 }
 
+AttentionParams LandmarkMatcher::candidateAttention(const AttentionParams& map_attention,
+                                                   const MatcherParams& p) {
+  AttentionParams a = map_attention;
+  if (p.candidate_density_radius_px > 0.0) a.density_radius_px = p.candidate_density_radius_px;
+  if (p.candidate_min_separation_px > 0.0) a.min_separation_px = p.candidate_min_separation_px;
+  a.threshold_sigmas = p.candidate_threshold_sigmas;
+  return a;
+}
+
 PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray, const AttentionParams& attention,
                                        const MatcherParams& p) {
   PreparedImage im;
   im.gray = gray;
+  gray.convertTo(im.grayf, CV_32F);
+  cv::integral(gray, im.sum, im.sqsum, CV_64F, CV_64F);
   im.blurred = blurFloat(gray, p.descriptor_blur_px);
-  im.candidates = detectCandidates(gray, attention);
+  im.candidates = detectCandidates(gray, candidateAttention(attention, p));
   return im;
 }
 
@@ -97,9 +123,46 @@ void LandmarkMatcher::describe(const cv::Mat& blurred, const Eigen::Vector2d& uv
   normalise(out, k);
 }
 
-std::optional<LandmarkMatch> LandmarkMatcher::refine(const cv::Mat& gray, int t,
+void LandmarkMatcher::correlate(const PreparedImage& image, const cv::Rect& r, int t,
+                                cv::Mat* score) const {
+  // TM_CCOEFF_NORMED computed directly, with the image's float copy and summed-area tables
+  // made once per image: OpenCV's matchTemplate converts, integrates and goes through a DFT on
+  // every call, several times slower for a 17 x 17 template in a small window.
+  const int side = 2 * half_ + 1, n = side * side;
+  const int rows = r.height - side + 1, cols = r.width - side + 1;
+  score->create(rows, cols, CV_32F);
+  const std::vector<float>& z = zero_mean_[t];
+  const double tn = norms_[t];
+  std::vector<float> acc(cols);
+  for (int y = 0; y < rows; ++y) {
+    // Cross-correlation of this output row, accumulated along the row (vectorizes).
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (int i = 0; i < side; ++i) {
+      const float* a = image.grayf.ptr<float>(r.y + y + i) + r.x;
+      const float* b = z.data() + static_cast<size_t>(i) * side;
+      for (int j = 0; j < side; ++j) {
+        const float w = b[j];
+        for (int x = 0; x < cols; ++x) acc[x] += w * a[x + j];
+      }
+    }
+    for (int x = 0; x < cols; ++x) {
+      const int gy = r.y + y, gx = r.x + x;
+      auto box = [&](const cv::Mat& m) {
+        return m.at<double>(gy + side, gx + side) - m.at<double>(gy, gx + side) -
+               m.at<double>(gy + side, gx) + m.at<double>(gy, gx);
+      };
+      const double s1 = box(image.sum), s2 = box(image.sqsum);
+      const double var = s2 - s1 * s1 / n;  // n times the window's variance
+      score->at<float>(y, x) =
+          var > 1e-6 && tn > 1e-6 ? static_cast<float>(acc[x] / (tn * std::sqrt(var))) : 0.0f;
+    }
+  }
+}
+
+std::optional<LandmarkMatch> LandmarkMatcher::refine(const PreparedImage& image, int t,
                                                      const Eigen::Vector2d& uv,
                                                      int radius) const {
+  const cv::Mat& gray = image.gray;
   const int h = half_, side = 2 * h + 1;
   const int cu = static_cast<int>(std::lround(uv.x())), cv_ = static_cast<int>(std::lround(uv.y()));
   const int x0 = std::max(0, cu - h - radius), y0 = std::max(0, cv_ - h - radius);
@@ -107,8 +170,7 @@ std::optional<LandmarkMatch> LandmarkMatcher::refine(const cv::Mat& gray, int t,
   const int y1 = std::min(gray.rows, cv_ + h + radius + 1);
   if (x1 - x0 < side || y1 - y0 < side) return std::nullopt;
   cv::Mat score;
-  cv::matchTemplate(gray(cv::Rect(x0, y0, x1 - x0, y1 - y0)), patches_[t], score,
-                    cv::TM_CCOEFF_NORMED);
+  correlate(image, cv::Rect(x0, y0, x1 - x0, y1 - y0), t, &score);
   double best = 0.0;
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
@@ -161,7 +223,7 @@ std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image) co
     for (int i = 0; i < k; ++i) {
       const int l = order[i];
       if (best_row[l].first < p_.min_prescore || best_row[l].second < 0) break;
-      const auto m = refine(image.gray, best_row[l].second, image.candidates[j].uv,
+      const auto m = refine(image, best_row[l].second, image.candidates[j].uv,
                             p_.refine_radius_px);
       if (!m) continue;
       if (!best || m->correlation > best->correlation) {
@@ -183,7 +245,7 @@ std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image) co
   return out;
 }
 
-std::optional<LandmarkMatch> LandmarkMatcher::matchNear(const cv::Mat& gray, int landmark,
+std::optional<LandmarkMatch> LandmarkMatcher::matchNear(const PreparedImage& image, int landmark,
                                                         int template_index,
                                                         const Eigen::Vector2d& predicted,
                                                         int radius) const {
@@ -195,7 +257,7 @@ std::optional<LandmarkMatch> LandmarkMatcher::matchNear(const cv::Mat& gray, int
     throw std::out_of_range("LandmarkMatcher::matchNear: template " +
                             std::to_string(template_index));
   }
-  auto m = refine(gray, t, predicted, radius);
+  auto m = refine(image, t, predicted, radius);
   if (!m || m->correlation < p_.min_correlation) return std::nullopt;
   return m;
 }

@@ -35,6 +35,8 @@ struct LandmarkMatch {
 // An image prepared once for matching against any number of heading groups.
 struct PreparedImage {
   cv::Mat gray;                    // 8-bit
+  cv::Mat grayf;                   // CV_32F copy, for the correlations
+  cv::Mat sum, sqsum;              // CV_64F summed-area tables of gray and gray^2
   cv::Mat blurred;                 // CV_32F, for the descriptors
   std::vector<Candidate> candidates;
 };
@@ -45,17 +47,21 @@ class LandmarkMatcher {
   // the map's tracking.patch_half. Throws std::invalid_argument on a template of another size.
   LandmarkMatcher(const HeadingMap& group, int patch_half, const MatcherParams& p);
 
-  // Attention candidates and the blurred image.
+  // Attention candidates (the map's operator with the matcher's candidate_* settings) and the
+  // blurred image.
   static PreparedImage prepare(const cv::Mat& gray, const AttentionParams& attention,
                                const MatcherParams& p);
+  static AttentionParams candidateAttention(const AttentionParams& map_attention,
+                                            const MatcherParams& p);
 
   std::vector<LandmarkMatch> match(const PreparedImage& image) const;
 
   // Landmark `landmark` searched for with its template `template_index` within `radius` px of
   // `predicted`; nothing if the window leaves the image or the correlation is under
   // min_correlation.
-  std::optional<LandmarkMatch> matchNear(const cv::Mat& gray, int landmark, int template_index,
-                                         const Eigen::Vector2d& predicted, int radius) const;
+  std::optional<LandmarkMatch> matchNear(const PreparedImage& image, int landmark,
+                                         int template_index, const Eigen::Vector2d& predicted,
+                                         int radius) const;
 
   int landmarkCount() const { return landmark_count_; }
   int templateCount() const { return static_cast<int>(owner_.size()); }
@@ -63,9 +69,12 @@ class LandmarkMatcher {
  private:
   // Descriptor of the blurred float image at uv (stride samples of the central region).
   void describe(const cv::Mat& blurred, const Eigen::Vector2d& uv, float* out) const;
-  // Best correlation of template row t within radius of uv in gray: score and position.
-  std::optional<LandmarkMatch> refine(const cv::Mat& gray, int t, const Eigen::Vector2d& uv,
-                                      int radius) const;
+  // Normalized correlation (TM_CCOEFF_NORMED) of template row t at every position of the
+  // image region r (template top-left corners).
+  void correlate(const PreparedImage& image, const cv::Rect& r, int t, cv::Mat* score) const;
+  // Best correlation of template row t within radius of uv: score and position.
+  std::optional<LandmarkMatch> refine(const PreparedImage& image, int t,
+                                      const Eigen::Vector2d& uv, int radius) const;
 
   MatcherParams p_;
   int half_ = 8;
@@ -75,6 +84,8 @@ class LandmarkMatcher {
   std::vector<int> owner_;     // landmark of each bank row
   std::vector<int> first_row_;  // first bank row of each landmark (rows are grouped)
   std::vector<cv::Mat> patches_;  // 8-bit template of each bank row
+  std::vector<std::vector<float>> zero_mean_;  // each template minus its mean ...
+  std::vector<double> norms_;                  // ... and the norm of that
 };
 
 }  // namespace tether::landmarks

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include "landmarks/camera_info.h"
@@ -19,15 +21,22 @@ class LandmarkPredictor {
   LandmarkPredictor() = default;
   explicit LandmarkPredictor(const LandmarkModel& model);
 
-  // (u, v) at (x, y) and the reference heading; J (2x2) = d(u, v)/d(x, y) if given.
-  Eigen::Vector2d predictAtReference(double x, double y, Eigen::Matrix2d* J = nullptr) const;
+  // (u, v) at (x, y) and the reference heading; J (2x2) = d(u, v)/d(x, y) if given; the
+  // squared distance to the nearest centre and its index if nearest is given (one pass).
+  Eigen::Vector2d predictAtReference(double x, double y, Eigen::Matrix2d* J = nullptr,
+                                     std::pair<double, size_t>* nearest = nullptr) const;
   // (u, v) at pose (x, y, theta); J (2x3) = d(u, v)/d(x, y, theta). Returns false (and leaves
-  // the outputs unset) where the turn would put the point behind the camera.
+  // the outputs unset) where the turn would put the point behind the camera. With support
+  // given, also distanceToSupport(x, y, support_grad) from the same pass over the centres.
   bool predict(double x, double y, double theta, Eigen::Vector2d* uv,
-               Eigen::Matrix<double, 2, 3>* J = nullptr) const;
+               Eigen::Matrix<double, 2, 3>* J = nullptr, double* support = nullptr,
+               Eigen::Vector2d* support_grad = nullptr) const;
   // Distance (m) from (x, y) to the nearest centre (training pose that saw the landmark) and,
   // if grad is given, its gradient (zero at a centre).
   double distanceToSupport(double x, double y, Eigen::Vector2d* grad = nullptr) const;
+  // False when (x, y) is certainly farther than `radius` from every centre (outside their
+  // bounding box grown by radius): a quick test before distanceToSupport.
+  bool nearSupport(double x, double y, double radius) const;
 
   double referenceTheta() const { return reference_theta_; }
   const CameraInfo& camera() const { return camera_; }
@@ -38,6 +47,8 @@ class LandmarkPredictor {
   double bu_ = 0.0, bv_ = 0.0;             // bias
   double inv2s2_ = 0.5;                    // 1 / (2 sigma^2)
   double reference_theta_ = 0.0;
+  double x_min_ = std::numeric_limits<double>::infinity(), x_max_ = -x_min_;  // centres' box
+  double y_min_ = x_min_, y_max_ = -x_min_;
   CameraInfo camera_;
   Eigen::Matrix2d covariance_ = Eigen::Matrix2d::Identity();
 };

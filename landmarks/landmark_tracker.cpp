@@ -10,6 +10,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/angle.h"
+#include "landmarks/landmark_predictor.h"
+
 namespace tether::landmarks {
 
 void TrackingParams::validate() const {
@@ -80,7 +83,59 @@ cv::Mat extractPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half) {
   return patch;
 }
 
+bool epipolarSegment(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy_from, double theta_from,
+                     const Eigen::Vector2d& xy_to, double theta_to, const CameraInfo& camera,
+                     double min_depth_m, Eigen::Vector2d* far, Eigen::Vector2d* near) {
+  const double a = (uv.x() - camera.cx) / camera.fx, b = (uv.y() - camera.cy) / camera.fy;
+  const Eigen::Vector2d d = xy_to - xy_from;
+  const double c = std::cos(theta_from), s = std::sin(theta_from);
+  const double forward = d.x() * c + d.y() * s;  // along the first camera's optical axis
+  const double right = d.x() * s - d.y() * c;    // to its right (u grows to the right)
+  const double turn = common::angleDiff(theta_to, theta_from);
+  const double ct = std::cos(turn), st = std::sin(turn);
+  // The ray point at inverse depth w, seen by the second camera.
+  auto at = [&](double w, Eigen::Vector2d* out) {
+    const double den = 1.0 - forward * w;
+    if (!(den > 1e-3)) return false;
+    double a2, b2;
+    if (!turnNormalised((a - right * w) / den, b / den, ct, st, &a2, &b2)) return false;
+    *out = {camera.cx + camera.fx * a2, camera.cy + camera.fy * b2};
+    return true;
+  };
+  if (!at(0.0, far)) return false;
+  double w_max = 1.0 / min_depth_m;
+  if (forward > 0.0) w_max = std::min(w_max, 0.9 / forward);  // not past the point
+  if (!at(w_max, near)) *near = *far;
+  return true;
+}
+
 namespace {
+
+// The sub-pixel peak at `at` of a correlation map, by a parabola through its neighbours.
+Eigen::Vector2d subPixelPeak(const cv::Mat& score, const cv::Point& at) {
+  const double best = score.at<float>(at.y, at.x);
+  double du = 0.0, dv = 0.0;
+  if (at.x > 0 && at.x + 1 < score.cols) {
+    const double l = score.at<float>(at.y, at.x - 1), r = score.at<float>(at.y, at.x + 1);
+    const double den = l - 2.0 * best + r;
+    if (den < 0.0) du = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+  }
+  if (at.y > 0 && at.y + 1 < score.rows) {
+    const double u = score.at<float>(at.y - 1, at.x), d = score.at<float>(at.y + 1, at.x);
+    const double den = u - 2.0 * best + d;
+    if (den < 0.0) dv = std::clamp(0.5 * (u - d) / den, -0.5, 0.5);
+  }
+  return {at.x + du, at.y + dv};
+}
+
+// Distance from p to the segment a-b.
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
 
 // (u, v) at `target` from matched neighbours: a weighted local linear model uv = m + G (x - c)
 // about the neighbours' weighted centroid c, with G by least squares, minimum-norm where the
@@ -124,10 +179,17 @@ Eigen::Vector2d predictUv(const std::vector<Eigen::Vector2d>& poses,
 
 Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
                    const std::vector<std::vector<int>>& neighbours, int bootstrap,
-                   const Eigen::Vector2d& start_uv, const TrackingParams& p) {
+                   const Eigen::Vector2d& start_uv, const TrackingParams& p,
+                   const TrackingGeometry* geometry) {
   const int n = static_cast<int>(images.size());
   if (static_cast<int>(poses.size()) != n || static_cast<int>(neighbours.size()) != n) {
     throw std::invalid_argument("trackFeature: images, poses and neighbours differ in number");
+  }
+  if (geometry && (static_cast<int>(geometry->headings.size()) != n ||
+                   !geometry->camera.valid() || !(geometry->min_depth_m > 0.0) ||
+                   !(geometry->band_px >= 0.0))) {
+    throw std::invalid_argument("trackFeature: geometry needs one heading per image, a valid "
+                                "camera, min_depth_m > 0 and band_px >= 0");
   }
   if (bootstrap < 0 || bootstrap >= n) throw std::invalid_argument("trackFeature: bad bootstrap");
   const int h = p.patch_half, side = 2 * h + 1;
@@ -137,6 +199,7 @@ Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::
   std::vector<State> state(n, kUnseen);
   std::vector<TrackObservation> obs(n);
   Track track;
+  track.bootstrap = bootstrap;
   obs[bootstrap] = {bootstrap, start_uv, 1.0};
   state[bootstrap] = kMatched;
   track.observations.push_back(obs[bootstrap]);
@@ -177,35 +240,58 @@ Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::
         nearest = o;
     state[j] = kFailed;
     if (images[j].size() != size) continue;
-    if (pred.x() < h || pred.y() < h || pred.x() > size.width - 1 - h ||
-        pred.y() > size.height - 1 - h) {
+    // The searched region: a window around the prediction, or the band around the epipolar
+    // segment from the template's image while the local fit is underdetermined.
+    Eigen::Vector2d seg_a, seg_b;
+    const bool epipolar =
+        !determined && geometry &&
+        epipolarSegment(nearest->uv, poses[nearest->image], geometry->headings[nearest->image],
+                        poses[j], geometry->headings[j], geometry->camera, geometry->min_depth_m,
+                        &seg_a, &seg_b);
+    if (!epipolar && (pred.x() < h || pred.y() < h || pred.x() > size.width - 1 - h ||
+                      pred.y() > size.height - 1 - h)) {
       continue;  // the landmark leaves the field of view
     }
     const cv::Mat templ = extractPatch(images[nearest->image], nearest->uv, h);
-    const int x0 = std::max(0, static_cast<int>(std::lround(pred.x())) - h - radius);
-    const int y0 = std::max(0, static_cast<int>(std::lround(pred.y())) - h - radius);
-    const int x1 = std::min(size.width, static_cast<int>(std::lround(pred.x())) + h + radius + 1);
-    const int y1 = std::min(size.height, static_cast<int>(std::lround(pred.y())) + h + radius + 1);
+    int x0, y0, x1, y1;
+    if (epipolar) {
+      const double m = geometry->band_px + h + 1;
+      x0 = static_cast<int>(std::floor(std::min(seg_a.x(), seg_b.x()) - m));
+      y0 = static_cast<int>(std::floor(std::min(seg_a.y(), seg_b.y()) - m));
+      x1 = static_cast<int>(std::ceil(std::max(seg_a.x(), seg_b.x()) + m)) + 1;
+      y1 = static_cast<int>(std::ceil(std::max(seg_a.y(), seg_b.y()) + m)) + 1;
+    } else {
+      x0 = static_cast<int>(std::lround(pred.x())) - h - radius;
+      y0 = static_cast<int>(std::lround(pred.y())) - h - radius;
+      x1 = static_cast<int>(std::lround(pred.x())) + h + radius + 1;
+      y1 = static_cast<int>(std::lround(pred.y())) + h + radius + 1;
+    }
+    x0 = std::max(0, x0);
+    y0 = std::max(0, y0);
+    x1 = std::min(size.width, x1);
+    y1 = std::min(size.height, y1);
     if (x1 - x0 < side || y1 - y0 < side) continue;
     cv::matchTemplate(images[j](cv::Rect(x0, y0, x1 - x0, y1 - y0)), templ, score,
                       cv::TM_CCOEFF_NORMED);
-    double best = 0.0;
+    double best = -2.0;
     cv::Point at;
-    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    if (epipolar) {
+      for (int r = 0; r < score.rows; ++r)
+        for (int c = 0; c < score.cols; ++c) {
+          const float sc = score.at<float>(r, c);
+          if (sc <= best) continue;
+          if (segmentDistance(Eigen::Vector2d(x0 + c + h, y0 + r + h), seg_a, seg_b) >
+              geometry->band_px)
+            continue;
+          best = sc;
+          at = {c, r};
+        }
+    } else {
+      cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    }
     if (!(best >= p.min_correlation)) continue;
-    // Sub-pixel peak by a parabola through the neighbouring scores.
-    double du = 0.0, dv = 0.0;
-    if (at.x > 0 && at.x + 1 < score.cols) {
-      const double l = score.at<float>(at.y, at.x - 1), r = score.at<float>(at.y, at.x + 1);
-      const double den = l - 2.0 * best + r;
-      if (den < 0.0) du = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
-    }
-    if (at.y > 0 && at.y + 1 < score.rows) {
-      const double u = score.at<float>(at.y - 1, at.x), d = score.at<float>(at.y + 1, at.x);
-      const double den = u - 2.0 * best + d;
-      if (den < 0.0) dv = std::clamp(0.5 * (u - d) / den, -0.5, 0.5);
-    }
-    obs[j] = {j, {x0 + at.x + h + du, y0 + at.y + h + dv}, best};
+    const Eigen::Vector2d peak = subPixelPeak(score, at);
+    obs[j] = {j, {x0 + peak.x() + h, y0 + peak.y() + h}, best};
     state[j] = kMatched;
     track.observations.push_back(obs[j]);
     propose(j);

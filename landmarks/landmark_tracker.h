@@ -9,11 +9,20 @@
 // the first steps away from the bootstrap image).
 // Where the best correlation falls under the threshold (or the landmark would leave the image)
 // the track stops: that image is not matched and the track does not grow through it.
+//
+// With the camera and the headings known (TrackingGeometry), a step whose local fit is
+// underdetermined searches along the epipolar segment instead of the wide window: a static point
+// seen at uv from pose k is, from pose j, on the image of the ray through uv, i.e. on the
+// segment between its position at infinite depth and at min_depth_m (poses differ by a
+// translation and a small turn, both known). Sideways steps of 25 cm move a feature 2 m ahead by
+// 35 px, more than a wide window can take without false matches, but only along that segment.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include <vector>
+
+#include "landmarks/camera_info.h"
 
 namespace tether::landmarks {
 
@@ -37,9 +46,25 @@ struct TrackObservation {
 };
 
 struct Track {
+  int bootstrap = -1;        // image it starts from (index into the group's images)
   int prototype = -1;        // index of the bootstrap candidate it starts from
   std::vector<TrackObservation> observations;  // the first one is the bootstrap image
 };
+
+// The viewing geometry of a group's images, for the epipolar search.
+struct TrackingGeometry {
+  CameraInfo camera;             // valid intrinsics
+  std::vector<double> headings;  // rad, world frame, one per image
+  double min_depth_m = 0.3;      // nearest a landmark can be to the camera
+  double band_px = 3.0;          // half-width of the searched band around the segment
+};
+
+// Where a point seen at `uv` by camera pose (xy_from, theta_from) can appear from (xy_to,
+// theta_to): the segment between depth infinity (*far) and depth min_depth (*near), in px.
+// Returns false when the whole ray is behind the new camera.
+bool epipolarSegment(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy_from, double theta_from,
+                     const Eigen::Vector2d& xy_to, double theta_to, const CameraInfo& camera,
+                     double min_depth_m, Eigen::Vector2d* far, Eigen::Vector2d* near);
 
 // For each pose, every other pose within neighbour_radius median spacings (nearest first); the
 // first `neighbours` of them are its growth neighbours.
@@ -52,9 +77,11 @@ int bootstrapIndex(const std::vector<Eigen::Vector2d>& poses);
 cv::Mat extractPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half);
 
 // Follows the feature at `start_uv` of image `bootstrap` over all images. `images` are 8-bit grey
-// of one size; `poses` the (x, y) the images were taken at; `neighbours` from poseNeighbours.
+// of one size; `poses` the (x, y) the images were taken at; `neighbours` from poseNeighbours;
+// `geometry` (optional) enables the epipolar search.
 Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
                    const std::vector<std::vector<int>>& neighbours, int bootstrap,
-                   const Eigen::Vector2d& start_uv, const TrackingParams& p);
+                   const Eigen::Vector2d& start_uv, const TrackingParams& p,
+                   const TrackingGeometry* geometry = nullptr);
 
 }  // namespace tether::landmarks

@@ -150,9 +150,11 @@ int main(int argc, char** argv) {
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& st : res.stats) {
-      std::cerr << "  heading " << st.heading_id << ": candidates " << st.candidates_bootstrap
-                << " (bootstrap; " << st.candidates_per_image << " per image), tracked "
-                << st.tracked << ", kept " << st.kept << "\n";
+      std::cerr << "  heading " << st.heading_id << ": " << st.bootstraps.size()
+                << " bootstrap image(s) with " << st.candidates_bootstrap << " candidates ("
+                << st.candidates_per_image << " per image), tracked " << st.tracked << ", kept "
+                << st.kept << "; every image seen by >= " << st.min_coverage
+                << " tracked landmarks\n";
     }
     std::cerr << "tether-learn: wrote " << out << " (" << res.map.landmarkCount()
               << " landmarks; median LOO error " << medianCvErrorPx(res) << " px) and "

@@ -33,11 +33,16 @@ LearnParams readLearnParams(const std::string& file, const LearnParams& defaults
   h.read("max_points", p.hyper.max_points, 0, 100000);
   r.read("min_observations", p.min_observations, 4, 1 << 30);
   r.read("max_cv_rms_px", p.max_cv_rms_px, 1e-6, 1e6);
+  r.read("max_cv_pose_m", p.max_cv_pose_m, 1e-6, 1e6);
   r.read("outlier_sigmas", p.outlier_sigmas, 0.0, 1e6);
   r.read("outlier_min_px", p.outlier_min_px, 0.0, 1e6);
   r.read("duplicate_px", p.duplicate_px, 0.0, 1e6);
+  r.read("duplicate_model_px", p.duplicate_model_px, 0.0, 1e6);
   r.read("max_templates", p.max_templates, 1, 10000);
+  r.read("max_bootstraps", p.max_bootstraps, 1, 10000);
+  r.read("min_coverage", p.min_coverage, 0, 100000);
   r.read("derotate", p.derotate);
+  r.read("epipolar_search", p.epipolar_search);
   int seed = static_cast<int>(p.seed);
   r.read("seed", seed, 0);
   p.seed = static_cast<uint64_t>(seed);

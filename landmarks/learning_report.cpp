@@ -78,6 +78,8 @@ nlohmann::json learningSummary(const LearnResult& result) {
     h["heading_id"] = st.heading_id;
     h["images"] = st.images;
     h["bootstrap_image"] = st.bootstrap;
+    h["bootstrap_images"] = st.bootstraps;
+    h["min_coverage"] = st.min_coverage;
     h["candidates_bootstrap"] = st.candidates_bootstrap;
     h["candidates_per_image"] = st.candidates_per_image;
     h["prototypes_tracked"] = st.prototypes;
@@ -92,7 +94,12 @@ nlohmann::json learningSummary(const LearnResult& result) {
     for (const auto& d : st.landmarks) {
       nlohmann::json l = {{"id", d.id},         {"track_length", d.track_length},
                           {"outliers", d.outliers}, {"used", d.used},
-                          {"kept", d.kept},     {"cv_rms_px", d.cv_rms_px}};
+                          {"kept", d.kept},     {"cv_rms_px", d.cv_rms_px},
+                          {"cv_pose_rms_m", d.cv_pose_rms_m}};
+      if (d.id >= 0 && d.id < static_cast<int>(st.tracks.size()) &&
+          st.tracks[d.id].bootstrap >= 0) {
+        l["bootstrap_image"] = st.members[st.tracks[d.id].bootstrap];
+      }
       if (d.sigma > 0) {
         l["sigma_m"] = d.sigma;
         l["lambda"] = d.lambda;

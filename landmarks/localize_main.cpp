@@ -38,6 +38,8 @@ nlohmann::json toJson(const LocalizationResult& r) {
   j["log_likelihood_ratio"] = r.log_likelihood_ratio;
   j["landmarks_matched"] = r.landmarks_matched;
   j["inliers"] = r.inliers;
+  j["landmarks_in_view"] = r.landmarks_in_view;
+  j["landmarks_found"] = r.landmarks_found;
   j["candidates"] = r.candidates;
   j["heading_id"] = r.heading_id;
   j["accepted"] = r.accepted;
@@ -99,8 +101,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tether-localize: estimate the robot pose from single images with a learned landmark map "
       "(tether-learn). Prints one JSON object per image: pose (m, rad), covariance (3x3 "
-      "row-major), log_likelihood, landmarks_matched, accepted (false: under the likelihood "
-      "threshold, do not use). With --lcm, subscribes EXPLORER_CAMERA and publishes VISUAL_FIX."};
+      "row-major), log_likelihood(_ratio), landmarks_matched, landmarks_in_view and _found (by "
+      "the guided search), accepted (false: rejected, see reason; do not use). With --lcm, "
+      "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX."};
   std::string map_file, prior_text, sigma_text, url, prefix;
   std::vector<std::string> images;
   std::optional<double> heading_hint;

@@ -16,6 +16,12 @@ namespace {
 
 void MatcherParams::validate() const {
   const char* g = "matcher";
+  if (!(candidate_density_radius_px >= 0.0 && candidate_density_radius_px <= 200.0))
+    bad(g, "candidate_density_radius_px", candidate_density_radius_px, "0..200 (0: the map's)");
+  if (!(candidate_min_separation_px >= 0.0 && candidate_min_separation_px <= 1000.0))
+    bad(g, "candidate_min_separation_px", candidate_min_separation_px, "0..1000 (0: the map's)");
+  if (!(candidate_threshold_sigmas >= -10.0 && candidate_threshold_sigmas <= 10.0))
+    bad(g, "candidate_threshold_sigmas", candidate_threshold_sigmas, "-10..10");
   if (!(descriptor_blur_px >= 0.0 && descriptor_blur_px <= 10.0))
     bad(g, "descriptor_blur_px", descriptor_blur_px, "0 <= value <= 10");
   if (descriptor_stride < 1 || descriptor_stride > 4)
@@ -49,6 +55,8 @@ void LocalizerParams::validate() const {
     bad(g, "heading_search_deg", heading_search_deg, "0..45");
   if (!(heading_step_deg > 0.0 && heading_step_deg <= 45.0))
     bad(g, "heading_step_deg", heading_step_deg, "0 < value <= 45");
+  if (!(heading_hint_sigma_deg >= 0.0 && heading_hint_sigma_deg <= 90.0))
+    bad(g, "heading_hint_sigma_deg", heading_hint_sigma_deg, "0..90 (0: no prior)");
   if (!(grid_sigma_px >= 0.0)) bad(g, "grid_sigma_px", grid_sigma_px, ">= 0");
   if (!(anneal_sigma_px >= 0.0)) bad(g, "anneal_sigma_px", anneal_sigma_px, ">= 0");
   if (starts < 1) bad(g, "starts", starts, ">= 1");
@@ -56,7 +64,20 @@ void LocalizerParams::validate() const {
   if (max_evaluations < 5) bad(g, "max_evaluations", max_evaluations, ">= 5");
   if (guided_radius_px < 1 || guided_radius_px > 50)
     bad(g, "guided_radius_px", guided_radius_px, "1..50");
+  if (guided_max_radius_px < guided_radius_px || guided_max_radius_px > 50)
+    bad(g, "guided_max_radius_px", guided_max_radius_px, "guided_radius_px..50");
+  if (guided_rounds < 1 || guided_rounds > 10) bad(g, "guided_rounds", guided_rounds, "1..10");
+  if (verify_hypotheses < 1) bad(g, "verify_hypotheses", verify_hypotheses, ">= 1");
+  if (!(guided_detection > 0.0 && guided_detection < 1.0))
+    bad(g, "guided_detection", guided_detection, "0 < value < 1");
+  if (!(guided_false_detection > 0.0 && guided_false_detection < guided_detection))
+    bad(g, "guided_false_detection", guided_false_detection, "0 < value < guided_detection");
+  if (!(alias_found_fraction >= 0.0 && alias_found_fraction <= 1.0))
+    bad(g, "alias_found_fraction", alias_found_fraction, "0..1 (0: never)");
+  if (alias_steps < 0 || alias_steps > 20) bad(g, "alias_steps", alias_steps, "0..20");
   if (min_inliers < 0) bad(g, "min_inliers", min_inliers, ">= 0");
+  if (!(min_found_fraction >= 0.0 && min_found_fraction <= 1.0))
+    bad(g, "min_found_fraction", min_found_fraction, "0..1");
   if (!std::isfinite(min_log_likelihood_ratio))
     bad(g, "min_log_likelihood_ratio", min_log_likelihood_ratio, "finite");
 }

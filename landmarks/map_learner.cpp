@@ -5,7 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
+
+#include <Eigen/SVD>
 
 #include "common/angle.h"
 #include "landmarks/heading_warp.h"
@@ -31,6 +34,10 @@ class ProgressSink {
     }
     std::lock_guard<std::mutex> lock(mu_);  // in order: counted and reported under one lock
     fn_(stage_, ++done_, total_);
+  }
+  // A stage that ends before `total` (e.g. fewer bootstrap images were needed).
+  void finish() {
+    if (fn_ && done_ < total_) fn_(stage_, total_, total_);
   }
 
  private:
@@ -159,14 +166,30 @@ bool buildModel(const Track& t, int id, const std::vector<int>& members, const T
   diag->cv_rms_px = std::sqrt(C.trace());
   diag->cv_errors.resize(n);
   for (Eigen::Index r = 0; r < n; ++r) diag->cv_errors[r] = E.row(r).norm();
-  if (!(diag->cv_rms_px <= p.max_cv_rms_px)) {
-    diag->reason = "cross-validation error too large (" + std::to_string(diag->cv_rms_px) + " px)";
-    return false;
-  }
   try {
     model->rbf = RbfModel::fit(in.X, in.Z, hr.sigma, hr.lambda);
   } catch (const std::exception& e) {
     diag->reason = std::string("final fit failed: ") + e.what();
+    return false;
+  }
+  // The LOO error in pose units: how far the pose must move, along the direction the landmark
+  // moves fastest in the image, to explain it (|e_i| / largest singular value of df/dx).
+  double pose2 = 0.0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    Eigen::MatrixXd J;
+    model->rbf.predict(in.X.row(r).transpose(), &J);
+    const double gain = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues()(0);  // px/m
+    const double e = E.row(r).norm() / std::max(gain, 1e-6);
+    pose2 += e * e;
+  }
+  diag->cv_pose_rms_m = std::sqrt(pose2 / static_cast<double>(n));
+  if (!(diag->cv_rms_px <= p.max_cv_rms_px)) {
+    diag->reason = "cross-validation error too large (" + std::to_string(diag->cv_rms_px) + " px)";
+    return false;
+  }
+  if (!(diag->cv_pose_rms_m <= p.max_cv_pose_m)) {
+    diag->reason = "cross-validation error too large in pose units (" +
+                   std::to_string(diag->cv_pose_rms_m) + " m)";
     return false;
   }
   model->id = id;
@@ -223,42 +246,88 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   }
   const std::string tag = "heading " + std::to_string(g.heading_id) + ": ";
 
-  // 1. Attention on every image (the bootstrap's candidates become the prototypes).
+  // 1. Attention on every image (the bootstrap images' candidates become the prototypes).
   auto t0 = std::chrono::steady_clock::now();
-  const int boot = bootstrapIndex(poses);
-  st->bootstrap = g.members[boot];
-  std::vector<Candidate> prototypes;
+  std::vector<std::vector<Candidate>> candidates(n);
   long long total_candidates = 0;
   {
     ProgressSink sink(progress, tag + "attention", n);
 #pragma omp parallel for schedule(dynamic, 4) reduction(+ : total_candidates)
     for (int i = 0; i < n; ++i) {
-      std::vector<Candidate> c = detectCandidates(images[i], p.attention);
-      total_candidates += static_cast<long long>(c.size());
-      if (i == boot) prototypes = std::move(c);
+      candidates[i] = detectCandidates(images[i], p.attention);
+      total_candidates += static_cast<long long>(candidates[i].size());
       sink.tick();
     }
   }
-  st->candidates_bootstrap = static_cast<int>(prototypes.size());
   st->candidates_per_image = n > 0 ? static_cast<double>(total_candidates) / n : 0.0;
   st->seconds_attention = secondsSince(t0);
 
-  // 2. Tracking over the pose space.
+  // 2. Tracking over the pose space, from bootstrap images chosen where landmarks are missing.
   t0 = std::chrono::steady_clock::now();
-  if (static_cast<int>(prototypes.size()) > p.tracking.max_prototypes)
-    prototypes.resize(p.tracking.max_prototypes);
-  st->prototypes = static_cast<int>(prototypes.size());
   const auto neighbours = poseNeighbours(poses, p.tracking);
-  std::vector<Track> tracks(prototypes.size());
-  {
-    ProgressSink sink(progress, tag + "tracking", prototypes.size());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int k = 0; k < static_cast<int>(prototypes.size()); ++k) {
-      tracks[k] = trackFeature(images, poses, neighbours, boot, prototypes[k].uv, p.tracking);
-      tracks[k].prototype = k;
-      sink.tick();
-    }
+  std::optional<TrackingGeometry> geometry;
+  if (camera.valid() && p.epipolar_search) {
+    geometry.emplace();
+    geometry->camera = camera;
+    for (int i = 0; i < n; ++i) geometry->headings.push_back(set.images[g.members[i]].pose.theta);
   }
+  std::vector<Track> tracks;
+  std::vector<int> coverage(n, 0);  // tracks of min_observations or more that see each image
+  std::vector<char> used(n, 0);
+  int boot = bootstrapIndex(poses);
+  st->bootstrap = g.members[boot];
+  {
+    ProgressSink sink(progress, tag + "tracking", static_cast<size_t>(p.max_bootstraps));
+    for (int round = 0; round < p.max_bootstraps && boot >= 0; ++round) {
+      used[boot] = 1;
+      st->bootstraps.push_back(g.members[boot]);
+      st->candidates_bootstrap += static_cast<int>(candidates[boot].size());
+      // Where earlier tracks already follow a feature in this image.
+      std::vector<Eigen::Vector2d> followed;
+      for (const Track& t : tracks)
+        for (const TrackObservation& o : t.observations)
+          if (o.image == boot) followed.push_back(o.uv);
+      std::vector<Candidate> protos;
+      for (const Candidate& c : candidates[boot]) {
+        if (static_cast<int>(protos.size()) >= p.tracking.max_prototypes) break;
+        bool taken = false;
+        for (const auto& f : followed)
+          taken = taken || (f - c.uv).norm() < p.attention.min_separation_px;
+        if (!taken) protos.push_back(c);
+      }
+      std::vector<Track> fresh(protos.size());
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int k = 0; k < static_cast<int>(protos.size()); ++k) {
+        fresh[k] = trackFeature(images, poses, neighbours, boot, protos[k].uv, p.tracking,
+                                geometry ? &*geometry : nullptr);
+        fresh[k].prototype = k;
+      }
+      st->prototypes += static_cast<int>(protos.size());
+      for (Track& t : fresh) {
+        if (static_cast<int>(t.observations.size()) >= p.min_observations)
+          for (const TrackObservation& o : t.observations) ++coverage[o.image];
+        tracks.push_back(std::move(t));
+      }
+      sink.tick();
+      // The next bootstrap: of the images seen by fewer than min_coverage landmarks, the one
+      // farthest from the earlier bootstraps (so that a place where nothing can be tracked,
+      // e.g. right in front of a wall, does not draw every later bootstrap to it).
+      boot = -1;
+      double best_far = -1.0;
+      for (int i = 0; i < n; ++i) {
+        if (used[i] || coverage[i] >= p.min_coverage) continue;
+        double far = std::numeric_limits<double>::infinity();
+        for (int b = 0; b < n; ++b)
+          if (used[b]) far = std::min(far, (poses[i] - poses[b]).norm());
+        if (far > best_far) {
+          boot = i;
+          best_far = far;
+        }
+      }
+    }
+    sink.finish();
+  }
+  st->min_coverage = n > 0 ? *std::min_element(coverage.begin(), coverage.end()) : 0;
   // Two prototypes can lock onto one feature: keep the longer track.
   std::vector<int> order(tracks.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
@@ -298,6 +367,32 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
       sink.tick();
     }
   }
+  // One feature tracked from two bootstrap images can drift apart by more than duplicate_px
+  // (template chaining); as two landmarks it would count twice: the better model stays.
+  std::vector<int> by_cv;
+  for (int k = 0; k < nt; ++k)
+    if (ok[k]) by_cv.push_back(k);
+  std::stable_sort(by_cv.begin(), by_cv.end(), [&](int a, int b) {
+    return st->landmarks[a].cv_rms_px < st->landmarks[b].cv_rms_px;
+  });
+  std::vector<int> unique;
+  for (int k : by_cv) {
+    int same = -1;
+    for (int u : unique) {
+      if (sameLandmark(st->tracks[u], st->tracks[k], n, p.duplicate_model_px)) {
+        same = u;
+        break;
+      }
+    }
+    if (same < 0) {
+      unique.push_back(k);
+      continue;
+    }
+    ok[k] = 0;
+    st->landmarks[k].kept = false;
+    st->landmarks[k].reason = "duplicate of landmark " + std::to_string(same);
+    ++st->duplicates;
+  }
   for (int k = 0; k < nt; ++k) {
     if (ok[k]) hm->landmarks.push_back(std::move(models[k]));
   }
@@ -316,10 +411,14 @@ void LearnParams::validate() const {
   };
   if (min_observations < 4) bad("min_observations", min_observations, ">= 4");
   if (!(max_cv_rms_px > 0.0)) bad("max_cv_rms_px", max_cv_rms_px, "> 0");
+  if (!(max_cv_pose_m > 0.0)) bad("max_cv_pose_m", max_cv_pose_m, "> 0");
   if (!(outlier_sigmas >= 0.0)) bad("outlier_sigmas", outlier_sigmas, ">= 0 (0 disables)");
   if (!(outlier_min_px >= 0.0)) bad("outlier_min_px", outlier_min_px, ">= 0");
   if (!(duplicate_px >= 0.0)) bad("duplicate_px", duplicate_px, ">= 0");
+  if (!(duplicate_model_px >= 0.0)) bad("duplicate_model_px", duplicate_model_px, ">= 0");
   if (max_templates < 1) bad("max_templates", max_templates, ">= 1");
+  if (max_bootstraps < 1) bad("max_bootstraps", max_bootstraps, ">= 1");
+  if (min_coverage < 0) bad("min_coverage", min_coverage, ">= 0");
   if (!(hyper.lambda_min > 0.0 && hyper.lambda_max > hyper.lambda_min))
     bad("hyper.lambda_min/max", hyper.lambda_min, "0 < lambda_min < lambda_max");
   if (!(hyper.sigma_min_nn > 0.0 && hyper.sigma_max_extent > 0.0))

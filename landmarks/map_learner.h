@@ -1,8 +1,16 @@
 #pragma once
 // The learning stage (paper §1.5, Fig. 1.4): per heading group, attention on every image, tracking
-// of the bootstrap image's candidates over the pose space, an RBF model per tracked landmark with
-// hyper-parameters chosen by leave-one-out error, and the selection of the useful landmarks by
-// their LOO covariance C.
+// of the candidates of a few bootstrap images over the pose space, an RBF model per tracked
+// landmark with hyper-parameters chosen by leave-one-out error, and the selection of the useful
+// landmarks by their LOO covariance C.
+//
+// Bootstrap images (the paper: landmarks are "initially selected from a subset of the training
+// images"): the first is the image nearest the centroid of the poses; each next one is the image
+// seen by the fewest tracked landmarks so far (ties: the farthest from the earlier bootstraps),
+// until every image is seen by min_coverage landmarks or max_bootstraps were used. A feature of
+// one image is visible only from part of a large pose space (near a wall the view narrows, far
+// from it features shrink), so one bootstrap leaves the rest of the space without landmarks.
+// Candidates of a bootstrap that an earlier track already follows there are not tracked again.
 //
 // Pose for the kernel: (x, y) in metres. Within a heading group theta is nearly constant, but not
 // exactly (tracker noise, the explorer's heading control): every observation is first turned to
@@ -25,16 +33,35 @@
 namespace tether::landmarks {
 
 struct LearnParams {
-  AttentionParams attention;
+  // The attention operator with t = 0 (maxima above the mean): twice the prototypes of t = 1
+  // per bootstrap image on lab views (an image with one high-contrast texture otherwise keeps
+  // only a handful).
+  AttentionParams attention = [] {
+    AttentionParams a;
+    a.threshold_sigmas = 0.0;
+    return a;
+  }();
   TrackingParams tracking;
   HyperSearchParams hyper;
   int min_observations = 15;     // drop landmarks matched in fewer images
-  double max_cv_rms_px = 4.0;    // drop landmarks with sqrt(trace C) above this (px)
+  // The a-priori utility: landmarks are dropped when sqrt(trace C) exceeds max_cv_rms_px, or
+  // their LOO errors in pose units (|e_i| over how fast the landmark moves in the image at that
+  // pose, px per m) exceed max_cv_pose_m. A landmark on a near wall moves 100 px per 20 cm
+  // step: its model errs by several px and still places the robot to a few cm.
+  double max_cv_rms_px = 12.0;
+  double max_cv_pose_m = 0.05;
   double outlier_sigmas = 4.0;   // LOO residuals beyond this many robust sigmas ...
   double outlier_min_px = 3.0;   // ... and beyond this many px are mismatches: removed, refit
   double duplicate_px = 2.0;     // two tracks this close in most shared images are one landmark
+                                 // (the longer one stays) ...
+  double duplicate_model_px = 3.0;  // ... and two kept landmarks this close: the smaller C stays
+                                    // (one feature tracked from two bootstraps drifts 2-3 px)
   int max_templates = 12;        // stored per landmark, spread over the pose space
+  int max_bootstraps = 32;       // bootstrap images per heading group (see above) ...
+  int min_coverage = 30;         // ... until every image is seen by this many tracked landmarks
   bool derotate = true;          // see above
+  bool epipolar_search = true;   // underdetermined tracking steps search along the epipolar
+                                 // segment (landmark_tracker.h; needs the intrinsics)
   uint64_t seed = 1;             // the hyper-parameter search's subsets derive from it
 
   void validate() const;
@@ -47,6 +74,7 @@ struct LandmarkDiagnostics {
   int used = 0;          // observations in the model
   double sigma = 0.0, lambda = 0.0;
   double cv_rms_px = 0.0;          // sqrt(trace C)
+  double cv_pose_rms_m = 0.0;      // the LOO errors in pose units (map_learner.cpp)
   std::vector<double> cv_errors;   // |e_i| of every used observation, px
   bool kept = false;
   std::string reason;              // why dropped
@@ -55,10 +83,13 @@ struct LandmarkDiagnostics {
 struct HeadingStats {
   int heading_id = 0;
   int images = 0;
-  int bootstrap = -1;              // index into the training set
-  int candidates_bootstrap = 0;    // prototypes available
+  int bootstrap = -1;              // the first bootstrap image, index into the training set
+  std::vector<int> bootstraps;     // every bootstrap image, in order (training-set indices)
+  int candidates_bootstrap = 0;    // candidates of the bootstrap images
+  int min_coverage = 0;            // fewest tracked landmarks seeing one image, at the end
   double candidates_per_image = 0.0;
-  int prototypes = 0;              // tracked (the strongest max_prototypes candidates)
+  int prototypes = 0;              // tracked (per bootstrap, its strongest max_prototypes
+                                   // candidates not already followed by a track)
   int duplicates = 0;              // tracks merged as the same landmark
   int tracked = 0;                 // tracks with at least min_observations matches
   int kept = 0;

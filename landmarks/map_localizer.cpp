@@ -93,7 +93,7 @@ Eigen::Vector3d optimise(const PosePosterior& post, const Eigen::Vector3d& x,
   opt.set_upper_bounds(std::vector<double>{hi(0), hi(1), hi(2)});
   opt.set_min_objective(objective, &o);
   opt.set_xtol_abs(std::vector<double>{1e-5, 1e-5, 1e-6});
-  opt.set_ftol_abs(1e-7);
+  opt.set_ftol_abs(1e-4);  // nats: far below what separates two poses
   opt.set_maxeval(max_evals);
   std::vector<double> v{std::clamp(x(0), lo(0), hi(0)), std::clamp(x(1), lo(1), hi(1)),
                         std::clamp(x(2), lo(2), hi(2))};
@@ -145,8 +145,17 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
 
   groups_.reserve(map_.headings.size());
   for (const auto& h : map_.headings) {
-    Group g{LandmarkMatcher(h, map_.tracking.patch_half, params_.matcher), {}, 0.3, {}, {}, {}};
-    for (const auto& lm : h.landmarks) g.predictors.emplace_back(lm);
+    Group g{LandmarkMatcher(h, map_.tracking.patch_half, params_.matcher), {}, {}, 0.3, {}, {},
+            {}, {}, {}};
+    for (const auto& lm : h.landmarks) {
+      g.predictors.emplace_back(lm);
+      // The guided search covers the model's own spread: 2.5 sigma of its larger axis.
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(lm.cv_covariance);
+      const double sd = std::sqrt(std::max(0.0, es.eigenvalues()(1)) +
+                                  params_.min_sigma_px * params_.min_sigma_px);
+      g.radius.push_back(std::clamp(static_cast<int>(std::ceil(2.5 * sd)),
+                                    params_.guided_radius_px, params_.guided_max_radius_px));
+    }
     if (params_.support_radius_m > 0.0) {
       g.support = params_.support_radius_m;
     } else {
@@ -154,6 +163,24 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
       g.support = s > 0.0 ? 1.5 * s : 0.3;
     }
     const int nl = static_cast<int>(h.landmarks.size());
+    std::vector<std::vector<int>> saw(nl);  // pose indices per landmark
+    for (int l = 0; l < nl; ++l) {
+      const Eigen::MatrixXd& c = h.landmarks[l].rbf.centres();
+      for (Eigen::Index r = 0; r < c.rows(); ++r) {
+        const Eigen::Vector2d q(c(r, 0), c(r, 1));
+        int at = -1;
+        for (size_t i = 0; i < g.poses.size() && at < 0; ++i)
+          if ((g.poses[i] - q).norm() < 1e-6) at = static_cast<int>(i);
+        if (at < 0) {
+          at = static_cast<int>(g.poses.size());
+          g.poses.push_back(q);
+        }
+        saw[l].push_back(at);
+      }
+    }
+    g.seen.assign(static_cast<size_t>(nl) * g.poses.size(), 0);
+    for (int l = 0; l < nl; ++l)
+      for (int i : saw[l]) g.seen[static_cast<size_t>(l) * g.poses.size() + i] = 1;
     g.u.resize(static_cast<size_t>(nl) * cells);
     g.v.resize(g.u.size());
     g.logv.resize(g.u.size());
@@ -161,8 +188,9 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
     for (int l = 0; l < nl; ++l) {
       for (int c = 0; c < cells; ++c) {
         const double x = x0_ + step_ * (c % nx_), y = y0_ + step_ * (c / nx_);
-        const Eigen::Vector2d uv = g.predictors[l].predictAtReference(x, y);
-        const double d = g.predictors[l].distanceToSupport(x, y);
+        std::pair<double, size_t> nearest;
+        const Eigen::Vector2d uv = g.predictors[l].predictAtReference(x, y, nullptr, &nearest);
+        const double d = std::sqrt(nearest.first);
         const double t = d > g.support ? (d - g.support) / g.support : 0.0;
         const size_t k = static_cast<size_t>(l) * cells + c;
         g.u[k] = static_cast<float>(uv.x());
@@ -171,6 +199,20 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
       }
     }
     groups_.push_back(std::move(g));
+  }
+}
+
+void MapLocalizer::Group::seenFractions(double x, double y, std::vector<double>* out) const {
+  const size_t np = poses.size(), nl = predictors.size();
+  out->assign(nl, 0.0);
+  std::vector<size_t> near;
+  for (size_t i = 0; i < np; ++i)
+    if ((poses[i] - Eigen::Vector2d(x, y)).norm() <= support) near.push_back(i);
+  if (near.empty()) return;
+  for (size_t l = 0; l < nl; ++l) {
+    int n = 0;
+    for (size_t i : near) n += seen[l * np + i];
+    (*out)[l] = static_cast<double>(n) / near.size();
   }
 }
 
@@ -288,12 +330,11 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
   const auto hyps = hypotheses(offsets, options);
   std::vector<std::vector<std::vector<LandmarkMatch>>> matches(
       views.size(), std::vector<std::vector<LandmarkMatch>>(groups_.size()));
-  std::vector<const cv::Mat*> images;
+  std::vector<PreparedImage> prepared;
   int candidates = 0;
   for (size_t k = 0; k < views.size(); ++k) {
-    images.push_back(&views[k].image);
-    const PreparedImage im =
-        LandmarkMatcher::prepare(views[k].image, map_.attention, params_.matcher);
+    prepared.push_back(LandmarkMatcher::prepare(views[k].image, map_.attention, params_.matcher));
+    const PreparedImage& im = prepared.back();
     candidates += static_cast<int>(im.candidates.size());
     std::vector<char> done(groups_.size(), 0);
     for (const auto& h : hyps) {
@@ -303,6 +344,8 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
       matches[k][g] = groups_[g].matcher.match(im);
     }
   }
+  std::vector<const PreparedImage*> images;
+  for (const auto& im : prepared) images.push_back(&im);
   LocalizationResult r = solve(offsets, hyps, matches, images, options);
   r.candidates = candidates;
   return r;
@@ -344,7 +387,7 @@ LocalizationResult MapLocalizer::localizeMatches(const std::vector<ViewMatches>&
 LocalizationResult MapLocalizer::solve(
     const std::vector<double>& offsets, const std::vector<Hypothesis>& hyps,
     const std::vector<std::vector<std::vector<LandmarkMatch>>>& matches,
-    const std::vector<const cv::Mat*>& images, const LocalizeOptions& o) const {
+    const std::vector<const PreparedImage*>& images, const LocalizeOptions& o) const {
   const LocalizerParams& p = params_;
   const CameraInfo& cam = map_.camera;
   const double area = static_cast<double>(cam.width) * cam.height;
@@ -353,6 +396,14 @@ LocalizationResult MapLocalizer::solve(
   const int kt = static_cast<int>(std::floor(p.heading_search_deg / p.heading_step_deg + 1e-9));
   const double eps = p.outlier_fraction;
   const double log_out = std::log(eps / area);
+  // A heading hint without a prior is a soft prior on the heading (see heading_hint_sigma_deg):
+  // it settles where along the sideways-and-turn ridge of a single view the estimate lies.
+  std::optional<PosePrior> prior = o.prior;
+  if (!prior && o.heading_hint && p.heading_hint_sigma_deg > 0.0) {
+    prior.emplace();
+    prior->mean(2) = common::wrapAngle(*o.heading_hint);
+    prior->information(2, 2) = 1.0 / std::pow(common::deg2rad(p.heading_hint_sigma_deg), 2);
+  }
 
   // Per hypothesis: its observations (with grid table references) and posterior.
   struct ObsRef {
@@ -380,7 +431,7 @@ LocalizationResult MapLocalizer::solve(
     any = any || !hs[h].obs.empty();
     // The support radius is the group's of view 0 (groups are learned with one spacing).
     hs[h].post.emplace(hs[h].obs, eps, area, p.min_sigma_px, groups_[hyps[h].g0].support,
-                       o.prior);
+                       prior);
   }
   if (!any) return rejected(hyps, o, "no landmark matched");
 
@@ -406,45 +457,66 @@ LocalizationResult MapLocalizer::solve(
       si[i] = S.inverse();
       lnorm[i] = std::log1p(-eps) - std::log(2.0 * common::kPi) - 0.5 * std::log(S.determinant());
     }
+    // Cells of the grid inside this hypothesis' bounds.
+    std::vector<char> inside(cells, 0);
+    for (int c = 0; c < cells; ++c) {
+      const double x = x0_ + step_ * (c % nx_), y = y0_ + step_ * (c / nx_);
+      inside[c] = x >= b.x_min - m && x <= b.x_max + m && y >= b.y_min - m && y <= b.y_max + m;
+    }
+    std::vector<double> score(cells);
     for (int t = -kt; t <= kt; ++t) {
       const double theta = hyps[h].theta_center + t * step_t;
-      // The turn from each observation's reference heading to its view's heading.
-      std::vector<double> cs(n), sn(n);
+      std::fill(score.begin(), score.end(), n * std::log(area));
+      // One observation at a time over all cells (contiguous tables). Each term is the larger
+      // of its two mixture components, at most log 2 under the mixture: the grid only picks
+      // where to start.
       for (int i = 0; i < n; ++i) {
+        const Group& g = groups_[st.refs[i].group];
+        const size_t off = static_cast<size_t>(st.refs[i].landmark) * cells;
+        const float* U = g.u.data() + off;
+        const float* V = g.v.data() + off;
+        const float* LV = g.logv.data() + off;
+        // The turn from the observation's reference heading to its view's heading.
         const double d = common::angleDiff(theta + st.obs[i].heading_offset, st.refs[i].ref_theta);
-        cs[i] = std::cos(d);
-        sn[i] = std::sin(d);
+        const double cs = std::cos(d), sn = std::sin(d);
+        const double zx = st.obs[i].z.x(), zy = st.obs[i].z.y();
+        const double s00 = 0.5 * si[i](0, 0), s01 = si[i](0, 1), s11 = 0.5 * si[i](1, 1);
+        const double ln = lnorm[i];
+        for (int c = 0; c < cells; ++c) {
+          const double a = (U[c] - cam.cx) / cam.fx, bb = (V[c] - cam.cy) / cam.fy;
+          const double den = cs - a * sn;
+          double lg = log_out;
+          if (den > 1e-3) {
+            const double ex = zx - (cam.cx + cam.fx * (a * cs + sn) / den);
+            const double ey = zy - (cam.cy + cam.fy * bb / den);
+            lg = ln + LV[c] - (s00 * ex * ex + s01 * ex * ey + s11 * ey * ey);
+          }
+          score[c] += std::max(lg, log_out);
+        }
       }
       for (int c = 0; c < cells; ++c) {
+        if (!inside[c]) continue;
         const int cx = c % nx_, cy = c / nx_;
-        const double x = x0_ + step_ * cx, y = y0_ + step_ * cy;
-        if (x < b.x_min - m || x > b.x_max + m || y < b.y_min - m || y > b.y_max + m) continue;
-        double score = 0.0;
-        for (int i = 0; i < n; ++i) {
-          const Group& g = groups_[st.refs[i].group];
-          const size_t k = static_cast<size_t>(st.refs[i].landmark) * cells + c;
-          const double a = (g.u[k] - cam.cx) / cam.fx, bb = (g.v[k] - cam.cy) / cam.fy;
-          double a2, b2;
-          if (!turnNormalised(a, bb, cs[i], sn[i], &a2, &b2)) {
-            score += log_out;
-            continue;
-          }
-          const Eigen::Vector2d e(st.obs[i].z.x() - (cam.cx + cam.fx * a2),
-                                  st.obs[i].z.y() - (cam.cy + cam.fy * b2));
-          const double lg = lnorm[i] + g.logv[k] - 0.5 * e.dot(si[i] * e);
-          const double mx = std::max(lg, log_out);
-          score += mx + std::log1p(std::exp(std::min(lg, log_out) - mx));
+        double sc = score[c];
+        if (prior) {
+          Eigen::Vector3d dx(x0_ + step_ * cx - prior->mean(0), y0_ + step_ * cy - prior->mean(1),
+                             common::angleDiff(theta, prior->mean(2)));
+          sc -= 0.5 * dx.dot(prior->information * dx);
         }
-        if (o.prior) {
-          Eigen::Vector3d dx(x - o.prior->mean(0), y - o.prior->mean(1),
-                             common::angleDiff(theta, o.prior->mean(2)));
-          score -= 0.5 * dx.dot(o.prior->information * dx);
-        }
-        // Hypotheses hold different matches: compare them by the ratio against "all matches are
-        // outliers" (each match's density times the image area), not by the raw density.
-        all.push_back({score + n * std::log(area), static_cast<int>(h), cx, cy, t});
+        // Hypotheses hold different matches: they are compared by the ratio against "all
+        // matches are outliers" (each match's density times the image area, the n log(area)
+        // above), not by the raw density.
+        all.push_back({sc, static_cast<int>(h), cx, cy, t});
       }
     }
+  }
+  // Only the cells within start_gap of the best can start an optimisation: sort those.
+  if (!all.empty()) {
+    double top = -kInf;
+    for (const Start& a : all) top = std::max(top, a.score);
+    all.erase(std::remove_if(all.begin(), all.end(),
+                             [&](const Start& a) { return a.score < top - p.start_gap; }),
+              all.end());
   }
   std::sort(all.begin(), all.end(), [](const Start& a, const Start& b) { return a.score > b.score; });
   std::vector<Start> starts;
@@ -471,9 +543,12 @@ LocalizationResult MapLocalizer::solve(
     *lo = {b.x_min - m, b.y_min - m, hyps[h].theta_center - w};
     *hi = {b.x_max + m, b.y_max + m, hyps[h].theta_center + w};
   };
-  double best_lp = -kInf;
-  int best_h = -1;
-  Eigen::Vector3d best_x = Eigen::Vector3d::Zero();
+  struct Optimum {
+    double lp;
+    int h;
+    Eigen::Vector3d x;
+  };
+  std::vector<Optimum> optima;
   for (const Start& s : starts) {
     Eigen::Vector3d lo, hi;
     boundsOf(s.h, &lo, &hi);
@@ -482,69 +557,156 @@ LocalizationResult MapLocalizer::solve(
     const PosePosterior& post = *hs[s.h].post;
     if (p.anneal_sigma_px > 0.0) x = optimise(post, x, lo, hi, p.anneal_sigma_px, p.max_evaluations);
     x = optimise(post, x, lo, hi, 0.0, p.max_evaluations);
-    const double lp = post.logPosterior(x) + post.observations().size() * std::log(area);
-    if (lp > best_lp) {
-      best_lp = lp;
-      best_h = s.h;
-      best_x = x;
+    optima.push_back({post.logPosterior(x) + post.observations().size() * std::log(area), s.h, x});
+  }
+  if (optima.empty()) return rejected(hyps, o, "no landmark matched");
+  std::sort(optima.begin(), optima.end(),
+            [](const Optimum& a, const Optimum& b) { return a.lp > b.lp; });
+
+  // A pose hypothesis after guided matching: its posterior and the evidence for it.
+  struct Verified {
+    int h = -1;
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    std::optional<PosePosterior> post;  // empty: the bottom-up posterior of hypothesis h
+    std::vector<int> per_view;
+    int in_view = 0, found = 0;
+    double best_view_fit = 1.0;  // highest found / expected over the views (see below)
+    PosteriorSummary sum;
+    double score = -kInf;  // log-likelihood ratio incl. the detection terms
+  };
+  const bool guided = p.guided_matching && !images.empty();
+  const double pf = p.guided_false_detection;
+  auto verify = [&](const Optimum& opt, int rounds) {
+    Verified v;
+    v.h = opt.h;
+    v.x = opt.x;
+    v.per_view = hs[opt.h].per_view;
+    if (!guided) {
+      v.sum = hs[opt.h].post->summarize(v.x);
+      v.score = v.sum.log_likelihood_ratio;
+      return v;
+    }
+    // Guided matching: every landmark predicted in view, searched for around its prediction;
+    // the estimate is refined with what was found, and the search repeated from there.
+    const int ph = map_.tracking.patch_half;
+    std::vector<double> seen;
+    double detection = 0.0;  // the detection evidence of the last round
+    for (int round = 0; round < rounds; ++round) {
+      std::vector<PoseObservation> obs;
+      std::vector<int> counts(offsets.size(), 0);
+      v.in_view = v.found = 0;
+      v.best_view_fit = -1.0;
+      detection = 0.0;
+      for (size_t k = 0; k < offsets.size(); ++k) {
+        const int in_view0 = v.in_view, found0 = v.found;
+        const int g = hyps[v.h].view_group[k];
+        const Group& grp = groups_[g];
+        const HeadingMap& hm = map_.headings[g];
+        grp.seenFractions(v.x(0), v.x(1), &seen);
+        for (size_t l = 0; l < hm.landmarks.size(); ++l) {
+          if (!grp.predictors[l].nearSupport(v.x(0), v.x(1), grp.support)) continue;
+          Eigen::Vector2d uv;
+          double dist = 0.0;
+          if (!grp.predictors[l].predict(v.x(0), v.x(1), v.x(2) + offsets[k], &uv, nullptr, &dist))
+            continue;
+          if (uv.x() < ph + 1 || uv.y() < ph + 1 || uv.x() > cam.width - ph - 2 ||
+              uv.y() > cam.height - ph - 2 || dist > grp.support)
+            continue;
+          const int ti = nearestTemplateIndex(hm.landmarks[l], v.x(0), v.x(1));
+          const int radius = grp.radius[l];
+          const auto m = grp.matcher.matchNear(*images[k], static_cast<int>(l), ti, uv, radius);
+          // Expected to be found: seen from most training poses near here (not hidden, e.g.
+          // by an obstacle, from part of them).
+          const double pd = p.guided_detection * seen[l];
+          if (pd > pf) {
+            ++v.in_view;
+            detection += m ? std::log(pd / pf) : std::log((1.0 - pd) / (1.0 - pf));
+          }
+          if (!m) continue;
+          v.found += pd > pf;
+          obs.push_back({&grp.predictors[l], m->uv, offsets[k],
+                         (2.0 * radius + 1.0) * (2.0 * radius + 1.0)});
+          ++counts[k];
+        }
+        // The bottom-up matches are left out: a landmark matched bottom-up but not found near
+        // its prediction is a mismatch under this pose (or out of view), already counted as a
+        // miss if it was expected; as an outlier it would be counted twice.
+        if (v.in_view > in_view0) {
+          v.best_view_fit = std::max(v.best_view_fit, static_cast<double>(v.found - found0) /
+                                                          (v.in_view - in_view0));
+        }
+      }
+      if (v.best_view_fit < 0.0) v.best_view_fit = 1.0;  // nothing expected: no test
+      v.post.emplace(std::move(obs), eps, area, p.min_sigma_px,
+                     groups_[hyps[v.h].g0].support, prior);
+      Eigen::Vector3d lo, hi;
+      boundsOf(v.h, &lo, &hi);
+      v.x = optimise(*v.post, v.x, lo, hi, 0.0, p.max_evaluations);
+      v.per_view = counts;
+    }
+    v.sum = v.post->summarize(v.x);
+    // Detection evidence: a landmark predicted in view is found near its prediction with
+    // probability guided_detection if the pose is right, guided_false_detection if not; so
+    // many misses speak against a pose that a few chance matches would support.
+    v.score = v.sum.log_likelihood_ratio + detection;
+    return v;
+  };
+  // The best distinct optima are verified; the best verified one is the estimate.
+  Verified best;
+  int verified = 0;
+  for (size_t i = 0; i < optima.size() && verified < std::max(1, guided ? p.verify_hypotheses : 1);
+       ++i) {
+    bool repeated = false;
+    for (size_t j = 0; j < i; ++j) {
+      const Eigen::Vector3d d = optima[i].x - optima[j].x;
+      repeated = repeated || (optima[i].h == optima[j].h && d.head<2>().norm() < 2.0 * step_ &&
+                              std::abs(d(2)) < 2.0 * step_t);
+    }
+    if (repeated) continue;
+    ++verified;
+    Verified v = verify(optima[i], p.guided_rounds);
+    if (v.score > best.score) best = std::move(v);
+  }
+  // Aliasing: a periodic texture (or rows of alike corners) explains a pose turned by its
+  // period almost as well as the true one. When the best hypothesis leaves expected landmarks
+  // unfound, the neighbouring headings are verified too (the guided refinement then settles
+  // the position).
+  if (guided && best.in_view > 0 && best.found < p.alias_found_fraction * best.in_view) {
+    // One round each (search and refine); the best of them gets the full verification.
+    const Verified first = best;
+    std::optional<Optimum> better;
+    double better_score = first.score;
+    for (int k = -p.alias_steps; k <= p.alias_steps; ++k) {
+      if (k == 0) continue;
+      Optimum shifted{0.0, first.h, first.x};
+      shifted.x(2) += k * step_t;
+      ++verified;
+      const Verified v = verify(shifted, 1);
+      if (v.score > better_score) {
+        better_score = v.score;
+        better = Optimum{0.0, v.h, v.x};
+      }
+    }
+    if (better) {
+      Verified v = verify(*better, p.guided_rounds);
+      if (v.score > best.score) best = std::move(v);
     }
   }
-  if (best_h < 0) return rejected(hyps, o, "no landmark matched");
 
-  // Guided matching: every landmark predicted in view, searched for around its prediction.
-  const PosePosterior* final_post = &*hs[best_h].post;
-  std::optional<PosePosterior> guided_post;
-  std::vector<int> per_view = hs[best_h].per_view;
-  if (p.guided_matching && !images.empty()) {
-    std::vector<PoseObservation> obs;
-    std::vector<int> counts(offsets.size(), 0);
-    const int h = map_.tracking.patch_half;
-    const int r = p.guided_radius_px;
-    for (size_t k = 0; k < offsets.size(); ++k) {
-      const int g = hyps[best_h].view_group[k];
-      const Group& grp = groups_[g];
-      const HeadingMap& hm = map_.headings[g];
-      std::vector<char> found(hm.landmarks.size(), 0);
-      for (size_t l = 0; l < hm.landmarks.size(); ++l) {
-        Eigen::Vector2d uv;
-        if (!grp.predictors[l].predict(best_x(0), best_x(1), best_x(2) + offsets[k], &uv)) continue;
-        if (uv.x() < h + 1 || uv.y() < h + 1 || uv.x() > cam.width - h - 2 ||
-            uv.y() > cam.height - h - 2)
-          continue;
-        if (grp.predictors[l].distanceToSupport(best_x(0), best_x(1)) > grp.support) continue;
-        const int ti = nearestTemplateIndex(hm.landmarks[l], best_x(0), best_x(1));
-        const auto m = grp.matcher.matchNear(*images[k], static_cast<int>(l), ti, uv, r);
-        if (!m) continue;
-        found[l] = 1;
-        obs.push_back({&grp.predictors[l], m->uv, offsets[k]});
-        ++counts[k];
-      }
-      // Bottom-up matches of landmarks the guided search did not find stay in.
-      for (const auto& m : matches[k][g]) {
-        if (found[m.landmark]) continue;
-        obs.push_back({&grp.predictors[m.landmark], m.uv, offsets[k]});
-        ++counts[k];
-      }
-    }
-    guided_post.emplace(std::move(obs), eps, area, p.min_sigma_px, groups_[hyps[best_h].g0].support,
-                        o.prior);
-    Eigen::Vector3d lo, hi;
-    boundsOf(best_h, &lo, &hi);
-    best_x = optimise(*guided_post, best_x, lo, hi, 0.0, p.max_evaluations);
-    final_post = &*guided_post;
-    per_view = counts;
-  }
-
-  const PosteriorSummary sum = final_post->summarize(best_x);
+  const PosePosterior* final_post = best.post ? &*best.post : &*hs[best.h].post;
+  const PosteriorSummary& sum = best.sum;
   LocalizationResult res;
-  res.pose = common::Pose2(best_x(0), best_x(1), best_x(2));
+  res.pose = common::Pose2(best.x(0), best.x(1), best.x(2));
   res.log_likelihood = sum.log_likelihood;
-  res.log_likelihood_ratio = sum.log_likelihood_ratio;
+  res.log_likelihood_ratio = best.score;
   res.landmarks_matched = static_cast<int>(final_post->observations().size());
+  res.landmarks_in_view = best.in_view;
+  res.landmarks_found = best.found;
   res.inliers = sum.inliers;
-  res.heading_id = map_.headings[hyps[best_h].g0].heading_id;
-  res.matched_per_view = per_view;
+  res.heading_id = map_.headings[hyps[best.h].g0].heading_id;
+  res.matched_per_view = best.per_view;
   res.starts = static_cast<int>(starts.size());
+  res.hypotheses = verified;
   Eigen::FullPivLU<Eigen::Matrix3d> lu(sum.information);
   if (lu.rank() == 3) {
     res.covariance = lu.inverse();
@@ -554,11 +716,30 @@ LocalizationResult MapLocalizer::solve(
   if (sum.inliers < p.min_inliers) {
     res.reason = "too few inliers (" + std::to_string(sum.inliers) + " < " +
                  std::to_string(p.min_inliers) + ")";
-  } else if (sum.log_likelihood_ratio < p.min_log_likelihood_ratio) {
-    res.reason = "log-likelihood ratio " + std::to_string(sum.log_likelihood_ratio) + " < " +
-                 std::to_string(p.min_log_likelihood_ratio);
+  } else if (best.score < p.min_log_likelihood_ratio) {
+    res.reason = "log-likelihood ratio " + std::to_string(best.score) + " < " +
+                 std::to_string(p.min_log_likelihood_ratio) + " (" + std::to_string(best.found) +
+                 " of " + std::to_string(best.in_view) + " landmarks in view found)";
+  } else if (best.best_view_fit < p.min_found_fraction - 1e-9) {
+    res.reason = "only " + std::to_string(best.found) + " of " + std::to_string(best.in_view) +
+                 " landmarks expected in view found (best view: " +
+                 std::to_string(static_cast<int>(std::lround(100 * best.best_view_fit))) + " %)";
   } else if (lu.rank() < 3) {
     res.reason = "pose not constrained (singular information)";
+  } else {
+    // An optimum on the edge of the searched poses is not a maximum of the posterior: the
+    // image is explained better by a pose outside them (e.g. a heading beyond the hint's range
+    // traded for a sideways shift, which a wall seen in one image cannot tell apart).
+    Eigen::Vector3d lo, hi;
+    boundsOf(best.h, &lo, &hi);
+    const Eigen::Vector3d tol(1e-3, 1e-3, 1e-3);
+    const char* names[3] = {"x", "y", "heading"};
+    for (int i = 0; i < 3 && res.reason.empty(); ++i) {
+      if (best.x(i) - lo(i) < tol(i) || hi(i) - best.x(i) < tol(i)) {
+        res.reason = std::string("estimate on the edge of the searched ") + names[i] +
+                     " range (the best pose lies outside it)";
+      }
+    }
   }
   res.accepted = res.reason.empty();
   return res;

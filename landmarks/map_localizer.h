@@ -1,23 +1,32 @@
 #pragma once
 // Single-image Bayesian pose estimation with a learned landmark map (paper §1.5, Fig. 1.6).
 //
-//   image -> attention candidates -> unambiguous matches to the learned landmarks
+//   image -> dense attention candidates -> unambiguous matches to the learned landmarks
 //   (landmark_matcher.h) -> robust posterior over the pose (pose_posterior.h) -> coarse grid
 //   over the map's pose bounds and headings -> NLopt LBFGS (analytic Jacobians) from the best
-//   separated cells, so a multi-modal posterior is handled -> guided matching of every landmark
-//   predicted in view -> refined MAP -> pose, covariance (inverse Gauss-Newton Hessian),
-//   log-likelihood, landmarks matched, accepted or rejected.
+//   separated cells, so a multi-modal posterior is handled -> verification of the best distinct
+//   optima: every landmark expected in view searched for around its prediction (the paper's
+//   "predictive model and tracking"), refined, searched again -> the best verified pose ->
+//   pose, covariance (inverse Gauss-Newton Hessian), log-likelihood ratio, accepted or not.
+//
+// The bottom-up matches only propose poses; the evidence for a pose is what the guided search
+// finds there, each match against its search window, and what it does not find of the
+// landmarks expected in view (localizer_params.h). A wrong pose supported by a few chance
+// matches misses most of what it predicts. Periodic textures alias a pose turned by the
+// period: when many expected landmarks are missing, the neighbouring headings are verified too.
 //
 // Viewing directions: without a heading hint or prior every heading group of the map is a
-// hypothesis (its heading +- heading_search_deg); with one, only the group nearest it. Several
-// images taken at one position with known heading offsets (e.g. the four capture headings)
-// are fused: their likelihoods multiply over the same pose (beyond the paper).
+// hypothesis (its heading +- heading_search_deg); with one, only the group nearest it, and the
+// hint is a soft prior on the heading. Several images taken at one position with known heading
+// offsets (e.g. the four capture headings) are fused: their likelihoods multiply over the same
+// pose (beyond the paper).
 //
-// An estimate is rejected (accepted = false) when too few matches are inliers or the
-// likelihood ratio against "all matches are outliers" is under the threshold; an image with
-// nothing the map knows (a blank wall, another room) gives a rejected estimate. Then the pose
-// is the prior's mean (or the centre of the searched bounds) with a covariance as wide as the
-// bounds, never a confident wild guess.
+// An estimate is rejected (accepted = false, reason says why) when too few matches are inliers,
+// the likelihood ratio is under the threshold, too few of the landmarks expected in view are
+// found, the pose is not constrained, or the optimum lies on the edge of the searched poses.
+// An image with nothing the map knows (a blank wall, another room) gives a rejected estimate;
+// with no match at all the pose is the prior's mean (or the centre of the searched bounds)
+// with a covariance as wide as the bounds; otherwise it is the best pose found, flagged.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -43,7 +52,9 @@ class LocalizerInputError : public std::invalid_argument {
 };
 
 struct LocalizeOptions {
-  std::optional<double> heading_hint;  // rad, world frame: view 0 looks roughly this way
+  // rad, world frame: view 0 looks roughly this way (the search is within heading_search_deg
+  // of it and, without a prior, it is a prior of heading_hint_sigma_deg on the heading).
+  std::optional<double> heading_hint;
   std::optional<PosePrior> prior;      // Gaussian prior on the pose (e.g. from odometry)
 };
 
@@ -65,15 +76,21 @@ struct LocalizationResult {
   common::Pose2 pose;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // m^2, m rad, rad^2
   double log_likelihood = 0.0;        // sum_i log p(z_i | pose), px^-2 densities
-  double log_likelihood_ratio = 0.0;  // against every match being an outlier
-  int landmarks_matched = 0;          // observations in the final posterior
+  // Against every match being an outlier, with the detection evidence when guided matching ran
+  // (localizer_params.h); what the acceptance test compares with its threshold.
+  double log_likelihood_ratio = 0.0;
+  int landmarks_matched = 0;          // observations in the final posterior (the guided matches
+                                      // when guided matching ran)
   int inliers = 0;                    // of them, explained by the landmark model
+  int landmarks_in_view = 0;          // predicted in view at the estimate (guided search) ...
+  int landmarks_found = 0;            // ... and found there
   int candidates = 0;                 // attention candidates, all views
   bool accepted = false;
   std::string reason;                 // why rejected (empty when accepted)
   int heading_id = -1;                // view 0's heading group id (-1: none)
   std::vector<int> matched_per_view;
   int starts = 0;                     // optimisations run
+  int hypotheses = 0;                 // distinct optima verified by guided matching
 };
 
 class MapLocalizer {
@@ -108,9 +125,17 @@ class MapLocalizer {
   struct Group {
     LandmarkMatcher matcher;
     std::vector<LandmarkPredictor> predictors;
+    std::vector<int> radius;  // guided search radius per landmark (px)
     double support = 0.3;  // m
     // Per landmark, per grid cell: (u, v) at the reference heading and log visibility.
     std::vector<float> u, v, logv;
+    // The training poses that saw any landmark (the models' centres), and which landmark each
+    // saw (seen[l * poses + i]): how often a landmark was seen from near a pose.
+    std::vector<Eigen::Vector2d> poses;
+    std::vector<char> seen;
+    // Fraction of the training poses within `support` of (x, y) that saw landmark l, for each
+    // l (all zero when no training pose is that near).
+    void seenFractions(double x, double y, std::vector<double>* out) const;
   };
   struct Hypothesis {
     int g0 = 0;                   // view 0's group
@@ -124,7 +149,7 @@ class MapLocalizer {
   LocalizationResult solve(const std::vector<double>& offsets,
                            const std::vector<Hypothesis>& hyps,
                            const std::vector<std::vector<std::vector<LandmarkMatch>>>& matches,
-                           const std::vector<const cv::Mat*>& images,
+                           const std::vector<const PreparedImage*>& images,
                            const LocalizeOptions& o) const;
   LocalizationResult rejected(const std::vector<Hypothesis>& hyps, const LocalizeOptions& o,
                               const std::string& reason) const;

@@ -24,16 +24,23 @@ PosePosterior::PosePosterior(std::vector<PoseObservation> observations, double o
                                 ", area " + std::to_string(area_) + ", support radius " +
                                 std::to_string(support_) + " out of range");
   }
-  for (const auto& o : obs_)
+  for (const auto& o : obs_) {
     if (!o.model) throw std::invalid_argument("PosePosterior: observation without a model");
+    if (!(o.search_area_px2 >= 0.0)) {
+      throw std::invalid_argument("PosePosterior: search area " +
+                                  std::to_string(o.search_area_px2) + " px^2: expected >= 0");
+    }
+  }
 }
 
 double PosePosterior::term(const PoseObservation& o, const Eigen::Vector3d& x, double var_extra,
                            Eigen::Vector3d* grad, double* resp, Eigen::Matrix3d* info) const {
-  const double out = eps_ / area_;
+  const double out = eps_ / areaOf(o);
   Eigen::Vector2d f;
   Eigen::Matrix<double, 2, 3> J;
-  if (!o.model->predict(x(0), x(1), x(2) + o.heading_offset, &f, &J)) {
+  Eigen::Vector2d dgrad;
+  double d = 0.0;  // distance to the landmark's support (m), from the same pass
+  if (!o.model->predict(x(0), x(1), x(2) + o.heading_offset, &f, &J, &d, &dgrad)) {
     if (grad) grad->setZero();
     if (resp) *resp = 0.0;
     if (info) info->setZero();
@@ -44,8 +51,6 @@ double PosePosterior::term(const PoseObservation& o, const Eigen::Vector3d& x, d
   const Eigen::Matrix2d Si = S.inverse();
   const Eigen::Vector2d e = o.z - f;
   const double m2 = e.dot(Si * e);
-  Eigen::Vector2d dgrad;
-  const double d = o.model->distanceToSupport(x(0), x(1), &dgrad);
   double logv = 0.0, dlogv = 0.0;  // log visibility and its derivative w.r.t. d
   if (d > support_) {
     const double t = (d - support_) / support_;
@@ -99,7 +104,7 @@ PosteriorSummary PosePosterior::summarize(const Eigen::Vector3d& x) const {
     Eigen::Matrix3d info;
     const double lp = term(o, x, 0.0, nullptr, &r, &info);
     s.log_likelihood += lp;
-    s.log_likelihood_ratio += lp - std::log(1.0 / area_);
+    s.log_likelihood_ratio += lp + std::log(areaOf(o));
     s.responsibility.push_back(r);
     s.inliers += r > 0.5;
     s.information += r * info;

@@ -1,11 +1,12 @@
 #pragma once
 // The posterior over the robot pose x = (x, y, theta) given landmark matches (paper eq. 1.2-1.3)
 // made robust to wrong matches. Each match i of landmark model f_i seen at z_i contributes
-//   p(z_i | x) = (1 - eps) v_i(x) N(z_i; f_i(x), S_i) + eps / A,   S_i = C_i + s^2 I,
+//   p(z_i | x) = (1 - eps) v_i(x) N(z_i; f_i(x), S_i) + eps / A_i,   S_i = C_i + s^2 I,
 // a mixture of the paper's Gaussian (k = the Gaussian's normalization) with a uniform density
-// over the image (area A): a wrong match costs at most log(eps) instead of an unbounded
-// quadratic. v_i is the landmark's visibility: 1 within r of a training pose that saw it,
-// exp(-(d - r)^2 / 2 r^2) beyond, since far from its support the model only returns its mean.
+// over where the match was searched for (A_i: the image, or the window of a guided search): a
+// wrong match costs at most log(eps) instead of an unbounded quadratic. v_i is the landmark's
+// visibility: 1 within r of a training pose that saw it, exp(-(d - r)^2 / 2 r^2) beyond, since
+// far from its support the model only returns its mean.
 // The matches of several images taken at one position (views with known heading offsets, each
 // evaluated at theta + offset) multiply, as does an optional Gaussian prior.
 
@@ -27,11 +28,15 @@ struct PoseObservation {
   const LandmarkPredictor* model = nullptr;  // not owned
   Eigen::Vector2d z = Eigen::Vector2d::Zero();  // px
   double heading_offset = 0.0;  // rad: the view's heading is theta + offset
+  // Where the match was searched for (px^2); 0: the whole image. A match found by searching a
+  // small window around a prediction is, if wrong, spread over that window, not the image:
+  // the outlier term and the ratio against "outlier" use this area.
+  double search_area_px2 = 0.0;
 };
 
 struct PosteriorSummary {
   double log_likelihood = 0.0;        // sum_i log p(z_i | x), densities in px^-2
-  double log_likelihood_ratio = 0.0;  // against every match being an outlier (sum log(A p_i))
+  double log_likelihood_ratio = 0.0;  // against every match being an outlier (sum log(A_i p_i))
   double log_prior = 0.0;
   int inliers = 0;                    // responsibility of the Gaussian term > 0.5
   std::vector<double> responsibility; // per observation
@@ -55,6 +60,9 @@ class PosePosterior {
   double outlierDensity() const { return eps_ / area_; }
 
  private:
+  double areaOf(const PoseObservation& o) const {
+    return o.search_area_px2 > 0.0 ? o.search_area_px2 : area_;
+  }
   // One term: log p_i, its gradient, and the Gaussian's responsibility and J^T S^-1 J.
   double term(const PoseObservation& o, const Eigen::Vector3d& x, double var_extra,
               Eigen::Vector3d* grad, double* resp, Eigen::Matrix3d* info) const;

@@ -234,6 +234,8 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
           {"log_likelihood_ratio", r.log_likelihood_ratio},
           {"landmarks_matched", r.landmarks_matched},
           {"inliers", r.inliers},
+          {"landmarks_in_view", r.landmarks_in_view},
+          {"landmarks_found", r.landmarks_found},
           {"sigma_xy_cm",
            100.0 * std::sqrt(std::max(0.0, r.covariance(0, 0) + r.covariance(1, 1)))}};
     };

@@ -11,6 +11,7 @@
 
 #include "common/angle.h"
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include "landmarks/map_file.h"
 #include "tests/landmarks/test_localization_fixture.h"
 #include "tests/numeric_jacobian.h"
@@ -112,10 +113,11 @@ TEST_CASE("the robust posterior's gradient matches a numerical derivative", "[lo
       CHECK((g - gn.transpose()).norm() < 1e-4 * (1.0 + g.norm()));
     }
   }
-  // The wrong match is explained by the outlier term, the others by their models.
+  // The wrong match is explained by the outlier term, the others (bottom-up matches at the
+  // dense candidates: a few are wrong too) mostly by their models.
   const PosteriorSummary s = post.summarize(truth.vector());
   CHECK(s.responsibility.back() < 0.01);
-  CHECK(s.inliers >= static_cast<int>(matches.size()) - 1);
+  CHECK(s.inliers >= static_cast<int>(0.8 * matches.size()));
 }
 
 // Errors in the robot's frame. Landmarks on one wall at distance Z ahead make a sideways step
@@ -176,8 +178,12 @@ TEST_CASE("an accepted estimate from the weaker heading group is a correct one",
     const cv::Mat img = renderAt(f.world, truth, &rng);
     const LocalizationResult r = f.localizer->localize(img);
     const FrameError fe = frameError(r, truth, 6.0 - truth.x);
-    INFO("pose " << k << " error " << errorOf(r, truth).xy * 100 << " cm, forward "
-                 << fe.forward * 100 << " ridge " << fe.ridge * 100 << ", " << r.reason);
+    INFO("pose " << k << " error " << errorOf(r, truth).xy * 100 << " cm, "
+                 << tether::common::rad2deg(errorOf(r, truth).theta) << " deg, forward "
+                 << fe.forward * 100 << " ridge " << fe.ridge * 100 << ", llr "
+                 << r.log_likelihood_ratio << ", inliers " << r.inliers << " of "
+                 << r.landmarks_matched << ", found " << r.landmarks_found << " of "
+                 << r.landmarks_in_view << " in view; " << r.reason);
     if (r.accepted) {
       ++accepted;
       CHECK(r.heading_id == 2);
@@ -233,17 +239,113 @@ TEST_CASE("an image from another world or a blank wall is rejected", "[localizer
   CHECK(r.pose.x < 3.0);
 }
 
+TEST_CASE("the matcher's correlation is OpenCV's TM_CCOEFF_NORMED", "[localizer][matcher]") {
+  const auto& f = labMap();
+  std::mt19937_64 rng(16);
+  const cv::Mat img = renderAt(f.world, randomPose(rng, f.theta), &rng);
+  const HeadingMap& hm = f.map.headings[0];
+  const int h = f.map.tracking.patch_half, r = 7;
+  MatcherParams any;
+  any.min_correlation = 1e-3;  // every peak is reported
+  const LandmarkMatcher matcher(hm, h, any);
+  const PreparedImage im = LandmarkMatcher::prepare(img, f.map.attention, MatcherParams{});
+  std::uniform_real_distribution<double> uu(h + r + 2, img.cols - h - r - 3),
+      vv(h + r + 2, img.rows - h - r - 3);
+  int compared = 0;
+  for (int l = 0; l < static_cast<int>(hm.landmarks.size()) && compared < 40; l += 2) {
+    const Eigen::Vector2d at(uu(rng), vv(rng));
+    const cv::Rect win(static_cast<int>(std::lround(at.x())) - h - r,
+                       static_cast<int>(std::lround(at.y())) - h - r, 2 * (h + r) + 1,
+                       2 * (h + r) + 1);
+    cv::Mat score;
+    cv::matchTemplate(img(win), hm.landmarks[l].templates[0].patch, score, cv::TM_CCOEFF_NORMED);
+    double best;
+    cv::Point p;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &p);
+    const auto m = matcher.matchNear(im, l, 0, at, r);
+    if (best < 0.05) continue;  // too flat to tell the peak
+    REQUIRE(m);
+    CHECK(m->correlation == Approx(best).margin(1e-4));
+    CHECK(std::abs(m->uv.x() - (win.x + p.x + h)) <= 0.5);
+    CHECK(std::abs(m->uv.y() - (win.y + p.y + h)) <= 0.5);
+    ++compared;
+  }
+  CHECK(compared >= 20);
+}
+
+TEST_CASE("an estimate held at a wrong pose by a tight prior is rejected", "[localizer][reject]") {
+  // The guided search then finds only chance look-alikes near the predictions, and most of the
+  // landmarks expected in view not at all: the evidence is against the pose. At the true pose
+  // the same prior gives an accepted estimate.
+  const auto& f = labMap();
+  std::mt19937_64 rng(17);
+  int tried = 0;
+  for (int k = 0; k < 4; ++k) {
+    const Pose2 truth = randomPose(rng, f.theta);
+    const cv::Mat img = renderAt(f.world, truth, &rng);
+    for (const Eigen::Vector3d& off : {Eigen::Vector3d(0.0, 0.0, 0.0),
+                                       Eigen::Vector3d(0.3, 0.0, 0.0),
+                                       Eigen::Vector3d(0.0, 0.0, 0.1)}) {
+      LocalizeOptions o;
+      o.prior = PosePrior{};
+      o.prior->mean = truth.vector() + off;
+      o.prior->information = Eigen::Vector3d(1e6, 1e6, 1e7).asDiagonal();
+      const LocalizationResult r = f.localizer->localize(img, o);
+      INFO("pose " << k << " prior off by " << off.transpose() << ": llr "
+                   << r.log_likelihood_ratio << ", found " << r.landmarks_found << " of "
+                   << r.landmarks_in_view << "; " << r.reason);
+      CHECK(r.accepted == off.isZero());
+      if (!off.isZero()) {
+        CHECK(r.landmarks_found < 0.5 * r.landmarks_in_view);
+        CHECK(r.log_likelihood_ratio < 0.0);
+      }
+    }
+    ++tried;
+  }
+  CHECK(tried == 4);
+}
+
+TEST_CASE("a view turned beyond the hint's range is rejected", "[localizer][reject]") {
+  // Looking 30 degrees left of the hinted heading: the estimate would have to trade the turn
+  // for a sideways step, on the edge of the searched headings.
+  const auto& f = labMap();
+  std::mt19937_64 rng(18);
+  int rejected = 0;
+  for (int k = 0; k < 6; ++k) {
+    Pose2 p = randomPose(rng, f.theta);
+    p = Pose2(p.x, p.y, f.theta + tether::common::deg2rad(30.0));
+    LocalizeOptions o;
+    o.heading_hint = f.theta;
+    const LocalizationResult r = f.localizer->localize(renderAt(f.world, p, &rng), o);
+    INFO("pose " << k << ": " << (r.accepted ? "accepted" : r.reason) << ", error "
+                 << errorOf(r, p).xy * 100 << " cm");
+    CHECK_FALSE(r.accepted);
+    rejected += !r.accepted;
+  }
+  CHECK(rejected == 6);
+}
+
 TEST_CASE("30 percent wrong matches do not move the estimate", "[localizer][robust]") {
   // Wrong matches of two kinds: a landmark put where another one was seen (a plausible
-  // confusion), and a landmark at a random place. Tolerance: 3 cm from the clean estimate,
-  // well under the 12.5 cm training spacing and the single-image accuracy above.
+  // confusion), and a landmark at a random place. Tolerance: 3 cm from the clean estimate in
+  // what one image of a wall determines (forward, and the sideways-and-turn ridge: see the
+  // test above), well under the 12.5 cm training spacing; along the ridge, where the clean
+  // posterior is nearly flat, 20 cm.
   const auto& f = labMap();
   std::mt19937_64 rng(14);
   const int nl = static_cast<int>(f.map.headings[0].landmarks.size());
   int trials = 0;
   for (int k = 0; k < 6; ++k) {
     const Pose2 truth = randomPose(rng, f.theta);
-    auto matches = f.localizer->matchImage(renderAt(f.world, truth, &rng), 0);
+    // The good matches: bottom-up matches within 3 px of their landmark's prediction at the
+    // true pose (bottom-up matching at dense candidates also yields wrong ones).
+    std::vector<LandmarkMatch> matches;
+    for (const auto& m : f.localizer->matchImage(renderAt(f.world, truth, &rng), 0)) {
+      Eigen::Vector2d uv;
+      if (f.localizer->predictor(0, m.landmark).predict(truth.x, truth.y, truth.theta, &uv) &&
+          (uv - m.uv).norm() < 3.0)
+        matches.push_back(m);
+    }
     if (matches.size() < 6) continue;
     ++trials;
     const LocalizationResult clean = f.localizer->localizeMatches({ViewMatches{0, 0.0, matches}});
@@ -260,10 +362,15 @@ TEST_CASE("30 percent wrong matches do not move the estimate", "[localizer][robu
     }
     const LocalizationResult dirty = f.localizer->localizeMatches({ViewMatches{0, 0.0, matches}});
     const double moved = std::hypot(dirty.pose.x - clean.pose.x, dirty.pose.y - clean.pose.y);
+    const Pose2 ref = clean.pose;
+    const FrameError fe = frameError(dirty, ref, 5.0 - ref.y);
     INFO("trial " << k << ": " << good << " good + " << wrong << " wrong, moved " << moved * 100
-                  << " cm, inliers " << dirty.inliers);
-    CHECK(moved < 0.03);
-    CHECK(std::abs(tether::common::angleDiff(dirty.pose.theta, clean.pose.theta)) < 0.01);
+                  << " cm (forward " << fe.forward * 100 << ", ridge " << fe.ridge * 100
+                  << "), inliers " << dirty.inliers << "; clean " << errorOf(clean, truth).xy * 100
+                  << " cm from the truth");
+    CHECK(std::abs(fe.forward) < 0.03);
+    CHECK(std::abs(fe.ridge) < 0.03);
+    CHECK(moved < 0.20);
     CHECK(dirty.accepted);
     CHECK(dirty.inliers <= good + 1);
   }

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -161,6 +162,151 @@ TEST_CASE("a track stops where the correlation falls under the threshold", "[tra
   for (const auto& o : cut.observations) CHECK(o.correlation >= tp.min_correlation);
 }
 
+TEST_CASE("the epipolar segment holds a point's image from any depth", "[tracking][epipolar]") {
+  const auto world = tether::sim::loadWorld("tiny");
+  const auto& model = world.explorer_camera;
+  const CameraInfo cam = cameraInfo(model);
+  const Pose2 a(1.0, 1.0, 0.1), b(1.2, 0.85, 0.1 + tether::common::deg2rad(2.0));
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> lateral(-0.5, 0.5), height(-0.3, 0.3),
+      depth_inv(1.0 / 20.0, 1.0 / 0.35);
+  int checked = 0;
+  for (int k = 0; k < 200; ++k) {
+    // A point ahead of camera a, at depths from 0.35 m to 20 m.
+    const double z = 1.0 / depth_inv(rng), x = lateral(rng) * z, h = height(rng) * z;
+    const Eigen::Vector3d P(a.x + z * std::cos(a.theta) + x * std::sin(a.theta),
+                            a.y + z * std::sin(a.theta) - x * std::cos(a.theta),
+                            model.height_m + h);
+    const auto ua = tether::sim::projectPoint(a, model, P),
+               ub = tether::sim::projectPoint(b, model, P);
+    if (!ua || !ub) continue;
+    Eigen::Vector2d far, near;
+    REQUIRE(epipolarSegment(*ua, a.translation(), a.theta, b.translation(), b.theta, cam, 0.3,
+                            &far, &near));
+    const Eigen::Vector2d ab = near - far;
+    const double t = std::clamp((*ub - far).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    INFO("depth " << z << " m: seen at " << ub->transpose() << ", segment " << far.transpose()
+                  << " - " << near.transpose());
+    CHECK((*ub - (far + t * ab)).norm() < 0.05);
+    ++checked;
+  }
+  CHECK(checked > 100);
+  // Straight ahead at infinity: only the turn moves it (2 degrees, f tan 2deg to the right).
+  Eigen::Vector2d far, near;
+  REQUIRE(epipolarSegment(Eigen::Vector2d(cam.cx, cam.cy), a.translation(), a.theta,
+                          b.translation(), b.theta, cam, 0.3, &far, &near));
+  CHECK(far.x() - cam.cx == Approx(cam.fx * std::tan(tether::common::deg2rad(2.0))).margin(1e-6));
+}
+
+TEST_CASE("the epipolar search tracks sideways steps that the wide window misses",
+          "[tracking][epipolar]") {
+  // 25 cm steps looking at tiny's east wall 0.8 to 1.8 m ahead: a sideways step moves a
+  // feature by 40 to 90 px, beyond the 30 px wide window of the first steps.
+  const RenderedGrid g = renderGrid(5, 0.7, 1.7, 0.5, 1.5, 0.0, 0.0, 1);
+  const auto& model = g.world.explorer_camera;
+  std::vector<Eigen::Vector2d> xy;
+  std::vector<double> headings;
+  for (const auto& p : g.poses) {
+    xy.push_back(p.translation());
+    headings.push_back(p.theta);
+  }
+  TrackingParams tp;
+  const auto nb = poseNeighbours(xy, tp);
+  const int boot = bootstrapIndex(xy);
+  TrackingGeometry geo;
+  geo.camera = cameraInfo(model);
+  geo.headings = headings;
+  const auto cands = detectCandidates(g.images[boot], AttentionParams{});
+  REQUIRE(cands.size() >= 5);
+  double with = 0.0, without = 0.0;
+  int compared = 0, good = 0;
+  std::vector<double> errs;
+  for (const Candidate& c : cands) {
+    const Track plain = trackFeature(g.images, xy, nb, boot, c.uv, tp);
+    const Track epi = trackFeature(g.images, xy, nb, boot, c.uv, tp, &geo);
+    without += plain.observations.size();
+    with += epi.observations.size();
+    // Where the feature is inside a wall (not on an occluding edge), the epipolar matches
+    // follow its projection wherever it is in sight.
+    int wall = -1;
+    const auto P = wallPointAt(g.world, g.poses[boot], model, c.uv, &wall);
+    if (!P) continue;
+    bool interior = true;
+    for (const Eigen::Vector2d& d : {Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, -10),
+                                     Eigen::Vector2d(-10, 10), Eigen::Vector2d(10, 10)}) {
+      int other = -1;
+      interior = interior && wallPointAt(g.world, g.poses[boot], model, c.uv + d, &other) &&
+                 other == wall;
+    }
+    if (!interior) continue;
+    for (const auto& o : epi.observations) {
+      const auto truth = tether::sim::projectPoint(g.poses[o.image], model, *P);
+      const Eigen::Vector2d at = g.poses[o.image].translation();
+      const Eigen::Vector2d near = P->head<2>() + 0.01 * (at - P->head<2>()).normalized();
+      if (!truth || !g.world.lineOfSight(at, near)) continue;
+      ++compared;
+      good += (*truth - o.uv).norm() < 2.0;
+      errs.push_back((*truth - o.uv).norm());
+    }
+  }
+  INFO("mean track length " << without / cands.size() << " without, " << with / cands.size()
+                            << " with the epipolar search; " << good << " of " << compared
+                            << " matches within 2 px of the wall point");
+  std::sort(errs.begin(), errs.end());
+  CHECK(with > 1.5 * without);
+  REQUIRE(compared >= 20);
+  // A few matches jump to a look-alike (the learner's LOO test removes such observations).
+  CHECK(errs[errs.size() / 2] < 1.0);
+  CHECK(good >= 0.8 * compared);
+}
+
+TEST_CASE("bootstrap images are added where the landmarks do not reach", "[tracking][learn]") {
+  // 2.5 m x 2 m of the lab at 25 cm, looking north: one bootstrap image's features are not in
+  // view from the whole area (near the wall the view narrows).
+  const auto world = tether::sim::loadWorld("lab");
+  const CameraInfo cam = cameraInfo(world.explorer_camera);
+  TrainingSet set;
+  for (int iy = 0; iy < 9; ++iy)
+    for (int ix = 0; ix < 11; ++ix) {
+      TrainingImage ti;
+      ti.pose = Pose2(1.5 + 0.25 * ix, 2.0 + 0.25 * iy, tether::common::kPi / 2);
+      if (world.clearance(ti.pose.translation()) < 0.35 || world.insideBox(ti.pose.translation()))
+        continue;
+      ti.image = tether::sim::renderCamera(world, ti.pose, world.explorer_camera, {},
+                                           tether::sim::RenderEffects{}, nullptr);
+      ti.heading_id = 1;
+      set.images.push_back(ti);
+    }
+  const auto groups = groupByHeading(set.images);
+  // Images seen by at least 5 kept landmarks.
+  auto covered = [&](const LearnResult& r) {
+    const HeadingStats& st = r.stats[0];
+    std::vector<int> seen(st.images, 0);
+    for (const auto& d : st.landmarks)
+      if (d.kept)
+        for (const auto& o : st.tracks[d.id].observations) ++seen[o.image];
+    return static_cast<int>(std::count_if(seen.begin(), seen.end(), [](int s) { return s >= 5; }));
+  };
+  LearnParams one;
+  one.max_bootstraps = 1;
+  const LearnResult single = learnMap(set, groups, cam, one);
+  const LearnResult many = learnMap(set, groups, cam, LearnParams{});
+  const HeadingStats& st = many.stats[0];
+  INFO(set.images.size() << " images; one bootstrap: " << single.map.landmarkCount()
+                         << " landmarks, " << covered(single) << " images covered; "
+                         << st.bootstraps.size() << " bootstraps: " << many.map.landmarkCount()
+                         << " landmarks, " << covered(many) << " covered");
+  CHECK(single.stats[0].bootstraps.size() == 1);
+  CHECK(st.bootstraps.size() > 1);
+  CHECK(st.bootstraps.front() == st.bootstrap);
+  // No image is a bootstrap twice.
+  std::vector<int> b = st.bootstraps;
+  std::sort(b.begin(), b.end());
+  CHECK(std::adjacent_find(b.begin(), b.end()) == b.end());
+  CHECK(covered(many) >= covered(single) + static_cast<int>(set.images.size()) / 5);
+  CHECK(covered(many) >= 0.8 * set.images.size());
+}
+
 TEST_CASE("learned models predict where a landmark appears at new poses", "[tracking][learn]") {
   // Headings jittered by up to 3 degrees, as a tracker-corrected pose would be: the models
   // are learned at the group's reference heading and turned to any heading.
@@ -185,7 +331,6 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
 
   // Held-out poses between the grid points, at other headings.
   const auto& model = g.world.explorer_camera;
-  const Pose2 boot = set.images[st.bootstrap].pose;
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(0.7, 1.3), th(-0.05, 0.05);
   std::vector<Pose2> held;
@@ -215,10 +360,14 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
       cv::Point at;
       cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
       if (best < 0.8) continue;
-      found_err.push_back((Eigen::Vector2d(win.x + at.x + h, win.y + at.y + h) - pred).norm());
-      if (lm.cvRmsPx() < 1.5) good_err.push_back(found_err.back());
+      const double err = (Eigen::Vector2d(win.x + at.x + h, win.y + at.y + h) - pred).norm();
       // In units of the landmark's own a-priori spread (plus the integer-pixel rounding here).
-      normalized.push_back(found_err.back() / std::hypot(lm.cvRmsPx(), 0.4));
+      normalized.push_back(err / std::hypot(lm.cvRmsPx(), 0.4));
+      // Absolute errors of the models the old selection kept (C under 4 px): the learner also
+      // keeps landmarks of larger C that move fast in the image (small error in pose units).
+      if (lm.cvRmsPx() > 4.0) continue;
+      found_err.push_back(err);
+      if (lm.cvRmsPx() < 1.5) good_err.push_back(found_err.back());
     }
   }
   REQUIRE(found_err.size() >= 40);
@@ -236,19 +385,24 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
   // C is an honest a-priori utility: errors scale with it.
   CHECK(pct(normalized, 0.9) < 3.0);
 
-  // (2) Against the projection of the 3-D wall point each prototype sees (interior features
-  // only): the physics, up to the small drift of template chaining under scale change.
+  // (2) Against the projection of the 3-D wall point each landmark's first template sees
+  // (interior features only): the physics, up to the small drift of template chaining under
+  // scale change. Landmarks start from different bootstrap images; the first template is where
+  // the model's first observation was seen from.
   int compared = 0;
   std::vector<double> errors;
   for (const LandmarkModel& lm : hm.landmarks) {
+    if (lm.cvRmsPx() > 4.0) continue;  // as above: the models of small C
+    const LandmarkTemplate& t0 = lm.templates.front();
+    const Pose2 from(t0.x, t0.y, t0.theta);
     int wall = -1;
-    const auto P = wallPointAt(g.world, boot, model, lm.prototype_uv, &wall);
+    const auto P = wallPointAt(g.world, from, model, t0.uv, &wall);
     if (!P) continue;
     bool interior = true;
     for (const Eigen::Vector2d& d : {Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, -10),
                                      Eigen::Vector2d(-10, 10), Eigen::Vector2d(10, 10)}) {
       int other = -1;
-      interior = interior && wallPointAt(g.world, boot, model, lm.prototype_uv + d, &other) &&
+      interior = interior && wallPointAt(g.world, from, model, t0.uv + d, &other) &&
                  other == wall;
     }
     if (!interior) continue;
