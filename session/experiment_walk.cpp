@@ -191,6 +191,8 @@ WalkEnd walkEnd(const WalkResult& walk) {
   } else {
     e.tracker_vs_truth = e.odometry_vs_tracker = e.fused_vs_tracker = e.vision_vs_tracker = nan;
   }
+  // A rejected estimate is the search's centre, not a position: it has no error to report.
+  if (!e.vision_accepted) e.vision_vs_truth = e.vision_vs_tracker = nan;
   return e;
 }
 
