@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "landmarks/correlation_peak.h"
+
 namespace tether::landmarks {
 namespace {
 
@@ -175,21 +177,10 @@ std::optional<LandmarkMatch> LandmarkMatcher::refine(const PreparedImage& image,
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
   if (!std::isfinite(best)) return std::nullopt;
-  // Sub-pixel peak by a parabola through the neighbouring scores (as the tracker).
-  double du = 0.0, dv = 0.0;
-  if (at.x > 0 && at.x + 1 < score.cols) {
-    const double l = score.at<float>(at.y, at.x - 1), r = score.at<float>(at.y, at.x + 1);
-    const double den = l - 2.0 * best + r;
-    if (den < 0.0) du = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
-  }
-  if (at.y > 0 && at.y + 1 < score.rows) {
-    const double u = score.at<float>(at.y - 1, at.x), d = score.at<float>(at.y + 1, at.x);
-    const double den = u - 2.0 * best + d;
-    if (den < 0.0) dv = std::clamp(0.5 * (u - d) / den, -0.5, 0.5);
-  }
+  const Eigen::Vector2d peak = subPixelPeak(score, at);
   LandmarkMatch m;
   m.landmark = owner_[t];
-  m.uv = {x0 + at.x + h + du, y0 + at.y + h + dv};
+  m.uv = {x0 + h + peak.x(), y0 + h + peak.y()};
   m.correlation = best;
   return m;
 }

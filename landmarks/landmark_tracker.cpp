@@ -11,6 +11,7 @@
 #include <string>
 
 #include "common/angle.h"
+#include "landmarks/correlation_peak.h"
 #include "landmarks/landmark_predictor.h"
 
 namespace tether::landmarks {
@@ -110,23 +111,6 @@ bool epipolarSegment(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy_from, 
 }
 
 namespace {
-
-// The sub-pixel peak at `at` of a correlation map, by a parabola through its neighbours.
-Eigen::Vector2d subPixelPeak(const cv::Mat& score, const cv::Point& at) {
-  const double best = score.at<float>(at.y, at.x);
-  double du = 0.0, dv = 0.0;
-  if (at.x > 0 && at.x + 1 < score.cols) {
-    const double l = score.at<float>(at.y, at.x - 1), r = score.at<float>(at.y, at.x + 1);
-    const double den = l - 2.0 * best + r;
-    if (den < 0.0) du = std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
-  }
-  if (at.y > 0 && at.y + 1 < score.rows) {
-    const double u = score.at<float>(at.y - 1, at.x), d = score.at<float>(at.y + 1, at.x);
-    const double den = u - 2.0 * best + d;
-    if (den < 0.0) dv = std::clamp(0.5 * (u - d) / den, -0.5, 0.5);
-  }
-  return {at.x + du, at.y + dv};
-}
 
 // Distance from p to the segment a-b.
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
