@@ -58,6 +58,22 @@ std::optional<Eigen::Vector3d> wallPointAt(const tether::sim::World& w, const Po
   return Eigen::Vector3d(p.x(), p.y(), z);
 }
 
+// The wall point at uv when the whole patch around it lies on that same wall (away from
+// occluding edges), else nullopt.
+std::optional<Eigen::Vector3d> interiorWallPointAt(const tether::sim::World& w, const Pose2& cam,
+                                                   const tether::sim::CameraModel& m,
+                                                   const Eigen::Vector2d& uv) {
+  int wall = -1;
+  const auto P = wallPointAt(w, cam, m, uv, &wall);
+  if (!P) return std::nullopt;
+  for (const Eigen::Vector2d& d : {Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, -10),
+                                   Eigen::Vector2d(-10, 10), Eigen::Vector2d(10, 10)}) {
+    int other = -1;
+    if (!wallPointAt(w, cam, m, uv + d, &other) || other != wall) return std::nullopt;
+  }
+  return P;
+}
+
 struct RenderedGrid {
   tether::sim::World world;
   std::vector<cv::Mat> images;
@@ -99,18 +115,9 @@ TEST_CASE("tracking follows a known feature across rendered views", "[tracking]"
 
   int checked = 0;
   for (const Candidate& c : cands) {
-    int wall = -1;
-    const auto P = wallPointAt(g.world, g.poses[boot], model, c.uv, &wall);
-    if (!P) continue;
     // Away from occluding edges: the whole patch lies on the same wall.
-    bool interior = true;
-    for (const Eigen::Vector2d& d : {Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, -10),
-                                    Eigen::Vector2d(-10, 10), Eigen::Vector2d(10, 10)}) {
-      int other = -1;
-      interior = interior && wallPointAt(g.world, g.poses[boot], model, c.uv + d, &other) &&
-                 other == wall;
-    }
-    if (!interior) continue;
+    const auto P = interiorWallPointAt(g.world, g.poses[boot], model, c.uv);
+    if (!P) continue;
     const auto back = tether::sim::projectPoint(g.poses[boot], model, *P);
     REQUIRE(back);
     REQUIRE((*back - c.uv).norm() < 1e-6);  // the ground truth is self-consistent
@@ -228,17 +235,8 @@ TEST_CASE("the epipolar search tracks sideways steps that the wide window misses
     with += epi.observations.size();
     // Where the feature is inside a wall (not on an occluding edge), the epipolar matches
     // follow its projection wherever it is in sight.
-    int wall = -1;
-    const auto P = wallPointAt(g.world, g.poses[boot], model, c.uv, &wall);
+    const auto P = interiorWallPointAt(g.world, g.poses[boot], model, c.uv);
     if (!P) continue;
-    bool interior = true;
-    for (const Eigen::Vector2d& d : {Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, -10),
-                                     Eigen::Vector2d(-10, 10), Eigen::Vector2d(10, 10)}) {
-      int other = -1;
-      interior = interior && wallPointAt(g.world, g.poses[boot], model, c.uv + d, &other) &&
-                 other == wall;
-    }
-    if (!interior) continue;
     for (const auto& o : epi.observations) {
       const auto truth = tether::sim::projectPoint(g.poses[o.image], model, *P);
       const Eigen::Vector2d at = g.poses[o.image].translation();
