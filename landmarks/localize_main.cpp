@@ -1,6 +1,7 @@
 // tether-localize: single-image Bayesian pose estimation with a learned landmark map (paper
 // §1.5, issue 8). File mode prints one JSON object per image; --lcm mode subscribes
-// EXPLORER_CAMERA and publishes VISUAL_FIX for every image, stamped with the image's utime.
+// EXPLORER_CAMERA and publishes VISUAL_FIX for every image, stamped with the image's utime
+// (the robot's EXPLORER_POSE heading, when recent, hints the viewing direction).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,10 +18,12 @@
 #include "common/number_list.h"
 #include "common/image_codec.h"
 #include "common/lcm_node.h"
+#include "common/message_validation.h"
 #include "common/shutdown_signal.h"
 #include "landmarks/map_file.h"
 #include "landmarks/map_localizer.h"
 #include "tether/image_t.hpp"
+#include "tether/pose_estimate_t.hpp"
 #include "tether/visual_fix_t.hpp"
 
 using namespace tether;
@@ -65,11 +69,25 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
   common::installShutdownHandlers();
   common::LcmNode node(common::resolveLcmUrl(url), prefix);
   int64_t images = 0, accepted = 0, failed = 0;
+  // The robot's own heading estimate (its EXPLORER_POSE) picks the viewing direction to search
+  // when no fixed hint was given: the heading search is then narrow and faster, and a view
+  // cannot be taken for another heading group's. Only the heading: the pose stays the image's.
+  std::optional<std::pair<int64_t, double>> robot_heading;
+  node.subscribe<pose_estimate_t>(
+      common::channels::kExplorerPose,
+      [&](const pose_estimate_t& m, const std::string&) { robot_heading = {{m.utime, m.pose.theta}}; },
+      common::validateMessage<pose_estimate_t>);
   node.subscribe<image_t>(common::channels::kExplorerCamera,
                           [&](const image_t& msg, const std::string& channel) {
                             try {
                               const cv::Mat gray = common::decodeImage(msg);
-                              const LocalizationResult r = loc.localize(gray, options);
+                              landmarks::LocalizeOptions o = options;
+                              constexpr int64_t kMaxHeadingAgeUs = 1000000;
+                              if (!o.heading_hint && robot_heading &&
+                                  std::abs(msg.utime - robot_heading->first) <= kMaxHeadingAgeUs) {
+                                o.heading_hint = robot_heading->second;
+                              }
+                              const LocalizationResult r = loc.localize(gray, o);
                               node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
                               ++images;
                               accepted += r.accepted;
@@ -103,7 +121,8 @@ int main(int argc, char** argv) {
       "(tether-learn). Prints one JSON object per image: pose (m, rad), covariance (3x3 "
       "row-major), log_likelihood(_ratio), landmarks_matched, landmarks_in_view and _found (by "
       "the guided search), accepted (false: rejected, see reason; do not use). With --lcm, "
-      "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX."};
+      "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
+      "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint."};
   std::string map_file, prior_text, sigma_text, url, prefix;
   std::vector<std::string> images;
   std::optional<double> heading_hint;
