@@ -109,19 +109,30 @@ SessionSummary summarize(const SessionLog& log,
     s.fixes_rejected = log.explorer_poses.back().updates_rejected;
   }
 
-  // Tracker messages; a change of the base pose the tracker used is a relocation.
-  bool have_station = false;
-  common::Pose2 station;
+  // Tracker messages; a base pose far from every earlier one is a new station (plans never
+  // return to a station, and a stray message with an earlier station's pose is no relocation).
+  std::vector<common::Pose2> stations;
   for (const auto& t : log.tracker) {
     ++s.tracker_messages;
     if (!t.valid) continue;
     ++s.tracker_valid;
     const common::Pose2 b = common::fromLcm(t.base_pose);
-    if (!have_station || std::hypot(b.x - station.x, b.y - station.y) > 0.05) {
-      if (have_station) ++s.base_relocations;
-      have_station = true;
-      station = b;
+    const bool known = std::any_of(stations.begin(), stations.end(), [&](const common::Pose2& p) {
+      return std::hypot(b.x - p.x, b.y - p.y) <= 0.05;
+    });
+    if (!known) {
+      if (!stations.empty()) ++s.base_relocations;
+      stations.push_back(b);
       s.base_sigma_by_station.push_back(std::sqrt(std::max(0.0, t.base_cov[0] + t.base_cov[4])));
+    }
+  }
+  // The base counts its relocations itself; that count is authoritative (a re-estimated base
+  // pose standing still is not one).
+  const auto base = log.last_status.find("base");
+  if (base != log.last_status.end()) {
+    const auto& st = base->second;
+    for (int i = 0; i < st.num_counters; ++i) {
+      if (st.counter_names[i] == "relocations") s.base_relocations = static_cast<int>(st.counter_values[i]);
     }
   }
   return s;

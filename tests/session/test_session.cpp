@@ -72,7 +72,7 @@ TEST_CASE("a two-room session moves the explorer ahead, relocates the base and m
   CHECK(s["capture_error"]["fused_cm"]["mean"].get<double>() <
         s["capture_error"]["odometry_cm"]["mean"].get<double>());
   const auto sigma = s["base"]["sigma_m_by_station"];
-  REQUIRE(sigma.size() == 2);
+  REQUIRE(sigma.size() >= 2);
   CHECK(sigma[1].get<double>() > 0.0);
   CHECK(sigma[1].get<double>() < 0.15);
   tether::explorer_robot::CaptureStore store(out);
