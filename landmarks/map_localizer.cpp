@@ -216,6 +216,37 @@ void MapLocalizer::Group::seenFractions(double x, double y, std::vector<double>*
   }
 }
 
+std::optional<Eigen::Vector2d> MapLocalizer::Group::predictInImage(size_t l, double x, double y,
+                                                                   double theta,
+                                                                   const CameraInfo& cam,
+                                                                   int patch_half) const {
+  if (!predictors[l].nearSupport(x, y, support)) return std::nullopt;
+  Eigen::Vector2d uv;
+  double dist = 0.0;
+  if (!predictors[l].predict(x, y, theta, &uv, nullptr, &dist)) return std::nullopt;
+  const int ph = patch_half;
+  if (uv.x() < ph + 1 || uv.y() < ph + 1 || uv.x() > cam.width - ph - 2 ||
+      uv.y() > cam.height - ph - 2 || dist > support)
+    return std::nullopt;
+  return uv;
+}
+
+int MapLocalizer::expectedInView(const common::Pose2& pose) const {
+  const HeadingMap* hm = map_.nearestHeading(pose.theta);
+  if (!hm) return 0;
+  const size_t g = static_cast<size_t>(hm - map_.headings.data());
+  const Group& grp = groups_[g];
+  std::vector<double> seen;
+  grp.seenFractions(pose.x, pose.y, &seen);
+  int n = 0;
+  for (size_t l = 0; l < hm->landmarks.size(); ++l) {
+    if (params_.guided_detection * seen[l] <= params_.guided_false_detection) continue;
+    n += grp.predictInImage(l, pose.x, pose.y, pose.theta, map_.camera, map_.tracking.patch_half)
+             .has_value();
+  }
+  return n;
+}
+
 void MapLocalizer::checkImage(const cv::Mat& image, const std::string& what) const {
   if (image.empty()) throw LocalizerInputError(what + ": empty image");
   if (image.type() != CV_8UC1) {
@@ -604,14 +635,9 @@ LocalizationResult MapLocalizer::solve(
         const HeadingMap& hm = map_.headings[g];
         grp.seenFractions(v.x(0), v.x(1), &seen);
         for (size_t l = 0; l < hm.landmarks.size(); ++l) {
-          if (!grp.predictors[l].nearSupport(v.x(0), v.x(1), grp.support)) continue;
-          Eigen::Vector2d uv;
-          double dist = 0.0;
-          if (!grp.predictors[l].predict(v.x(0), v.x(1), v.x(2) + offsets[k], &uv, nullptr, &dist))
-            continue;
-          if (uv.x() < ph + 1 || uv.y() < ph + 1 || uv.x() > cam.width - ph - 2 ||
-              uv.y() > cam.height - ph - 2 || dist > grp.support)
-            continue;
+          const auto at = grp.predictInImage(l, v.x(0), v.x(1), v.x(2) + offsets[k], cam, ph);
+          if (!at) continue;
+          const Eigen::Vector2d uv = *at;
           const int ti = nearestTemplateIndex(hm.landmarks[l], v.x(0), v.x(1));
           const int radius = grp.radius[l];
           const auto m = grp.matcher.matchNear(*images[k], static_cast<int>(l), ti, uv, radius);
@@ -713,20 +739,24 @@ LocalizationResult MapLocalizer::solve(
   } else {
     res.covariance = rejected(hyps, o, "").covariance;
   }
+  // Every acceptance test on its own; the reason is the first that fails.
+  std::string inliers_test, ratio_test, fit_test, rank_test, edge_test;
   if (sum.inliers < p.min_inliers) {
-    res.reason = "too few inliers (" + std::to_string(sum.inliers) + " < " +
-                 std::to_string(p.min_inliers) + ")";
-  } else if (best.score < p.min_log_likelihood_ratio) {
-    res.reason = "log-likelihood ratio " + std::to_string(best.score) + " < " +
+    inliers_test = "too few inliers (" + std::to_string(sum.inliers) + " < " +
+                   std::to_string(p.min_inliers) + ")";
+  }
+  if (best.score < p.min_log_likelihood_ratio) {
+    ratio_test = "log-likelihood ratio " + std::to_string(best.score) + " < " +
                  std::to_string(p.min_log_likelihood_ratio) + " (" + std::to_string(best.found) +
                  " of " + std::to_string(best.in_view) + " landmarks in view found)";
-  } else if (best.best_view_fit < p.min_found_fraction - 1e-9) {
-    res.reason = "only " + std::to_string(best.found) + " of " + std::to_string(best.in_view) +
-                 " landmarks expected in view found (best view: " +
-                 std::to_string(static_cast<int>(std::lround(100 * best.best_view_fit))) + " %)";
-  } else if (lu.rank() < 3) {
-    res.reason = "pose not constrained (singular information)";
-  } else {
+  }
+  if (best.best_view_fit < p.min_found_fraction - 1e-9) {
+    fit_test = "only " + std::to_string(best.found) + " of " + std::to_string(best.in_view) +
+               " landmarks expected in view found (best view: " +
+               std::to_string(static_cast<int>(std::lround(100 * best.best_view_fit))) + " %)";
+  }
+  if (lu.rank() < 3) rank_test = "pose not constrained (singular information)";
+  {
     // An optimum on the edge of the searched poses is not a maximum of the posterior: the
     // image is explained better by a pose outside them (e.g. a heading beyond the hint's range
     // traded for a sideways shift, which a wall seen in one image cannot tell apart).
@@ -734,13 +764,18 @@ LocalizationResult MapLocalizer::solve(
     boundsOf(best.h, &lo, &hi);
     const Eigen::Vector3d tol(1e-3, 1e-3, 1e-3);
     const char* names[3] = {"x", "y", "heading"};
-    for (int i = 0; i < 3 && res.reason.empty(); ++i) {
+    for (int i = 0; i < 3 && edge_test.empty(); ++i) {
       if (best.x(i) - lo(i) < tol(i) || hi(i) - best.x(i) < tol(i)) {
-        res.reason = std::string("estimate on the edge of the searched ") + names[i] +
-                     " range (the best pose lies outside it)";
+        edge_test = std::string("estimate on the edge of the searched ") + names[i] +
+                    " range (the best pose lies outside it)";
       }
     }
   }
+  for (const std::string* t : {&inliers_test, &ratio_test, &fit_test, &rank_test, &edge_test}) {
+    if (res.reason.empty()) res.reason = *t;
+  }
+  res.passes_except_ratio =
+      inliers_test.empty() && fit_test.empty() && rank_test.empty() && edge_test.empty();
   res.accepted = res.reason.empty();
   return res;
 }

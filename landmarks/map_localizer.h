@@ -87,6 +87,9 @@ struct LocalizationResult {
   int candidates = 0;                 // attention candidates, all views
   bool accepted = false;
   std::string reason;                 // why rejected (empty when accepted)
+  // Every acceptance test but the likelihood-ratio threshold passed: with a threshold t the
+  // estimate is accepted iff this and log_likelihood_ratio >= t (for choosing t).
+  bool passes_except_ratio = false;
   int heading_id = -1;                // view 0's heading group id (-1: none)
   std::vector<int> matched_per_view;
   int starts = 0;                     // optimisations run
@@ -117,6 +120,11 @@ class MapLocalizer {
   const LocalizerParams& params() const { return params_; }
   double gridSpacing() const { return step_; }
   double supportRadius(int heading_index) const { return groups_.at(heading_index).support; }
+  // How many landmarks of the heading group nearest pose.theta the guided search would expect
+  // in view at `pose` (predicted in the image, within their support, seen from most training
+  // poses near it). For evaluation: at the true pose it tells a map with nothing to offer
+  // there from a localizer that missed what the map has.
+  int expectedInView(const common::Pose2& pose) const;
   const LandmarkPredictor& predictor(int heading_index, int landmark) const {
     return groups_.at(heading_index).predictors.at(landmark);
   }
@@ -136,6 +144,10 @@ class MapLocalizer {
     // Fraction of the training poses within `support` of (x, y) that saw landmark l, for each
     // l (all zero when no training pose is that near).
     void seenFractions(double x, double y, std::vector<double>* out) const;
+    // Landmark l's prediction at (x, y, theta) if it lies in the image (a patch's margin from
+    // the border) and (x, y) is within its support.
+    std::optional<Eigen::Vector2d> predictInImage(size_t l, double x, double y, double theta,
+                                                  const CameraInfo& cam, int patch_half) const;
   };
   struct Hypothesis {
     int g0 = 0;                   // view 0's group

@@ -3,6 +3,7 @@
 // headings, 93 random positions) and walk (7 random steps in the exp2 map). Writes
 // OUT/results.md (our numbers beside the paper's), OUT/results.json and the figures.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "session/experiment_runner.h"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
       "results.json and figures in OUT"};
   std::string name, out, session, map, learn_params;
   unsigned seed = 1;
-  bool quick = false;
+  bool quick = false, save_views = false;
   int positions = 0;
   double speed = 0.0;
   app.add_option("experiment", name,
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--positions", positions, "override the number of random test positions");
   app.add_option("--speed", speed, "override the mapping session's simulation speed");
+  app.add_flag("--save-views", save_views,
+               "also write every test view to OUT/views/NNN_view_DEG.png (position, world "
+               "heading): to see what a rejected estimate looked at");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -52,6 +56,7 @@ int main(int argc, char** argv) {
     if (positions > 0) o.spec.positions = positions;
     if (speed > 0) o.spec.session_speed = speed;
     o.out_dir = out;
+    if (save_views) o.spec.views_dir = (std::filesystem::path(out) / "views").string();
     o.session_dir = session;
     o.map_file = map;
     o.learn_params_file = learn_params;

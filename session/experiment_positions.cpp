@@ -2,6 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -21,6 +25,15 @@ double nearestDistance(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vec
 }
 
 nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
+
+// NNN_view_DEG.png: the position's index and the view's nominal world heading (0..359).
+void saveView(const std::string& dir, size_t index, double heading, const cv::Mat& image) {
+  const int deg = static_cast<int>(std::lround(common::rad2deg(common::wrapAngle(heading)) + 360)) % 360;
+  char name[64];
+  std::snprintf(name, sizeof name, "%03zu_view_%03d.png", index, deg);
+  const std::string path = (std::filesystem::path(dir) / name).string();
+  if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write the test view '" + path + "'");
+}
 
 }  // namespace
 
@@ -81,6 +94,7 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
   std::normal_distribution<double> turn_error(0.0, common::deg2rad(0.3));
   std::uniform_int_distribution<size_t> pick(0, headings.size() - 1);
 
+  if (!spec.views_dir.empty()) std::filesystem::create_directories(spec.views_dir);
   std::vector<PositionTrial> trials;
   for (size_t i = 0; i < positions.size(); ++i) {
     PositionTrial t;
@@ -89,6 +103,7 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     t.truth = common::Pose2(positions[i].x(), positions[i].y(), theta);
     const int station = observer.stationFor(positions[i]);
     const cv::Mat image = observer.image(t.truth, station);
+    if (!spec.views_dir.empty()) saveView(spec.views_dir, i, t.nominal_heading, image);
     t.tracker = observer.trackerFix(t.truth, station);
 
     landmarks::LocalizeOptions opt;
@@ -96,9 +111,11 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     const auto t0 = std::chrono::steady_clock::now();
     t.vision = localizer.localize(image, opt);
     t.seconds_vision = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t.landmarks_at_truth = localizer.expectedInView(t.truth);
     if (retrieval) t.retrieval = retrieval->query(image, t.nominal_heading);
     if (spec.four_views) {
       std::vector<landmarks::LocalizationView> views{{image, 0.0}};
+      std::vector<common::Pose2> truths{t.truth};
       for (int k = 1; k < 4; ++k) {
         const double off = k * common::kPi / 2;
         // Only directions the map has learned (a view without its group would be matched
@@ -113,9 +130,19 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
         if (!known) continue;
         const common::Pose2 pose(t.truth.x, t.truth.y, theta + off + turn_error(rng));
         views.push_back({observer.image(pose, station), off});
+        truths.push_back(pose);
+        if (!spec.views_dir.empty())
+          saveView(spec.views_dir, i, t.nominal_heading + off, views.back().image);
       }
       t.views_fused = static_cast<int>(views.size());
       t.four_view = localizer.localizeViews(views, opt);
+      for (size_t k = 1; k < views.size(); ++k) {
+        landmarks::LocalizeOptions alone;
+        alone.heading_hint = common::wrapAngle(t.nominal_heading + views[k].heading_offset);
+        t.other_views.push_back({views[k].heading_offset, truths[k],
+                                 localizer.localize(views[k].image, alone),
+                                 localizer.expectedInView(truths[k])});
+      }
     }
     trials.push_back(std::move(t));
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(positions.size()));
@@ -158,6 +185,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
       }
     } else {
       ++s.rejected;
+      s.rejected_unmapped += t.landmarks_at_truth < kMinMapLandmarks;
     }
     if (t.four_view) {
       s.mean_views_fused += static_cast<double>(t.views_fused) / trials.size();
@@ -181,6 +209,56 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
       }
     }
   }
+  // Each viewing direction alone (view 0's first), keyed by its nominal heading in degrees.
+  struct Direction {
+    double heading = 0.0;
+    int views = 0, rejected = 0, rejected_unmapped = 0;
+    std::vector<common::Pose2> t_e, t_r, g_e, g_r;
+  };
+  std::vector<Direction> dirs;
+  auto add = [&](double heading, const common::Pose2& truth,
+                 const landmarks::LocalizationResult& r, int at_truth, const PositionTrial& t) {
+    const long key = std::lround(common::rad2deg(common::wrapAngle(heading)));
+    Direction* d = nullptr;
+    for (auto& q : dirs)
+      if (std::lround(common::rad2deg(common::wrapAngle(q.heading))) == key) d = &q;
+    if (!d) {
+      dirs.push_back({});
+      d = &dirs.back();
+      d->heading = common::wrapAngle(heading);
+    }
+    ++d->views;
+    if (!r.accepted) {
+      ++d->rejected;
+      d->rejected_unmapped += at_truth < kMinMapLandmarks;
+      return;
+    }
+    d->g_e.push_back(r.pose);
+    d->g_r.push_back(truth);
+    if (t.tracker.explorer) {
+      d->t_e.push_back(r.pose);
+      // The tracker measured view 0's pose; the robot turned by the nominal offset since.
+      d->t_r.push_back(common::Pose2(t.tracker.explorer->pose.x, t.tracker.explorer->pose.y,
+                                     t.tracker.explorer->pose.theta +
+                                         common::angleDiff(heading, t.nominal_heading)));
+    }
+  };
+  for (const auto& t : trials) {
+    if (t.other_views.empty()) continue;
+    add(t.nominal_heading, t.truth, t.vision, t.landmarks_at_truth, t);
+    for (const auto& v : t.other_views)
+      add(t.nominal_heading + v.offset, v.truth, v.result, v.landmarks_at_truth, t);
+  }
+  for (const auto& d : dirs) {
+    DirectionSummary ds;
+    ds.heading = d.heading;
+    ds.views = d.views;
+    ds.rejected = d.rejected;
+    ds.rejected_unmapped = d.rejected_unmapped;
+    ds.vs_tracker = errorStats(d.t_e, d.t_r);
+    ds.vs_truth = errorStats(d.g_e, d.g_r);
+    s.by_direction.push_back(ds);
+  }
   s.vision_vs_tracker = errorStats(vt_e, vt_r);
   s.vision_vs_truth = errorStats(vg_e, vg_r);
   s.all_vs_truth = errorStats(all_e, all_r);
@@ -195,8 +273,19 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
 }
 
 nlohmann::json toJson(const PositionSummary& s) {
+  nlohmann::json dirs = nlohmann::json::array();
+  for (const auto& d : s.by_direction) {
+    dirs.push_back({{"heading", d.heading},
+                    {"views", d.views},
+                    {"rejected", d.rejected},
+                    {"rejected_unmapped", d.rejected_unmapped},
+                    {"vs_tracker", toJson(d.vs_tracker)},
+                    {"vs_truth", toJson(d.vs_truth)}});
+  }
   return {{"positions", s.positions},
+          {"one_view_by_direction", dirs},
           {"rejected", s.rejected},
+          {"rejected_unmapped", s.rejected_unmapped},
           {"no_tracker", s.no_tracker},
           {"vision_vs_tracker", toJson(s.vision_vs_tracker)},
           {"vision_vs_truth", toJson(s.vision_vs_truth)},
@@ -242,9 +331,19 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
     j["odometry"] = poseJson(t.odometry);
     j["vision"] = loc(t.vision);
     j["vision"]["ms"] = 1000.0 * t.seconds_vision;
+    j["vision"]["landmarks_at_truth"] = t.landmarks_at_truth;
     if (t.four_view) {
       j["four_view"] = loc(*t.four_view);
       j["four_view"]["views"] = t.views_fused;
+      nlohmann::json others = nlohmann::json::array();
+      for (const auto& v : t.other_views) {
+        nlohmann::json o = loc(v.result);
+        o["offset"] = v.offset;
+        o["truth"] = poseJson(v.truth);
+        o["landmarks_at_truth"] = v.landmarks_at_truth;
+        others.push_back(o);
+      }
+      j["other_views"] = others;
     }
     if (t.retrieval.index >= 0) {
       j["nn_retrieval"] = {{"pose", poseJson(t.retrieval.pose)},

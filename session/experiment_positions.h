@@ -28,9 +28,21 @@ struct PositionTrial {
   double nominal_heading = 0.0;  // the map heading the robot turned to (its heading hint)
   TrackerFix tracker;
   landmarks::LocalizationResult vision;  // view 0 alone
+  // Landmarks of the map expected in view 0 at its true pose (MapLocalizer::expectedInView):
+  // under min_map_landmarks, the map has nothing to offer there.
+  int landmarks_at_truth = 0;
   // The four views fused (those whose direction the map has learned; views_fused of them).
   std::optional<landmarks::LocalizationResult> four_view;
   int views_fused = 0;
+  // Each of those other views localized alone (offset from view 0, rad): how the one-view
+  // result depends on the direction the robot faces (the paper evaluated one direction).
+  struct OtherView {
+    double offset = 0.0;  // rad, from view 0
+    common::Pose2 truth;
+    landmarks::LocalizationResult result;
+    int landmarks_at_truth = 0;
+  };
+  std::vector<OtherView> other_views;
   RetrievalResult retrieval;    // baseline, view 0
   common::Pose2 odometry;       // baseline: dead reckoning over the tour of the positions
   double seconds_vision = 0.0;  // wall time of the one-view localization (diagnostic)
@@ -56,7 +68,8 @@ std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, do
 
 using TrialProgress = std::function<void(int done, int total)>;
 
-// Runs spec.positions trials (spec: evaluated_heading, four_views, heading_jitter_deg, seed).
+// Runs spec.positions trials (spec: evaluated_heading, four_views, heading_jitter_deg, seed);
+// with spec.views_dir set, every view is written there as NNN_view_DEG.png (DEG: world heading).
 // `retrieval` may be null (no baseline). The odometry baseline (experiment_odometry_tour.h)
 // starts at the first position's tracker estimate (its truth if the tracker missed it).
 std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
@@ -65,9 +78,22 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
                                              const ExperimentSpec& spec,
                                              const TrialProgress& progress = {});
 
+// One-view results of the positions in one viewing direction.
+// A view with fewer landmarks of the map in view at its true pose is "unmapped": the map has
+// nothing there to localize it with (blank walls, a wall too near, the tracker's blind spots).
+constexpr int kMinMapLandmarks = 5;
+
+struct DirectionSummary {
+  double heading = 0.0;  // nominal world heading, rad
+  int views = 0, rejected = 0;
+  int rejected_unmapped = 0;  // of the rejected, views the map had < kMinMapLandmarks for
+  ErrorStats vs_tracker, vs_truth;  // accepted estimates
+};
+
 struct PositionSummary {
   int positions = 0;
   int rejected = 0;    // one-view estimates under the likelihood threshold
+  int rejected_unmapped = 0;  // of them, views the map had < kMinMapLandmarks for
   int no_tracker = 0;  // positions the tracker did not see
   ErrorStats vision_vs_tracker, vision_vs_truth;  // accepted one-view estimates
   ErrorStats all_vs_truth;                        // every one-view estimate, rejected included
@@ -77,6 +103,8 @@ struct PositionSummary {
   ErrorStats retrieval_vs_tracker, retrieval_vs_truth;  // every position
   ErrorStats odometry_vs_tracker, odometry_vs_truth;    // every position
   ErrorStats tracker_vs_truth;
+  // With the four views: each direction's views localized alone (view 0's direction first).
+  std::vector<DirectionSummary> by_direction;
 };
 
 PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials);

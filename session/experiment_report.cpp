@@ -64,10 +64,22 @@ const char* kStatsHeader =
     "| min (cm) | max (cm) | mean \\|θ\\| (°) |\n"
     "|---|---|---|---|---|---|---|---|---|---|\n";
 
+// One view in each direction the robot faced, alone (beyond the paper, which evaluated one).
+void directionRows(std::ostringstream& md, const PositionSummary& s, bool truth) {
+  for (const auto& d : s.by_direction) {
+    statsRow(md,
+             "vision, one view looking at " + num(common::rad2deg(d.heading), 0) +
+                 "° (beyond the paper)",
+             truth ? d.vs_truth : d.vs_tracker,
+             std::to_string(d.rejected) + " of " + std::to_string(d.views));
+  }
+}
+
 }  // namespace
 
 std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
-                              const PositionSummary& s) {
+                              const PositionSummary& s, const std::vector<ThresholdPoint>& sweep,
+                              double threshold) {
   std::ostringstream md;
   header(md, spec, ctx);
   md << s.positions << " random test positions, uniform over the free space of the mapped area"
@@ -100,9 +112,35 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
              s.four_view_vs_tracker,
              std::to_string(s.four_view_rejected) + " of " + std::to_string(s.positions));
   }
+  directionRows(md, s, false);
   statsRow(md, "baseline: nearest-neighbour image retrieval", s.retrieval_vs_tracker, "–");
   statsRow(md, "baseline: odometry only (tour of the positions)", s.odometry_vs_tracker, "–");
 
+  md << "\nOf the " << s.rejected << " rejected one-view estimates, " << s.rejected_unmapped
+     << " had fewer than " << kMinMapLandmarks
+     << " landmarks of the map in view at their true pose (the map has nothing there to localize "
+        "them with: blank wall areas, a wall or box too near)";
+  for (const auto& d : s.by_direction) {
+    md << (&d == &s.by_direction.front() ? "; by direction: " : ", ")
+       << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_unmapped << " of "
+       << d.rejected;
+  }
+  md << ".\n";
+  if (!sweep.empty()) {
+    md << "\n## The likelihood threshold (one view)\n\n"
+       << "Rejected estimates and the error of the accepted ones (against the tracker) for other "
+          "thresholds on the log-likelihood ratio; the other acceptance tests unchanged. "
+       << "Applied: " << num(threshold, 0) << ".\n\n"
+       << "| threshold | rejected | mean (cm) | max (cm) |\n|---|---|---|---|\n";
+    for (const auto& p : sweep) {
+      const int t = static_cast<int>(std::lround(p.threshold));
+      if (t % 5 != 0 && std::abs(p.threshold - threshold) > 1e-9) continue;
+      md << "| " << num(p.threshold, 0) << (std::abs(p.threshold - threshold) < 1e-9 ? " (applied)" : "")
+         << " | " << p.rejected << " of " << s.positions << " | "
+         << (p.vs_tracker.n ? num(p.vs_tracker.mean_cm) : "–") << " | "
+         << (p.vs_tracker.n ? num(p.vs_tracker.max_cm) : "–") << " |\n";
+    }
+  }
   md << "\n## Against the truth\n\n" << kStatsHeader;
   statsRow(md, "vision, one view (accepted)", s.vision_vs_truth, rej_one);
   statsRow(md, "vision, one view (all, rejected included)", s.all_vs_truth, "–");
@@ -110,6 +148,7 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
     statsRow(md, "vision, four views fused", s.four_view_vs_truth,
              std::to_string(s.four_view_rejected) + " of " + std::to_string(s.positions));
   }
+  directionRows(md, s, true);
   statsRow(md, "baseline: nearest-neighbour image retrieval", s.retrieval_vs_truth, "–");
   statsRow(md, "baseline: odometry only", s.odometry_vs_truth, "–");
   statsRow(md, "the tracker's estimate", s.tracker_vs_truth, "–");
@@ -178,6 +217,7 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   m["nn_retrieval_mean_cm"] = mean(s.retrieval_vs_tracker);
   m["odometry_mean_cm"] = mean(s.odometry_vs_tracker);
   m["rejected"] = s.rejected;
+  m["rejected_unmapped"] = s.rejected_unmapped;
   if (spec.kind == ExperimentKind::kExp2 || spec.kind == ExperimentKind::kDemo) {
     m["mean_x_cm"] = s.vision_vs_tracker.mean_x_cm;
     m["mean_y_cm"] = s.vision_vs_tracker.mean_y_cm;
@@ -187,6 +227,17 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   if (spec.four_views) {
     m["four_view_mean_cm"] = mean(s.four_view_vs_tracker);
     m["four_view_rejected"] = s.four_view_rejected;
+  }
+  if (!s.by_direction.empty()) {
+    nlohmann::json d = nlohmann::json::object();
+    for (const auto& q : s.by_direction) {
+      d[std::to_string(std::lround(common::rad2deg(q.heading)))] = {
+          {"mean_cm", mean(q.vs_tracker)},
+          {"rejected", q.rejected},
+          {"rejected_unmapped", q.rejected_unmapped},
+          {"views", q.views}};
+    }
+    m["one_view_by_direction"] = d;
   }
   m["truth"] = {{"mean_cm", mean(s.vision_vs_truth)},
                 {"max_cm", s.vision_vs_truth.max_cm},

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "session/experiment_positions.h"
+#include "session/experiment_threshold_sweep.h"
 #include "session/experiment_spec.h"
 #include "session/experiment_walk.h"
 
@@ -27,8 +28,11 @@ struct ReportContext {
 };
 
 // exp1 / exp2.
+// `sweep`: the acceptance threshold's trade-off (may be empty); `threshold` the one applied.
 std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
-                              const PositionSummary& s);
+                              const PositionSummary& s,
+                              const std::vector<ThresholdPoint>& sweep = {},
+                              double threshold = 0.0);
 std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
                          const WalkResult& walk, const WalkEnd& end);
 

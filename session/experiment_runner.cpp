@@ -14,6 +14,7 @@
 #include "session/experiment_plots.h"
 #include "session/experiment_positions.h"
 #include "session/experiment_report.h"
+#include "session/experiment_threshold_sweep.h"
 #include "session/experiment_retrieval.h"
 #include "session/experiment_walk.h"
 
@@ -177,12 +178,27 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     std::string err;
     const bool ok = plotPositionErrorCdf(trials, (out / "error_cdf.png").string(), &err);
     chart("error_cdf.png", ok, err);
+    std::vector<double> thresholds;
+    for (int k = 0; k <= 40; ++k) thresholds.push_back(k);
+    const auto sweep = sweepRatioThreshold(trials, thresholds);
+    const PaperFigure* paper_rej = nullptr;
+    const PaperFigure* paper_mean = nullptr;
+    for (const auto& f : spec.paper) {
+      if (f.key == "rejected") paper_rej = &f;
+      if (f.key == "mean_cm") paper_mean = &f;
+    }
+    const bool ok_sweep = plotThresholdSweep(
+        sweep, paper_rej && paper_mean ? static_cast<int>(paper_rej->value) : -1,
+        paper_mean ? paper_mean->value : 0.0, (out / "threshold_sweep.png").string(), &err);
+    chart("threshold_sweep.png", ok_sweep, err);
     o.metrics = positionsMetrics(spec, summary);
+    r["threshold_sweep"] = toJson(sweep);
     r["summary"] = toJson(summary);
     r["trials"] = trialsJson(trials);
     r["metrics"] = o.metrics;
     r["median_ms_per_image"] = ctx.median_ms_per_image;
-    o.markdown = positionsMarkdown(spec, ctx, summary);
+    o.markdown = positionsMarkdown(spec, ctx, summary, sweep,
+                                   localizer.params().min_log_likelihood_ratio);
   }
   r["warnings"] = ctx.warnings;
   writeText(out / "results.md", o.markdown);

@@ -44,6 +44,7 @@ struct ExperimentSpec {
   bool four_views = false;          // also fuse the four orthogonal views at each position
   double heading_jitter_deg = 1.5;  // robot's heading error when it turns to a view, sigma
   uint32_t seed = 1;                // positions, rendering noise, the walk; reported
+  std::string views_dir;            // write every test view here (empty: not written)
   bool quick = false;
   std::vector<PaperFigure> paper;
   int paper_positions = 0;  // how many positions the paper evaluated (0: not a position test)

@@ -165,6 +165,24 @@ TEST_CASE("rendered images at known poses localize", "[localizer]") {
   CHECK(sum / n < 0.08);
 }
 
+TEST_CASE("landmarks expected in view: many inside the mapped area, none far outside it",
+          "[localizer]") {
+  const auto& f = labMap();
+  const int inside = f.localizer->expectedInView(Pose2(2.0, 2.0, f.theta));
+  // The guided search at the right pose finds about as many as the map expects there.
+  std::mt19937_64 rng(5);
+  const LocalizationResult r =
+      f.localizer->localize(renderAt(f.world, Pose2(2.0, 2.0, f.theta), &rng));
+  REQUIRE(r.accepted);
+  CHECK(inside >= 10);
+  CHECK(std::abs(inside - r.landmarks_in_view) <= std::max(3, inside / 5));
+  // 1.5 m beyond the training poses the models have no support.
+  CHECK(f.localizer->expectedInView(Pose2(4.2, 2.0, f.theta)) == 0);
+  // An accepted estimate passes every test, the ratio threshold included.
+  CHECK(r.passes_except_ratio);
+  CHECK(r.log_likelihood_ratio >= f.localizer->params().min_log_likelihood_ratio);
+}
+
 TEST_CASE("an accepted estimate from the weaker heading group is a correct one", "[localizer]") {
   // The east wall is 3.5 to 4.5 m away: few landmarks (about 9) and few bottom-up matches, so
   // many images are rejected; but an accepted one must be right, and it must have been found

@@ -12,6 +12,7 @@
 #include "session/experiment_retrieval.h"
 #include "session/experiment_spec.h"
 #include "session/experiment_stats.h"
+#include "session/experiment_threshold_sweep.h"
 #include "sim/camera_renderer.h"
 
 using namespace tether;
@@ -148,4 +149,36 @@ TEST_CASE("test positions lie in the mapped area and free space, repeatably", "[
   CHECK((randomTestPositions(area, 25, 0.3, 10).front() - p.front()).norm() > 1e-6);
   area.training_positions = {{-5.0, -5.0}};
   CHECK_THROWS_AS(randomTestPositions(area, 3, 0.3, 1), std::runtime_error);
+}
+
+TEST_CASE("the threshold sweep rejects by ratio among estimates that pass the other tests",
+          "[experiment]") {
+  auto trial = [](double llr, bool passes, double err_x) {
+    PositionTrial t;
+    t.truth = common::Pose2(1.0, 1.0, 0.0);
+    common::PoseWithCovariance fix;
+    fix.pose = t.truth;
+    t.tracker.explorer = fix;
+    t.vision.pose = common::Pose2(1.0 + err_x, 1.0, 0.0);
+    t.vision.log_likelihood_ratio = llr;
+    t.vision.passes_except_ratio = passes;
+    t.vision.accepted = passes && llr >= 20.0;
+    return t;
+  };
+  // Ratios 5, 15, 25 pass the other tests (errors 30, 10, 2 cm); one fails them at ratio 50.
+  const std::vector<PositionTrial> trials{trial(5, true, 0.30), trial(15, true, 0.10),
+                                          trial(25, true, 0.02), trial(50, false, 1.0)};
+  const auto sweep = sweepRatioThreshold(trials, {0.0, 10.0, 20.0, 30.0});
+  REQUIRE(sweep.size() == 4);
+  CHECK(sweep[0].rejected == 1);
+  CHECK(sweep[0].vs_tracker.mean_cm == Approx((30.0 + 10.0 + 2.0) / 3.0));
+  CHECK(sweep[1].rejected == 2);
+  CHECK(sweep[1].vs_tracker.mean_cm == Approx(6.0));
+  CHECK(sweep[2].rejected == 3);
+  CHECK(sweep[2].vs_tracker.mean_cm == Approx(2.0));
+  CHECK(sweep[3].rejected == 4);
+  CHECK(sweep[3].vs_tracker.n == 0);
+  const auto j = toJson(sweep);
+  CHECK(j[3]["mean_cm"].is_null());
+  CHECK(j[1]["accepted"] == 2);
 }

@@ -75,6 +75,7 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   spec.positions = 8;
   spec.clearance = 0.3;
   const fs::path out = tempDir("positions");
+  spec.views_dir = (out / "views").string();
   const ExperimentOutcome o = evaluateExperiment(spec, env, out.string(), "rendered", "memory");
   const auto& s = o.results["summary"];
   CHECK(s["positions"] == 8);
@@ -101,6 +102,22 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   CHECK(s["mean_views_fused"].get<double>() == Approx(1.0));
   CHECK(o.metrics.contains("mean_cm"));
   CHECK(o.metrics.contains("four_view_mean_cm"));
+  // The map has landmarks at every test position's true pose; an accepted estimate had them.
+  for (const auto& t : o.results["trials"]) {
+    if (t["vision"]["accepted"].get<bool>()) CHECK(t["vision"]["landmarks_at_truth"] >= 5);
+  }
+  CHECK(s["rejected_unmapped"].get<int>() <= rejected);
+  // The threshold sweep: the applied threshold reproduces the rejections, and a higher
+  // threshold never rejects fewer.
+  const auto& sweep = o.results["threshold_sweep"];
+  REQUIRE(sweep.size() == 41);
+  for (size_t k = 1; k < sweep.size(); ++k) CHECK(sweep[k]["rejected"] >= sweep[k - 1]["rejected"]);
+  CHECK(sweep[20]["rejected"] == rejected);
+  CHECK(fs::exists(out / "threshold_sweep.png"));
+  // Every test view is written (one per position: only the north direction is mapped).
+  int views = 0;
+  for (const auto& e : fs::directory_iterator(out / "views")) views += e.path().extension() == ".png";
+  CHECK(views == 8);
   CHECK(fs::exists(out / "results.md"));
   CHECK(fs::exists(out / "results.json"));
   CHECK(fs::exists(out / "fig_1_12a_positions.png"));
