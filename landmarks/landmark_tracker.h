@@ -43,6 +43,7 @@ struct TrackObservation {
   int image = -1;            // index into the group's images
   Eigen::Vector2d uv;        // px, sub-pixel
   double correlation = 1.0;  // with the template it was matched against (1 for the prototype)
+  double scale = 1.0;        // the template was resampled by this factor (depth ratio)
 };
 
 struct Track {
@@ -57,6 +58,7 @@ struct TrackingGeometry {
   std::vector<double> headings;  // rad, world frame, one per image
   double min_depth_m = 0.3;      // nearest a landmark can be to the camera
   double band_px = 3.0;          // half-width of the searched band around the segment
+  bool scale_templates = false;  // resample templates by the depth ratio (see trackFeature)
 };
 
 // Where a point seen at `uv` by camera pose (xy_from, theta_from) can appear from (xy_to,
@@ -75,10 +77,17 @@ int bootstrapIndex(const std::vector<Eigen::Vector2d>& poses);
 
 // The (2h+1)^2 patch centred at a sub-pixel position (bilinear), 8-bit.
 cv::Mat extractPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half);
+// The same patch as it appears `scale` times larger (a feature nearer by that factor): the
+// (2h+1)^2 grid samples gray at uv + (grid - h) / scale (bilinear). scale > 0.
+cv::Mat scaledPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half, double scale);
 
 // Follows the feature at `start_uv` of image `bootstrap` over all images. `images` are 8-bit grey
 // of one size; `poses` the (x, y) the images were taken at; `neighbours` from poseNeighbours;
-// `geometry` (optional) enables the epipolar search.
+// `geometry` (optional) enables the epipolar search and the scaled templates: a feature's image
+// scales with 1 / depth, and a 40 cm step towards a wall 0.9 m ahead enlarges it 1.7 times
+// (below correlation 0.6 with the unscaled patch, 0.9 with the resampled one). On the epipolar
+// segment each depth implies its ratio, so the segment is searched in pieces, each with its own
+// scale; later steps take the ratio from the point where the matched rays intersect.
 Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
                    const std::vector<std::vector<int>>& neighbours, int bootstrap,
                    const Eigen::Vector2d& start_uv, const TrackingParams& p,

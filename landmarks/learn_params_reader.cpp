@@ -39,10 +39,13 @@ LearnParams readLearnParams(const std::string& file, const LearnParams& defaults
   r.read("duplicate_px", p.duplicate_px, 0.0, 1e6);
   r.read("duplicate_model_px", p.duplicate_model_px, 0.0, 1e6);
   r.read("max_templates", p.max_templates, 1, 10000);
+  r.read("template_spacing", p.template_spacing, 0.0, 1e6);
+  r.read("max_self_similarity", p.max_self_similarity, -1.0, 1.0);
   r.read("max_bootstraps", p.max_bootstraps, 1, 10000);
   r.read("min_coverage", p.min_coverage, 0, 100000);
   r.read("derotate", p.derotate);
   r.read("epipolar_search", p.epipolar_search);
+  r.read("scale_templates", p.scale_templates);
   int seed = static_cast<int>(p.seed);
   r.read("seed", seed, 0);
   p.seed = static_cast<uint64_t>(seed);

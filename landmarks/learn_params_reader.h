@@ -8,8 +8,8 @@
 //   hyper:     {sigma_min_nn, sigma_max_extent, lambda_min, lambda_max, grid_sigma, grid_lambda,
 //               max_evals, max_points}
 //   min_observations, max_cv_rms_px, max_cv_pose_m, outlier_sigmas, outlier_min_px,
-//   duplicate_px, duplicate_model_px, max_templates, max_bootstraps, min_coverage, derotate,
-//   epipolar_search, seed
+//   duplicate_px, duplicate_model_px, max_templates, template_spacing, max_bootstraps,
+//   min_coverage, derotate, epipolar_search, scale_templates, seed
 
 #include <string>
 

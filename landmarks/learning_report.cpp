@@ -84,6 +84,7 @@ nlohmann::json learningSummary(const LearnResult& result) {
     h["candidates_per_image"] = st.candidates_per_image;
     h["prototypes_tracked"] = st.prototypes;
     h["duplicate_tracks"] = st.duplicates;
+    h["repetitive_candidates"] = st.repetitive;
     h["tracked"] = st.tracked;
     h["kept"] = st.kept;
     h["max_heading_deviation_deg"] = st.max_heading_deviation * 180.0 / M_PI;

@@ -11,6 +11,7 @@
 #include <Eigen/SVD>
 
 #include "common/angle.h"
+#include "landmarks/feature_distinctiveness.h"
 #include "landmarks/heading_warp.h"
 
 namespace tether::landmarks {
@@ -52,6 +53,20 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
+}
+
+// The median distance from a training pose to its nearest other one (m; 0 for one pose).
+double medianSpacing(const std::vector<Eigen::Vector2d>& poses) {
+  std::vector<double> nn;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < poses.size(); ++j) {
+      const double d = (poses[i] - poses[j]).norm();
+      if (j != i && d > 1e-9) best = std::min(best, d);
+    }
+    if (std::isfinite(best)) nn.push_back(best);
+  }
+  return median(nn);
 }
 
 // True if b repeats a: within duplicate_px in most of the images both matched.
@@ -119,7 +134,7 @@ ModelInput subset(const ModelInput& in, const std::vector<char>& keep) {
 // Fits one landmark; fills the diagnostics; returns false if the landmark is dropped.
 bool buildModel(const Track& t, int id, const std::vector<int>& members, const TrainingSet& set,
                 const CameraInfo& camera, const HeadingGroup& g, const LearnParams& p,
-                LandmarkModel* model, LandmarkDiagnostics* diag) {
+                double spacing, LandmarkModel* model, LandmarkDiagnostics* diag) {
   diag->id = id;
   diag->track_length = static_cast<int>(t.observations.size());
   ModelInput in = modelInput(t, members, set, camera, g.reference_theta, p.derotate);
@@ -202,6 +217,7 @@ bool buildModel(const Track& t, int id, const std::vector<int>& members, const T
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   int next = 0;
   for (int k = 0; k < std::min<int>(p.max_templates, static_cast<int>(n)); ++k) {
+    if (k > 0 && !(dist[next] > p.template_spacing * spacing)) break;  // all covered
     const TrackObservation& o = t.observations[in.obs[next]];
     const TrainingImage& im = set.images[members[o.image]];
     LandmarkTemplate tp;
@@ -269,6 +285,7 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   if (camera.valid() && p.epipolar_search) {
     geometry.emplace();
     geometry->camera = camera;
+    geometry->scale_templates = p.scale_templates;
     for (int i = 0; i < n; ++i) geometry->headings.push_back(set.images[g.members[i]].pose.theta);
   }
   std::vector<Track> tracks;
@@ -287,13 +304,33 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
       for (const Track& t : tracks)
         for (const TrackObservation& o : t.observations)
           if (o.image == boot) followed.push_back(o.uv);
-      std::vector<Candidate> protos;
-      for (const Candidate& c : candidates[boot]) {
-        if (static_cast<int>(protos.size()) >= p.tracking.max_prototypes) break;
+      // Not followed yet, and distinctive in the image (not a period of a repeated texture).
+      const std::vector<Candidate>& cands = candidates[boot];
+      std::vector<char> fresh_cand(cands.size(), 0);
+      for (size_t k = 0; k < cands.size(); ++k) {
         bool taken = false;
         for (const auto& f : followed)
-          taken = taken || (f - c.uv).norm() < p.attention.min_separation_px;
-        if (!taken) protos.push_back(c);
+          taken = taken || (f - cands[k].uv).norm() < p.attention.min_separation_px;
+        fresh_cand[k] = !taken;
+      }
+      std::vector<double> similarity(cands.size(), -1.0);
+      if (p.max_self_similarity < 1.0) {
+#pragma omp parallel for schedule(dynamic, 4)
+        for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
+          if (fresh_cand[k])
+            similarity[k] = selfSimilarity(images[boot], cands[k].uv, p.tracking.patch_half,
+                                           2 * p.tracking.patch_half);
+        }
+      }
+      std::vector<Candidate> protos;
+      for (size_t k = 0; k < cands.size(); ++k) {
+        if (static_cast<int>(protos.size()) >= p.tracking.max_prototypes) break;
+        if (!fresh_cand[k]) continue;
+        if (similarity[k] > p.max_self_similarity) {
+          ++st->repetitive;
+          continue;
+        }
+        protos.push_back(cands[k]);
       }
       std::vector<Track> fresh(protos.size());
 #pragma omp parallel for schedule(dynamic, 1)
@@ -354,6 +391,7 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
 
   // 3. Models and selection.
   t0 = std::chrono::steady_clock::now();
+  const double spacing = medianSpacing(poses);
   const int nt = static_cast<int>(st->tracks.size());
   std::vector<LandmarkModel> models(nt);
   std::vector<char> ok(nt, 0);
@@ -362,7 +400,7 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
     ProgressSink sink(progress, tag + "models", nt);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < nt; ++k) {
-      ok[k] = buildModel(st->tracks[k], k, g.members, set, camera, g, p, &models[k],
+      ok[k] = buildModel(st->tracks[k], k, g.members, set, camera, g, p, spacing, &models[k],
                          &st->landmarks[k]);
       sink.tick();
     }
@@ -417,6 +455,7 @@ void LearnParams::validate() const {
   if (!(duplicate_px >= 0.0)) bad("duplicate_px", duplicate_px, ">= 0");
   if (!(duplicate_model_px >= 0.0)) bad("duplicate_model_px", duplicate_model_px, ">= 0");
   if (max_templates < 1) bad("max_templates", max_templates, ">= 1");
+  if (!(template_spacing >= 0.0)) bad("template_spacing", template_spacing, ">= 0");
   if (max_bootstraps < 1) bad("max_bootstraps", max_bootstraps, ">= 1");
   if (min_coverage < 0) bad("min_coverage", min_coverage, ">= 0");
   if (!(hyper.lambda_min > 0.0 && hyper.lambda_max > hyper.lambda_min))

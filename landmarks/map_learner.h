@@ -56,12 +56,24 @@ struct LearnParams {
                                  // (the longer one stays) ...
   double duplicate_model_px = 3.0;  // ... and two kept landmarks this close: the smaller C stays
                                     // (one feature tracked from two bootstraps drifts 2-3 px)
-  int max_templates = 12;        // stored per landmark, spread over the pose space
+  // Templates stored per landmark, spread over the pose space (farthest-point sampling): at
+  // most max_templates, and with template_spacing > 0 added until every observation is within
+  // that many median training spacings of one (the localizer matches the nearest one; a
+  // template taken 1 m away from a wall 1 m ahead shows the feature at half the scale).
+  int max_templates = 12;
+  double template_spacing = 0.0;
+  // A bootstrap candidate whose patch correlates above this anywhere else in its image (more
+  // than a patch away) is a period of a repeated texture (feature_distinctiveness.h). 1: no
+  // test. Measured options (landmarks/README.md, "Options measured"): dense templates and
+  // scaled tracking templates halve the rejections at 40 cm spacing but admit aliased poses on
+  // periodic textures; this test removes those and many good features with them.
+  double max_self_similarity = 1.0;
   int max_bootstraps = 32;       // bootstrap images per heading group (see above) ...
   int min_coverage = 30;         // ... until every image is seen by this many tracked landmarks
   bool derotate = true;          // see above
   bool epipolar_search = true;   // underdetermined tracking steps search along the epipolar
                                  // segment (landmark_tracker.h; needs the intrinsics)
+  bool scale_templates = false;  // tracking templates resampled by the depth ratio (ditto)
   uint64_t seed = 1;             // the hyper-parameter search's subsets derive from it
 
   void validate() const;
@@ -91,6 +103,7 @@ struct HeadingStats {
   int prototypes = 0;              // tracked (per bootstrap, its strongest max_prototypes
                                    // candidates not already followed by a track)
   int duplicates = 0;              // tracks merged as the same landmark
+  int repetitive = 0;              // bootstrap candidates not tracked: not distinctive
   int tracked = 0;                 // tracks with at least min_observations matches
   int kept = 0;
   double max_heading_deviation = 0.0;  // rad

@@ -258,6 +258,94 @@ TEST_CASE("the epipolar search tracks sideways steps that the wide window misses
   CHECK(good >= 0.8 * compared);
 }
 
+TEST_CASE("templates scaled by the depth ratio track steps towards a wall", "[tracking][scale]") {
+  // 40 cm spacing facing tiny's east wall 0.6 to 1.4 m ahead, starting next to it (as a later
+  // bootstrap image does): a step back shrinks a wall feature to 0.6 times its size, and the
+  // unscaled 17 px patch no longer correlates.
+  const RenderedGrid g = [] {
+    RenderedGrid r{tether::sim::loadWorld("tiny"), {}, {}};
+    for (double y : {0.2, 0.6, 1.0})
+      for (double x : {1.1, 1.5, 1.9}) {
+        r.poses.emplace_back(x, y, 0.0);
+        r.images.push_back(tether::sim::renderCamera(r.world, r.poses.back(),
+                                                     r.world.explorer_camera, {},
+                                                     tether::sim::RenderEffects{}, nullptr));
+      }
+    return r;
+  }();
+  const auto& model = g.world.explorer_camera;
+  std::vector<Eigen::Vector2d> xy;
+  TrackingGeometry geo;
+  geo.camera = cameraInfo(model);
+  geo.scale_templates = true;
+  for (const auto& p : g.poses) {
+    xy.push_back(p.translation());
+    geo.headings.push_back(p.theta);
+  }
+  TrackingParams tp;
+  const auto nb = poseNeighbours(xy, tp);
+  const int boot = 5;  // (1.9, 0.6), 0.6 m from the wall
+  const auto cands = detectCandidates(g.images[boot], AttentionParams{});
+  REQUIRE(cands.size() >= 5);
+  TrackingGeometry plain = geo;
+  plain.scale_templates = false;
+  // Matches within 2 px of the wall point's projection, with and without scaling.
+  int right_plain = 0, right_scaled = 0, wrong_scaled = 0, wrong_plain = 0, features = 0;
+  double min_scale = 1.0;
+  std::vector<double> errs;
+  for (const Candidate& c : cands) {
+    const auto P = interiorWallPointAt(g.world, g.poses[boot], model, c.uv);
+    if (!P) continue;
+    ++features;
+    auto right = [&](const Track& t, bool record) {
+      int n = 0;
+      for (const auto& o : t.observations) {
+        const auto truth = tether::sim::projectPoint(g.poses[o.image], model, *P);
+        const Eigen::Vector2d cam = g.poses[o.image].translation();
+        const Eigen::Vector2d near = P->head<2>() + 0.01 * (cam - P->head<2>()).normalized();
+        if (!truth || !g.world.lineOfSight(cam, near)) continue;
+        const double e = (*truth - o.uv).norm();
+        n += e < 2.0;
+        if (!record) wrong_plain += e >= 2.0;
+        if (record) {
+          errs.push_back(e);
+          wrong_scaled += e >= 2.0;
+          min_scale = std::min(min_scale, o.scale);
+        }
+      }
+      return n;
+    };
+    right_plain += right(trackFeature(g.images, xy, nb, boot, c.uv, tp, &plain), false);
+    right_scaled += right(trackFeature(g.images, xy, nb, boot, c.uv, tp, &geo), true);
+  }
+  REQUIRE(features >= 5);
+  std::sort(errs.begin(), errs.end());
+  INFO(features << " wall features: " << right_plain << " right matches unscaled, "
+                << right_scaled << " scaled (" << wrong_plain << " and " << wrong_scaled
+                << " wrong); smallest scale "
+                << min_scale << ", median error " << errs[errs.size() / 2] << " px");
+  CHECK(right_scaled >= 1.3 * right_plain);
+  CHECK(min_scale < 0.7);
+  CHECK(wrong_scaled <= 0.1 * errs.size());
+  CHECK(errs[errs.size() / 2] < 1.0);
+}
+
+TEST_CASE("a scaled patch samples the image about its centre", "[tracking][scale]") {
+  // A linear ramp: the patch scaled by s has the slope divided by s and the same centre value.
+  cv::Mat ramp(60, 80, CV_8UC1);
+  for (int r = 0; r < ramp.rows; ++r)
+    for (int c = 0; c < ramp.cols; ++c) ramp.at<uchar>(r, c) = static_cast<uchar>(2 * c + r);
+  const Eigen::Vector2d at(40.0, 30.0);
+  for (double s : {0.5, 1.0, 2.0}) {
+    const cv::Mat p = scaledPatch(ramp, at, 8, s);
+    REQUIRE(p.rows == 17);
+    REQUIRE(p.cols == 17);
+    CHECK(p.at<uchar>(8, 8) == 2 * 40 + 30);
+    CHECK(p.at<uchar>(8, 16) - p.at<uchar>(8, 0) == Approx(2.0 * 16 / s).margin(1.0));
+    CHECK(p.at<uchar>(16, 8) - p.at<uchar>(0, 8) == Approx(16 / s).margin(1.0));
+  }
+}
+
 TEST_CASE("bootstrap images are added where the landmarks do not reach", "[tracking][learn]") {
   // 2.5 m x 2 m of the lab at 25 cm, looking north: one bootstrap image's features are not in
   // view from the whole area (near the wall the view narrows).
