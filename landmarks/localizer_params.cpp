@@ -78,6 +78,10 @@ void LocalizerParams::validate() const {
   if (min_inliers < 0) bad(g, "min_inliers", min_inliers, ">= 0");
   if (!(min_found_fraction >= 0.0 && min_found_fraction <= 1.0))
     bad(g, "min_found_fraction", min_found_fraction, "0..1");
+  if (!(ambiguity_margin >= 0.0 && std::isfinite(ambiguity_margin)))
+    bad(g, "ambiguity_margin", ambiguity_margin, ">= 0 (0: no test)");
+  if (!(ambiguity_distance_m > 0.0 && std::isfinite(ambiguity_distance_m)))
+    bad(g, "ambiguity_distance_m", ambiguity_distance_m, "> 0");
   if (!std::isfinite(min_log_likelihood_ratio))
     bad(g, "min_log_likelihood_ratio", min_log_likelihood_ratio, "finite");
 }

@@ -94,6 +94,11 @@ struct LocalizerParams {
   // texture, a view along the line of sight from farther back when the heading hint is wrong)
   // 60 to 77 %.
   double min_found_fraction = 0.8;
+  // With guided matching, the estimate must also beat every verified pose farther than
+  // ambiguity_distance_m from it by this much (log units): a periodic texture (tiles, a picture
+  // repeated on a box) explains a pose shifted by its period almost as well as the right one.
+  double ambiguity_margin = 5.0;
+  double ambiguity_distance_m = 0.15;
 
   void validate() const;
 };

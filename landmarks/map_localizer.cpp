@@ -680,6 +680,7 @@ LocalizationResult MapLocalizer::solve(
   // The best distinct optima are verified; the best verified one is the estimate.
   Verified best;
   int verified = 0;
+  std::vector<std::pair<Eigen::Vector3d, double>> scored;  // every fully verified pose
   for (size_t i = 0; i < optima.size() && verified < std::max(1, guided ? p.verify_hypotheses : 1);
        ++i) {
     bool repeated = false;
@@ -691,6 +692,7 @@ LocalizationResult MapLocalizer::solve(
     if (repeated) continue;
     ++verified;
     Verified v = verify(optima[i], p.guided_rounds);
+    scored.emplace_back(v.x, v.score);
     if (v.score > best.score) best = std::move(v);
   }
   // Aliasing: a periodic texture (or rows of alike corners) explains a pose turned by its
@@ -715,6 +717,7 @@ LocalizationResult MapLocalizer::solve(
     }
     if (better) {
       Verified v = verify(*better, p.guided_rounds);
+      scored.emplace_back(v.x, v.score);
       if (v.score > best.score) best = std::move(v);
     }
   }
@@ -732,6 +735,13 @@ LocalizationResult MapLocalizer::solve(
   res.heading_id = map_.headings[hyps[best.h].g0].heading_id;
   res.matched_per_view = best.per_view;
   res.starts = static_cast<int>(starts.size());
+  // The best rival: a verified pose elsewhere (a periodic texture explains a pose shifted by its
+  // period about as well as the right one).
+  res.rival_log_likelihood_ratio = -kInf;
+  for (const auto& [x, score] : scored) {
+    if ((x.head<2>() - best.x.head<2>()).norm() > p.ambiguity_distance_m)
+      res.rival_log_likelihood_ratio = std::max(res.rival_log_likelihood_ratio, score);
+  }
   res.hypotheses = verified;
   Eigen::FullPivLU<Eigen::Matrix3d> lu(sum.information);
   if (lu.rank() == 3) {
@@ -740,7 +750,7 @@ LocalizationResult MapLocalizer::solve(
     res.covariance = rejected(hyps, o, "").covariance;
   }
   // Every acceptance test on its own; the reason is the first that fails.
-  std::string inliers_test, ratio_test, fit_test, rank_test, edge_test;
+  std::string inliers_test, ratio_test, fit_test, rank_test, ambiguity_test, edge_test;
   if (sum.inliers < p.min_inliers) {
     inliers_test = "too few inliers (" + std::to_string(sum.inliers) + " < " +
                    std::to_string(p.min_inliers) + ")";
@@ -756,6 +766,13 @@ LocalizationResult MapLocalizer::solve(
                std::to_string(static_cast<int>(std::lround(100 * best.best_view_fit))) + " %)";
   }
   if (lu.rank() < 3) rank_test = "pose not constrained (singular information)";
+  if (guided && best.score - res.rival_log_likelihood_ratio < p.ambiguity_margin) {
+    ambiguity_test = "ambiguous: a pose " +
+                     std::to_string(static_cast<int>(std::lround(
+                         100 * p.ambiguity_distance_m))) +
+                     "+ cm away scores within " + std::to_string(p.ambiguity_margin) +
+                     " (ratio " + std::to_string(res.rival_log_likelihood_ratio) + ")";
+  }
   {
     // An optimum on the edge of the searched poses is not a maximum of the posterior: the
     // image is explained better by a pose outside them (e.g. a heading beyond the hint's range
@@ -771,11 +788,12 @@ LocalizationResult MapLocalizer::solve(
       }
     }
   }
-  for (const std::string* t : {&inliers_test, &ratio_test, &fit_test, &rank_test, &edge_test}) {
+  for (const std::string* t :
+       {&inliers_test, &ratio_test, &fit_test, &rank_test, &ambiguity_test, &edge_test}) {
     if (res.reason.empty()) res.reason = *t;
   }
-  res.passes_except_ratio =
-      inliers_test.empty() && fit_test.empty() && rank_test.empty() && edge_test.empty();
+  res.passes_except_ratio = inliers_test.empty() && fit_test.empty() && rank_test.empty() &&
+                            ambiguity_test.empty() && edge_test.empty();
   res.accepted = res.reason.empty();
   return res;
 }

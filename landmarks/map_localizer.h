@@ -94,6 +94,8 @@ struct LocalizationResult {
   std::vector<int> matched_per_view;
   int starts = 0;                     // optimisations run
   int hypotheses = 0;                 // distinct optima verified by guided matching
+  // The best verified pose more than ambiguity_distance_m from the estimate (-inf: none).
+  double rival_log_likelihood_ratio = 0.0;
 };
 
 class MapLocalizer {

@@ -325,6 +325,10 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
           {"inliers", r.inliers},
           {"landmarks_in_view", r.landmarks_in_view},
           {"landmarks_found", r.landmarks_found},
+          {"rival_log_likelihood_ratio", std::isfinite(r.rival_log_likelihood_ratio)
+                                             ? nlohmann::json(r.rival_log_likelihood_ratio)
+                                             : nlohmann::json()},
+          {"hypotheses", r.hypotheses},
           {"sigma_xy_cm",
            100.0 * std::sqrt(std::max(0.0, r.covariance(0, 0) + r.covariance(1, 1)))}};
     };

@@ -178,9 +178,12 @@ TEST_CASE("landmarks expected in view: many inside the mapped area, none far out
   CHECK(std::abs(inside - r.landmarks_in_view) <= std::max(3, inside / 5));
   // 1.5 m beyond the training poses the models have no support.
   CHECK(f.localizer->expectedInView(Pose2(4.2, 2.0, f.theta)) == 0);
-  // An accepted estimate passes every test, the ratio threshold included.
+  // An accepted estimate passes every test, the ratio threshold included, and beats every
+  // verified pose elsewhere by the ambiguity margin.
   CHECK(r.passes_except_ratio);
   CHECK(r.log_likelihood_ratio >= f.localizer->params().min_log_likelihood_ratio);
+  CHECK(r.log_likelihood_ratio - r.rival_log_likelihood_ratio >=
+        f.localizer->params().ambiguity_margin);
 }
 
 TEST_CASE("an accepted estimate from the weaker heading group is a correct one", "[localizer]") {
@@ -434,6 +437,9 @@ TEST_CASE("images and maps that do not fit give clear errors", "[localizer][erro
   CHECK_THROWS_AS(loc.localize(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), bad), LocalizerInputError);
   CHECK_THROWS_AS(loc.localizeMatches({ViewMatches{5, 0.0, {}}}), LocalizerInputError);
   CHECK_THROWS_AS(MapLocalizer(LandmarkMap{}), std::invalid_argument);
+  LocalizerParams wrong_params;
+  wrong_params.ambiguity_distance_m = 0.0;
+  CHECK_THROWS_WITH(MapLocalizer(f.map, wrong_params), Catch::Contains("ambiguity_distance_m"));
 
   // A map file of another format version is refused by the loader, naming the version.
   const std::string file = std::string(TETHER_BINARY_DIR) + "/test_localization_v2.tlm";
