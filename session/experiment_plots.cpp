@@ -20,7 +20,8 @@ const cv::Scalar kFourView(0, 150, 0);    // green
 const cv::Scalar kOdometry(0, 140, 230);  // orange
 const cv::Scalar kFused(160, 0, 160);     // purple
 const cv::Scalar kTruth(90, 90, 90);      // grey
-const cv::Scalar kRejected(150, 150, 150);
+const cv::Scalar kRejected(150, 150, 150);          // the map had nothing there
+const cv::Scalar kRejectedMapped(190, 170, 0);      // the map had landmarks there (teal)
 
 void cross(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) {
   cv::line(img, c + cv::Point(-r, -r), c + cv::Point(r, r), col, th, cv::LINE_AA);
@@ -118,18 +119,25 @@ cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionT
       cv::line(img, ref, f, kFourView, 1, cv::LINE_AA);
       cv::rectangle(img, f - cv::Point2d(4, 4), f + cv::Point2d(4, 4), kFourView, 1, cv::LINE_AA);
     }
-    const cv::Point2d v = px(t, tr.vision.pose);
-    const cv::Scalar vc = tr.vision.accepted ? kVision : kRejected;
-    cv::line(img, ref, v, vc, 1, cv::LINE_AA);
-    cross(img, v, 5, vc);
+    if (tr.vision.accepted) {
+      const cv::Point2d v = px(t, tr.vision.pose);
+      cv::line(img, ref, v, kVision, 1, cv::LINE_AA);
+      cross(img, v, 5, kVision);
+    } else {
+      // A rejected estimate is no estimate: marked where the robot stood, by whether the map had
+      // anything there to localize it with.
+      cross(img, ref, 7, tr.landmarks_at_truth < kMinMapLandmarks ? kRejected : kRejectedMapped);
+    }
     cv::circle(img, ref, 6, tr.tracker.explorer ? kTracker : kTruth, 2, cv::LINE_AA);
   }
   using Entry = std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>;
   std::vector<Entry> legend{
       {"tracker estimate (o)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 6, kTracker, 2); }},
       {"vision estimate, one view (x)", [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kVision); }},
-      {"rejected by the likelihood threshold",
+      {"rejected (at the robot), the map has < 5 landmarks in view there",
        [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejected); }},
+      {"rejected (at the robot), the map has landmarks there",
+       [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejectedMapped); }},
       {"truth (dot)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 2, kTruth, -1); }}};
   if (four_view) {
     legend.push_back({"four views fused", [](cv::Mat& m, cv::Point p) {
