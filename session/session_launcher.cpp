@@ -77,6 +77,7 @@ void SessionLauncher::onStatus(const std::string& process, int done, int total,
     if (moved) last_progress_ = std::chrono::steady_clock::now();
     done_ = done;
     total_ = total;
+    seen_ = true;
     explorer_state_ = state;
     if (state == "done") finished_ = true;
   } else if (!o_.peer.empty() && process == o_.peer) {
@@ -134,6 +135,11 @@ void SessionLauncher::printProgress(double wall) const {
                done_, total_, counters.str().c_str(), sim, wall > 0 ? sim / wall : 0.0,
                explorer_state_.c_str(), peer.c_str(), formatDuration(eta).c_str());
   std::fflush(stderr);
+}
+
+std::optional<ExplorerProgress> SessionLauncher::explorerProgress() const {
+  if (!seen_) return std::nullopt;
+  return ExplorerProgress{done_, total_, explorer_state_};
 }
 
 LaunchOutcome SessionLauncher::run() {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,13 @@ struct LaunchOutcome {
   int rc = 0;               // 0, 1 (a child died, stalled) or 130 (interrupted)
 };
 
+// The explorer's last STATUS as the launcher received it, live (the recorded log may miss it:
+// a logger on a loaded host can drop a datagram).
+struct ExplorerProgress {
+  int done = 0, total = 0;
+  std::string state;
+};
+
 class SessionLauncher {
  public:
   // Subscribes STATUS on the URL; installs the SIGINT / SIGTERM handlers.
@@ -56,6 +64,8 @@ class SessionLauncher {
   // Stops every child, last started first. A clean end (`expect_clean`) reports a child that
   // does not end with exit 0.
   void stopAll(bool expect_clean);
+  // nullopt until the explorer's first STATUS.
+  std::optional<ExplorerProgress> explorerProgress() const;
 
  private:
   void onStatus(const std::string& process, int done, int total, const std::string& state,
@@ -71,7 +81,7 @@ class SessionLauncher {
   std::vector<int64_t> shown_;
   std::string explorer_state_ = "starting", peer_state_ = "starting";
   int64_t sim_utime_ = 0, first_sim_utime_ = 0;
-  bool finished_ = false;
+  bool finished_ = false, seen_ = false;
   std::chrono::steady_clock::time_point last_progress_;
 };
 

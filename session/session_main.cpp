@@ -34,10 +34,11 @@ constexpr double kFixWallSeconds = 5.0;
 
 std::string writeReport(bool single_robot, const std::string& out_dir,
                         const tether::sim::World& world, const std::string& stop_reason,
-                        const std::string& map_file) {
+                        const std::string& map_file,
+                        const std::optional<tether::session::LiveProgress>& live = std::nullopt) {
   return single_robot
              ? tether::session::writeLocalizationReport(out_dir, world, stop_reason, map_file)
-             : tether::session::writeSessionReport(out_dir, world, stop_reason);
+             : tether::session::writeSessionReport(out_dir, world, stop_reason, live);
 }
 
 }  // namespace
@@ -210,8 +211,10 @@ int main(int argc, char** argv) {
 
   int rc = end.rc;
   try {
+    std::optional<tether::session::LiveProgress> live;
+    if (const auto p = launcher.explorerProgress()) live = tether::session::LiveProgress{p->done, p->total};
     const std::string summary =
-        writeReport(single_robot, out_dir, world, end.stop_reason, map_file);
+        writeReport(single_robot, out_dir, world, end.stop_reason, map_file, live);
     std::cerr << "tether-session: report in " << out_dir << " (" << summary << ")\n";
   } catch (const std::exception& e) {
     std::cerr << "tether-session: could not write the report: " << e.what() << "\n";

@@ -36,7 +36,8 @@ void writeTrajectoryMap(const SessionLog& log, const std::vector<explorer_robot:
 }  // namespace
 
 std::string writeSessionReport(const std::string& session_dir, const sim::World& world,
-                               const std::string& stop_reason) {
+                               const std::string& stop_reason,
+                               const std::optional<LiveProgress>& live) {
   const std::string log_path = (fs::path(session_dir) / "session.lcmlog").string();
   if (!fs::exists(log_path)) throw std::runtime_error("no session log at " + log_path);
   const SessionLog log = readSessionLog(log_path);
@@ -49,9 +50,24 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   j["bad_log_events"] = log.bad_events;
   // Every process's last word: its state and counters (rejections, bad messages, ...).
   j["processes"] = processesJson(log);
+  std::optional<LiveProgress> logged;
   if (log.last_status.count("explorer")) {
     const auto& st = log.last_status.at("explorer");
-    j["waypoints"] = {{"done", st.done}, {"total", st.total}};
+    logged = LiveProgress{st.done, st.total};
+  }
+  if (live) {
+    j["waypoints"] = {{"done", live->done}, {"total", live->total}};
+    // The recorded log missed the explorer's last word (a datagram dropped on a loaded host):
+    // say so rather than report the stale one.
+    if (!logged || logged->done != live->done) {
+      j["waypoints"]["logged_done"] = logged ? nlohmann::json(logged->done) : nlohmann::json();
+      j["warnings"].push_back(
+          "the session log misses the explorer's last STATUS (waypoints done " +
+          std::to_string(live->done) + " as received live, " +
+          (logged ? std::to_string(logged->done) : std::string("none")) + " in the log)");
+    }
+  } else if (logged) {
+    j["waypoints"] = {{"done", logged->done}, {"total", logged->total}};
   }
   std::ofstream(fs::path(session_dir) / "summary.json") << j.dump(2) << "\n";
 

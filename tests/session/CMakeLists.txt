@@ -1,7 +1,7 @@
 if(TARGET tether-session AND TARGET tether-base AND TARGET tether-explorer)
   # Whole sessions: several processes each, so they run one at a time.
   tether_test(test_session SERIAL SOURCES test_session.cpp session_runs.cpp
-    DEPS tether_explorer_lib nlohmann_json::nlohmann_json)
+    DEPS tether_explorer_lib tether_session_lib nlohmann_json::nlohmann_json)
   add_dependencies(test_session tether-session tether-sim tether-base tether-explorer)
   tether_test(test_replay SERIAL SOURCES test_replay.cpp DEPS tether_common)
   add_dependencies(test_replay tether-base)

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "explorer_robot/capture_store.h"
+#include "session/session_report.h"
+#include "sim/world.h"
 #include "tests/session/session_runs.h"
 
 namespace fs = std::filesystem;
@@ -50,6 +52,19 @@ TEST_CASE("a tiny session completes with accurate fused capture poses", "[sessio
   tether::explorer_robot::CaptureStore store(out);
   CHECK(static_cast<int>(store.size()) == s["captures"].get<int>());
   for (pid_t c : childPids(out)) CHECK_FALSE(alive(c));
+  // The waypoints reported are those the launcher received live; when the log's last STATUS
+  // says otherwise (a datagram the logger lost), the summary says so.
+  REQUIRE(s["waypoints"]["done"] == s["waypoints"]["total"]);
+  CHECK_FALSE(s.contains("warnings"));
+  const int total = s["waypoints"]["total"];
+  tether::session::writeSessionReport(out, tether::sim::loadWorld("tiny"), "plan done",
+                                      tether::session::LiveProgress{total + 1, total + 1});
+  const auto again = readSummary(out);
+  CHECK(again["waypoints"]["done"] == total + 1);
+  CHECK(again["waypoints"]["logged_done"] == total);
+  REQUIRE(again["warnings"].size() == 1);
+  CHECK(again["warnings"][0].get<std::string>().find("misses the explorer's last STATUS") !=
+        std::string::npos);
 }
 
 TEST_CASE("a two-room session moves the explorer ahead, relocates the base and maps both rooms",
