@@ -188,7 +188,25 @@ void SessionLauncher::stopAll(bool expect_clean) {
     if (expect_clean && how != "exit 0")
       std::cerr << "  " << (*it)->name() << " ended with " << how << "\n";
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // The logger may lag behind on a loaded host: let it drain what it has received.
+  const auto quiet = std::chrono::milliseconds(500);
+  if (o_.recorded_log.empty()) {
+    std::this_thread::sleep_for(quiet);
+  } else {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    std::error_code ec;
+    std::uintmax_t size = fs::file_size(o_.recorded_log, ec);
+    auto changed = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() < give_up &&
+           std::chrono::steady_clock::now() - changed < quiet) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const std::uintmax_t now_size = fs::file_size(o_.recorded_log, ec);
+      if (!ec && now_size != size) {
+        size = now_size;
+        changed = std::chrono::steady_clock::now();
+      }
+    }
+  }
   children_.front()->stop(5.0);
   children_.clear();
   log_start_.clear();

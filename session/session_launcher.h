@@ -30,6 +30,10 @@ struct LaunchOptions {
   std::vector<std::pair<std::string, std::string>> shown_counters;
   std::string peer = "";  // another process whose state the progress line shows ("base")
   std::string done_reason = "plan done";  // the stop reason when the explorer is done
+  // The file the first child (the logger) records into: it is stopped once the file has not
+  // grown for half a second (at most 5 s), so that it writes what it has received. Empty: a
+  // fixed pause of half a second.
+  std::string recorded_log;
 };
 
 struct LaunchOutcome {

@@ -149,6 +149,7 @@ int main(int argc, char** argv) {
   lo.url = tether::session::freshSessionUrl();
   lo.stall_s = stall_s;
   lo.max_sim_s = max_sim_s;
+  lo.recorded_log = log_path;
   if (single_robot) {
     lo.unit = "steps";
     lo.shown_counters = {{"fixes used", "fixes_used"}, {"timed out", "fixes_timed_out"}};
