@@ -1,10 +1,10 @@
 #include "session/experiment_positions.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <stdexcept>
@@ -211,6 +211,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
   }
   // Each viewing direction alone (view 0's first), keyed by its nominal heading in degrees.
   struct Direction {
+    long key = 0;  // degrees
     double heading = 0.0;
     int views = 0, rejected = 0, rejected_unmapped = 0;
     std::vector<common::Pose2> t_e, t_r, g_e, g_r;
@@ -219,12 +220,11 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
   auto add = [&](double heading, const common::Pose2& truth,
                  const landmarks::LocalizationResult& r, int at_truth, const PositionTrial& t) {
     const long key = std::lround(common::rad2deg(common::wrapAngle(heading)));
-    Direction* d = nullptr;
-    for (auto& q : dirs)
-      if (std::lround(common::rad2deg(common::wrapAngle(q.heading))) == key) d = &q;
-    if (!d) {
+    auto d = std::find_if(dirs.begin(), dirs.end(), [&](const Direction& q) { return q.key == key; });
+    if (d == dirs.end()) {
       dirs.push_back({});
-      d = &dirs.back();
+      d = dirs.end() - 1;
+      d->key = key;
       d->heading = common::wrapAngle(heading);
     }
     ++d->views;
