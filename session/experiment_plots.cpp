@@ -192,6 +192,79 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
   return withLegend(img, title, legend);
 }
 
+cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& localizer,
+                        double cell_m) {
+  const sim::MapTransform t = figureTransform(world);
+  sim::MapStyle style;
+  style.labels = false;
+  style.starts = false;
+  const cv::Mat base = sim::drawTopDownMap(world, t, style);
+  auto inBox = [&](const Eigen::Vector2d& p) {
+    for (const auto& b : world.boxes) {
+      const Eigen::Vector2d d = p - b.center;
+      const double c = std::cos(b.angle), s = std::sin(b.angle);
+      if (std::abs(c * d.x() + s * d.y()) <= 0.5 * b.size.x() &&
+          std::abs(-s * d.x() + c * d.y()) <= 0.5 * b.size.y())
+        return true;
+    }
+    return false;
+  };
+  // Colour by count: red (0) through yellow (5) to green (kFull and more).
+  constexpr int kFull = 30;
+  auto colour = [](int n) {
+    if (n < kMinMapLandmarks) return cv::Scalar(60, 60, 220);
+    const double f = std::min(1.0, static_cast<double>(n - kMinMapLandmarks) /
+                                       (kFull - kMinMapLandmarks));
+    return cv::Scalar(60, 200, 230 - 170 * f);  // yellow to green (BGR)
+  };
+  std::vector<cv::Mat> panels;
+  for (const auto& h : localizer.map().headings) {
+    if (h.landmarks.empty()) continue;
+    cv::Mat cells = base.clone();
+    const landmarks::PoseBounds& b = h.bounds;
+    for (double y = b.y_min; y <= b.y_max + 1e-9; y += cell_m) {
+      for (double x = b.x_min; x <= b.x_max + 1e-9; x += cell_m) {
+        if (inBox({x, y})) continue;
+        const int n = localizer.expectedInView(common::Pose2(x, y, h.reference_theta));
+        const Eigen::Vector2d a = t.toPixel({x - 0.5 * cell_m, y - 0.5 * cell_m});
+        const Eigen::Vector2d c = t.toPixel({x + 0.5 * cell_m, y + 0.5 * cell_m});
+        cv::rectangle(cells, cv::Point2d(a.x(), a.y()), cv::Point2d(c.x(), c.y()), colour(n),
+                      cv::FILLED);
+      }
+    }
+    cv::Mat panel;
+    cv::addWeighted(cells, 0.6, base, 0.4, 0.0, panel);
+    // The viewing direction, from the panel's centre.
+    const cv::Point centre(panel.cols / 2, panel.rows / 2);
+    const double r = 0.15 * std::min(panel.cols, panel.rows);
+    const cv::Point tip(static_cast<int>(centre.x + r * std::cos(h.reference_theta)),
+                        static_cast<int>(centre.y - r * std::sin(h.reference_theta)));
+    cv::arrowedLine(panel, centre, tip, cv::Scalar(0, 0, 0), 3, cv::LINE_AA, 0, 0.25);
+    const std::string label = "looking at " +
+                              std::to_string(static_cast<int>(std::lround(
+                                  common::rad2deg(h.reference_theta)))) +
+                              " deg: " + std::to_string(h.landmarks.size()) + " landmarks";
+    cv::putText(panel, label, cv::Point(10, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    panels.push_back(panel);
+  }
+  if (panels.empty()) return base;
+  cv::Mat row;
+  cv::hconcat(panels, row);
+  using Entry = std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>;
+  auto swatch = [](const cv::Scalar& c) {
+    return [c](cv::Mat& m, cv::Point p) {
+      cv::rectangle(m, p - cv::Point(6, 6), p + cv::Point(6, 6), c, cv::FILLED);
+    };
+  };
+  const std::vector<Entry> legend{
+      {"under 5 landmarks expected in view: a view there is rejected", swatch(colour(0))},
+      {"5 landmarks", swatch(colour(kMinMapLandmarks))},
+      {std::to_string(kFull) + " landmarks or more", swatch(colour(kFull))}};
+  return withLegend(row, "Map coverage: landmarks the localizer expects in view, per direction",
+                    legend);
+}
+
 bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::string& png,
                           std::string* error) {
   auto cdf = [](std::vector<double> e, const std::string& name) {

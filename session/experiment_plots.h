@@ -21,6 +21,11 @@ cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionT
                             const std::string& title, bool four_view);
 // Fig. 1.12b.
 cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const std::string& title);
+// Where the map can localize: one top-down panel per viewing direction of the map, each floor
+// cell (cell_m) of the mapped area coloured by the landmarks the localizer expects in view there
+// (MapLocalizer::expectedInView; red under 5: a view there will be rejected), side by side.
+cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& localizer,
+                        double cell_m = 0.1);
 
 // Cumulative distribution of the position errors (cm) of each estimate against the truth.
 // Returns false with *error set if gnuplot failed.

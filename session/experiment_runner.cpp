@@ -175,6 +175,7 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     figure(fig, drawPositionsFigure(env.world, trials,
                                     fig_title + std::to_string(trials.size()) + " positions",
                                     spec.four_views));
+    figure("map_coverage.png", drawMapCoverage(env.world, localizer));
     std::string err;
     const bool ok = plotPositionErrorCdf(trials, (out / "error_cdf.png").string(), &err);
     chart("error_cdf.png", ok, err);

@@ -114,6 +114,7 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   for (size_t k = 1; k < sweep.size(); ++k) CHECK(sweep[k]["rejected"] >= sweep[k - 1]["rejected"]);
   CHECK(sweep[20]["rejected"] == rejected);
   CHECK(fs::exists(out / "threshold_sweep.png"));
+  CHECK(fs::exists(out / "map_coverage.png"));
   // Every test view is written (one per position: only the north direction is mapped).
   int views = 0;
   for (const auto& e : fs::directory_iterator(out / "views")) views += e.path().extension() == ".png";
