@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 
 #include "common/angle.h"
@@ -29,9 +30,11 @@
 #include "common/shutdown_signal.h"
 #include "explorer_robot/capture_store.h"
 #include "explorer_robot/localization_walk.h"
+#include "explorer_robot/map_view_chooser.h"
 #include "explorer_robot/mission.h"
 #include "explorer_robot/plan_from_world.h"
 #include "fusion/pose_ekf.h"
+#include "landmarks/map_file.h"
 #include "planner/random_poses.h"
 #include "planner/world_floor_map.h"
 #include "sim/world.h"
@@ -285,6 +288,7 @@ struct SingleRobotOptions {
   int walk_steps = 7;
   uint32_t seed = 1;
   std::string start_text, start_sigma_text = "0.01,0.0087", view_headings_text = "0,90,180,270";
+  std::string map_file;  // empty: turn to the view heading nearest the step's direction
   double fix_timeout_s = 10.0;
 };
 
@@ -325,6 +329,14 @@ void runSingleRobot(const SingleRobotOptions& o) {
   // A fix is applied at its image's time: the odometry buffer must reach back that far.
   params.ekf.buffer_horizon_s = std::max(params.ekf.buffer_horizon_s, 2.0 * o.fix_timeout_s);
   LocalizationWalk walk(goals, views, start, params);
+  if (!o.map_file.empty()) {
+    // The map guides where to look: the direction with the most landmarks from the estimate.
+    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(
+        tether::landmarks::loadMap(o.map_file));
+    walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
+    std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
+              << localizer->map().landmarkCount() << " landmarks)\n";
+  }
 
   std::filesystem::create_directories(o.out_dir);
   const std::string csv = (std::filesystem::path(o.out_dir) / "localization_walk.csv").string();
@@ -436,7 +448,7 @@ int main(int argc, char** argv) {
       "Single-robot mode (--single-robot): no base, no tracker. The EKF starts at the world's "
       "explorer start (or --start) with the covariance of --start-sigma; the robot drives a "
       "random walk of --walk-steps steps (--seed) on its estimate. At each step's end it turns "
-      "to the nearest of --view-headings, stops, asks for an image (CAMERA_REQUEST) and waits "
+      "to the nearest of --view-headings (with --map: the one the map sees most from there), stops, asks for an image (CAMERA_REQUEST) and waits "
       "up to --fix-timeout s of message time for the VISUAL_FIX of that image (from "
       "tether-localize --lcm); an accepted fix that passes the EKF's Mahalanobis gate is fused "
       "with the odometry. Publishes EXPLORER_POSE (with the odometry-only pose) and STATUS "
@@ -471,6 +483,11 @@ int main(int argc, char** argv) {
       app.add_option("--view-headings", so.view_headings_text,
                      "Single-robot: viewing directions the map knows, degrees, comma-separated")
           ->capture_default_str(),
+      app.add_option("--map", so.map_file,
+                     "Single-robot: the learned map; at each stop the robot then turns to the "
+                     "view heading in which the map has the most landmarks from its estimate "
+                     "(ties: the nearest to the step's direction)")
+          ->check(CLI::ExistingFile),
       app.add_option("--fix-timeout", so.fix_timeout_s,
                      "Single-robot: s of message time to wait for an image's VISUAL_FIX")
           ->check(CLI::Range(0.1, 600.0))->capture_default_str()};

@@ -11,6 +11,18 @@
 
 namespace tether::explorer_robot {
 
+double nearestViewHeading(const std::vector<double>& view_headings, double goal_heading) {
+  double view = goal_heading, best = std::numeric_limits<double>::infinity();
+  for (double h : view_headings) {
+    const double d = std::abs(common::angleDiff(h, goal_heading));
+    if (d < best) {
+      best = d;
+      view = h;
+    }
+  }
+  return view;
+}
+
 namespace {
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("LocalizationWalk: " + what);
@@ -207,15 +219,9 @@ WalkOutputs LocalizationWalk::step(int64_t utime) {
         arrived = true;
       }
       if (arrived) {
-        current_.view_heading = current_.goal.theta;
-        double best = std::numeric_limits<double>::infinity();
-        for (double h : view_headings_) {
-          const double d = std::abs(common::angleDiff(h, current_.goal.theta));
-          if (d < best) {
-            best = d;
-            current_.view_heading = h;
-          }
-        }
+        current_.view_heading =
+            choose_view_ ? choose_view_(pose(), view_headings_, current_.goal.theta)
+                         : nearestViewHeading(view_headings_, current_.goal.theta);
         enter(State::kTurning, now_);
       }
       break;

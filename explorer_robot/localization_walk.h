@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -85,6 +86,14 @@ struct WalkOutputs {
   std::optional<WalkStopRecord> stop;    // a stop has just been completed
 };
 
+// Chooses where the camera looks at a stop: from the robot's estimate, the directions the map
+// knows and the step's own heading, a world heading (rad).
+using ViewChooser = std::function<double(const common::Pose2& estimate,
+                                         const std::vector<double>& view_headings,
+                                         double goal_heading)>;
+// The default: the view heading nearest the goal's (the goal's own when there are none).
+double nearestViewHeading(const std::vector<double>& view_headings, double goal_heading);
+
 class LocalizationWalk {
  public:
   enum class State {
@@ -104,6 +113,10 @@ class LocalizationWalk {
   LocalizationWalk(std::vector<common::Pose2> goals, std::vector<double> view_headings,
                    const common::PoseWithCovariance& start, LocalizationWalkParams params = {},
                    common::ControllerParams controller = {});
+
+  // Replaces the default view choice (nearestViewHeading), e.g. by the direction in which the
+  // map has the most landmarks from the current estimate.
+  void setViewChooser(ViewChooser chooser) { choose_view_ = std::move(chooser); }
 
   // An odometry pose (any odometry frame). The first one starts the filter at the start pose.
   // Returns false if the filter refused it (not newer than the previous one).
@@ -135,6 +148,7 @@ class LocalizationWalk {
 
   std::vector<common::Pose2> goals_;
   std::vector<double> view_headings_;
+  ViewChooser choose_view_;
   common::PoseWithCovariance start_;
   LocalizationWalkParams p_;
   common::WaypointController ctrl_;

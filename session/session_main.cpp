@@ -75,8 +75,14 @@ int main(int argc, char** argv) {
   auto* o_steps = app.add_option("--walk-steps", walk_steps, "Single-robot: random-walk steps")
                       ->check(CLI::Range(1, 10000))
                       ->capture_default_str();
+  bool map_views = false;
+  auto* f_map_views = app.add_flag(
+      "--map-views", map_views,
+      "Single-robot: at each stop look in the direction where the map has the most landmarks "
+      "from the robot's estimate, not in the mapped direction nearest the step's");
   o_map->needs(f_single);
   o_steps->needs(f_single);
+  f_map_views->needs(f_single);
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker);
   app.add_option("--speed", speed, "Simulation time per wall time")
       ->check(CLI::Range(0.1, 1000.0))
@@ -183,10 +189,15 @@ int main(int argc, char** argv) {
                                   std::to_string(speed), "--seed", seed_s, "--lcm-url", url});
     if (single_robot) {
       const double fix_timeout = std::clamp(kFixWallSeconds * speed, 10.0, 600.0);
-      launcher.start("tether-explorer",
-                     {bin + "/tether-explorer", "--single-robot", "--world", world_name,
-                      "--walk-steps", std::to_string(walk_steps), "--seed", seed_s, "--fix-timeout",
-                      std::to_string(fix_timeout), "--out", out_dir, "--lcm-url", url});
+      std::vector<std::string> args{bin + "/tether-explorer", "--single-robot", "--world",
+                                    world_name, "--walk-steps", std::to_string(walk_steps),
+                                    "--seed", seed_s, "--fix-timeout", std::to_string(fix_timeout),
+                                    "--out", out_dir, "--lcm-url", url};
+      if (map_views) {
+        args.push_back("--map");
+        args.push_back(map_file);
+      }
+      launcher.start("tether-explorer", args);
     } else {
       launcher.start("tether-base", {bin + "/tether-base", "--world", world_name, "--tracker",
                                      tracker, "--lcm-url", url});

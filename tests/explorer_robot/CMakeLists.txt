@@ -4,10 +4,12 @@ tether_test(test_explorer_robot
 if(TARGET tether_explorer_walk)
   tether_test(test_localization_walk SOURCES test_localization_walk.cpp DEPS tether_explorer_walk)
 endif()
-if(TARGET tether-explorer AND TARGET tether-localize AND TARGET tether-sim AND TARGET tether_session_lib)
+if(TARGET tether-explorer AND TARGET tether-localize AND TARGET tether-sim AND TARGET tether_session_lib
+   AND TARGET tether_explorer_view)
   # Three processes on one bus: runs alone.
   tether_test(test_single_robot_process SERIAL
     SOURCES test_single_robot_process.cpp tiny_map_fixture.cpp
-    DEPS tether_session_lib tether_landmarks tether_planner_world tether_sim tether_lcmtypes)
+    DEPS tether_session_lib tether_explorer_view tether_landmarks tether_planner_world tether_sim
+      tether_lcmtypes)
   add_dependencies(test_single_robot_process tether-explorer tether-localize tether-sim)
 endif()

@@ -269,3 +269,37 @@ TEST_CASE("a visual fix gets the model-error floor on its covariance", "[localiz
   tether::fusion::VisualFixNoise bad{-0.01, 0.0};
   CHECK_THROWS_AS(tether::fusion::visualFixObservation({1, 2, 0.5}, c, bad), std::invalid_argument);
 }
+
+TEST_CASE("a view chooser decides where the robot looks at each stop", "[localization_walk]") {
+  Harness h(route(4));
+  // Always the view behind the robot's estimate, as a map with a blank wall ahead would say.
+  std::vector<Pose2> asked_at;
+  h.walk.setViewChooser([&](const Pose2& estimate, const std::vector<double>& views, double goal) {
+    CHECK(views.size() == 4);
+    asked_at.push_back(estimate);
+    return nearestViewHeading(views, goal + kPi);
+  });
+  h.run(400.0);
+  REQUIRE(h.walk.done());
+  REQUIRE(h.stops.size() == 4);
+  REQUIRE(asked_at.size() == 4);
+  for (std::size_t k = 0; k < h.stops.size(); ++k) {
+    const auto& s = h.stops[k];
+    INFO("stop " << s.step);
+    CHECK(std::abs(tether::common::angleDiff(s.view_heading,
+                                             nearestViewHeading({0.0, kPi / 2, kPi, -kPi / 2},
+                                                                s.goal.theta + kPi))) < 1e-9);
+    // Asked at the end of the step, from the estimate there, and the robot turned that way
+    // (the step's turn and the half turn, up to 1.4 pi, on odometry that over-reads rotation by
+    // 8 % end up to 0.35 rad short).
+    CHECK(err(asked_at[k], s.goal) < 0.1);
+    CHECK(std::abs(tether::common::angleDiff(h.truth_at_stop[k].theta, s.view_heading)) < 0.45);
+    CHECK(std::abs(tether::common::angleDiff(h.truth_at_stop[k].theta, s.goal.theta)) > 1.0);
+  }
+}
+
+TEST_CASE("the nearest view heading is the goal's own without views", "[localization_walk]") {
+  CHECK(nearestViewHeading({}, 0.7) == Approx(0.7));
+  CHECK(nearestViewHeading({0.0, kPi / 2}, 1.0) == Approx(kPi / 2));
+  CHECK(nearestViewHeading({0.0, kPi / 2}, -0.2) == Approx(0.0));
+}

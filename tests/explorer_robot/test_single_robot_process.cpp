@@ -19,6 +19,7 @@
 #include "common/channels.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_node.h"
+#include "explorer_robot/map_view_chooser.h"
 #include "landmarks/map_file.h"
 #include "session/child_process.h"
 #include "tests/explorer_robot/tiny_map_fixture.h"
@@ -68,14 +69,52 @@ bool logSays(const ChildProcess& p, const std::string& text) {
 
 double dist(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+const tether::testing::TinyMap& tinyMap() {
+  static const tether::testing::TinyMap tiny = tether::testing::learnTinyMap();
+  return tiny;
+}
+
 }  // namespace
+
+TEST_CASE("the map's view chooser turns to the direction the map sees most",
+          "[explorer][single_robot]") {
+  auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(tinyMap().map);
+  const auto choose = tether::explorer_robot::mapViewChooser(localizer);
+  const std::vector<double> views{0.0, M_PI / 2, M_PI, -M_PI / 2};
+  int decided_by_map = 0;
+  for (double x = 0.6; x <= 2.0; x += 0.35) {
+    for (double y = 0.5; y <= 1.5; y += 0.5) {
+      std::vector<int> n;
+      for (double h : views) n.push_back(localizer->expectedInView(Pose2(x, y, h)));
+      const int most = *std::max_element(n.begin(), n.end());
+      for (std::size_t g = 0; g < views.size(); ++g) {
+        const double goal = views[g];
+        const double v = choose(Pose2(x, y, goal), views, goal);
+        const auto k = std::find_if(views.begin(), views.end(),
+                                    [&](double h) { return std::abs(h - v) < 1e-9; });
+        REQUIRE(k != views.end());
+        INFO("at " << x << ", " << y << " goal " << goal << ": counts " << n[0] << " " << n[1]
+                   << " " << n[2] << " " << n[3] << ", chose " << v);
+        // Never a view with clearly fewer landmarks than the best (slack 3)...
+        CHECK(n[k - views.begin()] >= std::min(most, std::max(5, most - 3)));
+        // ... and the step's own direction when it is among the best.
+        if (n[g] >= std::max(5, most - 3)) CHECK(v == goal);
+        decided_by_map += v != goal;
+      }
+    }
+  }
+  // In a room with one plain wall the map overrules the step's direction somewhere.
+  CHECK(decided_by_map > 0);
+  // Far outside the map nothing is expected: the step's direction.
+  CHECK(choose(Pose2(9.0, 9.0, 0.0), views, M_PI / 2) == Approx(M_PI / 2));
+}
 
 TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odometry drifts",
           "[explorer][single_robot][multiprocess]") {
   const fs::path dir = fs::temp_directory_path() / "tether_single_robot";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const tether::testing::TinyMap tiny = tether::testing::learnTinyMap();
+  const tether::testing::TinyMap& tiny = tinyMap();
   INFO("map: " << tiny.images << " images, " << tiny.landmarks << " landmarks, learned in "
                << tiny.seconds << " s");
   REQUIRE(tiny.landmarks >= 40);
