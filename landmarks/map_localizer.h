@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -95,7 +96,7 @@ struct LocalizationResult {
   int starts = 0;                     // optimisations run
   int hypotheses = 0;                 // distinct optima verified by guided matching
   // The best verified pose more than ambiguity_distance_m from the estimate (-inf: none).
-  double rival_log_likelihood_ratio = 0.0;
+  double rival_log_likelihood_ratio = -std::numeric_limits<double>::infinity();
 };
 
 class MapLocalizer {
