@@ -11,7 +11,9 @@
 #include <limits>
 #include <map>
 
+#include "common/pose2.h"
 #include "landmarks/landmark_tracker.h"
+#include "landmarks/map_localizer.h"
 
 namespace tether::landmarks {
 namespace {
@@ -292,6 +294,48 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
         g << "unset multiplot\n";
         files.images.push_back(model_png);
       }
+    }
+    // Where the map can localize: per heading group, the landmarks the localizer expects in
+    // view over the group's training area (MapLocalizer::expectedInView), training poses on top.
+    std::vector<const HeadingMap*> groups;
+    for (const auto& hm : result.map.headings)
+      if (!hm.landmarks.empty()) groups.push_back(&hm);
+    if (!groups.empty()) {
+      const MapLocalizer localizer(result.map);
+      const std::string cov = (fs::path(dir) / "coverage.dat").string();
+      {
+        std::ofstream o(cov);
+        o << "# per heading group (one index each): x y landmarks expected in view\n";
+        const int N = 40;
+        for (const HeadingMap* hm : groups) {
+          const PoseBounds& b = hm->bounds;
+          for (int iy = 0; iy < N; ++iy) {
+            for (int ix = 0; ix < N; ++ix) {
+              const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
+              const double y = b.y_min + (b.y_max - b.y_min) * iy / (N - 1);
+              o << x << " " << y << " "
+                << localizer.expectedInView(common::Pose2(x, y, hm->reference_theta)) << "\n";
+            }
+            o << "\n";
+          }
+          o << "\n";
+        }
+      }
+      const std::string cov_png = (fs::path(dir) / "coverage.png").string();
+      g << "set terminal " << term << " size " << 450 * groups.size() << ",470\nset output "
+        << gq(cov_png) << "\n";
+      g << "set multiplot layout 1," << groups.size()
+        << " title 'Map coverage: landmarks expected in view (under 5: a view is rejected)'\n";
+      g << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nunset key\nset autoscale\n"
+           "set cbrange [0:30]\nset palette defined (0 'red', 5 'yellow', 30 'green')\n";
+      for (size_t k = 0; k < groups.size(); ++k) {
+        g << "set title 'heading " << groups[k]->heading_id << " ("
+          << static_cast<int>(std::lround(groups[k]->reference_theta * 180.0 / M_PI))
+          << " deg): " << groups[k]->landmarks.size() << " landmarks'\n";
+        g << "plot " << gq(cov) << " index " << k << " using 1:2:3 with image\n";
+      }
+      g << "unset multiplot\n";
+      files.images.push_back(cov_png);
     }
     g.close();
     const int rc = std::system(("gnuplot " + gq(gp) + " > /dev/null 2>&1").c_str());

@@ -2,7 +2,8 @@
 // The learning report that tether-learn writes next to the map: report.json (counts per heading:
 // candidates, tracked, kept; timings; every landmark's diagnostics), a histogram of the
 // cross-validation errors, a mosaic of one tracked landmark's thumbnails laid out by pose
-// (paper Fig. 1.5a) and plots of that landmark's model. Plots are drawn by a gnuplot subprocess
+// (paper Fig. 1.5a), plots of that landmark's model, and coverage.png: per heading group, how many
+// landmarks the localizer expects in view over the training area (where a view will be rejected). Plots are drawn by a gnuplot subprocess
 // (pngcairo, else png); without gnuplot the report says so and keeps the rest.
 
 #include <nlohmann/json.hpp>

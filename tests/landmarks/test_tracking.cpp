@@ -5,13 +5,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
+#include <sstream>
 
 #include "common/angle.h"
 #include "landmarks/attention.h"
 #include "landmarks/landmark_tracker.h"
+#include "landmarks/learning_report.h"
 #include "landmarks/map_learner.h"
 #include "sim/camera_renderer.h"
 #include "sim/world.h"
@@ -505,4 +510,53 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
   std::sort(errors.begin(), errors.end());
   INFO("vs 3-D truth: median " << errors[errors.size() / 2] << " px over " << errors.size());
   CHECK(errors[errors.size() / 2] < 1.5);
+}
+
+TEST_CASE("the learning report holds the counts, the plots and the map's coverage",
+          "[tracking][learn][report]") {
+  const RenderedGrid g = renderGrid(7, 0.7, 1.3, 0.7, 1.3, 0.0, 0.0, 4);
+  TrainingSet set;
+  for (size_t i = 0; i < g.images.size(); ++i) {
+    TrainingImage ti;
+    ti.image = g.images[i];
+    ti.pose = g.poses[i];
+    ti.heading_id = 0;
+    set.images.push_back(ti);
+  }
+  const LearnResult res = learnMap(set, groupByHeading(set.images),
+                                   cameraInfo(g.world.explorer_camera), LearnParams{});
+  REQUIRE(res.map.landmarkCount() >= 5);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "tether_test_learning_report").string();
+  std::filesystem::remove_all(dir);
+  const ReportFiles files = writeLearningReport(res, set, dir, "test.tlm");
+  REQUIRE(std::filesystem::exists(files.json));
+  std::ifstream in(files.json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  CHECK(j["kept"].get<int>() == res.map.landmarkCount());
+  // The coverage grid: inside the training area the map expects landmarks in view, and the
+  // counts never exceed the map's.
+  std::ifstream cov(std::filesystem::path(dir) / "coverage.dat");
+  REQUIRE(cov.good());
+  std::string line;
+  int cells = 0, covered = 0;
+  while (std::getline(cov, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double x, y;
+    int n;
+    ss >> x >> y >> n;
+    ++cells;
+    covered += n >= 5;
+    CHECK(n <= res.map.landmarkCount());
+  }
+  CHECK(cells == 40 * 40);
+  CHECK(covered > cells / 2);
+  if (!gnuplotPngTerminal().empty()) {
+    CHECK(std::filesystem::exists(std::filesystem::path(dir) / "coverage.png"));
+    CHECK(std::filesystem::exists(std::filesystem::path(dir) / "cv_histogram.png"));
+  } else {
+    WARN("gnuplot missing: the report's plots are not checked");
+  }
+  std::filesystem::remove_all(dir);
 }
