@@ -102,6 +102,19 @@ RenderedGrid renderGrid(int n, double x0, double x1, double y0, double y1, doubl
   return g;
 }
 
+// The grid's images as one heading group (id 0) of a training set.
+TrainingSet trainingSetOf(const RenderedGrid& g) {
+  TrainingSet set;
+  for (size_t i = 0; i < g.images.size(); ++i) {
+    TrainingImage ti;
+    ti.image = g.images[i];
+    ti.pose = g.poses[i];
+    ti.heading_id = 0;
+    set.images.push_back(ti);
+  }
+  return set;
+}
+
 }  // namespace
 
 TEST_CASE("tracking follows a known feature across rendered views", "[tracking]") {
@@ -402,14 +415,7 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
   // Headings jittered by up to 3 degrees, as a tracker-corrected pose would be: the models
   // are learned at the group's reference heading and turned to any heading.
   const RenderedGrid g = renderGrid(9, 0.6, 1.4, 0.6, 1.4, 0.0, tether::common::deg2rad(3), 3);
-  TrainingSet set;
-  for (size_t i = 0; i < g.images.size(); ++i) {
-    TrainingImage ti;
-    ti.image = g.images[i];
-    ti.pose = g.poses[i];
-    ti.heading_id = 0;
-    set.images.push_back(ti);
-  }
+  const TrainingSet set = trainingSetOf(g);
   const CameraInfo cam = cameraInfo(g.world.explorer_camera);
   LearnParams p;
   const LearnResult res = learnMap(set, groupByHeading(set.images), cam, p);
@@ -515,14 +521,7 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
 TEST_CASE("the learning report holds the counts, the plots and the map's coverage",
           "[tracking][learn][report]") {
   const RenderedGrid g = renderGrid(7, 0.7, 1.3, 0.7, 1.3, 0.0, 0.0, 4);
-  TrainingSet set;
-  for (size_t i = 0; i < g.images.size(); ++i) {
-    TrainingImage ti;
-    ti.image = g.images[i];
-    ti.pose = g.poses[i];
-    ti.heading_id = 0;
-    set.images.push_back(ti);
-  }
+  const TrainingSet set = trainingSetOf(g);
   const LearnResult res = learnMap(set, groupByHeading(set.images),
                                    cameraInfo(g.world.explorer_camera), LearnParams{});
   REQUIRE(res.map.landmarkCount() >= 5);
