@@ -45,6 +45,7 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
       // learner to track landmarks across: capture four, evaluate one (as Experiment 2).
       s.headings = 4;
       s.evaluated_heading = common::kPi / 2;
+      s.four_views = true;  // beyond the paper, as in Experiment 2
       s.positions = quick ? 8 : 21;
       s.paper = {{"mean_cm", "mean error", 33.0, "cm"}};
       s.paper_positions = 21;

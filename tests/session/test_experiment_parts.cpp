@@ -42,6 +42,7 @@ TEST_CASE("experiment specs carry the paper's setups and numbers", "[experiment]
   CHECK(e1.headings == 4);  // one forward heading leaves each direction too sparse (spec)
   REQUIRE(e1.evaluated_heading);
   CHECK(e1.positions == 21);
+  CHECK(e1.four_views);
   const auto e2 = experimentSpec(ExperimentKind::kExp2, false);
   CHECK(e2.world == "lab");
   CHECK(e2.spacing == Approx(0.25));
