@@ -79,9 +79,16 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
     guarded("exp1", [&] {
       const auto r = runExperiment("exp1", root / "exp1", opt, "", &wall);
       const auto& m = r["metrics"];
-      out["exp1"] = {{"mean_cm", pick(m, "mean_cm")},     {"rejected", pick(m, "rejected")},
-                     {"positions", pick(m, "positions")}, {"truth_mean_cm", m["truth"]["mean_cm"]},
-                     {"landmarks", r["landmarks"]},       {"wall_s", wall}};
+      out["exp1"] = {{"mean_cm", pick(m, "mean_cm")},
+                     {"rejected", pick(m, "rejected")},
+                     {"rejected_unmapped", pick(m, "rejected_unmapped")},
+                     {"four_view_mean_cm", pick(m, "four_view_mean_cm")},
+                     {"four_view_rejected", pick(m, "four_view_rejected")},
+                     {"one_view_by_direction", pick(m, "one_view_by_direction")},
+                     {"positions", pick(m, "positions")},
+                     {"truth_mean_cm", m["truth"]["mean_cm"]},
+                     {"landmarks", r["landmarks"]},
+                     {"wall_s", wall}};
       out["nn_retrieval"]["exp1_mean_cm"] = pick(m, "nn_retrieval_mean_cm");
       note("exp1", r);
     });
@@ -92,7 +99,8 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
       nlohmann::json e;
       for (const char* k :
            {"mean_cm", "mean_x_cm", "mean_y_cm", "min_cm", "max_cm", "rejected", "positions",
-            "four_view_mean_cm", "four_view_rejected", "odometry_mean_cm"}) {
+            "four_view_mean_cm", "four_view_rejected", "odometry_mean_cm", "rejected_unmapped",
+            "one_view_by_direction"}) {
         e[k] = pick(m, k);
       }
       e["truth_mean_cm"] = m["truth"]["mean_cm"];
