@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 
+#include "common/angle.h"
 #include "common/pose2.h"
 #include "landmarks/landmark_tracker.h"
 #include "landmarks/map_localizer.h"
@@ -330,7 +331,7 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
            "set cbrange [0:30]\nset palette defined (0 'red', 5 'yellow', 30 'green')\n";
       for (size_t k = 0; k < groups.size(); ++k) {
         g << "set title 'heading " << groups[k]->heading_id << " ("
-          << static_cast<int>(std::lround(groups[k]->reference_theta * 180.0 / M_PI))
+          << static_cast<int>(std::lround(common::rad2deg(groups[k]->reference_theta)))
           << " deg): " << groups[k]->landmarks.size() << " landmarks'\n";
         g << "plot " << gq(cov) << " index " << k << " using 1:2:3 with image\n";
       }

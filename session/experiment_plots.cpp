@@ -199,16 +199,6 @@ cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& 
   style.labels = false;
   style.starts = false;
   const cv::Mat base = sim::drawTopDownMap(world, t, style);
-  auto inBox = [&](const Eigen::Vector2d& p) {
-    for (const auto& b : world.boxes) {
-      const Eigen::Vector2d d = p - b.center;
-      const double c = std::cos(b.angle), s = std::sin(b.angle);
-      if (std::abs(c * d.x() + s * d.y()) <= 0.5 * b.size.x() &&
-          std::abs(-s * d.x() + c * d.y()) <= 0.5 * b.size.y())
-        return true;
-    }
-    return false;
-  };
   // Colour by count: red (0) through yellow (5) to green (kFull and more).
   constexpr int kFull = 30;
   auto colour = [](int n) {
@@ -224,7 +214,7 @@ cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& 
     const landmarks::PoseBounds& b = h.bounds;
     for (double y = b.y_min; y <= b.y_max + 1e-9; y += cell_m) {
       for (double x = b.x_min; x <= b.x_max + 1e-9; x += cell_m) {
-        if (inBox({x, y})) continue;
+        if (world.insideBox({x, y})) continue;
         const int n = localizer.expectedInView(common::Pose2(x, y, h.reference_theta));
         const Eigen::Vector2d a = t.toPixel({x - 0.5 * cell_m, y - 0.5 * cell_m});
         const Eigen::Vector2d c = t.toPixel({x + 0.5 * cell_m, y + 0.5 * cell_m});

@@ -17,13 +17,6 @@ std::string num(double v, int prec = 1) {
   return os.str();
 }
 
-const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& key) {
-  for (const auto& f : spec.paper) {
-    if (f.key == key) return &f;
-  }
-  return nullptr;
-}
-
 std::string paperValue(const ExperimentSpec& spec, const std::string& key, int prec = 1) {
   const PaperFigure* f = paperFigure(spec, key);
   return f ? num(f->value, prec) : "–";

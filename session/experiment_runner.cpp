@@ -182,12 +182,8 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     std::vector<double> thresholds;
     for (int k = 0; k <= 40; ++k) thresholds.push_back(k);
     const auto sweep = sweepRatioThreshold(trials, thresholds);
-    const PaperFigure* paper_rej = nullptr;
-    const PaperFigure* paper_mean = nullptr;
-    for (const auto& f : spec.paper) {
-      if (f.key == "rejected") paper_rej = &f;
-      if (f.key == "mean_cm") paper_mean = &f;
-    }
+    const PaperFigure* paper_rej = paperFigure(spec, "rejected");
+    const PaperFigure* paper_mean = paperFigure(spec, "mean_cm");
     const bool ok_sweep = plotThresholdSweep(
         sweep, paper_rej && paper_mean ? static_cast<int>(paper_rej->value) : -1,
         paper_mean ? paper_mean->value : 0.0, (out / "threshold_sweep.png").string(), &err);

@@ -29,6 +29,13 @@ std::string experimentName(ExperimentKind kind) {
   return "?";
 }
 
+const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& key) {
+  for (const auto& f : spec.paper) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
 ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
   ExperimentSpec s;
   s.kind = kind;

@@ -50,6 +50,9 @@ struct ExperimentSpec {
   int paper_positions = 0;  // how many positions the paper evaluated (0: not a position test)
 };
 
+// The paper's figure of that key in spec.paper; nullptr if the paper gives none.
+const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& key);
+
 // The specification of `kind`; `quick` gives the reduced version (coarser spacing, fewer
 // positions) that runs in about a minute after its mapping session.
 ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed = 1);
