@@ -290,6 +290,7 @@ struct SingleRobotOptions {
   std::string start_text, start_sigma_text = "0.01,0.0087", view_headings_text = "0,90,180,270";
   std::string map_file;  // empty: turn to the view heading nearest the step's direction
   double fix_timeout_s = 10.0;
+  int max_views = 1;
 };
 
 void runSingleRobot(const SingleRobotOptions& o) {
@@ -326,6 +327,7 @@ void runSingleRobot(const SingleRobotOptions& o) {
 
   LocalizationWalkParams params;
   params.fix_timeout_s = o.fix_timeout_s;
+  params.max_views = o.max_views;
   // A fix is applied at its image's time: the odometry buffer must reach back that far.
   params.ekf.buffer_horizon_s = std::max(params.ekf.buffer_horizon_s, 2.0 * o.fix_timeout_s);
   LocalizationWalk walk(goals, views, start, params);
@@ -390,6 +392,7 @@ void runSingleRobot(const SingleRobotOptions& o) {
         {"fixes_used", c.fixes_used},
         {"fixes_gated", c.fixes_gated},
         {"fixes_rejected_by_localizer", c.fixes_rejected_by_localizer},
+        {"extra_views", c.extra_views},
         {"fixes_timed_out", c.fixes_timed_out},
         {"fixes_invalid", c.fixes_invalid},
         {"fixes_unmatched", c.fixes_unmatched},
@@ -451,7 +454,8 @@ int main(int argc, char** argv) {
       "to the nearest of --view-headings (with --map: the one the map sees most from there), stops, asks for an image (CAMERA_REQUEST) and waits "
       "up to --fix-timeout s of message time for the VISUAL_FIX of that image (from "
       "tether-localize --lcm); an accepted fix that passes the EKF's Mahalanobis gate is fused "
-      "with the odometry. Publishes EXPLORER_POSE (with the odometry-only pose) and STATUS "
+      "with the odometry; with --max-views N > 1 a view the localizer rejects makes the robot turn "
+      "to another of the view headings and look again (up to N views at one stop). Publishes EXPLORER_POSE (with the odometry-only pose) and STATUS "
       "(state \"done\" at the end), and writes one line per stop to "
       "--out/localization_walk.csv."};
   std::string world_name = "tiny", out_dir, lcm_url, prefix;
@@ -488,6 +492,10 @@ int main(int argc, char** argv) {
                      "view heading in which the map has the most landmarks from its estimate "
                      "(ties: the nearest to the step's direction)")
           ->check(CLI::ExistingFile),
+      app.add_option("--max-views", so.max_views,
+                     "Single-robot: viewing directions tried at one stop while the localizer "
+                     "rejects the view (1: one view per stop)")
+          ->check(CLI::Range(1, 16))->capture_default_str(),
       app.add_option("--fix-timeout", so.fix_timeout_s,
                      "Single-robot: s of message time to wait for an image's VISUAL_FIX")
           ->check(CLI::Range(0.1, 600.0))->capture_default_str()};

@@ -82,6 +82,7 @@ LocalizationWalk::LocalizationWalk(std::vector<common::Pose2> goals,
   require(p_.capture_timeout_s > 0.0, "capture_timeout_s must be > 0");
   require(p_.capture_attempts >= 1, "capture_attempts must be >= 1");
   require(p_.step_timeout_s > 0.0, "step_timeout_s must be > 0");
+  require(p_.max_views >= 1, "max_views must be >= 1, got " + std::to_string(p_.max_views));
   // A fix older than the filter's odometry buffer could not be applied at its own time.
   require(p_.fix_timeout_s > 0.0 && p_.fix_timeout_s < p_.ekf.buffer_horizon_s,
           "fix_timeout_s (" + std::to_string(p_.fix_timeout_s) +
@@ -147,7 +148,7 @@ bool LocalizationWalk::visualFix(int64_t utime, const common::PoseWithCovariance
   current_.fix_accepted = accepted;
   if (!accepted) {
     ++counters_.fixes_rejected_by_localizer;
-    finishStop(FixOutcome::kRejectedByLocalizer);
+    if (!lookAgain()) finishStop(FixOutcome::kRejectedByLocalizer);
     return true;
   }
   const fusion::UpdateResult r =
@@ -164,6 +165,29 @@ bool LocalizationWalk::visualFix(int64_t utime, const common::PoseWithCovariance
     ++counters_.fixes_invalid;
     finishStop(FixOutcome::kInvalid);
   }
+  return true;
+}
+
+bool LocalizationWalk::lookAgain() {
+  if (current_.views >= p_.max_views) return false;
+  std::vector<double> untried;
+  for (double h : view_headings_) {
+    bool seen = false;
+    for (double l : looked_) seen = seen || std::abs(common::angleDiff(h, l)) < 1e-6;
+    if (!seen) untried.push_back(h);
+  }
+  if (untried.empty()) return false;
+  // The least turn by default: a wall seen from too near is often the only thing wrong.
+  current_.view_heading = choose_view_
+                              ? choose_view_(pose(), untried, current_.goal.theta)
+                              : nearestViewHeading(untried, current_.view_heading);
+  looked_.push_back(current_.view_heading);
+  ++current_.views;
+  ++counters_.extra_views;
+  current_.fix.reset();
+  current_.fix_accepted = false;
+  current_.image_utime = -1;
+  enter(State::kTurning, now_);
   return true;
 }
 
@@ -222,6 +246,8 @@ WalkOutputs LocalizationWalk::step(int64_t utime) {
         current_.view_heading =
             choose_view_ ? choose_view_(pose(), view_headings_, current_.goal.theta)
                          : nearestViewHeading(view_headings_, current_.goal.theta);
+        looked_.assign(1, current_.view_heading);
+        current_.views = 1;
         enter(State::kTurning, now_);
       }
       break;
@@ -275,7 +301,7 @@ WalkOutputs LocalizationWalk::step(int64_t utime) {
 std::string walkStopCsvHeader() {
   return "step,utime,image_utime,goal_x,goal_y,goal_theta,reached,view_heading,x,y,theta,"
          "cov_xx,cov_xy,cov_xt,cov_yy,cov_yt,cov_tt,odom_x,odom_y,odom_theta,"
-         "fix_x,fix_y,fix_theta,fix_accepted,mahalanobis2,outcome";
+         "fix_x,fix_y,fix_theta,fix_accepted,mahalanobis2,outcome,views";
 }
 
 std::string walkStopCsvLine(const WalkStopRecord& r) {
@@ -294,7 +320,7 @@ std::string walkStopCsvLine(const WalkStopRecord& r) {
     os << ",,,,";
   }
   if (r.mahalanobis2 >= 0.0) os << r.mahalanobis2;
-  os << ',' << fixOutcomeName(r.outcome);
+  os << ',' << fixOutcomeName(r.outcome) << ',' << r.views;
   return os.str();
 }
 

@@ -4,8 +4,11 @@
 // odometry; the robot drives a route of goals on that estimate. At the end of each step it
 // turns to the nearest viewing direction of the map, settles, asks for one image and waits for
 // the visual fix stamped with that image's time; the fix is fused when the localizer accepted
-// it and it passes the EKF's Mahalanobis gate. Every stop ends in one record (fused pose,
-// odometry-only pose, what became of the fix). Knows nothing of LCM: the process feeds it
+// it and it passes the EKF's Mahalanobis gate. Optionally (max_views > 1), when the localizer
+// rejects the view (a blank or too near wall, a part the map lacks), the robot turns to another
+// viewing direction and looks again (the paper: "an observation from a different viewing
+// direction would return an estimate with higher confidence"). Every stop ends in one record (fused pose,
+// odometry-only pose, what became of its last fix). Knows nothing of LCM: the process feeds it
 // messages and carries out its outputs, driven by message time.
 
 #include <Eigen/Core>
@@ -30,12 +33,22 @@ struct LocalizationWalkParams {
   double fix_timeout_s = 10.0;     // s of message time from the image to its fix (the localizer
                                    // runs in wall time: a fast simulation needs a long timeout)
   double step_timeout_s = 60.0;    // s driving and turning one step before giving it up
+  // Views at one stop: after a view the localizer rejects, the robot turns to the untried
+  // viewing direction of the map nearest the one it looked in (or the view chooser's pick among
+  // the untried) and looks again, up to this many. 1 (one view per stop) is the default: on the
+  // lab with the exp2 map (6 seeds, 20 steps) 4 used 93 of 120 fixes against 66 but the fused
+  // stop error was no better (2.3 against 1.8 cm mean; more turning, and a multi-view fix 28 cm
+  // off where the tracker's shadow left the map empty).
+  int max_views = 1;
   fusion::VisualFixNoise fix_noise;
   // The filter; its odometry buffer must reach back past fix_timeout_s (a fix is applied at
-  // its image's time).
+  // its image's time). With one fix per stop, two gated fixes in a row mean the estimate is
+  // lost (a wrong fix got in), not the fixes: its covariance is then inflated so that the next
+  // one can pull it back (lab, seed 6: five correct fixes gated in a row after one 28 cm off).
   fusion::PoseEkfParams ekf = [] {
     fusion::PoseEkfParams e;
     e.buffer_horizon_s = 30.0;
+    e.lost_after_rejections = 2;
     return e;
   }();
 };
@@ -57,7 +70,8 @@ struct WalkStopRecord {
   int64_t image_utime = -1;   // us, -1: no image
   common::Pose2 goal;         // the step's goal (its heading: the move's direction)
   bool reached = true;        // false: the step timed out (blocked)
-  double view_heading = 0.0;  // rad, world: where the camera looked
+  double view_heading = 0.0;  // rad, world: where the camera looked (the last view)
+  int views = 0;              // viewing directions looked in at this stop
   common::Pose2 fused;        // EKF, after this stop's fix
   Eigen::Matrix3d fused_cov = Eigen::Matrix3d::Zero();
   common::Pose2 odometry;                         // odometry alone from the same start
@@ -70,7 +84,8 @@ struct WalkStopRecord {
 struct WalkCounters {
   int64_t fixes_used = 0;
   int64_t fixes_gated = 0;
-  int64_t fixes_rejected_by_localizer = 0;
+  int64_t fixes_rejected_by_localizer = 0;  // per view
+  int64_t extra_views = 0;  // turns to another direction after a rejected view
   int64_t fixes_timed_out = 0;
   int64_t fixes_invalid = 0;
   int64_t fixes_unmatched = 0;  // a fix for no image awaited (late, or someone else's)
@@ -144,6 +159,8 @@ class LocalizationWalk {
  private:
   void enter(State s, int64_t utime);
   void finishStop(FixOutcome outcome);
+  // After a rejected view: turns to another direction if one is left; false when none is.
+  bool lookAgain();
   double seconds(int64_t since) const;
 
   std::vector<common::Pose2> goals_;
@@ -161,7 +178,8 @@ class LocalizationWalk {
   WalkStopRecord current_;
   int attempts_ = 0;
   int64_t next_request_ = 1;
-  int64_t first_request_of_stop_ = 0;
+  int64_t first_request_of_stop_ = 0;  // of the current view
+  std::vector<double> looked_;         // view headings of this stop so far
   std::optional<WalkStopRecord> finished_;
   WalkCounters counters_;
 };

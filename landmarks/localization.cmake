@@ -5,7 +5,8 @@ target_sources(tether_landmarks PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/landmark_matcher.cpp
   ${CMAKE_CURRENT_LIST_DIR}/localizer_params.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pose_posterior.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/map_localizer.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/map_localizer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/same_place_views.cpp)
 
 if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp)
   tether_program(tether-localize SOURCES ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp

@@ -14,14 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "common/angle.h"
 #include "common/channels.h"
 #include "common/number_list.h"
 #include "common/image_codec.h"
+#include "common/lcm_convert.h"
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
 #include "landmarks/map_file.h"
 #include "landmarks/map_localizer.h"
+#include "landmarks/same_place_views.h"
 #include "tether/image_t.hpp"
 #include "tether/pose_estimate_t.hpp"
 #include "tether/visual_fix_t.hpp"
@@ -46,6 +49,7 @@ nlohmann::json toJson(const LocalizationResult& r) {
   j["landmarks_found"] = r.landmarks_found;
   j["candidates"] = r.candidates;
   j["heading_id"] = r.heading_id;
+  if (r.matched_per_view.size() > 1) j["matched_per_view"] = r.matched_per_view;
   j["accepted"] = r.accepted;
   if (!r.accepted) j["reason"] = r.reason;
   return j;
@@ -65,32 +69,47 @@ visual_fix_t toFix(const LocalizationResult& r, int64_t utime) {
 }
 
 int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions& options,
-           const std::string& url, const std::string& prefix) {
+           const std::string& url, const std::string& prefix, bool fuse_views) {
   common::installShutdownHandlers();
   common::LcmNode node(common::resolveLcmUrl(url), prefix);
-  int64_t images = 0, accepted = 0, failed = 0;
+  int64_t images = 0, accepted = 0, failed = 0, fused = 0;
   // The robot's own heading estimate (its EXPLORER_POSE) picks the viewing direction to search
   // when no fixed hint was given: the heading search is then narrow and faster, and a view
   // cannot be taken for another heading group's. Only the heading: the pose stays the image's.
-  std::optional<std::pair<int64_t, double>> robot_heading;
+  // The robot's EXPLORER_POSE: its heading picks the viewing direction to search when no fixed
+  // hint was given (the heading search is then narrow and faster, and a view cannot be taken
+  // for another heading group's; only the heading: the pose stays the image's), and its
+  // odometry pose tells which earlier images were taken at the same place, to be fused.
+  std::optional<pose_estimate_t> robot;
+  landmarks::SamePlaceViews same_place;
   node.subscribe<pose_estimate_t>(
       common::channels::kExplorerPose,
-      [&](const pose_estimate_t& m, const std::string&) { robot_heading = {{m.utime, m.pose.theta}}; },
+      [&](const pose_estimate_t& m, const std::string&) { robot = m; },
       common::validateMessage<pose_estimate_t>);
   node.subscribe<image_t>(common::channels::kExplorerCamera,
                           [&](const image_t& msg, const std::string& channel) {
                             try {
                               const cv::Mat gray = common::decodeImage(msg);
+                              loc.checkImage(gray, "image");
                               landmarks::LocalizeOptions o = options;
-                              constexpr int64_t kMaxHeadingAgeUs = 1000000;
-                              if (!o.heading_hint && robot_heading &&
-                                  std::abs(msg.utime - robot_heading->first) <= kMaxHeadingAgeUs) {
-                                o.heading_hint = robot_heading->second;
+                              constexpr int64_t kMaxPoseAgeUs = 1000000;
+                              const bool posed =
+                                  robot && std::abs(msg.utime - robot->utime) <= kMaxPoseAgeUs;
+                              if (!o.heading_hint && posed) o.heading_hint = robot->pose.theta;
+                              std::vector<landmarks::LocalizationView> views{{gray, 0.0}};
+                              if (posed && fuse_views) {
+                                views = same_place.add(msg.utime, gray,
+                                                       common::fromLcm(robot->odometry_pose));
+                              } else {
+                                same_place.clear();
                               }
-                              const LocalizationResult r = loc.localize(gray, o);
+                              const LocalizationResult r = views.size() > 1
+                                                               ? loc.localizeViews(views, o)
+                                                               : loc.localize(gray, o);
                               node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
                               ++images;
                               accepted += r.accepted;
+                              fused += views.size() > 1;
                             } catch (const std::exception& e) {
                               // One bad image never stops the process: count and report it.
                               ++failed;
@@ -108,7 +127,8 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
       return 1;
     }
   }
-  std::cerr << "tether-localize: " << images << " images, " << accepted << " accepted, "
+  std::cerr << "tether-localize: " << images << " images (" << fused
+            << " fused with earlier ones of the same place), " << accepted << " accepted, "
             << failed << " failed, " << node.badMessageCount() << " bad messages\n";
   return 0;
 }
@@ -122,7 +142,10 @@ int main(int argc, char** argv) {
       "row-major), log_likelihood(_ratio), landmarks_matched, landmarks_in_view and _found (by "
       "the guided search), accepted (false: rejected, see reason; do not use). With --lcm, "
       "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
-      "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint."};
+      "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, and an image "
+      "taken where the robot's odometry says earlier images were taken (within 3 cm, looking "
+      "elsewhere) is localized together with them: a robot that looks again after a rejected "
+      "view gets a multi-view fix."};
   std::string map_file, prior_text, sigma_text, url, prefix;
   std::vector<std::string> images;
   std::optional<double> heading_hint;
@@ -134,6 +157,15 @@ int main(int argc, char** argv) {
   app.add_option("--heading-hint", heading_hint,
                  "rad: the camera looks roughly this way (restricts the heading search)");
   app.add_flag("--lcm", lcm_mode, "process mode: EXPLORER_CAMERA -> VISUAL_FIX");
+  std::string fuse_text;
+  app.add_option("--fuse", fuse_text,
+                 "DEG,...: the images are views of one place, turned by these angles (degrees, "
+                 "counter-clockwise) from the first image's; localized together, one JSON object "
+                 "for the first image's pose");
+  bool single_views = false;
+  app.add_flag("--single-views", single_views,
+               "process mode: localize every image alone (no multi-view fix from the images "
+               "of one place)");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL or the project's)");
   app.add_option("--prefix", prefix, "channel prefix");
   CLI11_PARSE(app, argc, argv);
@@ -143,6 +175,9 @@ int main(int argc, char** argv) {
       throw std::invalid_argument(lcm_mode ? "--lcm takes no image arguments"
                                            : "give at least one IMAGE, or --lcm");
     }
+    if (single_views && !lcm_mode) throw std::invalid_argument("--single-views needs --lcm");
+    if (!fuse_text.empty() && images.size() < 2)
+      throw std::invalid_argument("--fuse needs two or more IMAGEs (not --lcm)");
     if (prior_text.empty() != sigma_text.empty()) {
       throw std::invalid_argument("--prior and --prior-sigma go together");
     }
@@ -161,20 +196,36 @@ int main(int argc, char** argv) {
       options.prior = p;
     }
     const landmarks::MapLocalizer loc(landmarks::loadMap(map_file));
-    if (lcm_mode) return runLcm(loc, options, url, prefix);
+    if (lcm_mode) return runLcm(loc, options, url, prefix, !single_views);
+
+
+    auto readImage = [&](const std::string& file) {
+      const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
+      if (gray.empty()) {
+        throw landmarks::LocalizerInputError("cannot read the image (missing, empty or not an "
+                                             "image format OpenCV reads)");
+      }
+      loc.checkImage(gray, "image " + file);
+      return gray;
+    };
+    if (!fuse_text.empty()) {
+      const auto deg = common::parseNumberList(fuse_text, images.size() - 1, "--fuse");
+      std::vector<landmarks::LocalizationView> views;
+      for (std::size_t k = 0; k < images.size(); ++k)
+        views.push_back({readImage(images[k]), k ? common::deg2rad(deg[k - 1]) : 0.0});
+      nlohmann::json j;
+      j["images"] = images;
+      j.update(toJson(loc.localizeViews(views, options)));
+      std::cout << j.dump() << std::endl;
+      return 0;
+    }
 
     int failures = 0;
     for (const std::string& file : images) {
       nlohmann::json j;
       j["image"] = file;
       try {
-        const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
-        if (gray.empty()) {
-          throw landmarks::LocalizerInputError("cannot read the image (missing, empty or not an "
-                                               "image format OpenCV reads)");
-        }
-        loc.checkImage(gray, "image " + file);
-        j.update(toJson(loc.localize(gray, options)));
+        j.update(toJson(loc.localize(readImage(file), options)));
       } catch (const landmarks::LocalizerInputError& e) {
         const std::string msg = std::string(e.what()).rfind("image ", 0) == 0
                                     ? e.what()

@@ -25,6 +25,9 @@ LocalizationSummary summarizeLocalization(const SessionLog& log,
     st.fix = r.fix;
     st.outcome = r.outcome;
     st.reached = r.reached;
+    st.views = r.views;
+    s.views += r.views;
+    if (r.views > 1) ++s.stops_looked_again;
     st.fused_error = positionError(r.fused, st.truth);
     st.odometry_error = positionError(r.odometry, st.truth);
     s.fused.add(st.fused_error);
@@ -53,6 +56,7 @@ nlohmann::json toJson(const LocalizationSummary& s) {
                 {"planned", s.steps_planned},
                 {"blocked", s.steps_blocked}};
   j["fixes"] = s.fixes;
+  j["views"] = {{"total", s.views}, {"stops_looked_again", s.stops_looked_again}};
   j["stop_error"] = {{"fused_cm", s.fused.json(100.0)},
                      {"odometry_cm", s.odometry.json(100.0)},
                      {"fused_heading_deg", s.fused_heading_deg.json(1.0)},
@@ -64,6 +68,7 @@ nlohmann::json toJson(const LocalizationSummary& s) {
     stops.push_back({{"step", st.step},
                      {"utime", st.utime},
                      {"fix", st.outcome},
+                     {"views", st.views},
                      {"fused_cm", 100 * st.fused_error},
                      {"odometry_cm", 100 * st.odometry_error}});
   }

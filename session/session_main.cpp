@@ -80,9 +80,17 @@ int main(int argc, char** argv) {
       "--map-views", map_views,
       "Single-robot: at each stop look in the direction where the map has the most landmarks "
       "from the robot's estimate, not in the mapped direction nearest the step's");
+  int max_views = 1;
+  auto* o_max_views =
+      app.add_option("--max-views", max_views,
+                     "Single-robot: viewing directions tried at one stop while the localizer "
+                     "rejects the view (1: one view per stop)")
+          ->check(CLI::Range(1, 16))
+          ->capture_default_str();
   o_map->needs(f_single);
   o_steps->needs(f_single);
   f_map_views->needs(f_single);
+  o_max_views->needs(f_single);
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker);
   app.add_option("--speed", speed, "Simulation time per wall time")
       ->check(CLI::Range(0.1, 1000.0))
@@ -192,6 +200,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> args{bin + "/tether-explorer", "--single-robot", "--world",
                                     world_name, "--walk-steps", std::to_string(walk_steps),
                                     "--seed", seed_s, "--fix-timeout", std::to_string(fix_timeout),
+                                    "--max-views", std::to_string(max_views),
                                     "--out", out_dir, "--lcm-url", url};
       if (map_views) {
         args.push_back("--map");

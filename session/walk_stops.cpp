@@ -68,6 +68,7 @@ std::vector<WalkStopRow> readWalkStops(const std::string& path) {
     if (!cell("fix_x").empty())
       r.fix = common::Pose2(number("fix_x"), number("fix_y"), number("fix_theta"));
     r.outcome = cell("outcome");
+    if (column.count("views")) r.views = static_cast<int>(number("views"));
     rows.push_back(r);
   }
   return rows;

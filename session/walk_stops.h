@@ -21,6 +21,7 @@ struct WalkStopRow {
   common::Pose2 fused, odometry;
   std::optional<common::Pose2> fix;  // the localizer's estimate, when one came
   std::string outcome;  // used, gated, rejected_by_localizer, timed_out, no_image, invalid
+  int views = 1;        // viewing directions looked in (files without the column: 1)
 };
 
 // The file's name in a session directory.

@@ -51,6 +51,8 @@ struct Harness {
   std::vector<WalkStopRecord> stops;
   std::vector<Pose2> truth_at_stop;
   std::vector<int64_t> requests;
+  int image_view = 0;  // which view of its stop the last image was (1: the first)
+  int64_t extra_at_stop_start = 0;
 
   Harness(std::vector<Pose2> goals, LocalizationWalkParams p = {},
           std::vector<double> views = {0.0, kPi / 2, kPi, -kPi / 2})
@@ -70,6 +72,7 @@ struct Harness {
       const WalkOutputs out = walk.step(t);
       if (out.request_image) {
         requests.push_back(*out.request_image);
+        image_view = static_cast<int>(walk.counters().extra_views - extra_at_stop_start) + 1;
         if (answer_images) {
           walk.imageArrived(*out.request_image, t);
           image_at = t;
@@ -77,6 +80,7 @@ struct Harness {
         }
       }
       if (out.stop) {
+        extra_at_stop_start = walk.counters().extra_views;
         stops.push_back(*out.stop);
         truth_at_stop.push_back(truth);
       }
@@ -140,12 +144,74 @@ TEST_CASE("without usable fixes the walk's estimate is odometry alone", "[locali
   REQUIRE(h.walk.done());
   REQUIRE(h.stops.size() == 6);
   CHECK(h.walk.counters().fixes_rejected_by_localizer == 6);
+  CHECK(h.walk.counters().extra_views == 0);
   CHECK(h.walk.counters().fixes_used == 0);
   for (const auto& s : h.stops) {
     CHECK(s.outcome == FixOutcome::kRejectedByLocalizer);
+    CHECK(s.views == 1);
     CHECK(err(s.fused, s.odometry) < 1e-9);
   }
   CHECK(err(h.stops.back().fused, h.truth_at_stop.back()) > 0.1);
+
+  // Looking again: every stop tries all four directions before giving up.
+  LocalizationWalkParams p;
+  p.max_views = 4;
+  Harness h4(route(6), p);
+  h4.fixer = h.fixer;
+  h4.run(900.0);
+  REQUIRE(h4.stops.size() == 6);
+  CHECK(h4.walk.counters().fixes_rejected_by_localizer == 24);
+  CHECK(h4.walk.counters().extra_views == 18);
+  for (const auto& s : h4.stops) CHECK(s.views == 4);
+}
+
+TEST_CASE("a rejected view makes the robot look in another direction", "[localization_walk]") {
+  // The localizer rejects every view along the step's nearest direction and accepts others.
+  auto rejectFirst = [](Harness& h) {
+    h.fixer = [&h](const Pose2& at) {
+      const bool first = h.image_view == 1;
+      return std::make_optional(std::make_pair(
+          PoseWithCovariance{at, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal()}, !first));
+    };
+  };
+  LocalizationWalkParams four;
+  four.max_views = 4;
+  Harness h(route(5), four);
+  rejectFirst(h);
+  h.run(900.0);
+  REQUIRE(h.walk.done());
+  REQUIRE(h.stops.size() == 5);
+  CHECK(h.walk.counters().fixes_used == 5);
+  CHECK(h.walk.counters().fixes_rejected_by_localizer == 5);
+  CHECK(h.walk.counters().extra_views == 5);
+  for (std::size_t k = 0; k < h.stops.size(); ++k) {
+    const auto& s = h.stops[k];
+    INFO("stop " << s.step);
+    CHECK(s.outcome == FixOutcome::kUsed);
+    CHECK(s.views == 2);
+    // The second view is a quarter turn from the first (the least turn), and the robot
+    // really faced it when the image was taken.
+    const double first = nearestViewHeading({0.0, kPi / 2, kPi, -kPi / 2}, s.goal.theta);
+    CHECK(std::abs(std::abs(tether::common::angleDiff(s.view_heading, first)) - kPi / 2) < 1e-9);
+    CHECK(std::abs(tether::common::angleDiff(h.truth_at_stop[k].theta, s.view_heading)) < 0.15);
+    // One exact fix per stop, weighted as 3 cm, after a prior the extra turn made worse
+    // (the odometry over-reads turns by 8 %): measured up to 5.9 cm.
+    CHECK(err(s.fused, h.truth_at_stop[k]) < 0.08);
+  }
+  CHECK(err(h.stops.back().fused, h.truth_at_stop.back()) <
+        err(h.stops.back().odometry, h.truth_at_stop.back()) / 2);
+
+  // One view per stop (the default): the rejected view ends the stop.
+  Harness h1(route(5));
+  rejectFirst(h1);
+  h1.run(900.0);
+  REQUIRE(h1.stops.size() == 5);
+  CHECK(h1.walk.counters().fixes_used == 0);
+  CHECK(h1.walk.counters().extra_views == 0);
+  for (const auto& s : h1.stops) {
+    CHECK(s.outcome == FixOutcome::kRejectedByLocalizer);
+    CHECK(s.views == 1);
+  }
 }
 
 TEST_CASE("a wild fix is gated and leaves the estimate alone", "[localization_walk]") {
@@ -164,6 +230,32 @@ TEST_CASE("a wild fix is gated and leaves the estimate alone", "[localization_wa
   CHECK(err(h.stops[1].fused, h.truth_at_stop[1]) < 0.05);
   CHECK(h.walk.counters().fixes_gated == 1);
   CHECK(h.walk.counters().fixes_used == 2);
+}
+
+TEST_CASE("an estimate a wrong fix misled is pulled back by the fixes it gated",
+          "[localization_walk]") {
+  // The filter is sure of a start 30 cm from where the robot stands (as after a wrong fix that
+  // got in); every fix afterwards is right. One fix per stop: after two gated fixes in a row the
+  // filter takes itself to be lost and widens its covariance.
+  auto run = [](int lost_after) {
+    LocalizationWalkParams p;
+    p.ekf.lost_after_rejections = lost_after;
+    Harness h(route(7), p);
+    h.truth = Pose2(0.8, 0.5, 0.0);
+    h.run(900.0);
+    REQUIRE(h.stops.size() == 7);
+    return std::make_pair(err(h.stops.back().fused, h.truth_at_stop.back()),
+                          h.walk.ekf().recoveries());
+  };
+  const auto [recovered, recoveries] = run(LocalizationWalkParams{}.ekf.lost_after_rejections);
+  INFO("final fused error " << recovered << " m after " << recoveries << " recoveries");
+  CHECK(recoveries >= 1);
+  CHECK(recovered < 0.05);
+  // The filter's generic setting (8 rejections, for 10 Hz tracker fixes) stays lost over the
+  // 7 stops.
+  const auto [lost, none] = run(8);
+  CHECK(none == 0);
+  CHECK(lost > 0.2);
 }
 
 TEST_CASE("a fix that never comes times out and the walk goes on", "[localization_walk]") {
@@ -244,14 +336,16 @@ TEST_CASE("a walk stop is one CSV line with the header's columns", "[localizatio
   const std::string no_fix = walkStopCsvLine(r);
   CHECK(columns(no_fix) == columns(walkStopCsvHeader()));
   CHECK(no_fix.find('\n') == std::string::npos);
-  CHECK(no_fix.rfind(",timed_out") == no_fix.size() - 10);
+  CHECK(no_fix.rfind(",timed_out,0") == no_fix.size() - 12);
   r.fix = PoseWithCovariance{{1.25, 0.5, 0.1}, Eigen::Matrix3d::Identity()};
   r.fix_accepted = true;
   r.mahalanobis2 = 2.5;
   r.outcome = FixOutcome::kUsed;
   const std::string with_fix = walkStopCsvLine(r);
   CHECK(columns(with_fix) == columns(walkStopCsvHeader()));
-  CHECK(with_fix.find(",1.25,0.5,0.1,1,2.5,used") != std::string::npos);
+  r.views = 3;
+  const std::string three_views = walkStopCsvLine(r);
+  CHECK(three_views.find(",1.25,0.5,0.1,1,2.5,used,3") != std::string::npos);
 }
 
 TEST_CASE("a visual fix gets the model-error floor on its covariance", "[localization_walk]") {

@@ -40,22 +40,35 @@ struct Row {
   int step = 0;
   int64_t utime = 0;
   std::string outcome;
+  int views = 0;
 };
 
 std::vector<Row> readStops(const std::string& csv) {
   std::ifstream in(csv);
   REQUIRE(in.good());
-  std::string line;
-  std::getline(in, line);
-  REQUIRE(line.rfind("step,utime,", 0) == 0);
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
+  auto split = [](const std::string& line) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) f.push_back(cell);
-    REQUIRE(f.size() == 26);
-    rows.push_back({std::stoi(f[0]), std::stoll(f[1]), f.back()});
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    return f;
+  };
+  std::string line;
+  std::getline(in, line);
+  REQUIRE(line.rfind("step,utime,", 0) == 0);
+  const std::vector<std::string> header = split(line);
+  auto at = [&](const char* name) {
+    const auto k = std::find(header.begin(), header.end(), name);
+    REQUIRE(k != header.end());
+    return static_cast<std::size_t>(k - header.begin());
+  };
+  const std::size_t outcome = at("outcome"), views = at("views");
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split(line);
+    REQUIRE(f.size() == header.size());
+    rows.push_back({std::stoi(f[0]), std::stoll(f[1]), f[outcome], std::stoi(f[views])});
   }
   return rows;
 }
@@ -191,14 +204,17 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
     REQUIRE(tr != truth.end());
     fused.push_back(dist(tether::common::fromLcm(pe->second.pose), tr->second));
     odo.push_back(dist(tether::common::fromLcm(pe->second.odometry_pose), tr->second));
-    table << "stop " << r.step << " " << r.outcome << ": fused " << 100 * fused.back()
+    CHECK(r.views >= 1);
+    CHECK(r.views <= 4);
+    table << "stop " << r.step << " " << r.outcome << " (" << r.views << " views): fused " << 100 * fused.back()
           << " cm, odometry " << 100 * odo.back() << " cm\n";
     max_fused = std::max(max_fused, fused.back());
     sum_fused += fused.back();
   }
   INFO(table.str() << "counters: fixes_used " << counters["fixes_used"] << ", gated "
                    << counters["fixes_gated"] << ", rejected by the localizer "
-                   << counters["fixes_rejected_by_localizer"]);
+                   << counters["fixes_rejected_by_localizer"] << ", extra views "
+                   << counters["extra_views"]);
   CHECK(status->done == steps);
   CHECK(counters["fixes_timed_out"] == 0);
   CHECK(counters["stops_without_image"] == 0);

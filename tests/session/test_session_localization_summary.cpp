@@ -26,8 +26,9 @@ std::string writeFile(const std::string& name, const std::string& text) {
 }
 
 WalkStopRecord record(int step, int64_t utime, const Pose2& fused, const Pose2& odo,
-                      FixOutcome outcome, std::optional<Pose2> fix) {
+                      FixOutcome outcome, std::optional<Pose2> fix, int views = 1) {
   WalkStopRecord r;
+  r.views = views;
   r.step = step;
   r.utime = utime;
   r.image_utime = utime - 1000;
@@ -46,7 +47,7 @@ TEST_CASE("the walk's stops are read back as the explorer writes them", "[sessio
                                                   FixOutcome::kUsed, Pose2(0.99, 2.01, 0.49))) +
                            "\n" +
                            walkStopCsvLine(record(2, 4000000, {1.5, 2.0, -3.0}, {1.7, 2.1, 3.1},
-                                                  FixOutcome::kTimedOut, std::nullopt)) +
+                                                  FixOutcome::kTimedOut, std::nullopt, 3)) +
                            "\n";
   const auto rows = readWalkStops(writeFile("tether_walk_stops.csv", text));
   REQUIRE(rows.size() == 2);
@@ -61,6 +62,15 @@ TEST_CASE("the walk's stops are read back as the explorer writes them", "[sessio
   CHECK(rows[1].fused.theta == Approx(-3.0));
   CHECK_FALSE(rows[1].fix);
   CHECK(rows[1].outcome == "timed_out");
+  CHECK(rows[0].views == 1);
+  CHECK(rows[1].views == 3);
+  // A file of an explorer that wrote no views column: one view per stop.
+  const std::string old_header = "step,utime,image_utime,reached,x,y,theta,odom_x,odom_y,"
+                                 "odom_theta,fix_x,fix_y,fix_theta,outcome";
+  const auto old_rows = readWalkStops(writeFile(
+      "tether_walk_stops_old.csv", old_header + "\n1,2,1,1,0,0,0,0,0,0,,,,no_image\n"));
+  REQUIRE(old_rows.size() == 1);
+  CHECK(old_rows[0].views == 1);
 }
 
 TEST_CASE("a damaged stops file is refused with the file, line and column",
@@ -112,6 +122,7 @@ TEST_CASE("stops are judged against the true track at their time", "[session][wa
       row(2, 5.0, {0.5, 0.01, 0.0}, {0.5, 0.07, 0.0}, Pose2(0.9, 0.0, 0.0), "gated"),
       row(3, 10.0, {1.0, 0.02, 0.1}, {1.05, 0.0, 0.0}, std::nullopt, "no_image")};
   rows[2].reached = false;
+  rows[1].views = 3;
   const LocalizationSummary s = summarizeLocalization(log, rows);
   CHECK(s.distance_m == Approx(1.0));
   CHECK(s.sim_s == Approx(10.0));
@@ -139,6 +150,9 @@ TEST_CASE("stops are judged against the true track at their time", "[session][wa
         Approx(100 * (0.04 + 0.07 + 0.05) / 3));
   CHECK(j["steps"]["done"] == 3);
   CHECK(j["stops"].size() == 3);
+  CHECK(j["views"]["total"] == 5);
+  CHECK(j["views"]["stops_looked_again"] == 1);
+  CHECK(j["stops"][1]["views"] == 3);
 
   SessionLog no_truth;
   CHECK_THROWS_AS(summarizeLocalization(no_truth, rows), std::runtime_error);
