@@ -2,12 +2,16 @@
 // session directory, an LCM log of CAPTURE events, or a folder of images with poses.csv), learns
 // the landmark map per viewing direction and writes the map file and a learning report.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "common/angle.h"
@@ -27,27 +31,30 @@ using namespace tether::landmarks;
 
 namespace {
 
-// One-line progress bar on stderr, redrawn in place.
+// One-line progress bar on stderr, redrawn in place on a terminal; into a log file a line per
+// 25 % instead.
 class ProgressBar {
  public:
-  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  explicit ProgressBar(bool enabled) : enabled_(enabled), tty_(::isatty(::fileno(stderr)) != 0) {}
   void operator()(const std::string& stage, size_t done, size_t total) {
     if (!enabled_ || total == 0) return;
     const int pct = static_cast<int>(100.0 * done / total);
-    if (stage == stage_ && (pct == last_ || finished_)) return;
+    const int shown = tty_ ? pct : pct / 25 * 25;
+    if (stage == stage_ && (shown == last_ || finished_)) return;
+    if (stage != stage_) finished_ = false;
     stage_ = stage;
-    last_ = pct;
+    last_ = shown;
     const int width = 30, fill = width * pct / 100;
-    std::fprintf(stderr, "\r%-28s [%s%s] %3d%% (%zu/%zu)", stage.c_str(),
+    std::fprintf(stderr, "%s%-28s [%s%s] %3d%% (%zu/%zu)", tty_ ? "\r" : "", stage.c_str(),
                  std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), pct, done,
                  total);
     finished_ = done == total;
-    if (finished_) std::fputc('\n', stderr);
+    if (finished_ || !tty_) std::fputc('\n', stderr);
     std::fflush(stderr);
   }
 
  private:
-  bool enabled_;
+  bool enabled_, tty_;
   std::string stage_;
   int last_ = -1;
   bool finished_ = false;
@@ -145,7 +152,14 @@ int main(int argc, char** argv) {
       fs::path p(out);
       report_dir = (p.parent_path() / (p.stem().string() + ".report")).string();
     }
-    const ReportFiles rep = writeLearningReport(res, set, report_dir, out);
+    // How the map was made: the input, the seed and the parameters given (defaults otherwise).
+    nlohmann::json provenance = {{"input", input}, {"seed", seed}, {"derotate", params.derotate}};
+    if (!params_file.empty()) {
+      std::ifstream in(params_file);
+      provenance["params_file"] = params_file;
+      provenance["params_yaml"] = std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    const ReportFiles rep = writeLearningReport(res, set, report_dir, out, provenance);
     for (const auto& wmsg : rep.warnings) std::cerr << "tether-learn: warning: " << wmsg << "\n";
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -168,7 +168,8 @@ cv::Mat trackMosaic(const HeadingStats& st, int track_id, const TrainingSet& set
 }
 
 ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& set,
-                                const std::string& dir, const std::string& map_file) {
+                                const std::string& dir, const std::string& map_file,
+                                const nlohmann::json& provenance) {
   ReportFiles files;
   fs::create_directories(dir);
   nlohmann::json j = learningSummary(result);
@@ -344,6 +345,7 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
   }
   j["images"] = files.images;
   j["warnings"] = files.warnings;
+  j.update(provenance);
   files.json = (fs::path(dir) / "report.json").string();
   std::ofstream(files.json) << j.dump(2) << "\n";
   return files;

@@ -34,9 +34,11 @@ struct ReportFiles {
 };
 
 // Writes the report into `dir` (created). The landmark shown is the kept one with the most
-// observations (or, if none was kept, the longest track).
+// observations (or, if none was kept, the longest track). `provenance` (how the map was made:
+// input, seed, the parameters given) is merged into report.json.
 ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& set,
-                                const std::string& dir, const std::string& map_file);
+                                const std::string& dir, const std::string& map_file,
+                                const nlohmann::json& provenance = nlohmann::json::object());
 
 // The PNG terminal gnuplot offers ("pngcairo" or "png"); empty if gnuplot is missing.
 std::string gnuplotPngTerminal();

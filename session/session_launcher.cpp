@@ -1,5 +1,7 @@
 #include "session/session_launcher.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -131,9 +133,12 @@ void SessionLauncher::printProgress(double wall) const {
   for (std::size_t i = 0; i < shown_.size(); ++i)
     counters << "  " << o_.shown_counters[i].first << " " << shown_[i];
   const std::string peer = o_.peer.empty() ? "" : " / " + o_.peer + " " + peer_state_;
-  std::fprintf(stderr, "\r  %s %d/%d%s  sim %.1f s (x%.1f)  %s%s  ETA %s   ", o_.unit.c_str(),
-               done_, total_, counters.str().c_str(), sim, wall > 0 ? sim / wall : 0.0,
-               explorer_state_.c_str(), peer.c_str(), formatDuration(eta).c_str());
+  // Redrawn in place on a terminal; a log file gets whole lines (see run()).
+  const bool tty = ::isatty(::fileno(stderr)) != 0;
+  std::fprintf(stderr, "%s  %s %d/%d%s  sim %.1f s (x%.1f)  %s%s  ETA %s%s", tty ? "\r" : "",
+               o_.unit.c_str(), done_, total_, counters.str().c_str(), sim,
+               wall > 0 ? sim / wall : 0.0, explorer_state_.c_str(), peer.c_str(),
+               formatDuration(eta).c_str(), tty ? "   " : "\n");
   std::fflush(stderr);
 }
 
@@ -172,7 +177,9 @@ LaunchOutcome SessionLauncher::run() {
       for (auto& c : children_) std::cerr << "  " << c->name() << " log tail:\n" << c->logTail(5);
       return {"stalled", 1};
     }
-    if (now - last_print > std::chrono::seconds(1)) {
+    // Every second on a terminal, every 10 s into a log file.
+    static const bool tty = ::isatty(::fileno(stderr)) != 0;
+    if (now - last_print > std::chrono::seconds(tty ? 1 : 10)) {
       last_print = now;
       printProgress(std::chrono::duration<double>(now - wall0).count());
     }

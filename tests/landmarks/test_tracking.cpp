@@ -528,11 +528,14 @@ TEST_CASE("the learning report holds the counts, the plots and the map's coverag
   const std::string dir =
       (std::filesystem::temp_directory_path() / "tether_test_learning_report").string();
   std::filesystem::remove_all(dir);
-  const ReportFiles files = writeLearningReport(res, set, dir, "test.tlm");
+  const ReportFiles files = writeLearningReport(res, set, dir, "test.tlm",
+                                                {{"seed", 7}, {"params_yaml", "max_templates: 3\n"}});
   REQUIRE(std::filesystem::exists(files.json));
   std::ifstream in(files.json);
   const nlohmann::json j = nlohmann::json::parse(in);
   CHECK(j["kept"].get<int>() == res.map.landmarkCount());
+  CHECK(j["seed"] == 7);  // how the map was made
+  CHECK(j["params_yaml"] == "max_templates: 3\n");
   // The coverage grid: inside the training area the map expects landmarks in view, and the
   // counts never exceed the map's.
   std::ifstream cov(std::filesystem::path(dir) / "coverage.dat");
