@@ -17,6 +17,13 @@ std::string num(double v, int prec = 1) {
   return os.str();
 }
 
+// "four views fused", or the mean count when the map lacks some direction.
+std::string fusedViewsLabel(const PositionSummary& s) {
+  return std::abs(s.mean_views_fused - 4.0) < 1e-9
+             ? std::string("four views fused")
+             : num(s.mean_views_fused, 1) + " views fused (mean)";
+}
+
 std::string paperValue(const ExperimentSpec& spec, const std::string& key, int prec = 1) {
   const PaperFigure* f = paperFigure(spec, key);
   return f ? num(f->value, prec) : "–";
@@ -101,8 +108,7 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
   const std::string rej_one = std::to_string(s.rejected) + " of " + std::to_string(s.positions);
   statsRow(md, "vision, one view", s.vision_vs_tracker, rej_one);
   if (spec.four_views) {
-    statsRow(md, "vision, " + num(s.mean_views_fused, 1) + " views fused (beyond the paper)",
-             s.four_view_vs_tracker,
+    statsRow(md, "vision, " + fusedViewsLabel(s) + " (beyond the paper)", s.four_view_vs_tracker,
              std::to_string(s.four_view_rejected) + " of " + std::to_string(s.positions));
   }
   directionRows(md, s, false);
@@ -138,7 +144,7 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
   statsRow(md, "vision, one view (accepted)", s.vision_vs_truth, rej_one);
   statsRow(md, "vision, one view (all, rejected included)", s.all_vs_truth, "–");
   if (spec.four_views) {
-    statsRow(md, "vision, four views fused", s.four_view_vs_truth,
+    statsRow(md, "vision, " + fusedViewsLabel(s), s.four_view_vs_truth,
              std::to_string(s.four_view_rejected) + " of " + std::to_string(s.positions));
   }
   directionRows(md, s, true);
