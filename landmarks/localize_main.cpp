@@ -107,6 +107,8 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
                                                                ? loc.localizeViews(views, o)
                                                                : loc.localize(gray, o);
                               node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
+                              // An accepted fix carries these images: none is used again.
+                              if (r.accepted) same_place.clear();
                               ++images;
                               accepted += r.accepted;
                               fused += views.size() > 1;
@@ -144,7 +146,7 @@ int main(int argc, char** argv) {
       "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
       "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, and an image "
       "taken where the robot's odometry says earlier images were taken (within 3 cm, looking "
-      "elsewhere) is localized together with them: a robot that looks again after a rejected "
+      "elsewhere, their fixes rejected) is localized together with them: a robot that looks again after a rejected "
       "view gets a multi-view fix."};
   std::string map_file, prior_text, sigma_text, url, prefix;
   std::vector<std::string> images;

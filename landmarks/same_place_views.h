@@ -5,7 +5,8 @@
 // the paper suggests ("an observation from a different viewing direction would return an
 // estimate with higher confidence"; four views fused: 0 of 93 rejected on exp2, one: 18).
 // Where each image was taken comes from odometry: it tells whether the robot stayed put and by
-// how much it turned between the images, which is all a multi-view fix needs.
+// how much it turned between the images, which is all a multi-view fix needs. Only images no
+// accepted fix has used yet are kept (see clear()).
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -35,7 +36,9 @@ class SamePlaceViews {
   // time before the previous image's.
   std::vector<LocalizationView> add(int64_t utime, const cv::Mat& image,
                                     const common::Pose2& odometry);
-  // Forgets every image (e.g. when no odometry pose is known for the next one).
+  // Forgets every image (e.g. when no odometry pose is known for the next one). Call it too
+  // when the fix of the views add() returned was accepted: that fix carries their information,
+  // and an image used in two fixes would be counted twice by the filter that fuses them.
   void clear() { kept_.clear(); }
   std::size_t size() const { return kept_.size(); }
 

@@ -40,6 +40,10 @@ TEST_CASE("images taken at one place join the newest, each with its heading offs
   REQUIRE(again.size() == 3);
   for (const auto& v : again) CHECK(valueOf(v.image) != 1);
 
+  // An accepted fix used these images: cleared, the next image of the place stands alone.
+  s.clear();
+  CHECK(s.add(13'000'000, grey(6), {2.0, 1.0, kPi / 2}).size() == 1);
+
   // The robot drove on: what it saw before is of another place.
   CHECK(s.add(20'000'000, grey(5), {2.3, 1.0, 0.0}).size() == 1);
   CHECK(s.size() == 1);

@@ -95,6 +95,47 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   CHECK(again["fixes"] == s["fixes"]);
 }
 
+TEST_CASE("a robot that looks again after a rejected view gets fused multi-view fixes",
+          "[session][single_robot][multiprocess]") {
+  const std::string map = tinyMapFile();
+  const std::string out = freshDir("tether_session_single_robot_look_again");
+  const int steps = 20;
+  const int rc = runSessionProgram(
+      {"--single-robot", "--map", map, "--world", "tiny", "--walk-steps", std::to_string(steps),
+       "--seed", "1", "--speed", "30", "--max-views", "4", "--out", out},
+      out + ".launcher.log", 120.0);
+  INFO("launcher log:\n" << readText(out + ".launcher.log"));
+  const std::string localizer_log = readText(out + "/logs/tether-localize.log");
+  INFO("localizer log:\n" << localizer_log);
+  REQUIRE(rc == 0);
+  const nlohmann::json s = readSummary(out);
+  INFO(s.dump(2));
+  CHECK(s["steps"]["done"].get<int>() == steps);
+  CHECK(s["fixes"]["timed_out"].get<int>() == 0);
+  // tiny has a plain wall: with one view a third to a half of the stops are rejected (above), so
+  // some stops look again, each at most in all four directions.
+  const int views = s["views"]["total"].get<int>();
+  const int again = s["views"]["stops_looked_again"].get<int>();
+  CHECK(again >= 1);
+  CHECK(views >= steps + again);
+  CHECK(views <= 4 * steps);
+  // The localizer fused the later views of a stop with the earlier ones (its last log line:
+  // "N images (M fused with earlier ones of the same place), ...").
+  const auto at = localizer_log.find(" fused with earlier ones");
+  REQUIRE(at != std::string::npos);
+  const auto open = localizer_log.rfind('(', at);
+  REQUIRE(open != std::string::npos);
+  const int fused = std::stoi(localizer_log.substr(open + 1, at - open - 1));
+  // Every extra view (the robot turned on the spot) joins the rejected earlier ones (so may the
+  // view of a stop whose step was a turn on the spot after a rejected fix).
+  CHECK(fused >= views - steps);
+  CHECK(fused < views);
+  // The estimate stays as good as with one view (bounds of the test above).
+  CHECK(stat(s, "fused_cm", "mean") < 4.0);
+  CHECK(stat(s, "fused_cm", "mean") < 0.7 * stat(s, "odometry_cm", "mean"));
+  CHECK(s["fixes"]["used"].get<int>() >= steps / 5);
+}
+
 TEST_CASE("a single-robot session refuses a missing or unfit map and mapping options up front",
           "[session][single_robot][multiprocess]") {
   const fs::path dir = fs::path(freshDir("tether_session_single_robot_errors"));
