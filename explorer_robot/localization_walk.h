@@ -36,9 +36,9 @@ struct LocalizationWalkParams {
   // Views at one stop: after a view the localizer rejects, the robot turns to the untried
   // viewing direction of the map nearest the one it looked in (or the view chooser's pick among
   // the untried) and looks again, up to this many. 1 (one view per stop) is the default: on the
-  // lab with the exp2 map (6 seeds, 20 steps) 4 used 93 of 120 fixes against 66 but the fused
-  // stop error was no better (2.3 against 1.8 cm mean; more turning, and a multi-view fix 28 cm
-  // off where the tracker's shadow left the map empty).
+  // lab with the exp2 map (12 seeds, 20 steps) 4 used 200 of 240 fixes against 126 but the fused
+  // stop error was worse (2.6 against 1.6 cm mean; more turning, and fixes 30-60 cm off where
+  // the tracker's shadow left the map empty).
   int max_views = 1;
   fusion::VisualFixNoise fix_noise;
   // The filter; its odometry buffer must reach back past fix_timeout_s (a fix is applied at

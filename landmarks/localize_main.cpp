@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <utility>
@@ -73,9 +74,6 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
   common::installShutdownHandlers();
   common::LcmNode node(common::resolveLcmUrl(url), prefix);
   int64_t images = 0, accepted = 0, failed = 0, fused = 0;
-  // The robot's own heading estimate (its EXPLORER_POSE) picks the viewing direction to search
-  // when no fixed hint was given: the heading search is then narrow and faster, and a view
-  // cannot be taken for another heading group's. Only the heading: the pose stays the image's.
   // The robot's EXPLORER_POSE: its heading picks the viewing direction to search when no fixed
   // hint was given (the heading search is then narrow and faster, and a view cannot be taken
   // for another heading group's; only the heading: the pose stays the image's), and its
@@ -146,8 +144,8 @@ int main(int argc, char** argv) {
       "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
       "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, and an image "
       "taken where the robot's odometry says earlier images were taken (within 3 cm, looking "
-      "elsewhere, their fixes rejected) is localized together with them: a robot that looks again after a rejected "
-      "view gets a multi-view fix."};
+      "elsewhere, their fixes rejected) is localized together with them: a robot that looks "
+      "again after a rejected view gets a multi-view fix."};
   std::string map_file, prior_text, sigma_text, url, prefix;
   std::vector<std::string> images;
   std::optional<double> heading_hint;
@@ -200,12 +198,15 @@ int main(int argc, char** argv) {
     const landmarks::MapLocalizer loc(landmarks::loadMap(map_file));
     if (lcm_mode) return runLcm(loc, options, url, prefix, !single_views);
 
-
     auto readImage = [&](const std::string& file) {
+      // Checked first: OpenCV would warn about a missing file on its own, unasked.
+      if (!std::filesystem::is_regular_file(file))
+        throw landmarks::LocalizerInputError("image " + file + ": no such file");
       const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
       if (gray.empty()) {
-        throw landmarks::LocalizerInputError("cannot read the image (missing, empty or not an "
-                                             "image format OpenCV reads)");
+        throw landmarks::LocalizerInputError("image " + file +
+                                             ": cannot read it (missing, empty or not an image "
+                                             "format OpenCV reads)");
       }
       loc.checkImage(gray, "image " + file);
       return gray;

@@ -3,6 +3,8 @@
 // process on one unique udpm URL. At every stop of the walk the explorer's fused pose
 // (EXPLORER_POSE) is compared with TRUTH: it must stay close, while the odometry-only pose in
 // the same messages drifts away.
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -10,10 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "common/channels.h"
@@ -242,4 +246,49 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
   CHECK(fused_late < 0.045);
   CHECK(odo_late > 1.5 * fused_late);
   CHECK((poses.rbegin()->second.sources & tether::pose_estimate_t::VISUAL) != 0);
+}
+
+TEST_CASE("tether-localize names the file and the problem of a bad input",
+          "[explorer][single_robot][localize_cli]") {
+  const fs::path dir = fs::temp_directory_path() / "tether_localize_cli";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string map_file = (dir / "tiny.tlm").string();
+  tether::landmarks::saveMap(tinyMap().map, map_file);
+  const auto& cam = tinyMap().map.headings.front().landmarks.front().camera;
+  const std::string good = (dir / "good.png").string(), small = (dir / "small.png").string(),
+                    text = (dir / "text.png").string(), missing = (dir / "missing.png").string();
+  REQUIRE(cv::imwrite(good, cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128))));
+  REQUIRE(cv::imwrite(small, cv::Mat(cam.height / 2, cam.width / 2, CV_8UC1, cv::Scalar(128))));
+  std::ofstream(text) << "not an image\n";
+  const std::string out = (dir / "out.txt").string();
+  auto run = [&](const std::string& args) {
+    const int rc = std::system((kBin + "/tether-localize --map " + map_file + " " + args + " > " +
+                                out + " 2>&1").c_str());
+    std::ifstream in(out);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return std::make_pair(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str());
+  };
+  // Per image: a JSON line with the error, exit code 2 when any image failed.
+  auto [rc, said] = run(good + " " + missing + " " + small + " " + text);
+  INFO(said);
+  CHECK(rc == 2);
+  CHECK(said.find("image " + missing + ": no such file") != std::string::npos);
+  CHECK(said.find("image " + small) != std::string::npos);
+  CHECK(said.find(std::to_string(cam.width)) != std::string::npos);  // the size expected
+  CHECK(said.find("image " + text + ": cannot read it") != std::string::npos);
+  // A blank image is no error: a rejected estimate.
+  CHECK(said.find("\"accepted\":false") != std::string::npos);
+  // --fuse: one angle per image after the first.
+  std::tie(rc, said) = run("--fuse 90,180 " + good + " " + good);
+  CHECK(rc == 1);
+  CHECK(said.find("--fuse '90,180': expected 1") != std::string::npos);
+  std::tie(rc, said) = run("--fuse 90 " + good);
+  CHECK(rc == 1);
+  CHECK(said.find("--fuse needs two or more") != std::string::npos);
+  std::tie(rc, said) = run("--fuse 90 " + good + " " + good);
+  CHECK(rc == 0);
+  CHECK(said.find("\"images\"") != std::string::npos);
+  fs::remove_all(dir);
 }
