@@ -41,7 +41,6 @@ class ProgressBar {
     const int pct = static_cast<int>(100.0 * done / total);
     const int shown = tty_ ? pct : pct / 25 * 25;
     if (stage == stage_ && (shown == last_ || finished_)) return;
-    if (stage != stage_) finished_ = false;
     stage_ = stage;
     last_ = shown;
     const int width = 30, fill = width * pct / 100;

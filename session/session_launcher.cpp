@@ -21,6 +21,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+bool stderrIsTerminal() {
+  static const bool tty = ::isatty(::fileno(stderr)) != 0;
+  return tty;
+}
+
 std::string formatDuration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   std::ostringstream os;
@@ -134,7 +139,7 @@ void SessionLauncher::printProgress(double wall) const {
     counters << "  " << o_.shown_counters[i].first << " " << shown_[i];
   const std::string peer = o_.peer.empty() ? "" : " / " + o_.peer + " " + peer_state_;
   // Redrawn in place on a terminal; a log file gets whole lines (see run()).
-  const bool tty = ::isatty(::fileno(stderr)) != 0;
+  const bool tty = stderrIsTerminal();
   std::fprintf(stderr, "%s  %s %d/%d%s  sim %.1f s (x%.1f)  %s%s  ETA %s%s", tty ? "\r" : "",
                o_.unit.c_str(), done_, total_, counters.str().c_str(), sim,
                wall > 0 ? sim / wall : 0.0, explorer_state_.c_str(), peer.c_str(),
@@ -178,8 +183,7 @@ LaunchOutcome SessionLauncher::run() {
       return {"stalled", 1};
     }
     // Every second on a terminal, every 10 s into a log file.
-    static const bool tty = ::isatty(::fileno(stderr)) != 0;
-    if (now - last_print > std::chrono::seconds(tty ? 1 : 10)) {
+    if (now - last_print > std::chrono::seconds(stderrIsTerminal() ? 1 : 10)) {
       last_print = now;
       printProgress(std::chrono::duration<double>(now - wall0).count());
     }
