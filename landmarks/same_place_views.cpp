@@ -28,16 +28,16 @@ std::vector<LocalizationView> SamePlaceViews::add(int64_t utime, const cv::Mat& 
                                 std::to_string(kept_.back().utime) + " us)");
   }
   // Keep the earlier images of this place, newest first, one per direction.
+  auto sameDirection = [&](double a, double b) {
+    return std::abs(common::angleDiff(a, b)) < p_.same_direction_rad;
+  };
   std::vector<Kept> same;
   for (auto k = kept_.rbegin(); k != kept_.rend(); ++k) {
     if ((k->odometry.translation() - odometry.translation()).norm() > p_.max_shift_m) continue;
     if (static_cast<double>(utime - k->utime) * 1e-6 > p_.max_age_s) continue;
-    bool superseded =
-        std::abs(common::angleDiff(k->odometry.theta, odometry.theta)) < p_.same_direction_rad;
+    bool superseded = sameDirection(k->odometry.theta, odometry.theta);
     for (const Kept& newer : same)
-      superseded = superseded || std::abs(common::angleDiff(k->odometry.theta,
-                                                            newer.odometry.theta)) <
-                                     p_.same_direction_rad;
+      superseded = superseded || sameDirection(k->odometry.theta, newer.odometry.theta);
     if (superseded) continue;
     same.push_back(*k);
     if (static_cast<int>(same.size()) + 1 >= p_.max_views) break;
