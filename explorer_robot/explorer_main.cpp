@@ -34,6 +34,7 @@
 #include "explorer_robot/mission.h"
 #include "explorer_robot/plan_from_world.h"
 #include "fusion/pose_ekf.h"
+#include "landmarks/map_area.h"
 #include "landmarks/map_file.h"
 #include "planner/random_poses.h"
 #include "planner/world_floor_map.h"
@@ -289,8 +290,9 @@ struct SingleRobotOptions {
   uint32_t seed = 1;
   std::string start_text, start_sigma_text = "0.01,0.0087", view_headings_text = "0,90,180,270";
   std::string map_file;  // empty: turn to the view heading nearest the step's direction
+  std::string walk_area_file;  // a map: stops only where it was learned; empty: anywhere free
   double fix_timeout_s = 10.0;
-  int max_views = 1;
+  int max_views = 4;  // look again after a rejected view (explorer_robot/README.md: measured)
 };
 
 void runSingleRobot(const SingleRobotOptions& o) {
@@ -322,8 +324,28 @@ void runSingleRobot(const SingleRobotOptions& o) {
                                 std::to_string(start.pose.y) + ") is not in the free space of '" +
                                 world.name + "' (clearance " + std::to_string(wp.clearance) + " m)");
   }
+  tether::planner::StepAllowed allowed;
+  std::optional<tether::landmarks::MapArea> area;
+  if (!o.walk_area_file.empty()) {
+    try {
+      area.emplace(tether::landmarks::loadMap(o.walk_area_file));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--walk-area '" + o.walk_area_file + "': " + e.what());
+    }
+    // From outside the area only steps towards it, so that a start elsewhere still gets there.
+    allowed = [&area](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+      return area->contains(to) || (!area->contains(from) && area->distance(to) < area->distance(from));
+    };
+    std::cerr << "tether-explorer: stops kept where " << o.walk_area_file << " was learned ("
+              << area->positions().size() << " training positions, within "
+              << area->spacing() << " m of one)\n";
+    if (!area->contains(start.pose.translation())) {
+      std::cerr << "tether-explorer: warning: the start is " << area->distance(start.pose.translation())
+                << " m from the map's training positions; walking towards them\n";
+    }
+  }
   const std::vector<Pose2> goals =
-      tether::planner::randomWalk(floor, start.pose, o.walk_steps, wp, o.seed);
+      tether::planner::randomWalk(floor, start.pose, o.walk_steps, wp, o.seed, allowed);
 
   LocalizationWalkParams params;
   params.fix_timeout_s = o.fix_timeout_s;
@@ -493,9 +515,14 @@ int main(int argc, char** argv) {
                      "view heading in which the map has the most landmarks from its estimate "
                      "(ties: the nearest to the step's direction)")
           ->check(CLI::ExistingFile),
+      app.add_option("--walk-area", so.walk_area_file,
+                     "Single-robot: a learned map; every step of the walk ends within one "
+                     "training spacing of a position whose images gave its landmarks (default: "
+                     "anywhere in the free space)")
+          ->check(CLI::ExistingFile),
       app.add_option("--max-views", so.max_views,
                      "Single-robot: viewing directions tried at one stop while the localizer "
-                     "rejects the view (1: one view per stop)")
+                     "rejects the view (1: one view per stop, as the paper's walk)")
           ->check(CLI::Range(1, 16))->capture_default_str(),
       app.add_option("--fix-timeout", so.fix_timeout_s,
                      "Single-robot: s of message time to wait for an image's VISUAL_FIX")

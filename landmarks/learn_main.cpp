@@ -166,8 +166,9 @@ int main(int argc, char** argv) {
       std::cerr << "  heading " << st.heading_id << ": " << st.bootstraps.size()
                 << " bootstrap image(s) with " << st.candidates_bootstrap << " candidates ("
                 << st.candidates_per_image << " per image), tracked " << st.tracked << ", kept "
-                << st.kept << "; every image seen by >= " << st.min_coverage
-                << " tracked landmarks\n";
+                << st.kept << "; " << st.images_covered << " of " << st.images
+                << " images seen by >= " << params.min_coverage << " tracked landmarks, "
+                << st.images_unseen << " by none\n";
     }
     std::cerr << "tether-learn: wrote " << out << " (" << res.map.landmarkCount()
               << " landmarks; median LOO error " << medianCvErrorPx(res) << " px) and "

@@ -83,6 +83,8 @@ nlohmann::json learningSummary(const LearnResult& result) {
     h["bootstrap_image"] = st.bootstrap;
     h["bootstrap_images"] = st.bootstraps;
     h["min_coverage"] = st.min_coverage;
+    h["images_covered"] = st.images_covered;
+    h["images_unseen"] = st.images_unseen;
     h["candidates_bootstrap"] = st.candidates_bootstrap;
     h["candidates_per_image"] = st.candidates_per_image;
     h["prototypes_tracked"] = st.prototypes;

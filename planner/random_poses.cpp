@@ -34,7 +34,8 @@ std::vector<common::Pose2> randomFreePoses(const FloorMap& map, int n, double cl
 }
 
 std::vector<common::Pose2> randomWalk(const FloorMap& map, const common::Pose2& start, int steps,
-                                      const RandomWalkParams& params, uint32_t seed) {
+                                      const RandomWalkParams& params, uint32_t seed,
+                                      const StepAllowed& allowed) {
   if (!(params.step_max >= params.step_min && params.step_min > 0.0)) {
     throw std::invalid_argument("randomWalk: need 0 < step_min <= step_max");
   }
@@ -53,7 +54,8 @@ std::vector<common::Pose2> randomWalk(const FloorMap& map, const common::Pose2& 
       const double l = len(rng);
       const Eigen::Vector2d to =
           cur.translation() + l * Eigen::Vector2d(std::cos(heading), std::sin(heading));
-      if (map.segmentFree(cur.translation(), to, params.clearance)) {
+      if (map.segmentFree(cur.translation(), to, params.clearance) &&
+          (!allowed || allowed(cur.translation(), to))) {
         cur = common::Pose2(to.x(), to.y(), heading);
         moved = true;
       }

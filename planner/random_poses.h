@@ -1,7 +1,9 @@
 #pragma once
 // Random test poses and random walks over the free space of a floor (seeded, repeatable).
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "common/pose2.h"
@@ -23,10 +25,16 @@ struct RandomWalkParams {
   int tries_per_step = 200;  // new directions tried before turning around
 };
 
+// Whether a step from `from` to `to` may be taken, beyond being free (e.g. it ends in a mapped
+// area). Empty: every free step.
+using StepAllowed = std::function<bool(const Eigen::Vector2d& from, const Eigen::Vector2d& to)>;
+
 // `steps` poses after `start` (not included): each turns by a random angle, then moves a random
-// distance straight through free space; heading = direction of the move. If no free move is
-// found in tries_per_step attempts the robot turns on the spot by pi (a step of length 0).
+// distance straight through free space (and where `allowed` says so); heading = direction of
+// the move. If no such move is found in tries_per_step attempts the robot turns on the spot by
+// pi (a step of length 0).
 std::vector<common::Pose2> randomWalk(const FloorMap& map, const common::Pose2& start, int steps,
-                                      const RandomWalkParams& params, uint32_t seed);
+                                      const RandomWalkParams& params, uint32_t seed,
+                                      const StepAllowed& allowed = {});
 
 }  // namespace tether::planner

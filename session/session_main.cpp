@@ -80,15 +80,20 @@ int main(int argc, char** argv) {
       "--map-views", map_views,
       "Single-robot: at each stop look in the direction where the map has the most landmarks "
       "from the robot's estimate, not in the mapped direction nearest the step's");
-  int max_views = 1;
+  int max_views = 4;
   auto* o_max_views =
       app.add_option("--max-views", max_views,
                      "Single-robot: viewing directions tried at one stop while the localizer "
-                     "rejects the view (1: one view per stop)")
+                     "rejects the view (1: one view per stop, as the paper's walk)")
           ->check(CLI::Range(1, 16))
           ->capture_default_str();
+  bool roam = false;
+  auto* f_roam = app.add_flag("--roam", roam,
+                              "Single-robot: walk anywhere in the free space (default: every "
+                              "step ends where the map was learned)");
   o_map->needs(f_single);
   o_steps->needs(f_single);
+  f_roam->needs(f_single);
   f_map_views->needs(f_single);
   o_max_views->needs(f_single);
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker);
@@ -202,6 +207,10 @@ int main(int argc, char** argv) {
                                     "--seed", seed_s, "--fix-timeout", std::to_string(fix_timeout),
                                     "--max-views", std::to_string(max_views),
                                     "--out", out_dir, "--lcm-url", url};
+      if (!roam) {
+        args.push_back("--walk-area");
+        args.push_back(map_file);
+      }
       if (map_views) {
         args.push_back("--map");
         args.push_back(map_file);

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "common/angle.h"
 #include "floor_fixture.h"
 #include "planner/random_poses.h"
 
@@ -43,4 +44,35 @@ TEST_CASE("random walks stay in free space", "[planner][random]") {
   const auto again = planner::randomWalk(m, start, 300, p, 7);
   CHECK(again.back().x == walk.back().x);
   CHECK_THROWS(planner::randomWalk(m, common::Pose2(4.0, 0.5, 0.0), 5, p, 1));  // in the divider
+}
+
+TEST_CASE("random walks take only the steps the caller allows", "[planner][random]") {
+  const auto m = testing::twoRooms();
+  planner::RandomWalkParams p;
+  const common::Pose2 start(1.0, 1.0, 0.0);
+  // Stops within 0.8 m of (1.2, 1.2), e.g. where a map was learned.
+  const Eigen::Vector2d centre(1.2, 1.2);
+  int asked = 0;
+  const auto walk = planner::randomWalk(m, start, 100, p, 7,
+                                        [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+                                          ++asked;
+                                          CHECK(m.isFree(from, p.clearance - 1e-9));
+                                          return (to - centre).norm() <= 0.8;
+                                        });
+  REQUIRE(walk.size() == 100);
+  double travelled = 0.0;
+  common::Pose2 prev = start;
+  for (const auto& q : walk) {
+    CHECK((q.translation() - centre).norm() <= 0.8 + 1e-9);
+    travelled += (q.translation() - prev.translation()).norm();
+    prev = q;
+  }
+  CHECK(asked >= 100);
+  CHECK(travelled > 100 * p.step_min * 0.8);  // it still walks, not turns on the spot
+  // Nothing allowed: every step turns on the spot.
+  const auto stuck = planner::randomWalk(
+      m, start, 3, p, 7, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return false; });
+  REQUIRE(stuck.size() == 3);
+  for (const auto& q : stuck) CHECK((q.translation() - start.translation()).norm() == 0.0);
+  CHECK(std::abs(common::angleDiff(stuck[0].theta, common::kPi)) < 1e-9);
 }

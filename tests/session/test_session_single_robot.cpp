@@ -49,7 +49,8 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   const int steps = 20;
   const int rc =
       runSessionProgram({"--single-robot", "--map", map, "--world", "tiny", "--walk-steps",
-                         std::to_string(steps), "--seed", "1", "--speed", "30", "--out", out},
+                         std::to_string(steps), "--seed", "1", "--speed", "30", "--max-views",
+                         "1", "--out", out},
                         out + ".launcher.log", 90.0);
   INFO("launcher log:\n" << readText(out + ".launcher.log"));
   INFO("explorer log:\n" << readText(out + "/logs/tether-explorer.log"));
@@ -78,6 +79,9 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   CHECK(s["distance_m"].get<double>() > 2.0);
   // The explorer's and the simulator's last words are in the log.
   CHECK(s["processes"]["explorer"]["state"] == "done");
+  // The launcher keeps the walk where the map was learned.
+  CHECK(readText(out + "/logs/tether-explorer.log").find("stops kept where " + map) !=
+        std::string::npos);
   CHECK(s["processes"].contains("sim"));
   for (pid_t c : childPids(out)) CHECK_FALSE(alive(c));
   CHECK(childPids(out).size() == 4);
@@ -102,7 +106,7 @@ TEST_CASE("a robot that looks again after a rejected view gets fused multi-view 
   const int steps = 20;
   const int rc = runSessionProgram(
       {"--single-robot", "--map", map, "--world", "tiny", "--walk-steps", std::to_string(steps),
-       "--seed", "1", "--speed", "30", "--max-views", "4", "--out", out},
+       "--seed", "1", "--speed", "30", "--out", out},  // four views at most: the default
       out + ".launcher.log", 120.0);
   INFO("launcher log:\n" << readText(out + ".launcher.log"));
   const std::string localizer_log = readText(out + "/logs/tether-localize.log");
@@ -186,6 +190,7 @@ TEST_CASE("a single-robot session refuses a missing or unfit map and mapping opt
            {"--single-robot", "--map", missing, "--tracker", "helix"},
            {"--map", missing},
            {"--walk-steps", "5"},
+           {"--roam"},
            {"--single-robot"}}) {
     std::string line;
     for (const auto& a : args) line += a + " ";
