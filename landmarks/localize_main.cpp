@@ -35,7 +35,6 @@ using landmarks::LocalizationResult;
 
 namespace {
 
-
 nlohmann::json toJson(const LocalizationResult& r) {
   nlohmann::json j;
   j["pose"] = {{"x", r.pose.x}, {"y", r.pose.y}, {"theta", r.pose.theta}};
@@ -50,6 +49,12 @@ nlohmann::json toJson(const LocalizationResult& r) {
   j["landmarks_found"] = r.landmarks_found;
   j["candidates"] = r.candidates;
   j["heading_id"] = r.heading_id;
+  j["hypotheses"] = r.hypotheses;
+  // The best verified pose 15+ cm away (e.g. a period of a tiled wall off); null: none.
+  if (std::isfinite(r.rival_log_likelihood_ratio))
+    j["rival_log_likelihood_ratio"] = r.rival_log_likelihood_ratio;
+  else
+    j["rival_log_likelihood_ratio"] = nullptr;
   if (r.matched_per_view.size() > 1) j["matched_per_view"] = r.matched_per_view;
   j["accepted"] = r.accepted;
   if (!r.accepted) j["reason"] = r.reason;
@@ -140,7 +145,9 @@ int main(int argc, char** argv) {
       "tether-localize: estimate the robot pose from single images with a learned landmark map "
       "(tether-learn). Prints one JSON object per image: pose (m, rad), covariance (3x3 "
       "row-major), log_likelihood(_ratio), landmarks_matched, landmarks_in_view and _found (by "
-      "the guided search), accepted (false: rejected, see reason; do not use). With --lcm, "
+      "the guided search), hypotheses (poses verified), rival_log_likelihood_ratio (the best "
+      "verified pose 15+ cm away, e.g. a period of a tiled wall off; null: none), accepted "
+      "(false: rejected, see reason; do not use). With --lcm, "
       "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
       "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, and an image "
       "taken where the robot's odometry says earlier images were taken (within 3 cm, looking "

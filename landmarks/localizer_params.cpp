@@ -75,6 +75,10 @@ void LocalizerParams::validate() const {
   if (!(alias_found_fraction >= 0.0 && alias_found_fraction <= 1.0))
     bad(g, "alias_found_fraction", alias_found_fraction, "0..1 (0: never)");
   if (alias_steps < 0 || alias_steps > 20) bad(g, "alias_steps", alias_steps, "0..20");
+  if (!(twin_min_correlation > 0.0 && twin_min_correlation <= 1.0))
+    bad(g, "twin_min_correlation", twin_min_correlation, "0 < value <= 1");
+  if (twin_min_votes < 0) bad(g, "twin_min_votes", twin_min_votes, ">= 0 (0: off)");
+  if (twin_shifts < 1 || twin_shifts > 10) bad(g, "twin_shifts", twin_shifts, "1..10");
   if (min_inliers < 0) bad(g, "min_inliers", min_inliers, ">= 0");
   if (!(min_found_fraction >= 0.0 && min_found_fraction <= 1.0))
     bad(g, "min_found_fraction", min_found_fraction, "0..1");

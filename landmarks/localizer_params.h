@@ -74,6 +74,14 @@ struct LocalizerParams {
   // explains a pose turned by its period almost as well as the right one).
   double alias_found_fraction = 0.9;
   int alias_steps = 4;
+  // Twins (landmark_twins.h): landmarks whose templates correlate above twin_min_correlation
+  // with another's seen from a pose at least ambiguity_distance_m away. When at least
+  // twin_min_votes of the estimate's found landmarks agree on where their twins were seen, the
+  // estimate shifted there is verified too (up to twin_shifts such places), as a rival for the
+  // ambiguity test or a better estimate. twin_min_votes 0: off.
+  double twin_min_correlation = 0.9;
+  int twin_min_votes = 3;
+  int twin_shifts = 2;
   // Acceptance: at least this many inliers (responsibility > 0.5) and a log-likelihood ratio
   // against "every match is an outlier" at least this large. With guided matching the ratio is
   // that of the guided matches, each against its search window (a match sought near a

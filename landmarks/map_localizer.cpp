@@ -145,7 +145,7 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
 
   groups_.reserve(map_.headings.size());
   for (const auto& h : map_.headings) {
-    Group g{LandmarkMatcher(h, map_.tracking.patch_half, params_.matcher), {}, {}, 0.3, {}, {},
+    Group g{LandmarkMatcher(h, map_.tracking.patch_half, params_.matcher), {}, {}, {}, 0.3, {}, {},
             {}, {}, {}};
     for (const auto& lm : h.landmarks) {
       g.predictors.emplace_back(lm);
@@ -155,6 +155,12 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
                                   params_.min_sigma_px * params_.min_sigma_px);
       g.radius.push_back(std::clamp(static_cast<int>(std::ceil(2.5 * sd)),
                                     params_.guided_radius_px, params_.guided_max_radius_px));
+    }
+    if (params_.twin_min_votes > 0) {
+      TwinParams tp;
+      tp.min_correlation = params_.twin_min_correlation;
+      tp.min_shift_m = params_.ambiguity_distance_m;
+      g.twins = findTwins(h, g.predictors, tp);
     }
     if (params_.support_radius_m > 0.0) {
       g.support = params_.support_radius_m;
@@ -600,6 +606,12 @@ LocalizationResult MapLocalizer::solve(
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
     std::optional<PosePosterior> post;  // empty: the bottom-up posterior of hypothesis h
     std::vector<int> per_view;
+    struct Found {
+      int group, landmark;
+      Eigen::Vector2d uv;
+      double offset;  // the view's heading offset
+    };
+    std::vector<Found> found_landmarks;  // expected in view and found
     int in_view = 0, found = 0;
     double best_view_fit = 1.0;  // highest found / expected over the views (see below)
     PosteriorSummary sum;
@@ -626,6 +638,7 @@ LocalizationResult MapLocalizer::solve(
       std::vector<PoseObservation> obs;
       std::vector<int> counts(offsets.size(), 0);
       v.in_view = v.found = 0;
+      v.found_landmarks.clear();
       v.best_view_fit = -1.0;
       detection = 0.0;
       for (size_t k = 0; k < offsets.size(); ++k) {
@@ -650,6 +663,7 @@ LocalizationResult MapLocalizer::solve(
           }
           if (!m) continue;
           v.found += pd > pf;
+          if (pd > pf) v.found_landmarks.push_back({g, static_cast<int>(l), m->uv, offsets[k]});
           obs.push_back({&grp.predictors[l], m->uv, offsets[k],
                          (2.0 * radius + 1.0) * (2.0 * radius + 1.0)});
           ++counts[k];
@@ -717,6 +731,42 @@ LocalizationResult MapLocalizer::solve(
     }
     if (better) {
       Verified v = verify(*better, p.guided_rounds);
+      scored.emplace_back(v.x, v.score);
+      if (v.score > best.score) best = std::move(v);
+    }
+  }
+
+  // Twins: where the found landmarks' look-alikes were seen, the same view fits as well. The
+  // twins' models, given the image points of the landmarks they stand for, place that pose;
+  // it is verified (a rival for the ambiguity test, or the better estimate).
+  if (guided && p.twin_min_votes > 0) {
+    std::vector<Eigen::Vector2d> shifts;
+    for (const auto& f : best.found_landmarks)
+      for (const TwinShift& t : groups_[f.group].twins[f.landmark]) shifts.push_back(t.shift);
+    const double radius = 0.5 * p.ambiguity_distance_m;
+    const Verified first = best;
+    for (const Eigen::Vector2d& d :
+         consensusShifts(shifts, radius, p.twin_min_votes, p.twin_shifts)) {
+      std::vector<PoseObservation> obs;
+      for (const auto& f : first.found_landmarks) {
+        for (const TwinShift& t : groups_[f.group].twins[f.landmark]) {
+          if ((t.shift - d).norm() <= radius)
+            obs.push_back({&groups_[f.group].predictors[t.twin], f.uv, f.offset, 0.0});
+        }
+      }
+      Optimum shifted{0.0, first.h, first.x};
+      shifted.x.head<2>() += d;
+      Eigen::Vector3d lo, hi;
+      boundsOf(first.h, &lo, &hi);
+      const PosePosterior twins(std::move(obs), eps, area, p.min_sigma_px,
+                                groups_[hyps[first.h].g0].support, prior);
+      shifted.x = optimise(twins, shifted.x, lo, hi, 0.0, p.max_evaluations);
+      // One round first (most twin places are far worse): only a contender gets the full
+      // verification.
+      ++verified;
+      Verified v = verify(shifted, 1);
+      if (v.score > best.score - 2.0 * p.ambiguity_margin && p.guided_rounds > 1)
+        v = verify(Optimum{0.0, v.h, v.x}, p.guided_rounds);
       scored.emplace_back(v.x, v.score);
       if (v.score > best.score) best = std::move(v);
     }

@@ -41,6 +41,7 @@
 #include "landmarks/landmark_map.h"
 #include "landmarks/landmark_matcher.h"
 #include "landmarks/landmark_predictor.h"
+#include "landmarks/landmark_twins.h"
 #include "landmarks/localizer_params.h"
 #include "landmarks/pose_posterior.h"
 
@@ -137,6 +138,7 @@ class MapLocalizer {
     LandmarkMatcher matcher;
     std::vector<LandmarkPredictor> predictors;
     std::vector<int> radius;  // guided search radius per landmark (px)
+    std::vector<std::vector<TwinShift>> twins;  // per landmark (landmark_twins.h)
     double support = 0.3;  // m
     // Per landmark, per grid cell: (u, v) at the reference heading and log visibility.
     std::vector<float> u, v, logv;
