@@ -13,6 +13,7 @@
 #include <iostream>
 #include <set>
 
+#include "bench/sibling_programs.h"
 #include "bench/suite_registry.h"
 
 namespace tether::bench {
@@ -20,25 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string programDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : exe.parent_path().string();
-}
-
 nlohmann::json runExperiment(const std::string& name, const fs::path& out, const BenchOptions& opt,
                              const std::string& extra, double* wall_s) {
   const std::string cmd = programDir() + "/tether-experiment " + name + " --out '" + out.string() +
                           "' --seed " + std::to_string(opt.seed) + (opt.quick ? " --quick" : "") +
-                          extra + " 1>&2";
-  std::cerr << "bench: " << cmd << "\n";
-  const auto t0 = std::chrono::steady_clock::now();
-  const int rc = std::system(cmd.c_str());
-  *wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (rc != 0) {
-    throw std::runtime_error("tether-experiment " + name + " failed (status " + std::to_string(rc) +
-                             ")");
-  }
+                          extra;
+  *wall_s = runProgram(cmd, "tether-experiment " + name);
   std::ifstream in(out / "results.json");
   if (!in) throw std::runtime_error("no results.json in " + out.string());
   return nlohmann::json::parse(in);

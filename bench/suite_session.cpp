@@ -8,18 +8,13 @@
 #include <fstream>
 #include <iostream>
 
+#include "bench/sibling_programs.h"
 #include "bench/suite_registry.h"
 
 namespace tether::bench {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string programDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : exe.parent_path().string();
-}
 
 struct SessionRun {
   nlohmann::json summary;
@@ -32,14 +27,9 @@ SessionRun runSession(const BenchOptions& opt, const std::string& default_world,
   fs::remove_all(out);
   const std::string cmd = programDir() + "/tether-session --world " + world + " --speed " +
                           std::to_string(speed) + " --seed " + std::to_string(opt.seed) +
-                          " --spacing " + (opt.quick ? "0.5" : "0.4") + " --out " + out.string() +
-                          " 1>&2";
-  std::cerr << "bench: " << cmd << "\n";
-  const auto t0 = std::chrono::steady_clock::now();
-  const int rc = std::system(cmd.c_str());
+                          " --spacing " + (opt.quick ? "0.5" : "0.4") + " --out " + out.string();
   SessionRun r;
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (rc != 0) throw std::runtime_error("tether-session failed (status " + std::to_string(rc) + ")");
+  r.wall_s = runProgram(cmd, "tether-session");
   std::ifstream in(out / "summary.json");
   r.summary = nlohmann::json::parse(in);
   fs::remove_all(out);

@@ -472,13 +472,14 @@ int main(int argc, char** argv) {
       "fixes) and records a CAPTURE at each waypoint and capture heading into --out/captures.\n"
       "Single-robot mode (--single-robot): no base, no tracker. The EKF starts at the world's "
       "explorer start (or --start) with the covariance of --start-sigma; the robot drives a "
-      "random walk of --walk-steps steps (--seed) on its estimate. At each step's end it turns "
+      "random walk of --walk-steps steps (--seed) on its estimate (with --walk-area MAP, every "
+      "step ends where MAP was learned). At each step's end it turns "
       "to the nearest of --view-headings (with --map: the one the map sees most from there), "
       "stops, asks for an image (CAMERA_REQUEST) and waits up to --fix-timeout s of message "
       "time for the VISUAL_FIX of that image (from tether-localize --lcm); an accepted fix that "
-      "passes the EKF's Mahalanobis gate is fused with the odometry; with --max-views N > 1 a "
-      "view the localizer rejects makes the robot turn to another of the view headings and look "
-      "again (up to N views at one stop). Publishes EXPLORER_POSE (with the odometry-only pose) "
+      "passes the EKF's Mahalanobis gate is fused with the odometry; a view the localizer "
+      "rejects makes the robot turn to another of the view headings and look again (up to "
+      "--max-views views at one stop). Publishes EXPLORER_POSE (with the odometry-only pose) "
       "and STATUS (state \"done\" at the end), and writes one line per stop to "
       "--out/localization_walk.csv."};
   std::string world_name = "tiny", out_dir, lcm_url, prefix;

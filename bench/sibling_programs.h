@@ -1,0 +1,16 @@
+#pragma once
+// Suites that run tether's programs (tether-session, tether-learn, tether-experiment) as
+// subprocesses: found beside tether-bench, their output on stderr.
+
+#include <string>
+
+namespace tether::bench {
+
+// The directory of the running tether-bench (its programs are built there).
+std::string programDir();
+
+// Runs `command` through the shell with stdout sent to stderr (the suite's JSON owns stdout);
+// returns the wall seconds it took. Throws std::runtime_error naming `what` on a non-zero exit.
+double runProgram(const std::string& command, const std::string& what);
+
+}  // namespace tether::bench
