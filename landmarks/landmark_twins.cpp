@@ -23,7 +23,8 @@ bool normalizedPatch(const cv::Mat& patch, Eigen::VectorXf* out) {
   return true;
 }
 
-// d with f(from + d) = uv at heading theta, from d0; false if it does not converge.
+// The shift d, from the given start, with f(from + d) = uv at heading theta; false if the
+// model does not get there (behind the camera, flat, or too far off).
 bool solveShift(const LandmarkPredictor& f, const Eigen::Vector2d& from, double theta,
                 const Eigen::Vector2d& uv, Eigen::Vector2d d, double max_residual_px,
                 Eigen::Vector2d* out) {
