@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
                 << st.candidates_per_image << " per image), tracked " << st.tracked << ", kept "
                 << st.kept << "; " << st.images_covered << " of " << st.images
                 << " images seen by >= " << params.min_coverage << " tracked landmarks, "
-                << st.images_unseen << " by none\n";
+                << st.unseen_images.size() << " by none\n";
     }
     std::cerr << "tether-learn: wrote " << out << " (" << res.map.landmarkCount()
               << " landmarks; median LOO error " << medianCvErrorPx(res) << " px) and "

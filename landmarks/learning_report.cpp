@@ -84,7 +84,7 @@ nlohmann::json learningSummary(const LearnResult& result) {
     h["bootstrap_images"] = st.bootstraps;
     h["min_coverage"] = st.min_coverage;
     h["images_covered"] = st.images_covered;
-    h["images_unseen"] = st.images_unseen;
+    h["images_unseen"] = st.unseen_images.size();
     h["candidates_bootstrap"] = st.candidates_bootstrap;
     h["candidates_per_image"] = st.candidates_per_image;
     h["prototypes_tracked"] = st.prototypes;
@@ -169,6 +169,29 @@ cv::Mat trackMosaic(const HeadingStats& st, int track_id, const TrainingSet& set
   return canvas;
 }
 
+std::vector<std::string> blindSpotWarnings(const LearnResult& result, const TrainingSet& set) {
+  std::vector<std::string> out;
+  for (const auto& st : result.stats) {
+    const size_t n = st.unseen_images.size();
+    if (n == 0 || n < std::max<size_t>(3, static_cast<size_t>(0.05 * st.images))) continue;
+    double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18, sx = 0.0, sy = 0.0;
+    for (int i : st.unseen_images) {
+      const common::Pose2& p = set.images[i].pose;
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      sx += std::cos(p.theta), sy += std::sin(p.theta);
+    }
+    const int deg = static_cast<int>(std::lround(common::rad2deg(std::atan2(sy, sx))));
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "heading %d (looking %d deg): %zu of %d training images see no tracked landmark "
+                  "(x %.2f to %.2f m, y %.2f to %.2f m: a blank or too near wall ahead?); the map "
+                  "cannot place a robot there looking that way",
+                  st.heading_id, deg, n, st.images, x0, x1, y0, y1);
+    out.emplace_back(text);
+  }
+  return out;
+}
+
 ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& set,
                                 const std::string& dir, const std::string& map_file,
                                 const nlohmann::json& provenance) {
@@ -176,6 +199,13 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
   fs::create_directories(dir);
   nlohmann::json j = learningSummary(result);
   j["map_file"] = map_file;
+  files.warnings = blindSpotWarnings(result, set);
+  for (size_t h = 0; h < result.stats.size(); ++h) {
+    nlohmann::json at = nlohmann::json::array();
+    for (int i : result.stats[h].unseen_images)
+      at.push_back({set.images[i].pose.x, set.images[i].pose.y});
+    j["headings"][h]["images_unseen_at"] = at;
+  }
 
   // The landmark shown: most observations among the kept ones, else the longest track.
   int sh = -1, sid = -1, best = -1;

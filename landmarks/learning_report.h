@@ -27,10 +27,14 @@ double medianCvErrorPx(const LearnResult& result);
 cv::Mat trackMosaic(const HeadingStats& stats, int track_id, const TrainingSet& set,
                     int patch_half, int scale = 3);
 
+// Per heading group whose training images include at least 3 (and 5 %) that no tracked landmark
+// sees: where they are, as a warning (the localizer will reject a view from there).
+std::vector<std::string> blindSpotWarnings(const LearnResult& result, const TrainingSet& set);
+
 struct ReportFiles {
   std::string json;
   std::vector<std::string> images;
-  std::vector<std::string> warnings;  // e.g. gnuplot missing
+  std::vector<std::string> warnings;  // blind spots, gnuplot missing
 };
 
 // Writes the report into `dir` (created). The landmark shown is the kept one with the most

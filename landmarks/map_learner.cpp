@@ -367,7 +367,8 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   st->min_coverage = n > 0 ? *std::min_element(coverage.begin(), coverage.end()) : 0;
   st->images_covered = static_cast<int>(
       std::count_if(coverage.begin(), coverage.end(), [&](int c) { return c >= p.min_coverage; }));
-  st->images_unseen = static_cast<int>(std::count(coverage.begin(), coverage.end(), 0));
+  for (int i = 0; i < n; ++i)
+    if (coverage[i] == 0) st->unseen_images.push_back(g.members[i]);
   // Two prototypes can lock onto one feature: keep the longer track.
   std::vector<int> order(tracks.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);

@@ -100,7 +100,7 @@ struct HeadingStats {
   int candidates_bootstrap = 0;    // candidates of the bootstrap images
   int min_coverage = 0;            // fewest tracked landmarks seeing one image, at the end
   int images_covered = 0;          // images seen by at least params' min_coverage of them
-  int images_unseen = 0;           // images seen by none (e.g. a blank wall close ahead)
+  std::vector<int> unseen_images;  // seen by none (e.g. a blank wall close ahead), set indices
   double candidates_per_image = 0.0;
   int prototypes = 0;              // tracked (per bootstrap, its strongest max_prototypes
                                    // candidates not already followed by a track)

@@ -562,3 +562,34 @@ TEST_CASE("the learning report holds the counts, the plots and the map's coverag
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("the learning report warns where no landmark sees the training images",
+          "[tracking][learn][report]") {
+  // A 5 x 5 grid looking east, and 4 blank images (a wall too near to show texture) east of it.
+  const RenderedGrid g = renderGrid(5, 0.7, 1.3, 0.7, 1.3, 0.0, 0.0, 4);
+  TrainingSet set = trainingSetOf(g);
+  const LearnParams params;
+  const auto camera = cameraInfo(g.world.explorer_camera);
+  const LearnResult clean = learnMap(set, groupByHeading(set.images), camera, params);
+  REQUIRE(clean.stats.size() == 1);
+  CHECK(clean.stats[0].unseen_images.empty());
+  CHECK(blindSpotWarnings(clean, set).empty());
+  for (int k = 0; k < 4; ++k) {
+    TrainingImage ti;
+    ti.image = cv::Mat(g.images.front().size(), CV_8UC1, cv::Scalar(180));
+    ti.pose = Pose2(1.45 + 0.05 * (k % 2), 0.9 + 0.2 * (k / 2), 0.0);
+    ti.heading_id = 0;
+    set.images.push_back(ti);
+  }
+  const LearnResult res = learnMap(set, groupByHeading(set.images), camera, params);
+  REQUIRE(res.stats.size() == 1);
+  const auto& unseen = res.stats[0].unseen_images;
+  REQUIRE(unseen.size() == 4);
+  for (int i : unseen) CHECK(i >= 25);  // the blank ones, by training-set index
+  const auto warnings = blindSpotWarnings(res, set);
+  REQUIRE(warnings.size() == 1);
+  INFO(warnings[0]);
+  CHECK(warnings[0].find("4 of 29 training images see no tracked landmark") != std::string::npos);
+  CHECK(warnings[0].find("looking 0 deg") != std::string::npos);
+  CHECK(warnings[0].find("x 1.45 to 1.50 m, y 0.90 to 1.10 m") != std::string::npos);
+}
