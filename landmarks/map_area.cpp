@@ -15,6 +15,21 @@ constexpr double kSamePositionM = 0.01;
 
 }  // namespace
 
+double medianSpacing(const std::vector<Eigen::Vector2d>& positions) {
+  std::vector<double> nearest;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < positions.size(); ++j) {
+      const double d = (positions[i] - positions[j]).norm();
+      if (j != i && d > 1e-9) best = std::min(best, d);
+    }
+    if (std::isfinite(best)) nearest.push_back(best);
+  }
+  if (nearest.empty()) return 0.0;
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  return nearest[nearest.size() / 2];
+}
+
 MapArea::MapArea(const LandmarkMap& map) {
   for (const auto& group : map.headings) {
     for (const auto& lm : group.landmarks) {
@@ -26,18 +41,7 @@ MapArea::MapArea(const LandmarkMap& map) {
     }
   }
   if (positions_.empty()) throw std::invalid_argument("MapArea: the map has no landmark");
-  std::vector<double> nearest;
-  for (size_t i = 0; i < positions_.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < positions_.size(); ++j) {
-      if (j != i) best = std::min(best, (positions_[j] - positions_[i]).norm());
-    }
-    if (std::isfinite(best)) nearest.push_back(best);
-  }
-  if (!nearest.empty()) {
-    std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
-    spacing_ = nearest[nearest.size() / 2];
-  }
+  spacing_ = medianSpacing(positions_);
 }
 
 double MapArea::distance(const Eigen::Vector2d& p) const {

@@ -11,6 +11,11 @@
 
 namespace tether::landmarks {
 
+// The median distance from a training position to its nearest other one (m; coincident ones do
+// not count; 0 for fewer than two): the spacing the learner, the localizer and the map area
+// measure their radii in.
+double medianSpacing(const std::vector<Eigen::Vector2d>& positions);
+
 class MapArea {
  public:
   // The distinct training positions of all groups' landmark models (their RBF centres) and

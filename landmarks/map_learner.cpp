@@ -13,6 +13,7 @@
 #include "common/angle.h"
 #include "landmarks/feature_distinctiveness.h"
 #include "landmarks/heading_warp.h"
+#include "landmarks/map_area.h"
 
 namespace tether::landmarks {
 namespace {
@@ -53,20 +54,6 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
-}
-
-// The median distance from a training pose to its nearest other one (m; 0 for one pose).
-double medianSpacing(const std::vector<Eigen::Vector2d>& poses) {
-  std::vector<double> nn;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < poses.size(); ++j) {
-      const double d = (poses[i] - poses[j]).norm();
-      if (j != i && d > 1e-9) best = std::min(best, d);
-    }
-    if (std::isfinite(best)) nn.push_back(best);
-  }
-  return median(nn);
 }
 
 // True if b repeats a: within duplicate_px in most of the images both matched.

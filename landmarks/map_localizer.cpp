@@ -11,17 +11,12 @@
 #include <utility>
 
 #include "common/angle.h"
+#include "landmarks/map_area.h"
 
 namespace tether::landmarks {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Median nearest-neighbour spacing of the training poses of a group, from the landmark whose
 // model has the most centres (the centres are the training poses that saw it).
@@ -29,16 +24,11 @@ double trainingSpacing(const HeadingMap& g) {
   const LandmarkModel* most = nullptr;
   for (const auto& lm : g.landmarks)
     if (!most || lm.rbf.size() > most->rbf.size()) most = &lm;
-  if (!most || most->rbf.size() < 2) return 0.0;
+  if (!most) return 0.0;
   const Eigen::MatrixXd& c = most->rbf.centres();
-  std::vector<double> nn;
-  for (Eigen::Index i = 0; i < c.rows(); ++i) {
-    double best = kInf;
-    for (Eigen::Index j = 0; j < c.rows(); ++j)
-      if (j != i) best = std::min(best, (c.row(i) - c.row(j)).norm());
-    if (best > 1e-9) nn.push_back(best);
-  }
-  return median(nn);
+  std::vector<Eigen::Vector2d> poses;
+  for (Eigen::Index i = 0; i < c.rows(); ++i) poses.emplace_back(c(i, 0), c(i, 1));
+  return medianSpacing(poses);
 }
 
 int nearestTemplateIndex(const LandmarkModel& lm, double x, double y) {
@@ -744,22 +734,25 @@ LocalizationResult MapLocalizer::solve(
     for (const auto& f : best.found_landmarks)
       for (const TwinShift& t : groups_[f.group].twins[f.landmark]) shifts.push_back(t.shift);
     const double radius = 0.5 * p.ambiguity_distance_m;
-    const Verified first = best;
-    for (const Eigen::Vector2d& d :
-         consensusShifts(shifts, radius, p.twin_min_votes, p.twin_shifts)) {
+    const auto places = consensusShifts(shifts, radius, p.twin_min_votes, p.twin_shifts);
+    // What the shifted poses start from (best may be replaced by one of them).
+    const int h0 = best.h;
+    const Eigen::Vector3d x0 = best.x;
+    const auto found = places.empty() ? decltype(best.found_landmarks){} : best.found_landmarks;
+    for (const Eigen::Vector2d& d : places) {
       std::vector<PoseObservation> obs;
-      for (const auto& f : first.found_landmarks) {
+      for (const auto& f : found) {
         for (const TwinShift& t : groups_[f.group].twins[f.landmark]) {
           if ((t.shift - d).norm() <= radius)
             obs.push_back({&groups_[f.group].predictors[t.twin], f.uv, f.offset, 0.0});
         }
       }
-      Optimum shifted{0.0, first.h, first.x};
+      Optimum shifted{0.0, h0, x0};
       shifted.x.head<2>() += d;
       Eigen::Vector3d lo, hi;
-      boundsOf(first.h, &lo, &hi);
+      boundsOf(h0, &lo, &hi);
       const PosePosterior twins(std::move(obs), eps, area, p.min_sigma_px,
-                                groups_[hyps[first.h].g0].support, prior);
+                                groups_[hyps[h0].g0].support, prior);
       shifted.x = optimise(twins, shifted.x, lo, hi, 0.0, p.max_evaluations);
       // One round first (most twin places are far worse): only a contender gets the full
       // verification.

@@ -43,6 +43,11 @@ TEST_CASE("a map's area: its landmarks' training positions and their spacing", "
   CHECK_FALSE(area.contains({1.5, 1.6}));     // south of it
   CHECK(area.distance({1.0, 1.5}) == Approx(0.5).margin(0.006));
 
+  // The spacing alone: coincident positions do not count, fewer than two have none.
+  CHECK(landmarks::medianSpacing({{0, 0}, {0, 0}, {0.3, 0}, {0.3, 0.2}}) == Approx(0.3));
+  CHECK(landmarks::medianSpacing({{1, 1}}) == 0.0);
+  CHECK(landmarks::medianSpacing({}) == 0.0);
+
   landmarks::LandmarkMap empty;
   empty.headings.resize(1);
   CHECK_THROWS_AS(landmarks::MapArea(empty), std::invalid_argument);
