@@ -324,11 +324,17 @@ void runSingleRobot(const SingleRobotOptions& o) {
                                 std::to_string(start.pose.y) + ") is not in the free space of '" +
                                 world.name + "' (clearance " + std::to_string(wp.clearance) + " m)");
   }
+  // --walk-area and --map usually name the same file: it is read once.
+  std::optional<std::pair<std::string, tether::landmarks::LandmarkMap>> read_map;
+  auto readMap = [&read_map](const std::string& file) -> const tether::landmarks::LandmarkMap& {
+    if (!read_map || read_map->first != file) read_map.emplace(file, tether::landmarks::loadMap(file));
+    return read_map->second;
+  };
   tether::planner::StepAllowed allowed;
   std::optional<tether::landmarks::MapArea> area;
   if (!o.walk_area_file.empty()) {
     try {
-      area.emplace(tether::landmarks::loadMap(o.walk_area_file));
+      area.emplace(readMap(o.walk_area_file));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("--walk-area '" + o.walk_area_file + "': " + e.what());
     }
@@ -355,8 +361,8 @@ void runSingleRobot(const SingleRobotOptions& o) {
   LocalizationWalk walk(goals, views, start, params);
   if (!o.map_file.empty()) {
     // The map guides where to look: the direction with the most landmarks from the estimate.
-    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(
-        tether::landmarks::loadMap(o.map_file));
+    auto localizer =
+        std::make_shared<const tether::landmarks::MapLocalizer>(readMap(o.map_file));
     walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
     std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
               << localizer->map().landmarkCount() << " landmarks)\n";

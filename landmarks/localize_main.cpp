@@ -24,6 +24,7 @@
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
 #include "landmarks/map_file.h"
+#include "landmarks/localizer_params_reader.h"
 #include "landmarks/map_localizer.h"
 #include "landmarks/same_place_views.h"
 #include "tether/image_t.hpp"
@@ -58,6 +59,8 @@ nlohmann::json toJson(const LocalizationResult& r) {
   if (r.matched_per_view.size() > 1) j["matched_per_view"] = r.matched_per_view;
   j["accepted"] = r.accepted;
   if (!r.accepted) j["reason"] = r.reason;
+  // Accepted under a lower min_log_likelihood_ratio (every other test passed): for --params.
+  j["passes_except_ratio"] = r.passes_except_ratio;
   return j;
 }
 
@@ -147,7 +150,8 @@ int main(int argc, char** argv) {
       "row-major), log_likelihood(_ratio), landmarks_matched, landmarks_in_view and _found (by "
       "the guided search), hypotheses (poses verified), rival_log_likelihood_ratio (the best "
       "verified pose 15+ cm away, e.g. a period of a tiled wall off; null: none), accepted "
-      "(false: rejected, see reason; do not use). With --lcm, "
+      "(false: rejected, see reason; do not use), passes_except_ratio (every test but the "
+      "likelihood-ratio threshold passed). With --lcm, "
       "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
       "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, and an image "
       "taken where the robot's odometry says earlier images were taken (within 3 cm, looking "
@@ -173,6 +177,10 @@ int main(int argc, char** argv) {
   app.add_flag("--single-views", single_views,
                "process mode: localize every image alone (no multi-view fix from the images "
                "of one place)");
+  std::string params_file;
+  app.add_option("--params", params_file,
+                 "YAML localizer parameters (landmarks/localizer_params.h; keys not given keep "
+                 "their defaults), e.g. min_log_likelihood_ratio: 15");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL or the project's)");
   app.add_option("--prefix", prefix, "channel prefix");
   CLI11_PARSE(app, argc, argv);
@@ -202,7 +210,10 @@ int main(int argc, char** argv) {
                           .asDiagonal();
       options.prior = p;
     }
-    const landmarks::MapLocalizer loc(landmarks::loadMap(map_file));
+    const landmarks::LocalizerParams params =
+        params_file.empty() ? landmarks::LocalizerParams{}
+                            : landmarks::readLocalizerParams(params_file);
+    const landmarks::MapLocalizer loc(landmarks::loadMap(map_file), params);
     if (lcm_mode) return runLcm(loc, options, url, prefix, !single_views);
 
     auto readImage = [&](const std::string& file) {

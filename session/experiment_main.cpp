@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "landmarks/localizer_params_reader.h"
 #include "session/experiment_runner.h"
 #include "session/experiment_spec.h"
 
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
       "random positions (exp1, exp2) or a random walk (walk), with errors against the tracker's "
       "estimate and the truth, odometry and nearest-neighbour retrieval baselines, results.md, "
       "results.json and figures in OUT"};
-  std::string name, out, session, map, learn_params;
+  std::string name, out, session, map, learn_params, localize_params;
   unsigned seed = 1;
   bool quick = false, save_views = false;
   int positions = 0;
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
                  "for the training images of the retrieval baseline)");
   app.add_option("--learn-params", learn_params,
                  "YAML learning parameters for the map (as tether-learn --params)");
+  app.add_option("--localize-params", localize_params,
+                 "YAML localizer parameters (as tether-localize --params), e.g. a likelihood "
+                 "threshold to try on a recorded --session and --map");
   app.add_option("--seed", seed, "seed of the session, the positions, the noise and the walk")
       ->capture_default_str();
   app.add_option("--positions", positions, "override the number of random test positions");
@@ -60,6 +64,10 @@ int main(int argc, char** argv) {
     o.session_dir = session;
     o.map_file = map;
     o.learn_params_file = learn_params;
+    if (!localize_params.empty()) {
+      o.spec.localizer = tether::landmarks::readLocalizerParams(localize_params);
+      o.spec.localizer_params_file = localize_params;
+    }
     o.log = [&](const std::string& s) {
       std::cerr << "tether-experiment " << name << ": " << s << "\n";
     };

@@ -319,6 +319,7 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
           {"pose", poseJson(r.pose)},
           {"accepted", r.accepted},
           {"reason", r.reason},
+          {"passes_except_ratio", r.passes_except_ratio},
           {"log_likelihood", r.log_likelihood},
           {"log_likelihood_ratio", r.log_likelihood_ratio},
           {"landmarks_matched", r.landmarks_matched},

@@ -47,6 +47,8 @@ void header(std::ostringstream& md, const ExperimentSpec& spec, const ReportCont
     md << ")";
   }
   md << "\n- seed " << spec.seed << (spec.quick ? " (quick version)" : "") << "\n";
+  if (!spec.localizer_params_file.empty())
+    md << "- localizer parameters from `" << spec.localizer_params_file << "` (not the defaults)\n";
   for (const auto& w : ctx.warnings) md << "- **warning:** " << w << "\n";
   md << "\n";
 }

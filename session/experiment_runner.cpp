@@ -85,7 +85,7 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     }
   }
   say("preparing the localizer (" + std::to_string(env.map.landmarkCount()) + " landmarks)");
-  const landmarks::MapLocalizer localizer(env.map);
+  const landmarks::MapLocalizer localizer(env.map, spec.localizer);
   const NearestImageRetrieval retrieval(env.training);
   const planner::FloorMap floor = planner::floorMapFromWorld(env.world);
   TestArea area;
@@ -105,6 +105,7 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
   r["quick"] = spec.quick;
   r["session_dir"] = session_dir;
   r["map_file"] = map_file;
+  if (!spec.localizer_params_file.empty()) r["localizer_params_file"] = spec.localizer_params_file;
   r["training_images"] = env.training.images.size();
   r["landmarks"] = env.map.landmarkCount();
   r["seconds_session"] = env.seconds_session;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "landmarks/localizer_params.h"
+
 namespace tether::session {
 
 // kDemo: Experiment 2's evaluation, reduced, on any session (scripts/demo runs it after its own
@@ -45,6 +47,9 @@ struct ExperimentSpec {
   double heading_jitter_deg = 1.5;  // robot's heading error when it turns to a view, sigma
   uint32_t seed = 1;                // positions, rendering noise, the walk; reported
   std::string views_dir;            // write every test view here (empty: not written)
+  // The localizer's parameters: the defaults unless read from localizer_params_file (reported).
+  landmarks::LocalizerParams localizer;
+  std::string localizer_params_file;
   bool quick = false;
   std::vector<PaperFigure> paper;
   int paper_positions = 0;  // how many positions the paper evaluated (0: not a position test)

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/lcm_node.h"
+#include "landmarks/localizer_params_reader.h"
 #include "session/localization_report.h"
 #include "session/map_check.h"
 #include "session/session_launcher.h"
@@ -87,6 +88,10 @@ int main(int argc, char** argv) {
                      "rejects the view (1: one view per stop, as the paper's walk)")
           ->check(CLI::Range(1, 16))
           ->capture_default_str();
+  std::string localize_params;
+  auto* o_localize_params =
+      app.add_option("--localize-params", localize_params,
+                     "Single-robot: YAML localizer parameters for tether-localize (its --params)");
   bool roam = false;
   auto* f_roam = app.add_flag("--roam", roam,
                               "Single-robot: walk anywhere in the free space (default: every "
@@ -96,6 +101,7 @@ int main(int argc, char** argv) {
   f_roam->needs(f_single);
   f_map_views->needs(f_single);
   o_max_views->needs(f_single);
+  o_localize_params->needs(f_single);
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker);
   app.add_option("--speed", speed, "Simulation time per wall time")
       ->check(CLI::Range(0.1, 1000.0))
@@ -142,6 +148,8 @@ int main(int argc, char** argv) {
     try {
       if (map_file.empty())
         throw std::runtime_error("--single-robot needs --map MAP (tether-learn)");
+      // Read here so that a bad file stops the session before anything starts.
+      if (!localize_params.empty()) tether::landmarks::readLocalizerParams(localize_params);
       landmarks = tether::session::loadMapForWorld(map_file, world).landmarkCount();
     } catch (const std::exception& e) {
       std::cerr << "tether-session: " << e.what() << "\n";
@@ -194,8 +202,13 @@ int main(int argc, char** argv) {
     const std::string seed_s = std::to_string(seed);
     if (single_robot) {
       // Listening before the first image is taken.
-      auto& loc = launcher.start("tether-localize", {bin + "/tether-localize", "--lcm", "--map",
-                                                     map_file, "--lcm-url", url});
+      std::vector<std::string> args{bin + "/tether-localize", "--lcm", "--map", map_file,
+                                    "--lcm-url", url};
+      if (!localize_params.empty()) {
+        args.push_back("--params");
+        args.push_back(localize_params);
+      }
+      auto& loc = launcher.start("tether-localize", args);
       launcher.waitUntilLogged(loc, "listening on", 60.0);
     }
     launcher.start("tether-sim", {bin + "/tether-sim", "--world", world_name, "--speed",

@@ -290,5 +290,17 @@ TEST_CASE("tether-localize names the file and the problem of a bad input",
   std::tie(rc, said) = run("--fuse 90 " + good + " " + good);
   CHECK(rc == 0);
   CHECK(said.find("\"images\"") != std::string::npos);
+  // --params: a file that sets an unknown key stops before any image, naming file and key.
+  const std::string params = (dir / "params.yaml").string();
+  std::ofstream(params) << "min_log_likelihood: 15\n";
+  std::tie(rc, said) = run("--params " + params + " " + good);
+  CHECK(rc == 1);
+  CHECK(said.find(params) != std::string::npos);
+  CHECK(said.find("min_log_likelihood") != std::string::npos);
+  CHECK(said.find("\"image\"") == std::string::npos);
+  std::ofstream(params) << "min_log_likelihood_ratio: 15\n";
+  std::tie(rc, said) = run("--params " + params + " " + good);
+  CHECK(rc == 0);
+  CHECK(said.find("\"passes_except_ratio\"") != std::string::npos);
   fs::remove_all(dir);
 }

@@ -127,6 +127,21 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   CHECK(text.find("**paper** (vision) | 89 | 4 of 93 | 17.0 | 7.7 | 15.0") != std::string::npos);
   CHECK(text.find("nearest-neighbour") != std::string::npos);
   fs::remove_all(out);
+
+  // Other localizer parameters (tether-experiment --localize-params) are used and reported:
+  // a threshold no view reaches rejects every one, for that reason.
+  spec.positions = 3;
+  spec.views_dir.clear();
+  spec.localizer.min_log_likelihood_ratio = 1e6;
+  spec.localizer_params_file = "strict.yaml";
+  const ExperimentOutcome strict =
+      evaluateExperiment(spec, env, out.string(), "rendered", "memory");
+  CHECK(strict.results["summary"]["rejected"] == 3);
+  CHECK(strict.results["localizer_params_file"] == "strict.yaml");
+  for (const auto& t : strict.results["trials"])
+    CHECK(t["vision"]["reason"].get<std::string>().find("log-likelihood ratio") == 0);
+  CHECK(strict.markdown.find("localizer parameters from `strict.yaml`") != std::string::npos);
+  fs::remove_all(out);
 }
 
 TEST_CASE("random walk on a rendered map: three estimates, odometry starts at the tracker",

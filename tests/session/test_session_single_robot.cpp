@@ -183,6 +183,14 @@ TEST_CASE("a single-robot session refuses a missing or unfit map and mapping opt
   CHECK(readText(log).find("focal length") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
 
+  // Localizer parameters with a typo: named (file and key) before anything starts.
+  const std::string params = (dir / "localize.yaml").string();
+  std::ofstream(params) << "min_found_fraktion: 0.6\n";
+  CHECK(run({"--single-robot", "--map", missing, "--localize-params", params}) == 2);
+  CHECK(readText(log).find(params) != std::string::npos);
+  CHECK(readText(log).find("min_found_fraktion") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+
   // Options of the other mode, and a single-robot session without a map.
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"--single-robot", "--map", missing, "--spacing", "0.5"},
@@ -191,6 +199,7 @@ TEST_CASE("a single-robot session refuses a missing or unfit map and mapping opt
            {"--map", missing},
            {"--walk-steps", "5"},
            {"--roam"},
+           {"--localize-params", params},
            {"--single-robot"}}) {
     std::string line;
     for (const auto& a : args) line += a + " ";
