@@ -67,6 +67,12 @@ void LocalizerParams::validate() const {
   if (guided_max_radius_px < guided_radius_px || guided_max_radius_px > 50)
     bad(g, "guided_max_radius_px", guided_max_radius_px, "guided_radius_px..50");
   if (guided_rounds < 1 || guided_rounds > 10) bad(g, "guided_rounds", guided_rounds, "1..10");
+  if (guided_max_rounds < guided_rounds || guided_max_rounds > 20)
+    bad(g, "guided_max_rounds", guided_max_rounds, "guided_rounds..20");
+  if (!(guided_converged_m > 0.0 && guided_converged_m < 1.0))
+    bad(g, "guided_converged_m", guided_converged_m, "0 < value < 1");
+  if (!(guided_converged_deg > 0.0 && guided_converged_deg < 45.0))
+    bad(g, "guided_converged_deg", guided_converged_deg, "0 < value < 45");
   if (verify_hypotheses < 1) bad(g, "verify_hypotheses", verify_hypotheses, ">= 1");
   if (!(guided_detection > 0.0 && guided_detection < 1.0))
     bad(g, "guided_detection", guided_detection, "0 < value < 1");

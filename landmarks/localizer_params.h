@@ -61,6 +61,13 @@ struct LocalizerParams {
   int guided_radius_px = 6;        // search radius around the prediction, at least ...
   int guided_max_radius_px = 16;   // ... 2.5 sigma of the landmark's C + s^2, at most this
   int guided_rounds = 2;           // search, refine; search again from the refined pose, refine
+  // ... and again while a refinement moves the pose by guided_converged_m or
+  // guided_converged_deg or more, up to guided_max_rounds: from a start 25 cm off, two rounds
+  // can stop 6 cm short of the right pose with a tenth of its landmarks still unfound (a lab
+  // view scored 199 there, under a wrong pose's 216; four rounds reach 249).
+  int guided_max_rounds = 4;
+  double guided_converged_m = 0.02;
+  double guided_converged_deg = 0.5;
   int verify_hypotheses = 4;       // distinct optima verified so (the best verified one wins)
   // The guided search's detection model, for the evidence of a pose: a landmark expected in
   // view (predicted in the image and seen from the training poses near the pose) is found

@@ -620,11 +620,13 @@ LocalizationResult MapLocalizer::solve(
       return v;
     }
     // Guided matching: every landmark predicted in view, searched for around its prediction;
-    // the estimate is refined with what was found, and the search repeated from there.
+    // the estimate is refined with what was found, and the search repeated from there: at
+    // least `rounds` times, and (full verifications) on while the refinement still moves it.
     const int ph = map_.tracking.patch_half;
+    const int max_rounds = rounds < p.guided_rounds ? rounds : std::max(rounds, p.guided_max_rounds);
     std::vector<double> seen;
     double detection = 0.0;  // the detection evidence of the last round
-    for (int round = 0; round < rounds; ++round) {
+    for (int round = 0; round < max_rounds; ++round) {
       std::vector<PoseObservation> obs;
       std::vector<int> counts(offsets.size(), 0);
       v.in_view = v.found = 0;
@@ -671,8 +673,13 @@ LocalizationResult MapLocalizer::solve(
                      groups_[hyps[v.h].g0].support, prior);
       Eigen::Vector3d lo, hi;
       boundsOf(v.h, &lo, &hi);
+      const Eigen::Vector3d searched_at = v.x;
       v.x = optimise(*v.post, v.x, lo, hi, 0.0, p.max_evaluations);
       v.per_view = counts;
+      const Eigen::Vector3d moved = v.x - searched_at;
+      if (round + 1 >= rounds && moved.head<2>().norm() < p.guided_converged_m &&
+          std::abs(moved(2)) < common::deg2rad(p.guided_converged_deg))
+        break;
     }
     v.sum = v.post->summarize(v.x);
     // Detection evidence: a landmark predicted in view is found near its prediction with
