@@ -185,7 +185,8 @@ std::optional<LandmarkMatch> LandmarkMatcher::refine(const PreparedImage& image,
   return m;
 }
 
-std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image) const {
+std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image,
+                                                  double min_margin) const {
   std::vector<LandmarkMatch> out;
   const int n = static_cast<int>(image.candidates.size());
   if (n == 0 || bank_.rows() == 0) return out;
@@ -226,7 +227,7 @@ std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image) co
     }
     if (!best || best->correlation < p_.min_correlation) continue;
     best->margin = best->correlation - std::max(second, -1.0);
-    if (best->margin < p_.min_margin) continue;
+    if (best->margin < min_margin) continue;
     best->candidate = j;
     LandmarkMatch& slot = per_landmark[best->landmark];
     if (slot.landmark < 0 || best->correlation > slot.correlation) slot = *best;

@@ -54,7 +54,12 @@ class LandmarkMatcher {
   static AttentionParams candidateAttention(const AttentionParams& map_attention,
                                             const MatcherParams& p);
 
-  std::vector<LandmarkMatch> match(const PreparedImage& image) const;
+  std::vector<LandmarkMatch> match(const PreparedImage& image) const {
+    return match(image, p_.min_margin);
+  }
+  // The same with another margin (0: a candidate's best landmark even when another landmark,
+  // e.g. the same picture's next tile, correlates as well).
+  std::vector<LandmarkMatch> match(const PreparedImage& image, double min_margin) const;
 
   // Landmark `landmark` searched for with its template `template_index` within `radius` px of
   // `predicted`; nothing if the window leaves the image or the correlation is under

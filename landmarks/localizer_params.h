@@ -68,6 +68,9 @@ struct LocalizerParams {
   int guided_max_rounds = 4;
   double guided_converged_m = 0.02;
   double guided_converged_deg = 0.5;
+  // A rejected view is localized again from ambiguous bottom-up matches too (a tiled texture
+  // leaves no unambiguous ones; map_localizer.cpp).
+  bool retry_ambiguous = true;
   int verify_hypotheses = 4;       // distinct optima verified so (the best verified one wins)
   // The guided search's detection model, for the evidence of a pose: a landmark expected in
   // view (predicted in the image and seen from the training poses near the pose) is found

@@ -358,22 +358,44 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
   std::vector<std::vector<std::vector<LandmarkMatch>>> matches(
       views.size(), std::vector<std::vector<LandmarkMatch>>(groups_.size()));
   std::vector<PreparedImage> prepared;
+  std::vector<std::vector<char>> searched(views.size(), std::vector<char>(groups_.size(), 0));
   int candidates = 0;
   for (size_t k = 0; k < views.size(); ++k) {
     prepared.push_back(LandmarkMatcher::prepare(views[k].image, map_.attention, params_.matcher));
     const PreparedImage& im = prepared.back();
     candidates += static_cast<int>(im.candidates.size());
-    std::vector<char> done(groups_.size(), 0);
     for (const auto& h : hyps) {
       const int g = h.view_group[k];
-      if (done[g]) continue;
-      done[g] = 1;
+      if (searched[k][g]) continue;
+      searched[k][g] = 1;
       matches[k][g] = groups_[g].matcher.match(im);
     }
   }
   std::vector<const PreparedImage*> images;
   for (const auto& im : prepared) images.push_back(&im);
   LocalizationResult r = solve(offsets, hyps, matches, images, options);
+  // A periodic texture leaves few unambiguous matches (every tile's landmark matches as well),
+  // and so no start near the right pose, though the guided search finds the view's landmarks
+  // there. A rejected view is tried again with each candidate's best landmark, ambiguous or
+  // not, as starts; the guided verification and every acceptance test judge the poses so found.
+  // Only views whose best pose had too few inliers (found next to nothing): the try costs
+  // another solve, and a pose that did find its landmarks was not for want of a start.
+  if (!r.accepted && r.inliers < params_.min_inliers && params_.guided_matching &&
+      params_.retry_ambiguous) {
+    bool added = false;
+    for (size_t k = 0; k < views.size(); ++k) {
+      for (size_t g = 0; g < groups_.size(); ++g) {
+        if (!searched[k][g]) continue;
+        auto all = groups_[g].matcher.match(prepared[k], 0.0);
+        added = added || all.size() > matches[k][g].size();
+        matches[k][g] = std::move(all);
+      }
+    }
+    if (added) {
+      LocalizationResult again = solve(offsets, hyps, matches, images, options);
+      if (again.accepted) r = std::move(again);
+    }
+  }
   r.candidates = candidates;
   return r;
 }

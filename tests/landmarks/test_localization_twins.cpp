@@ -130,3 +130,61 @@ TEST_CASE("a view of a tiled wall is checked against the other period", "[locali
   run(no_twins, &rivals, &elsewhere);
   CHECK(rivals == 0);
 }
+
+TEST_CASE("a rejected view of a tiled box is tried again from its ambiguous matches",
+          "[localizer][twins]") {
+  // The lab's tall box at x = 5.7 carries a picture tiled every 0.4 m; seen from 1.5-2 m it
+  // fills the view with alike tiles. Every tile's landmarks match a candidate about as well, so
+  // few matches are unambiguous and the pose search may start nowhere near the view's place
+  // (on exp2's views the right pose then found 83 of 89 landmarks). The second try starts from
+  // each candidate's best landmark, ambiguous or not.
+  const sim::World world = sim::loadWorld("lab");
+  const auto cam = cameraInfo(world.explorer_camera);
+  std::mt19937_64 rng(4);
+  landmarks::TrainingSet set;
+  set.camera = cam;
+  for (int ix = 0; ix < 9; ++ix) {
+    for (int iy = 0; iy < 8; ++iy) {
+      landmarks::TrainingImage ti;
+      ti.pose = common::Pose2(3.2 + 0.1 * ix, 0.8 + 0.1 * iy, 0.0);
+      ti.image = renderAt(world, ti.pose, &rng);
+      ti.heading_id = 0;
+      set.images.push_back(ti);
+    }
+  }
+  const auto map = landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, {}).map;
+  landmarks::LocalizerParams once;
+  once.retry_ambiguous = false;
+  const landmarks::MapLocalizer first_only(map, once), with_retry(map);
+  landmarks::LocalizeOptions o;
+  o.heading_hint = 0.0;
+  std::uniform_real_distribution<double> ux(3.3, 3.95), uy(0.9, 1.45);
+  int rejected_once = 0, rescued = 0;
+  for (int k = 0; k < 30; ++k) {
+    const common::Pose2 truth(ux(rng), uy(rng), 0.0);
+    const cv::Mat image = renderAt(world, truth, &rng);
+    const auto a = first_only.localize(image, o);
+    const auto b = with_retry.localize(image, o);
+    const double off = std::hypot(b.pose.x - truth.x, b.pose.y - truth.y);
+    INFO("truth (" << truth.x << ", " << truth.y << "): first "
+                   << (a.accepted ? "accepted" : a.reason) << "; with the retry (" << b.pose.x
+                   << ", " << b.pose.y << ") " << (b.accepted ? "accepted" : b.reason));
+    // An accepted first answer is kept as it is.
+    if (a.accepted) {
+      CHECK(b.accepted);
+      CHECK(std::abs(b.pose.x - a.pose.x) < 1e-9);
+      CHECK(std::abs(b.pose.y - a.pose.y) < 1e-9);
+      continue;
+    }
+    ++rejected_once;
+    if (!b.accepted) continue;
+    ++rescued;
+    // Accepted on the second try: at the view's place (measured: 5 of 11, all within 6 cm).
+    CHECK(off < 0.1);
+  }
+  INFO(map.landmarkCount() << " landmarks; " << rejected_once << " rejected on the first try, "
+                           << rescued << " accepted on the second");
+  CHECK(rejected_once >= 5);
+  CHECK(rescued >= 3);
+}
+
