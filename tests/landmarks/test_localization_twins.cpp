@@ -20,6 +20,26 @@ using tether::testing::renderAt;
 
 namespace {
 
+// A map learned from images rendered on an nx x ny grid of poses `step` apart from (x0, y0),
+// all looking at `theta` (one heading group).
+landmarks::LandmarkMap gridMap(const sim::World& world, double x0, double y0, double step, int nx,
+                               int ny, double theta, uint64_t seed) {
+  const auto cam = cameraInfo(world.explorer_camera);
+  std::mt19937_64 rng(seed);
+  landmarks::TrainingSet set;
+  set.camera = cam;
+  for (int ix = 0; ix < nx; ++ix) {
+    for (int iy = 0; iy < ny; ++iy) {
+      landmarks::TrainingImage ti;
+      ti.pose = common::Pose2(x0 + step * ix, y0 + step * iy, theta);
+      ti.image = renderAt(world, ti.pose, &rng);
+      ti.heading_id = 0;
+      set.images.push_back(ti);
+    }
+  }
+  return landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, {}).map;
+}
+
 struct WestWallMap {
   sim::World world;
   landmarks::LandmarkMap map;
@@ -30,20 +50,7 @@ const WestWallMap& westWallMap() {
   static const WestWallMap m = [] {
     WestWallMap w;
     w.world = sim::loadWorld("tiny");
-    const auto cam = cameraInfo(w.world.explorer_camera);
-    std::mt19937_64 rng(11);
-    landmarks::TrainingSet set;
-    set.camera = cam;
-    for (int ix = 0; ix < 4; ++ix) {
-      for (int iy = 0; iy < 12; ++iy) {
-        landmarks::TrainingImage ti;
-        ti.pose = common::Pose2(0.6 + 0.125 * ix, 0.3 + 0.125 * iy, common::kPi);
-        ti.image = renderAt(w.world, ti.pose, &rng);
-        ti.heading_id = 2;
-        set.images.push_back(ti);
-      }
-    }
-    w.map = landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, {}).map;
+    w.map = gridMap(w.world, 0.6, 0.3, 0.125, 4, 12, common::kPi, 11);
     return w;
   }();
   return m;
@@ -139,20 +146,8 @@ TEST_CASE("a rejected view of a tiled box is tried again from its ambiguous matc
   // (on exp2's views the right pose then found 83 of 89 landmarks). The second try starts from
   // each candidate's best landmark, ambiguous or not.
   const sim::World world = sim::loadWorld("lab");
-  const auto cam = cameraInfo(world.explorer_camera);
-  std::mt19937_64 rng(4);
-  landmarks::TrainingSet set;
-  set.camera = cam;
-  for (int ix = 0; ix < 9; ++ix) {
-    for (int iy = 0; iy < 8; ++iy) {
-      landmarks::TrainingImage ti;
-      ti.pose = common::Pose2(3.2 + 0.1 * ix, 0.8 + 0.1 * iy, 0.0);
-      ti.image = renderAt(world, ti.pose, &rng);
-      ti.heading_id = 0;
-      set.images.push_back(ti);
-    }
-  }
-  const auto map = landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, {}).map;
+  const auto map = gridMap(world, 3.2, 0.8, 0.1, 9, 8, 0.0, 4);
+  std::mt19937_64 rng(5);
   landmarks::LocalizerParams once;
   once.retry_ambiguous = false;
   const landmarks::MapLocalizer first_only(map, once), with_retry(map);
@@ -179,7 +174,7 @@ TEST_CASE("a rejected view of a tiled box is tried again from its ambiguous matc
     ++rejected_once;
     if (!b.accepted) continue;
     ++rescued;
-    // Accepted on the second try: at the view's place (measured: 5 of 11, all within 6 cm).
+    // Accepted on the second try: at the view's place (measured: 5 of 9).
     CHECK(off < 0.1);
   }
   INFO(map.landmarkCount() << " landmarks; " << rejected_once << " rejected on the first try, "

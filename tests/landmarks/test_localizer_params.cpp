@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "common/param_reader.h"
 #include "landmarks/localizer_params_reader.h"
@@ -61,35 +62,25 @@ TEST_CASE("localizer parameters: a file overrides what it sets", "[localizer][pa
 
 TEST_CASE("localizer parameters: a bad file names the file, the key and the value",
           "[localizer][params]") {
-  const std::string typo = writeYaml("typo.yaml", "min_log_likelihood: 15\n");
-  std::string e = errorOf(typo);
-  INFO(e);
-  CHECK(e.find(typo) != std::string::npos);
-  CHECK(e.find("min_log_likelihood") != std::string::npos);
-
-  const std::string nested = writeYaml("nested.yaml", "matcher: {min_corelation: 0.8}\n");
-  e = errorOf(nested);
-  INFO(e);
-  CHECK(e.find("matcher.min_corelation") != std::string::npos);
-
-  const std::string range = writeYaml("range.yaml", "min_found_fraction: 1.5\n");
-  e = errorOf(range);
-  INFO(e);
-  CHECK(e.find(range) != std::string::npos);
-  CHECK(e.find("min_found_fraction") != std::string::npos);
-  CHECK(e.find("1.5") != std::string::npos);
-
-  // Two fields together: the false detection rate must stay under the detection rate.
-  const std::string pair = writeYaml("pair.yaml", "guided_false_detection: 0.96\n");
-  e = errorOf(pair);
-  INFO(e);
-  CHECK(e.find("guided_false_detection") != std::string::npos);
-
-  const std::string type = writeYaml("type.yaml", "starts: many\n");
-  e = errorOf(type);
-  INFO(e);
-  CHECK(e.find("starts") != std::string::npos);
-  CHECK(e.find("many") != std::string::npos);
+  struct Case {
+    const char* file;
+    const char* yaml;
+    std::vector<std::string> said;  // besides the file's name
+  };
+  const std::vector<Case> cases{
+      {"typo.yaml", "min_log_likelihood: 15\n", {"min_log_likelihood"}},
+      {"nested.yaml", "matcher: {min_corelation: 0.8}\n", {"matcher.min_corelation"}},
+      {"range.yaml", "min_found_fraction: 1.5\n", {"min_found_fraction", "1.5"}},
+      // Two fields together: the false detection rate must stay under the detection rate.
+      {"pair.yaml", "guided_false_detection: 0.96\n", {"guided_false_detection"}},
+      {"type.yaml", "starts: many\n", {"starts", "many"}}};
+  for (const Case& c : cases) {
+    const std::string file = writeYaml(c.file, c.yaml);
+    const std::string e = errorOf(file);
+    INFO(c.yaml << " -> " << e);
+    CHECK(e.find(file) != std::string::npos);
+    for (const auto& word : c.said) CHECK(e.find(word) != std::string::npos);
+  }
 
   CHECK_THROWS(readLocalizerParams(
       (fs::temp_directory_path() / "tether_localizer_params" / "none.yaml").string()));
