@@ -327,7 +327,8 @@ void runSingleRobot(const SingleRobotOptions& o) {
   // --walk-area and --map usually name the same file: it is read once.
   std::optional<std::pair<std::string, tether::landmarks::LandmarkMap>> read_map;
   auto readMap = [&read_map](const std::string& file) -> const tether::landmarks::LandmarkMap& {
-    if (!read_map || read_map->first != file) read_map.emplace(file, tether::landmarks::loadMap(file));
+    if (!read_map || read_map->first != file)
+      read_map.emplace(file, tether::landmarks::loadMap(file));
     return read_map->second;
   };
   tether::planner::StepAllowed allowed;
@@ -361,8 +362,7 @@ void runSingleRobot(const SingleRobotOptions& o) {
   LocalizationWalk walk(goals, views, start, params);
   if (!o.map_file.empty()) {
     // The map guides where to look: the direction with the most landmarks from the estimate.
-    auto localizer =
-        std::make_shared<const tether::landmarks::MapLocalizer>(readMap(o.map_file));
+    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(readMap(o.map_file));
     walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
     std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
               << localizer->map().landmarkCount() << " landmarks)\n";

@@ -645,7 +645,8 @@ LocalizationResult MapLocalizer::solve(
     // the estimate is refined with what was found, and the search repeated from there: at
     // least `rounds` times, and (full verifications) on while the refinement still moves it.
     const int ph = map_.tracking.patch_half;
-    const int max_rounds = rounds < p.guided_rounds ? rounds : std::max(rounds, p.guided_max_rounds);
+    const int max_rounds =
+        rounds < p.guided_rounds ? rounds : std::max(rounds, p.guided_max_rounds);
     std::vector<double> seen;
     double detection = 0.0;  // the detection evidence of the last round
     for (int round = 0; round < max_rounds; ++round) {

@@ -202,8 +202,8 @@ int main(int argc, char** argv) {
     const std::string seed_s = std::to_string(seed);
     if (single_robot) {
       // Listening before the first image is taken.
-      std::vector<std::string> args{bin + "/tether-localize", "--lcm", "--map", map_file,
-                                    "--lcm-url", url};
+      std::vector<std::string> args{
+          bin + "/tether-localize", "--lcm", "--map", map_file, "--lcm-url", url};
       if (!localize_params.empty()) {
         args.push_back("--params");
         args.push_back(localize_params);

@@ -182,4 +182,3 @@ TEST_CASE("a rejected view of a tiled box is tried again from its ambiguous matc
   CHECK(rejected_once >= 5);
   CHECK(rescued >= 3);
 }
-
