@@ -42,7 +42,13 @@ cv::Mat edgeMap(const cv::Mat& gray, const AttentionParams& p) {
 }
 
 cv::Mat edgeDensity(const cv::Mat& gray, const AttentionParams& p) {
-  const cv::Mat edges = edgeMap(gray, p);
+  return densityOfEdges(edgeMap(gray, p), p);
+}
+
+cv::Mat densityOfEdges(const cv::Mat& edges, const AttentionParams& p) {
+  if (edges.empty() || edges.type() != CV_32FC1) {
+    throw std::invalid_argument("densityOfEdges: expected a non-empty CV_32F edge map");
+  }
   const double sigma = 0.5 * p.density_radius_px;
   cv::Mat density;
   cv::GaussianBlur(edges, density, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);

@@ -31,6 +31,8 @@ struct Candidate {
 cv::Mat edgeMap(const cv::Mat& gray, const AttentionParams& p);
 // Edge density: the edge map under the Gaussian window (CV_32F).
 cv::Mat edgeDensity(const cv::Mat& gray, const AttentionParams& p);
+// The same from an edge map already computed (edgeMap's output).
+cv::Mat densityOfEdges(const cv::Mat& edges, const AttentionParams& p);
 // Local maxima of a CV_32F density image above mean + t * stddev, at least min_separation_px
 // apart (the stronger wins), outside the border band, sorted by decreasing density.
 std::vector<Candidate> densityMaxima(const cv::Mat& density, const AttentionParams& p);

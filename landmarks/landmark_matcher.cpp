@@ -109,7 +109,10 @@ PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray, const AttentionParam
   gray.convertTo(im.grayf, CV_32F);
   cv::integral(gray, im.sum, im.sqsum, CV_64F, CV_64F);
   im.blurred = blurFloat(gray, p.descriptor_blur_px);
-  im.candidates = detectCandidates(gray, candidateAttention(attention, p));
+  const AttentionParams a = candidateAttention(attention, p);
+  a.validate();
+  im.edges = edgeMap(gray, a);
+  im.candidates = densityMaxima(densityOfEdges(im.edges, a), a);
   return im;
 }
 

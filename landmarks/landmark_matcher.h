@@ -38,6 +38,7 @@ struct PreparedImage {
   cv::Mat grayf;                   // CV_32F copy, for the correlations
   cv::Mat sum, sqsum;              // CV_64F summed-area tables of gray and gray^2
   cv::Mat blurred;                 // CV_32F, for the descriptors
+  cv::Mat edges;                   // CV_32F, the attention operator's edge map
   std::vector<Candidate> candidates;
 };
 
@@ -47,8 +48,8 @@ class LandmarkMatcher {
   // the map's tracking.patch_half. Throws std::invalid_argument on a template of another size.
   LandmarkMatcher(const HeadingMap& group, int patch_half, const MatcherParams& p);
 
-  // Attention candidates (the map's operator with the matcher's candidate_* settings) and the
-  // blurred image.
+  // Attention candidates (the map's operator with the matcher's candidate_* settings), the
+  // edge map they come from and the blurred image.
   static PreparedImage prepare(const cv::Mat& gray, const AttentionParams& attention,
                                const MatcherParams& p);
   static AttentionParams candidateAttention(const AttentionParams& map_attention,

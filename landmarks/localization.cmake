@@ -4,6 +4,7 @@ target_sources(tether_landmarks PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/landmark_predictor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/landmark_matcher.cpp
   ${CMAKE_CURRENT_LIST_DIR}/landmark_twins.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/image_texture.cpp
   ${CMAKE_CURRENT_LIST_DIR}/localizer_params.cpp
   ${CMAKE_CURRENT_LIST_DIR}/localizer_params_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pose_posterior.cpp

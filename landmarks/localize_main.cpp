@@ -49,6 +49,8 @@ nlohmann::json toJson(const LocalizationResult& r) {
   j["landmarks_in_view"] = r.landmarks_in_view;
   j["landmarks_found"] = r.landmarks_found;
   j["candidates"] = r.candidates;
+  j["textured_fraction"] = r.textured_fraction;
+  j["featureless"] = r.featureless;
   j["heading_id"] = r.heading_id;
   j["hypotheses"] = r.hypotheses;
   // The best verified pose 15+ cm away (e.g. a period of a tiled wall off); null: none.

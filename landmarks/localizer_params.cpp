@@ -92,6 +92,10 @@ void LocalizerParams::validate() const {
     bad(g, "ambiguity_margin", ambiguity_margin, ">= 0 (0: no test)");
   if (!(ambiguity_distance_m > 0.0 && std::isfinite(ambiguity_distance_m)))
     bad(g, "ambiguity_distance_m", ambiguity_distance_m, "> 0");
+  if (!(texture_min_gradient > 0.0 && texture_min_gradient <= 8.0))
+    bad(g, "texture_min_gradient", texture_min_gradient, "0 < value <= 8");
+  if (!(featureless_fraction >= 0.0 && featureless_fraction <= 1.0))
+    bad(g, "featureless_fraction", featureless_fraction, "0..1");
   if (!std::isfinite(min_log_likelihood_ratio))
     bad(g, "min_log_likelihood_ratio", min_log_likelihood_ratio, "finite");
 }

@@ -117,6 +117,12 @@ struct LocalizerParams {
   // repeated on a box) explains a pose shifted by its period almost as well as the right one.
   double ambiguity_margin = 5.0;
   double ambiguity_distance_m = 0.15;
+  // A view with under featureless_fraction of its pixels on an edge of texture_min_gradient or
+  // more (image_texture.h; the edge map's units: Sobel of the image scaled to [0, 1], a step of
+  // about 14 grey levels) is called featureless in the result and its reason. Only a label:
+  // the estimate is judged as any other (a small poster on a white wall can still be enough).
+  double texture_min_gradient = 0.15;
+  double featureless_fraction = 0.02;
 
   void validate() const;
 };

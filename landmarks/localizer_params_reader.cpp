@@ -57,6 +57,8 @@ LocalizerParams readLocalizerParams(const std::string& file, const LocalizerPara
   r.read("min_found_fraction", p.min_found_fraction);
   r.read("ambiguity_margin", p.ambiguity_margin);
   r.read("ambiguity_distance_m", p.ambiguity_distance_m);
+  r.read("texture_min_gradient", p.texture_min_gradient);
+  r.read("featureless_fraction", p.featureless_fraction);
   r.finish();
   try {
     p.validate();

@@ -13,7 +13,8 @@
 //   verify_hypotheses,
 //   guided_detection, guided_false_detection, alias_found_fraction, alias_steps,
 //   twin_min_correlation, twin_min_votes, twin_shifts, min_inliers,
-//   min_log_likelihood_ratio, min_found_fraction, ambiguity_margin, ambiguity_distance_m
+//   min_log_likelihood_ratio, min_found_fraction, ambiguity_margin, ambiguity_distance_m,
+//   texture_min_gradient, featureless_fraction
 // e.g. a file holding only `min_log_likelihood_ratio: 15` keeps every other default.
 
 #include <string>

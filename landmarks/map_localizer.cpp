@@ -6,17 +6,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
 
 #include "common/angle.h"
+#include "landmarks/image_texture.h"
 #include "landmarks/map_area.h"
 
 namespace tether::landmarks {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A share as a percentage for messages: "1.3 %".
+std::string percent(double share) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f %%", 100.0 * share);
+  return text;
+}
 
 // Median nearest-neighbour spacing of the training poses of a group, from the landmark whose
 // model has the most centres (the centres are the training poses that saw it).
@@ -360,10 +369,12 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
   std::vector<PreparedImage> prepared;
   std::vector<std::vector<char>> searched(views.size(), std::vector<char>(groups_.size(), 0));
   int candidates = 0;
+  double textured = 0.0;
   for (size_t k = 0; k < views.size(); ++k) {
     prepared.push_back(LandmarkMatcher::prepare(views[k].image, map_.attention, params_.matcher));
     const PreparedImage& im = prepared.back();
     candidates += static_cast<int>(im.candidates.size());
+    textured = std::max(textured, texturedFraction(im.edges, params_.texture_min_gradient));
     for (const auto& h : hyps) {
       const int g = h.view_group[k];
       if (searched[k][g]) continue;
@@ -397,6 +408,13 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
     }
   }
   r.candidates = candidates;
+  r.textured_fraction = textured;
+  r.featureless = textured < params_.featureless_fraction;
+  if (!r.accepted && r.featureless) {
+    r.reason = std::string(views.size() > 1 ? "featureless views" : "featureless view") + " (" +
+               percent(textured) + " of the pixels on an edge, under " +
+               percent(params_.featureless_fraction) + "): " + r.reason;
+  }
   return r;
 }
 

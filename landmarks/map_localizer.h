@@ -87,6 +87,10 @@ struct LocalizationResult {
   int landmarks_in_view = 0;          // predicted in view at the estimate (guided search) ...
   int landmarks_found = 0;            // ... and found there
   int candidates = 0;                 // attention candidates, all views
+  // The share of pixels on an edge (image_texture.h), the most textured view's; featureless:
+  // under the params' featureless_fraction, a blank surface that no map has landmarks for.
+  double textured_fraction = 0.0;
+  bool featureless = false;
   bool accepted = false;
   std::string reason;                 // why rejected (empty when accepted)
   // Every acceptance test but the likelihood-ratio threshold passed: with a threshold t the

@@ -186,6 +186,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
     } else {
       ++s.rejected;
       s.rejected_unmapped += t.landmarks_at_truth < kMinMapLandmarks;
+      s.rejected_featureless += t.vision.featureless;
     }
     if (t.four_view) {
       s.mean_views_fused += static_cast<double>(t.views_fused) / trials.size();
@@ -213,7 +214,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
   struct Direction {
     long key = 0;  // degrees
     double heading = 0.0;
-    int views = 0, rejected = 0, rejected_unmapped = 0;
+    int views = 0, rejected = 0, rejected_unmapped = 0, rejected_featureless = 0;
     std::vector<common::Pose2> t_e, t_r, g_e, g_r;
   };
   std::vector<Direction> dirs;
@@ -231,6 +232,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
     if (!r.accepted) {
       ++d->rejected;
       d->rejected_unmapped += at_truth < kMinMapLandmarks;
+      d->rejected_featureless += r.featureless;
       return;
     }
     d->g_e.push_back(r.pose);
@@ -255,6 +257,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
     ds.views = d.views;
     ds.rejected = d.rejected;
     ds.rejected_unmapped = d.rejected_unmapped;
+    ds.rejected_featureless = d.rejected_featureless;
     ds.vs_tracker = errorStats(d.t_e, d.t_r);
     ds.vs_truth = errorStats(d.g_e, d.g_r);
     s.by_direction.push_back(ds);
@@ -279,6 +282,7 @@ nlohmann::json toJson(const PositionSummary& s) {
                     {"views", d.views},
                     {"rejected", d.rejected},
                     {"rejected_unmapped", d.rejected_unmapped},
+                    {"rejected_featureless", d.rejected_featureless},
                     {"vs_tracker", toJson(d.vs_tracker)},
                     {"vs_truth", toJson(d.vs_truth)}});
   }
@@ -286,6 +290,7 @@ nlohmann::json toJson(const PositionSummary& s) {
           {"one_view_by_direction", dirs},
           {"rejected", s.rejected},
           {"rejected_unmapped", s.rejected_unmapped},
+          {"rejected_featureless", s.rejected_featureless},
           {"no_tracker", s.no_tracker},
           {"vision_vs_tracker", toJson(s.vision_vs_tracker)},
           {"vision_vs_truth", toJson(s.vision_vs_truth)},
@@ -320,6 +325,8 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
           {"accepted", r.accepted},
           {"reason", r.reason},
           {"passes_except_ratio", r.passes_except_ratio},
+          {"textured_fraction", r.textured_fraction},
+          {"featureless", r.featureless},
           {"log_likelihood", r.log_likelihood},
           {"log_likelihood_ratio", r.log_likelihood_ratio},
           {"landmarks_matched", r.landmarks_matched},

@@ -87,6 +87,7 @@ struct DirectionSummary {
   double heading = 0.0;  // nominal world heading, rad
   int views = 0, rejected = 0;
   int rejected_unmapped = 0;  // of the rejected, views the map had < kMinMapLandmarks for
+  int rejected_featureless = 0;  // of the rejected, blank views (LocalizationResult::featureless)
   ErrorStats vs_tracker, vs_truth;  // accepted estimates
 };
 
@@ -94,6 +95,7 @@ struct PositionSummary {
   int positions = 0;
   int rejected = 0;    // one-view estimates under the likelihood threshold
   int rejected_unmapped = 0;  // of them, views the map had < kMinMapLandmarks for
+  int rejected_featureless = 0;  // of them, blank views: nothing to match, whatever the map
   int no_tracker = 0;  // positions the tracker did not see
   ErrorStats vision_vs_tracker, vision_vs_truth;  // accepted one-view estimates
   ErrorStats all_vs_truth;                        // every one-view estimate, rejected included

@@ -126,6 +126,14 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
        << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_unmapped << " of "
        << d.rejected;
   }
+  md << ". " << s.rejected_featureless << " were featureless: under "
+     << num(100 * spec.localizer.featureless_fraction, 0)
+     << " % of the image on an edge, a blank surface that no map and no localizer can place";
+  for (const auto& d : s.by_direction) {
+    md << (&d == &s.by_direction.front() ? "; by direction: " : ", ")
+       << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_featureless << " of "
+       << d.rejected;
+  }
   md << ".\n";
   if (!sweep.empty()) {
     md << "\n## The likelihood threshold (one view)\n\n"
@@ -219,6 +227,7 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   m["odometry_mean_cm"] = mean(s.odometry_vs_tracker);
   m["rejected"] = s.rejected;
   m["rejected_unmapped"] = s.rejected_unmapped;
+  m["rejected_featureless"] = s.rejected_featureless;
   if (spec.kind == ExperimentKind::kExp2 || spec.kind == ExperimentKind::kDemo) {
     m["mean_x_cm"] = s.vision_vs_tracker.mean_x_cm;
     m["mean_y_cm"] = s.vision_vs_tracker.mean_y_cm;
@@ -236,6 +245,7 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
           {"mean_cm", mean(q.vs_tracker)},
           {"rejected", q.rejected},
           {"rejected_unmapped", q.rejected_unmapped},
+          {"rejected_featureless", q.rejected_featureless},
           {"views", q.views}};
     }
     m["one_view_by_direction"] = d;

@@ -155,6 +155,8 @@ TEST_CASE("rendered images at known poses localize", "[localizer]") {
                  << " deg, forward " << fe.forward * 100 << " ridge " << fe.ridge * 100
                  << " cm, matched " << r.landmarks_matched << ", llr " << r.log_likelihood_ratio);
     CHECK(r.accepted);
+    CHECK_FALSE(r.featureless);
+    CHECK(r.textured_fraction > 0.05);
     CHECK(r.heading_id == 1);
     CHECK(std::abs(fe.forward) < 0.05);
     CHECK(std::abs(fe.ridge) < 0.05);
@@ -254,6 +256,10 @@ TEST_CASE("an image from another world or a blank wall is rejected", "[localizer
   blank += noise;
   const LocalizationResult r = f.localizer->localize(blank);
   CHECK_FALSE(r.accepted);
+  // Labelled as a blank view, so that a rejection there is not taken for the map's fault.
+  CHECK(r.featureless);
+  CHECK(r.textured_fraction < 0.005);
+  CHECK(r.reason.rfind("featureless view (", 0) == 0);
   CHECK(r.landmarks_matched <= 2);
   CHECK(std::sqrt(r.covariance(0, 0)) > 0.2);
   CHECK(r.pose.x > 1.0);

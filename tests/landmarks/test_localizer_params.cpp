@@ -42,13 +42,15 @@ TEST_CASE("localizer parameters: a file overrides what it sets", "[localizer][pa
                                      "min_log_likelihood_ratio: 15\n"
                                      "twin_min_votes: 0\n"
                                      "guided_matching: false\n"
-                                     "matcher: {min_correlation: 0.8}\n");
+                                     "matcher: {min_correlation: 0.8}\n"
+                                     "featureless_fraction: 0.05\n");
   const LocalizerParams d;
   const LocalizerParams p = readLocalizerParams(file);
   CHECK(p.min_log_likelihood_ratio == 15.0);
   CHECK(p.twin_min_votes == 0);
   CHECK_FALSE(p.guided_matching);
   CHECK(p.matcher.min_correlation == 0.8);
+  CHECK(p.featureless_fraction == 0.05);
   // Everything else: the defaults given.
   CHECK(p.min_found_fraction == d.min_found_fraction);
   CHECK(p.ambiguity_margin == d.ambiguity_margin);
@@ -71,6 +73,7 @@ TEST_CASE("localizer parameters: a bad file names the file, the key and the valu
       {"typo.yaml", "min_log_likelihood: 15\n", {"min_log_likelihood"}},
       {"nested.yaml", "matcher: {min_corelation: 0.8}\n", {"matcher.min_corelation"}},
       {"range.yaml", "min_found_fraction: 1.5\n", {"min_found_fraction", "1.5"}},
+      {"texture.yaml", "featureless_fraction: -0.1\n", {"featureless_fraction", "-0.1"}},
       // Two fields together: the false detection rate must stay under the detection rate.
       {"pair.yaml", "guided_false_detection: 0.96\n", {"guided_false_detection"}},
       {"type.yaml", "starts: many\n", {"starts", "many"}}};

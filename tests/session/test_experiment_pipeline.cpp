@@ -103,10 +103,16 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   CHECK(o.metrics.contains("mean_cm"));
   CHECK(o.metrics.contains("four_view_mean_cm"));
   // The map has landmarks at every test position's true pose; an accepted estimate had them.
+  // Nor is any of them featureless: tiny's walls are textured everywhere.
+  int featureless_rejected = 0;
   for (const auto& t : o.results["trials"]) {
     if (t["vision"]["accepted"].get<bool>()) CHECK(t["vision"]["landmarks_at_truth"] >= 5);
+    CHECK_FALSE(t["vision"]["featureless"].get<bool>());
+    CHECK(t["vision"]["textured_fraction"].get<double>() > 0.05);
+    featureless_rejected += t["vision"]["featureless"].get<bool>() && !t["vision"]["accepted"];
   }
   CHECK(s["rejected_unmapped"].get<int>() <= rejected);
+  CHECK(s["rejected_featureless"].get<int>() == featureless_rejected);
   // The threshold sweep: the applied threshold reproduces the rejections, and a higher
   // threshold never rejects fewer.
   const auto& sweep = o.results["threshold_sweep"];
