@@ -86,8 +86,9 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
   int64_t images = 0, accepted = 0, failed = 0, fused = 0;
   // The robot's EXPLORER_POSE: its heading picks the viewing direction to search when no fixed
   // hint was given (the heading search is then narrow and faster, and a view cannot be taken
-  // for another heading group's; only the heading: the pose stays the image's), and its
-  // odometry pose tells which earlier images were taken at the same place, to be fused.
+  // for another heading group's), its pose is one more start to verify (not a prior: the fix
+  // stays the image's, for the filter to fuse with its own), and its odometry pose tells which
+  // earlier images were taken at the same place, to be fused.
   std::optional<pose_estimate_t> robot;
   landmarks::SamePlaceViews same_place;
   node.subscribe<pose_estimate_t>(
@@ -104,6 +105,9 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
                               const bool posed =
                                   robot && std::abs(msg.utime - robot->utime) <= kMaxPoseAgeUs;
                               if (!o.heading_hint && posed) o.heading_hint = robot->pose.theta;
+                              // Where the robot believes it is: verified besides the search's
+                              // poses (verify_start), found even when bottom-up matching fails.
+                              if (!o.start && posed) o.start = common::fromLcm(robot->pose);
                               std::vector<landmarks::LocalizationView> views{{gray, 0.0}};
                               if (posed && fuse_views) {
                                 views = same_place.add(msg.utime, gray,
@@ -155,7 +159,8 @@ int main(int argc, char** argv) {
       "(false: rejected, see reason; do not use), passes_except_ratio (every test but the "
       "likelihood-ratio threshold passed). With --lcm, "
       "subscribes EXPLORER_CAMERA and publishes VISUAL_FIX; without --heading-hint the "
-      "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, and an image "
+      "heading of the robot's EXPLORER_POSE (within 1 s of the image) is the hint, its pose "
+      "one more start to verify (parameter verify_start), and an image "
       "taken where the robot's odometry says earlier images were taken (within 3 cm, looking "
       "elsewhere, their fixes rejected) is localized together with them: a robot that looks "
       "again after a rejected view gets a multi-view fix."};
@@ -169,6 +174,11 @@ int main(int argc, char** argv) {
   app.add_option("--prior-sigma", sigma_text, "prior standard deviations s_xy,s_theta (m, rad)");
   app.add_option("--heading-hint", heading_hint,
                  "rad: the camera looks roughly this way (restricts the heading search)");
+  std::string start_text;
+  app.add_option("--start", start_text,
+                 "x,y,theta (m, m, rad): where the robot believes the (first) image was taken; "
+                 "verified besides the search's own poses (not a prior: the estimate is still "
+                 "the image's, judged by every test)");
   app.add_flag("--lcm", lcm_mode, "process mode: EXPLORER_CAMERA -> VISUAL_FIX");
   std::string fuse_text;
   app.add_option("--fuse", fuse_text,
@@ -200,6 +210,10 @@ int main(int argc, char** argv) {
     }
     landmarks::LocalizeOptions options;
     options.heading_hint = heading_hint;
+    if (!start_text.empty()) {
+      const auto v = common::parseNumberList(start_text, 3, "--start");
+      options.start = common::Pose2(v[0], v[1], v[2]);
+    }
     if (!prior_text.empty()) {
       const auto m = common::parseNumberList(prior_text, 3, "--prior");
       const auto s = common::parseNumberList(sigma_text, 2, "--prior-sigma");

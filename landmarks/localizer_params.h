@@ -71,6 +71,8 @@ struct LocalizerParams {
   // A rejected view is localized again from ambiguous bottom-up matches too (a tiled texture
   // leaves no unambiguous ones; map_localizer.cpp).
   bool retry_ambiguous = true;
+  // LocalizeOptions::start, when given, is verified too (false: ignored, the image alone).
+  bool verify_start = true;
   int verify_hypotheses = 4;       // distinct optima verified so (the best verified one wins)
   // The guided search's detection model, for the evidence of a pose: a landmark expected in
   // view (predicted in the image and seen from the training poses near the pose) is found

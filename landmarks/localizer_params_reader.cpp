@@ -44,6 +44,7 @@ LocalizerParams readLocalizerParams(const std::string& file, const LocalizerPara
   r.read("guided_converged_m", p.guided_converged_m);
   r.read("guided_converged_deg", p.guided_converged_deg);
   r.read("retry_ambiguous", p.retry_ambiguous);
+  r.read("verify_start", p.verify_start);
   r.read("verify_hypotheses", p.verify_hypotheses);
   r.read("guided_detection", p.guided_detection);
   r.read("guided_false_detection", p.guided_false_detection);

@@ -10,7 +10,7 @@
 //   heading_hint_sigma_deg, grid_sigma_px, anneal_sigma_px, starts, start_gap,
 //   max_evaluations, guided_matching, guided_radius_px, guided_max_radius_px, guided_rounds,
 //   guided_max_rounds, guided_converged_m, guided_converged_deg, retry_ambiguous,
-//   verify_hypotheses,
+//   verify_start, verify_hypotheses,
 //   guided_detection, guided_false_detection, alias_found_fraction, alias_steps,
 //   twin_min_correlation, twin_min_votes, twin_shifts, min_inliers,
 //   min_log_likelihood_ratio, min_found_fraction, ambiguity_margin, ambiguity_distance_m,

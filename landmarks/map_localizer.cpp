@@ -281,6 +281,9 @@ void MapLocalizer::checkOptions(const LocalizeOptions& o) const {
       throw LocalizerInputError("prior: information matrix is not positive semi-definite");
     }
   }
+  if (o.start && !o.start->vector().allFinite()) {
+    throw LocalizerInputError("start pose: x, y and theta must be finite");
+  }
 }
 
 std::vector<MapLocalizer::Hypothesis> MapLocalizer::hypotheses(
@@ -500,7 +503,9 @@ LocalizationResult MapLocalizer::solve(
     hs[h].post.emplace(hs[h].obs, eps, area, p.min_sigma_px, groups_[hyps[h].g0].support,
                        prior);
   }
-  if (!any) return rejected(hyps, o, "no landmark matched");
+  // A start pose is verified by guided matching even when nothing matched bottom-up.
+  const bool from_start = o.start && p.verify_start && p.guided_matching && !images.empty();
+  if (!any && !from_start) return rejected(hyps, o, "no landmark matched");
 
   // Coarse grid: every cell within the hypothesis group's bounds, every sampled heading.
   struct Start {
@@ -626,7 +631,7 @@ LocalizationResult MapLocalizer::solve(
     x = optimise(post, x, lo, hi, 0.0, p.max_evaluations);
     optima.push_back({post.logPosterior(x) + post.observations().size() * std::log(area), s.h, x});
   }
-  if (optima.empty()) return rejected(hyps, o, "no landmark matched");
+  if (optima.empty() && !from_start) return rejected(hyps, o, "no landmark matched");
   std::sort(optima.begin(), optima.end(),
             [](const Optimum& a, const Optimum& b) { return a.lp > b.lp; });
 
@@ -747,6 +752,28 @@ LocalizationResult MapLocalizer::solve(
     scored.emplace_back(v.x, v.score);
     if (v.score > best.score) best = std::move(v);
   }
+  // Where the robot believes it is (LocalizeOptions::start), verified like the optima: when the
+  // bottom-up matches miss the place (a periodic texture, a view whose candidates match little)
+  // the guided search from near it still finds the landmarks in view.
+  if (from_start) {
+    size_t h = 0;
+    for (size_t k = 1; k < hyps.size(); ++k) {
+      if (std::abs(common::angleDiff(o.start->theta, hyps[k].theta_center)) <
+          std::abs(common::angleDiff(o.start->theta, hyps[h].theta_center)))
+        h = k;
+    }
+    Eigen::Vector3d lo, hi;
+    boundsOf(static_cast<int>(h), &lo, &hi);
+    Eigen::Vector3d x(
+        o.start->x, o.start->y,
+        hyps[h].theta_center + common::angleDiff(o.start->theta, hyps[h].theta_center));
+    x = x.cwiseMax(lo).cwiseMin(hi);
+    ++verified;
+    Verified v = verify(Optimum{0.0, static_cast<int>(h), x}, p.guided_rounds);
+    scored.emplace_back(v.x, v.score);
+    if (v.score > best.score) best = std::move(v);
+  }
+  if (best.h < 0) return rejected(hyps, o, "no landmark matched");
   // Aliasing: a periodic texture (or rows of alike corners) explains a pose turned by its
   // period almost as well as the true one. When the best hypothesis leaves expected landmarks
   // unfound, the neighbouring headings are verified too (the guided refinement then settles

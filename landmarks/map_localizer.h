@@ -58,6 +58,11 @@ struct LocalizeOptions {
   // of it and, without a prior, it is a prior of heading_hint_sigma_deg on the heading).
   std::optional<double> heading_hint;
   std::optional<PosePrior> prior;      // Gaussian prior on the pose (e.g. from odometry)
+  // Where the robot believes view 0 was taken (e.g. its filter's pose): verified by guided
+  // matching besides the search's own optima, so a place whose bottom-up matches fail is still
+  // found from near it. Not a prior: the estimate is the image's, and every acceptance test
+  // (the ambiguity test against the other optima included) judges it.
+  std::optional<common::Pose2> start;
 };
 
 // One image of a multi-view fix: its heading is the pose's theta + heading_offset.

@@ -14,6 +14,7 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -21,15 +22,19 @@
 #include <vector>
 
 #include "common/channels.h"
+#include "common/image_codec.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_node.h"
 #include "explorer_robot/map_view_chooser.h"
 #include "landmarks/map_file.h"
 #include "session/child_process.h"
+#include "sim/camera_renderer.h"
+#include "sim/world.h"
 #include "tests/explorer_robot/tiny_map_fixture.h"
 #include "tether/pose_estimate_t.hpp"
 #include "tether/status_t.hpp"
 #include "tether/truth_t.hpp"
+#include "tether/visual_fix_t.hpp"
 
 namespace fs = std::filesystem;
 namespace ch = tether::common::channels;
@@ -246,6 +251,88 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
   CHECK(fused_late < 0.045);
   CHECK(odo_late > 1.5 * fused_late);
   CHECK((poses.rbegin()->second.sources & tether::pose_estimate_t::VISUAL) != 0);
+}
+
+TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
+          "[explorer][single_robot][localize_start]") {
+  const fs::path dir = fs::temp_directory_path() / "tether_localize_start";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string map_file = (dir / "tiny.tlm").string();
+  tether::landmarks::saveMap(tinyMap().map, map_file);
+  // A view of tiny the full localizer places; rendered as the simulator's camera would.
+  const tether::sim::World world = tether::sim::loadWorld("tiny");
+  tether::sim::RobotBody base;
+  base.pose = world.base_start;
+  base.radius = world.base.radius;
+  base.height = world.base.body_height;
+  tether::sim::RenderEffects fx;
+  fx.noise_sigma = 2.0;
+  std::mt19937_64 rng(9);
+  const tether::landmarks::MapLocalizer full(tinyMap().map);
+  std::optional<Pose2> truth;
+  cv::Mat image;
+  for (double x : {1.0, 1.3, 1.6}) {
+    const Pose2 p(x, 1.0, 0.0);
+    image = tether::sim::renderCamera(world, p, world.explorer_camera, {base}, fx, &rng);
+    tether::landmarks::LocalizeOptions o;
+    o.heading_hint = p.theta;
+    if (full.localize(image, o).accepted) {
+      truth = p;
+      break;
+    }
+  }
+  REQUIRE(truth);
+  // A localizer with no bottom-up match at all: only the robot's pose can place the view.
+  const std::string params = (dir / "blind.yaml").string();
+  std::ofstream(params) << "matcher: {min_prescore: 1.0}\n";
+  const std::string url =
+      "udpm://239.255.76.67:" + std::to_string(tether::session::pickFreeUdpPort()) + "?ttl=0";
+  tether::common::LcmNode node(url, "");
+  std::vector<tether::visual_fix_t> fixes;
+  node.subscribe<tether::visual_fix_t>(
+      ch::kVisualFix,
+      [&](const tether::visual_fix_t& m, const std::string&) { fixes.push_back(m); });
+  ChildProcess localize("localize",
+                        {kBin + "/tether-localize", "--lcm", "--single-views", "--map", map_file,
+                         "--params", params, "--lcm-url", url},
+                        (dir / "localize.log").string());
+  const auto until_ready = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!logSays(localize, "listening on") && localize.running() &&
+         std::chrono::steady_clock::now() < until_ready)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  INFO("localizer log:\n" << localize.logTail());
+  REQUIRE(logSays(localize, "listening on"));
+  auto fixFor = [&](int64_t utime) -> std::optional<tether::visual_fix_t> {
+    node.publish(ch::kExplorerCamera,
+                 tether::common::encodeImage(image, tether::image_t::PNG, utime));
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < until) {
+      node.handle(50);
+      for (const auto& f : fixes)
+        if (f.utime == utime) return f;
+    }
+    return std::nullopt;
+  };
+  // The robot believes it is 4 cm and 0.6 degree off the truth, at the image's time.
+  tether::pose_estimate_t pe{};
+  pe.utime = 10000000;
+  pe.pose = tether::common::toLcm(Pose2(truth->x + 0.03, truth->y - 0.025, truth->theta + 0.01));
+  pe.odometry_pose = pe.pose;
+  pe.sources = tether::pose_estimate_t::ODOMETRY;
+  for (int i = 0; i < 9; ++i) pe.cov[i] = i % 4 == 0 ? 1e-3 : 0.0;
+  node.publish(ch::kExplorerPose, pe);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto started = fixFor(pe.utime);
+  // Five seconds later the pose is stale: the image alone, which this localizer cannot place.
+  const auto alone = fixFor(pe.utime + 5000000);
+  localize.stop();
+  REQUIRE(started);
+  REQUIRE(alone);
+  CHECK(started->accepted);
+  CHECK(std::hypot(started->pose.x - truth->x, started->pose.y - truth->y) < 0.03);
+  CHECK_FALSE(alone->accepted);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("tether-localize names the file and the problem of a bad input",

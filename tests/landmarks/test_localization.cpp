@@ -465,3 +465,54 @@ TEST_CASE("images and maps that do not fit give clear errors", "[localizer][erro
   std::remove(file.c_str());
 }
 
+TEST_CASE("a start pose is verified: found from near it when bottom-up matching fails",
+          "[localizer][start]") {
+  const auto& f = labMap();
+  // No bottom-up match at all (no stage-1 correlation reaches 1): only a start can place a view.
+  LocalizerParams blind_params;
+  blind_params.matcher.min_prescore = 1.0;
+  const MapLocalizer blind(f.map, blind_params);
+  LocalizerParams ignoring_params = blind_params;
+  ignoring_params.verify_start = false;
+  const MapLocalizer ignoring(f.map, ignoring_params);
+  std::mt19937_64 rng(21);
+  for (int k = 0; k < 4; ++k) {
+    const Pose2 truth = randomPose(rng, f.theta);
+    const cv::Mat img = renderAt(f.world, truth, &rng);
+    LocalizeOptions o;
+    o.heading_hint = f.theta;
+    const LocalizationResult alone = blind.localize(img, o);
+    INFO("pose " << k << ": " << alone.reason);
+    CHECK_FALSE(alone.accepted);
+    CHECK(alone.landmarks_matched == 0);
+    // A start 5 cm and 1 degree off (a filter's estimate): the guided search finds the place.
+    o.start = Pose2(truth.x + 0.04, truth.y - 0.03, truth.theta + 0.017);
+    const LocalizationResult near = blind.localize(img, o);
+    INFO("from near: " << near.reason << ", found " << near.landmarks_found << " of "
+                       << near.landmarks_in_view);
+    CHECK(near.accepted);
+    CHECK(errorOf(near, truth).xy < 0.03);
+    // Ignored when verify_start is off.
+    CHECK_FALSE(ignoring.localize(img, o).accepted);
+    // A start 60 cm off, with the search's own optima to compete: no wrong fix. (Without them,
+    // the start's optimum on the sideways-and-turn ridge of a single view can pass every test:
+    // the start is a start, the search stays on.)
+    o.start = Pose2(truth.x + 0.6, truth.y, truth.theta);
+    const LocalizationResult far = f.localizer->localize(img, o);
+    INFO("from far: " << far.reason << " found " << far.landmarks_found << " of "
+                      << far.landmarks_in_view);
+    if (far.accepted) CHECK(errorOf(far, truth).xy < 0.05);
+  }
+  // With bottom-up matches, a good start changes nothing of a right estimate.
+  const Pose2 truth(2.0, 2.1, f.theta + 0.01);
+  const cv::Mat img = renderAt(f.world, truth, &rng);
+  LocalizeOptions o;
+  o.heading_hint = f.theta;
+  const LocalizationResult plain = f.localizer->localize(img, o);
+  o.start = Pose2(truth.x - 0.03, truth.y + 0.03, truth.theta);
+  const LocalizationResult started = f.localizer->localize(img, o);
+  REQUIRE(plain.accepted);
+  REQUIRE(started.accepted);
+  CHECK((started.pose.translation() - plain.pose.translation()).norm() < 0.01);
+  CHECK(started.hypotheses == plain.hypotheses + 1);
+}
