@@ -27,6 +27,10 @@ void cross(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) 
   cv::line(img, c + cv::Point(-r, -r), c + cv::Point(r, r), col, th, cv::LINE_AA);
   cv::line(img, c + cv::Point(-r, r), c + cv::Point(r, -r), col, th, cv::LINE_AA);
 }
+// Around a rejected view's cross: the view was featureless (LocalizationResult::featureless).
+void blankMark(cv::Mat& img, cv::Point c, const cv::Scalar& col) {
+  cv::rectangle(img, c - cv::Point(9, 9), c + cv::Point(9, 9), col, 1, cv::LINE_AA);
+}
 void plus(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) {
   cv::line(img, c + cv::Point(-r, 0), c + cv::Point(r, 0), col, th, cv::LINE_AA);
   cv::line(img, c + cv::Point(0, -r), c + cv::Point(0, r), col, th, cv::LINE_AA);
@@ -127,6 +131,7 @@ cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionT
       // A rejected estimate is no estimate: marked where the robot stood, by whether the map had
       // anything there to localize it with.
       cross(img, ref, 7, tr.landmarks_at_truth < kMinMapLandmarks ? kRejected : kRejectedMapped);
+      if (tr.vision.featureless) blankMark(img, ref, kRejected);
     }
     cv::circle(img, ref, 6, tr.tracker.explorer ? kTracker : kTruth, 2, cv::LINE_AA);
   }
@@ -138,6 +143,11 @@ cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionT
        [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejected); }},
       {"rejected (at the robot), the map has landmarks there",
        [](cv::Mat& m, cv::Point p) { cross(m, p, 5, kRejectedMapped); }},
+      {"rejected, and the view is featureless (a blank surface)",
+       [](cv::Mat& m, cv::Point p) {
+         cross(m, p, 5, kRejected);
+         blankMark(m, p, kRejected);
+       }},
       {"truth (dot)", [](cv::Mat& m, cv::Point p) { cv::circle(m, p, 2, kTruth, -1); }}};
   if (four_view) {
     legend.push_back({"four views fused", [](cv::Mat& m, cv::Point p) {
