@@ -96,6 +96,26 @@ const tether::testing::TinyMap& tinyMap() {
   return tiny;
 }
 
+// An empty directory `name` under the temporary directory, with tiny's map saved in it as
+// tiny.tlm (returned).
+std::string freshDirWithTinyMap(const std::string& name, fs::path* dir) {
+  *dir = fs::temp_directory_path() / name;
+  fs::remove_all(*dir);
+  fs::create_directories(*dir);
+  const std::string map_file = (*dir / "tiny.tlm").string();
+  tether::landmarks::saveMap(tinyMap().map, map_file);
+  return map_file;
+}
+
+// Waits up to 20 s for tether-localize --lcm to say it listens.
+bool waitListening(ChildProcess& localize) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!logSays(localize, "listening on") && localize.running() &&
+         std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return logSays(localize, "listening on");
+}
+
 }  // namespace
 
 TEST_CASE("the map's view chooser turns to the direction the map sees most",
@@ -133,15 +153,12 @@ TEST_CASE("the map's view chooser turns to the direction the map sees most",
 
 TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odometry drifts",
           "[explorer][single_robot][multiprocess]") {
-  const fs::path dir = fs::temp_directory_path() / "tether_single_robot";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  fs::path dir;
+  const std::string map_file = freshDirWithTinyMap("tether_single_robot", &dir);
   const tether::testing::TinyMap& tiny = tinyMap();
   INFO("map: " << tiny.images << " images, " << tiny.landmarks << " landmarks, learned in "
                << tiny.seconds << " s");
   REQUIRE(tiny.landmarks >= 40);
-  const std::string map_file = (dir / "tiny.tlm").string();
-  tether::landmarks::saveMap(tiny.map, map_file);
 
   const std::string url =
       "udpm://239.255.76.67:" + std::to_string(tether::session::pickFreeUdpPort()) + "?ttl=0";
@@ -165,12 +182,9 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
   ChildProcess localize("localize",
                         {kBin + "/tether-localize", "--lcm", "--map", map_file, "--lcm-url", url},
                         (dir / "localize.log").string());
-  const auto until_ready = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!logSays(localize, "listening on") && localize.running() &&
-         std::chrono::steady_clock::now() < until_ready)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const bool listening = waitListening(localize);
   INFO("localizer log:\n" << localize.logTail());
-  REQUIRE(logSays(localize, "listening on"));
+  REQUIRE(listening);
 
   ChildProcess sim(
       "sim",
@@ -255,11 +269,8 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
 
 TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
           "[explorer][single_robot][localize_start]") {
-  const fs::path dir = fs::temp_directory_path() / "tether_localize_start";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string map_file = (dir / "tiny.tlm").string();
-  tether::landmarks::saveMap(tinyMap().map, map_file);
+  fs::path dir;
+  const std::string map_file = freshDirWithTinyMap("tether_localize_start", &dir);
   // A view of tiny the full localizer places; rendered as the simulator's camera would.
   const tether::sim::World world = tether::sim::loadWorld("tiny");
   tether::sim::RobotBody base;
@@ -297,12 +308,9 @@ TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
                         {kBin + "/tether-localize", "--lcm", "--single-views", "--map", map_file,
                          "--params", params, "--lcm-url", url},
                         (dir / "localize.log").string());
-  const auto until_ready = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!logSays(localize, "listening on") && localize.running() &&
-         std::chrono::steady_clock::now() < until_ready)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const bool listening = waitListening(localize);
   INFO("localizer log:\n" << localize.logTail());
-  REQUIRE(logSays(localize, "listening on"));
+  REQUIRE(listening);
   auto fixFor = [&](int64_t utime) -> std::optional<tether::visual_fix_t> {
     node.publish(ch::kExplorerCamera,
                  tether::common::encodeImage(image, tether::image_t::PNG, utime));
@@ -337,11 +345,8 @@ TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
 
 TEST_CASE("tether-localize names the file and the problem of a bad input",
           "[explorer][single_robot][localize_cli]") {
-  const fs::path dir = fs::temp_directory_path() / "tether_localize_cli";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string map_file = (dir / "tiny.tlm").string();
-  tether::landmarks::saveMap(tinyMap().map, map_file);
+  fs::path dir;
+  const std::string map_file = freshDirWithTinyMap("tether_localize_cli", &dir);
   const auto& cam = tinyMap().map.headings.front().landmarks.front().camera;
   const std::string good = (dir / "good.png").string(), small = (dir / "small.png").string(),
                     text = (dir / "text.png").string(), missing = (dir / "missing.png").string();
