@@ -120,19 +120,14 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
   md << "\nOf the " << s.rejected << " rejected one-view estimates, " << s.rejected_unmapped
      << " had fewer than " << kMinMapLandmarks
      << " landmarks of the map in view at their true pose (the map has nothing there to localize "
-        "them with: blank wall areas, a wall or box too near)";
-  for (const auto& d : s.by_direction) {
-    md << (&d == &s.by_direction.front() ? "; by direction: " : ", ")
-       << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_unmapped << " of "
-       << d.rejected;
-  }
-  md << ". " << s.rejected_featureless << " were featureless: under "
+        "them with: blank wall areas, a wall or box too near), and "
+     << s.rejected_featureless << " were featureless (under "
      << num(100 * spec.localizer.featureless_fraction, 0)
-     << " % of the image on an edge, a blank surface that no map and no localizer can place";
+     << " % of the image on an edge: a blank surface that no map and no localizer can place)";
   for (const auto& d : s.by_direction) {
-    md << (&d == &s.by_direction.front() ? "; by direction: " : ", ")
-       << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_featureless << " of "
-       << d.rejected;
+    md << (&d == &s.by_direction.front() ? ". By direction: " : "; ")
+       << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_unmapped << " unmapped and "
+       << d.rejected_featureless << " featureless of " << d.rejected;
   }
   md << ".\n";
   if (!sweep.empty()) {
