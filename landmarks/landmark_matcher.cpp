@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,8 @@
 
 namespace tether::landmarks {
 namespace {
+
+constexpr int kMaxBlock = 16;  // widest block of correlation outputs (crossCorrelateBlock)
 
 // Zero mean, unit norm (all zero when flat: it then correlates with nothing).
 void normalise(float* v, int n) {
@@ -32,6 +35,28 @@ cv::Mat blurFloat(const cv::Mat& gray8, double sigma) {
   gray8.convertTo(f, CV_32F);
   if (sigma > 0.0) cv::GaussianBlur(f, f, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
   return f;
+}
+
+// 4 W consecutive outputs of the cross-correlation of a side x side template t with the image
+// at a (rows `step` floats apart), in W vector registers through all the taps (GCC and Clang
+// vector extensions: SSE on x86-64, NEON on ARM). Reads up to 4 W - 1 floats past the last
+// output's window: prepare() pads the image on the right.
+typedef float Float4 __attribute__((vector_size(16)));
+
+template <int W>
+void crossCorrelateBlock(const float* a, size_t step, const float* t, int side, float* out) {
+  Float4 acc[W] = {};
+  for (int i = 0; i < side; ++i, a += step, t += side) {
+    for (int j = 0; j < side; ++j) {
+      const float w = t[j];
+      for (int k = 0; k < W; ++k) {
+        Float4 v;
+        std::memcpy(&v, a + j + 4 * k, sizeof v);  // unaligned load
+        acc[k] += w * v;
+      }
+    }
+  }
+  std::memcpy(out, acc, sizeof acc);
 }
 
 }  // namespace
@@ -106,6 +131,9 @@ PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray, const AttentionParam
                                        const MatcherParams& p) {
   PreparedImage im;
   im.gray = gray;
+  // Padded on the right, so that correlation blocks may read past any window.
+  cv::Mat padded(gray.rows, gray.cols + kMaxBlock, CV_32F, cv::Scalar(0));
+  im.grayf = padded(cv::Rect(0, 0, gray.cols, gray.rows));
   gray.convertTo(im.grayf, CV_32F);
   cv::integral(gray, im.sum, im.sqsum, CV_64F, CV_64F);
   im.blurred = blurFloat(gray, p.descriptor_blur_px);
@@ -138,18 +166,20 @@ void LandmarkMatcher::correlate(const PreparedImage& image, const cv::Rect& r, i
   score->create(rows, cols, CV_32F);
   const std::vector<float>& z = zero_mean_[t];
   const double tn = norms_[t];
-  std::vector<float> acc(cols);
+  std::vector<float> acc(static_cast<size_t>(cols) + kMaxBlock);
   for (int y = 0; y < rows; ++y) {
-    // Cross-correlation of this output row, accumulated along the row (vectorizes).
-    std::fill(acc.begin(), acc.end(), 0.0f);
-    for (int i = 0; i < side; ++i) {
-      const float* a = image.grayf.ptr<float>(r.y + y + i) + r.x;
-      const float* b = z.data() + static_cast<size_t>(i) * side;
-      for (int j = 0; j < side; ++j) {
-        const float w = b[j];
-        for (int x = 0; x < cols; ++x) acc[x] += w * a[x + j];
-      }
-    }
+    // Cross-correlation of this output row, in register blocks of 16, 12, 8 or 4 outputs (a
+    // plain loop over the row, loading and storing its sums at every tap, took twice as long).
+    const float* a = image.grayf.ptr<float>(r.y + y) + r.x;
+    const size_t step = image.grayf.step1();
+    int x0 = 0;
+    for (; cols - x0 > 12; x0 += 16) crossCorrelateBlock<4>(a + x0, step, z.data(), side, &acc[x0]);
+    if (cols - x0 > 8)
+      crossCorrelateBlock<3>(a + x0, step, z.data(), side, &acc[x0]);
+    else if (cols - x0 > 4)
+      crossCorrelateBlock<2>(a + x0, step, z.data(), side, &acc[x0]);
+    else if (cols - x0 > 0)
+      crossCorrelateBlock<1>(a + x0, step, z.data(), side, &acc[x0]);
     for (int x = 0; x < cols; ++x) {
       const int gy = r.y + y, gx = r.x + x;
       auto box = [&](const cv::Mat& m) {

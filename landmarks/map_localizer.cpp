@@ -582,7 +582,7 @@ LocalizationResult MapLocalizer::solve(
       }
     }
   }
-  // Only the cells within start_gap of the best can start an optimisation: sort those.
+  // Only the cells within start_gap of the best can start an optimisation.
   if (!all.empty()) {
     double top = -kInf;
     for (const Start& a : all) top = std::max(top, a.score);
@@ -590,10 +590,14 @@ LocalizationResult MapLocalizer::solve(
                              [&](const Start& a) { return a.score < top - p.start_gap; }),
               all.end());
   }
-  std::sort(all.begin(), all.end(), [](const Start& a, const Start& b) { return a.score > b.score; });
+  // Best first, popped from a heap: only the few that become starts are ever ordered.
+  const auto lower = [](const Start& a, const Start& b) { return a.score < b.score; };
+  std::make_heap(all.begin(), all.end(), lower);
   std::vector<Start> starts;
-  for (const Start& s : all) {
-    if (s.score < all.front().score - p.start_gap) break;
+  while (!all.empty()) {
+    std::pop_heap(all.begin(), all.end(), lower);
+    const Start s = all.back();
+    all.pop_back();
     bool near = false;
     for (const Start& q : starts) {
       if (q.h == s.h && std::abs(q.cx - s.cx) <= 2 && std::abs(q.cy - s.cy) <= 2 &&

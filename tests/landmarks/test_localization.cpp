@@ -271,33 +271,41 @@ TEST_CASE("the matcher's correlation is OpenCV's TM_CCOEFF_NORMED", "[localizer]
   std::mt19937_64 rng(16);
   const cv::Mat img = renderAt(f.world, randomPose(rng, f.theta), &rng);
   const HeadingMap& hm = f.map.headings[0];
-  const int h = f.map.tracking.patch_half, r = 7;
+  const int h = f.map.tracking.patch_half;
   MatcherParams any;
   any.min_correlation = 1e-3;  // every peak is reported
   const LandmarkMatcher matcher(hm, h, any);
   const PreparedImage im = LandmarkMatcher::prepare(img, f.map.attention, MatcherParams{});
-  std::uniform_real_distribution<double> uu(h + r + 2, img.cols - h - r - 3),
-      vv(h + r + 2, img.rows - h - r - 3);
-  int compared = 0;
-  for (int l = 0; l < static_cast<int>(hm.landmarks.size()) && compared < 40; l += 2) {
-    const Eigen::Vector2d at(uu(rng), vv(rng));
-    const cv::Rect win(static_cast<int>(std::lround(at.x())) - h - r,
-                       static_cast<int>(std::lround(at.y())) - h - r, 2 * (h + r) + 1,
-                       2 * (h + r) + 1);
-    cv::Mat score;
-    cv::matchTemplate(img(win), hm.landmarks[l].templates[0].patch, score, cv::TM_CCOEFF_NORMED);
-    double best;
-    cv::Point p;
-    cv::minMaxLoc(score, nullptr, &best, nullptr, &p);
-    const auto m = matcher.matchNear(im, l, 0, at, r);
-    if (best < 0.05) continue;  // too flat to tell the peak
-    REQUIRE(m);
-    CHECK(m->correlation == Approx(best).margin(1e-4));
-    CHECK(std::abs(m->uv.x() - (win.x + p.x + h)) <= 0.5);
-    CHECK(std::abs(m->uv.y() - (win.y + p.y + h)) <= 0.5);
-    ++compared;
+  // Radii giving every width of the correlation's register blocks (1 to 33 outputs a row), and
+  // windows flush with the image's right edge, where the blocks read into the padding.
+  for (const int r : {0, 1, 2, 4, 5, 6, 7, 8, 10, 16}) {
+    CAPTURE(r);
+    std::uniform_real_distribution<double> uu(h + r + 2, img.cols - h - r - 3),
+        vv(h + r + 2, img.rows - h - r - 3);
+    int compared = 0;
+    for (int l = 0; l < static_cast<int>(hm.landmarks.size()) && compared < 12; l += 2) {
+      Eigen::Vector2d at(uu(rng), vv(rng));
+      if (l % 3 == 0) at.x() = img.cols - 1 - h - r;
+      const cv::Rect win(static_cast<int>(std::lround(at.x())) - h - r,
+                         static_cast<int>(std::lround(at.y())) - h - r, 2 * (h + r) + 1,
+                         2 * (h + r) + 1);
+      REQUIRE(win.x + win.width <= img.cols);
+      cv::Mat score;
+      cv::matchTemplate(img(win), hm.landmarks[l].templates[0].patch, score, cv::TM_CCOEFF_NORMED);
+      double best;
+      cv::Point p;
+      cv::minMaxLoc(score, nullptr, &best, nullptr, &p);
+      const auto m = matcher.matchNear(im, l, 0, at, r);
+      if (best < 0.05) continue;  // too flat to tell the peak
+      REQUIRE(m);
+      // Both sum 289 float products: they agree to a few 1e-4 where a window has little contrast.
+      CHECK(m->correlation == Approx(best).margin(3e-4));
+      CHECK(std::abs(m->uv.x() - (win.x + p.x + h)) <= 0.5);
+      CHECK(std::abs(m->uv.y() - (win.y + p.y + h)) <= 0.5);
+      ++compared;
+    }
+    CHECK(compared >= 6);
   }
-  CHECK(compared >= 20);
 }
 
 TEST_CASE("an estimate held at a wrong pose by a tight prior is rejected", "[localizer][reject]") {
