@@ -277,7 +277,8 @@ TEST_CASE("the matcher's correlation is OpenCV's TM_CCOEFF_NORMED", "[localizer]
   const LandmarkMatcher matcher(hm, h, any);
   const PreparedImage im = LandmarkMatcher::prepare(img, f.map.attention, MatcherParams{});
   // Radii giving every width of the correlation's register blocks (1 to 33 outputs a row), and
-  // windows flush with the image's right edge, where the blocks read into the padding.
+  // windows flush with the image's right edge and its bottom-right corner, where the blocks read
+  // into the padding (a build with -fsanitize=address fails here without it).
   for (const int r : {0, 1, 2, 4, 5, 6, 7, 8, 10, 16}) {
     CAPTURE(r);
     std::uniform_real_distribution<double> uu(h + r + 2, img.cols - h - r - 3),
@@ -286,6 +287,7 @@ TEST_CASE("the matcher's correlation is OpenCV's TM_CCOEFF_NORMED", "[localizer]
     for (int l = 0; l < static_cast<int>(hm.landmarks.size()) && compared < 12; l += 2) {
       Eigen::Vector2d at(uu(rng), vv(rng));
       if (l % 3 == 0) at.x() = img.cols - 1 - h - r;
+      if (l % 6 == 0) at.y() = img.rows - 1 - h - r;  // the bottom-right corner: the last row
       const cv::Rect win(static_cast<int>(std::lround(at.x())) - h - r,
                          static_cast<int>(std::lround(at.y())) - h - r, 2 * (h + r) + 1,
                          2 * (h + r) + 1);
