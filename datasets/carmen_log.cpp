@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/angle.h"
+#include "common/shell_quote.h"
 
 namespace tether::datasets {
 
@@ -35,18 +36,6 @@ double number(const std::vector<std::string>& tok, size_t i, const std::string& 
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
 }
 
 }  // namespace
@@ -93,7 +82,7 @@ CarmenLog readCarmenLog(const std::string& path) {
   const bool gz = endsWith(path, ".gz");
   if (gz) {
     if (!std::ifstream(path)) throw std::runtime_error(path + ": cannot open CARMEN log");
-    pipe.reset(popen(("gzip -dc " + shellQuote(path) + " 2>/dev/null").c_str(), "r"));
+    pipe.reset(popen(("gzip -dc " + common::shellQuote(path) + " 2>/dev/null").c_str(), "r"));
     if (!pipe) throw std::runtime_error(path + ": cannot start gzip -dc");
   } else {
     file.open(path);

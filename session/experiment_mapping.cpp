@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/shell_quote.h"
 #include "landmarks/learn_params_reader.h"
 #include "landmarks/learning_report.h"
 #include "landmarks/map_file.h"
@@ -20,18 +21,6 @@ namespace tether::session {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -78,10 +67,10 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   if (!options.reuse_session) {
     const std::string bin = options.bin_dir.empty() ? executableDir() : options.bin_dir;
     std::ostringstream cmd;
-    cmd << shellQuote(bin + "/tether-session") << " --world " << shellQuote(spec.world)
+    cmd << common::shellQuote(bin + "/tether-session") << " --world " << common::shellQuote(spec.world)
         << " --spacing " << spec.spacing << " --headings " << spec.headings << " --speed "
         << spec.session_speed << " --seed " << spec.seed << " --stall-timeout "
-        << options.stall_timeout_s << " --out " << shellQuote(dir.string()) << " 1>&2";
+        << options.stall_timeout_s << " --out " << common::shellQuote(dir.string()) << " 1>&2";
     say("mapping session: " + cmd.str());
     const auto t0 = std::chrono::steady_clock::now();
     const int status = std::system(cmd.str().c_str());
