@@ -9,6 +9,7 @@ target_sources(tether_landmarks PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/localizer_params_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pose_posterior.cpp
   ${CMAKE_CURRENT_LIST_DIR}/map_localizer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/sighting_overlay.cpp
   ${CMAKE_CURRENT_LIST_DIR}/same_place_views.cpp)
 
 if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp)

@@ -27,6 +27,7 @@
 #include "landmarks/localizer_params_reader.h"
 #include "landmarks/map_localizer.h"
 #include "landmarks/same_place_views.h"
+#include "landmarks/sighting_overlay.h"
 #include "tether/image_t.hpp"
 #include "tether/pose_estimate_t.hpp"
 #include "tether/visual_fix_t.hpp"
@@ -35,6 +36,25 @@ using namespace tether;
 using landmarks::LocalizationResult;
 
 namespace {
+
+nlohmann::json sightingsJson(const LocalizationResult& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const landmarks::LandmarkSighting& s : r.sightings) {
+    nlohmann::json j = {{"view", s.view},
+                        {"heading_id", s.heading_id},
+                        {"landmark", s.landmark_id},
+                        {"predicted", {s.predicted.x(), s.predicted.y()}},
+                        {"radius_px", s.radius_px},
+                        {"detection_probability", s.detection_probability},
+                        {"found", s.found}};
+    if (s.found) {
+      j["at"] = {s.at.x(), s.at.y()};
+      j["correlation"] = s.correlation;
+    }
+    a.push_back(j);
+  }
+  return a;
+}
 
 nlohmann::json toJson(const LocalizationResult& r) {
   nlohmann::json j;
@@ -193,6 +213,16 @@ int main(int argc, char** argv) {
   app.add_option("--params", params_file,
                  "YAML localizer parameters (landmarks/localizer_params.h; keys not given keep "
                  "their defaults), e.g. min_log_likelihood_ratio: 15");
+  bool with_sightings = false;
+  app.add_flag("--sightings", with_sightings,
+               "add `sightings` to each JSON object: every landmark the final guided search "
+               "expected in view, with its predicted (u, v), search radius, detection "
+               "probability and, when found, where (u, v) and its correlation");
+  std::string draw_dir;
+  app.add_option("--draw", draw_dir,
+                 "DIR: also write DIR/IMAGE_fix.png per image, the image (twice the size) with "
+                 "each expected landmark's search window (yellow), found (green) or missed "
+                 "(red), and the estimate");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL or the project's)");
   app.add_option("--prefix", prefix, "channel prefix");
   CLI11_PARSE(app, argc, argv);
@@ -203,6 +233,14 @@ int main(int argc, char** argv) {
                                            : "give at least one IMAGE, or --lcm");
     }
     if (single_views && !lcm_mode) throw std::invalid_argument("--single-views needs --lcm");
+    if (lcm_mode && (with_sightings || !draw_dir.empty()))
+      throw std::invalid_argument("--sightings and --draw are for image files, not --lcm");
+    if (!draw_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(draw_dir, ec);
+      if (!std::filesystem::is_directory(draw_dir))
+        throw std::invalid_argument("--draw '" + draw_dir + "': cannot create the directory");
+    }
     if (!fuse_text.empty() && images.size() < 2)
       throw std::invalid_argument("--fuse needs two or more IMAGEs (not --lcm)");
     if (prior_text.empty() != sigma_text.empty()) {
@@ -245,14 +283,32 @@ int main(int argc, char** argv) {
       loc.checkImage(gray, "image " + file);
       return gray;
     };
+    // --sightings and --draw: what the final guided search saw, as JSON and drawn per view.
+    auto explain = [&](const LocalizationResult& r, const std::vector<cv::Mat>& views,
+                       const std::vector<std::string>& files, nlohmann::json* j) {
+      if (with_sightings) (*j)["sightings"] = sightingsJson(r);
+      if (draw_dir.empty()) return;
+      for (std::size_t k = 0; k < views.size(); ++k) {
+        const std::string out = (std::filesystem::path(draw_dir) /
+                                 (std::filesystem::path(files[k]).stem().string() + "_fix.png"))
+                                    .string();
+        if (!cv::imwrite(out, landmarks::drawSightings(views[k], r, static_cast<int>(k))))
+          throw std::runtime_error("--draw: cannot write " + out);
+      }
+    };
     if (!fuse_text.empty()) {
       const auto deg = common::parseNumberList(fuse_text, images.size() - 1, "--fuse");
       std::vector<landmarks::LocalizationView> views;
-      for (std::size_t k = 0; k < images.size(); ++k)
-        views.push_back({readImage(images[k]), k ? common::deg2rad(deg[k - 1]) : 0.0});
+      std::vector<cv::Mat> grays;
+      for (std::size_t k = 0; k < images.size(); ++k) {
+        grays.push_back(readImage(images[k]));
+        views.push_back({grays.back(), k ? common::deg2rad(deg[k - 1]) : 0.0});
+      }
+      const LocalizationResult r = loc.localizeViews(views, options);
       nlohmann::json j;
       j["images"] = images;
-      j.update(toJson(loc.localizeViews(views, options)));
+      j.update(toJson(r));
+      explain(r, grays, images, &j);
       std::cout << j.dump() << std::endl;
       return 0;
     }
@@ -262,7 +318,10 @@ int main(int argc, char** argv) {
       nlohmann::json j;
       j["image"] = file;
       try {
-        j.update(toJson(loc.localize(readImage(file), options)));
+        const cv::Mat gray = readImage(file);
+        const LocalizationResult r = loc.localize(gray, options);
+        j.update(toJson(r));
+        explain(r, {gray}, {file}, &j);
       } catch (const landmarks::LocalizerInputError& e) {
         const std::string msg = std::string(e.what()).rfind("image ", 0) == 0
                                     ? e.what()

@@ -651,6 +651,7 @@ LocalizationResult MapLocalizer::solve(
       double offset;  // the view's heading offset
     };
     std::vector<Found> found_landmarks;  // expected in view and found
+    std::vector<LandmarkSighting> sightings;  // expected in view, found or not
     int in_view = 0, found = 0;
     double best_view_fit = 1.0;  // highest found / expected over the views (see below)
     PosteriorSummary sum;
@@ -681,6 +682,7 @@ LocalizationResult MapLocalizer::solve(
       std::vector<int> counts(offsets.size(), 0);
       v.in_view = v.found = 0;
       v.found_landmarks.clear();
+      v.sightings.clear();
       v.best_view_fit = -1.0;
       detection = 0.0;
       for (size_t k = 0; k < offsets.size(); ++k) {
@@ -702,10 +704,23 @@ LocalizationResult MapLocalizer::solve(
           if (pd > pf) {
             ++v.in_view;
             detection += m ? std::log(pd / pf) : std::log((1.0 - pd) / (1.0 - pf));
+            LandmarkSighting sg;
+            sg.view = static_cast<int>(k);
+            sg.heading_id = hm.heading_id;
+            sg.landmark_id = hm.landmarks[l].id;
+            sg.predicted = uv;
+            sg.radius_px = radius;
+            sg.detection_probability = pd;
+            v.sightings.push_back(sg);
           }
           if (!m) continue;
-          v.found += pd > pf;
-          if (pd > pf) v.found_landmarks.push_back({g, static_cast<int>(l), m->uv, offsets[k]});
+          if (pd > pf) {
+            ++v.found;
+            v.found_landmarks.push_back({g, static_cast<int>(l), m->uv, offsets[k]});
+            v.sightings.back().found = true;
+            v.sightings.back().at = m->uv;
+            v.sightings.back().correlation = m->correlation;
+          }
           obs.push_back({&grp.predictors[l], m->uv, offsets[k],
                          (2.0 * radius + 1.0) * (2.0 * radius + 1.0)});
           ++counts[k];
@@ -865,6 +880,7 @@ LocalizationResult MapLocalizer::solve(
       res.rival_log_likelihood_ratio = std::max(res.rival_log_likelihood_ratio, score);
   }
   res.hypotheses = verified;
+  res.sightings = std::move(best.sightings);
   Eigen::FullPivLU<Eigen::Matrix3d> lu(sum.information);
   if (lu.rank() == 3) {
     res.covariance = lu.inverse();

@@ -79,6 +79,20 @@ struct ViewMatches {
   std::vector<LandmarkMatch> matches;
 };
 
+// One landmark the final guided search expected in view: where it looked and what it found.
+struct LandmarkSighting {
+  int view = 0;                                         // index of the image (0 for a single image)
+  int heading_id = -1;                                  // the landmark's heading group ...
+  int landmark_id = -1;                                 // ... and its id there (LandmarkModel::id)
+  Eigen::Vector2d predicted = Eigen::Vector2d::Zero();  // px, the model's (u, v) at the pose
+  int radius_px = 0;                                    // searched within this of the prediction
+  double detection_probability = 0.0;  // guided_detection x the share of nearby training
+                                       // poses that saw it
+  bool found = false;
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();  // px, where found (found only)
+  double correlation = 0.0;                      // of the match (found only)
+};
+
 struct LocalizationResult {
   common::Pose2 pose;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // m^2, m rad, rad^2
@@ -107,6 +121,10 @@ struct LocalizationResult {
   int hypotheses = 0;                 // distinct optima verified by guided matching
   // The best verified pose more than ambiguity_distance_m from the estimate (-inf: none).
   double rival_log_likelihood_ratio = -std::numeric_limits<double>::infinity();
+  // With guided matching: every landmark expected in view in the estimate's last search round
+  // (predicted at the pose it searched from, within guided_converged_m of the estimate), found
+  // or not; landmarks_in_view of them, landmarks_found found.
+  std::vector<LandmarkSighting> sightings;
 };
 
 class MapLocalizer {

@@ -394,5 +394,17 @@ TEST_CASE("tether-localize names the file and the problem of a bad input",
   std::tie(rc, said) = run("--params " + params + " " + good);
   CHECK(rc == 0);
   CHECK(said.find("\"passes_except_ratio\"") != std::string::npos);
+  // --sightings and --draw: the search's landmarks in the JSON, and a drawing twice the size.
+  const fs::path drawings = dir / "drawings";
+  std::tie(rc, said) = run("--sightings --draw " + drawings.string() + " " + good);
+  CHECK(rc == 0);
+  CHECK(said.find("\"sightings\":[") != std::string::npos);
+  const cv::Mat drawn = cv::imread((drawings / "good_fix.png").string());
+  REQUIRE_FALSE(drawn.empty());
+  CHECK(drawn.cols == 2 * cam.width);
+  CHECK(drawn.rows == 2 * cam.height);
+  std::tie(rc, said) = run("--lcm --draw " + drawings.string());
+  CHECK(rc == 1);
+  CHECK(said.find("--sightings and --draw are for image files") != std::string::npos);
   fs::remove_all(dir);
 }
