@@ -11,6 +11,7 @@
 #include <string>
 
 #include "common/angle.h"
+#include "fusion/visual_fix_noise.h"
 #include "planner/random_poses.h"
 #include "session/experiment_odometry_tour.h"
 
@@ -262,6 +263,23 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
     ds.vs_truth = errorStats(d.g_e, d.g_r);
     s.by_direction.push_back(ds);
   }
+  {
+    std::vector<common::Pose2> e, r;
+    std::vector<Eigen::Matrix3d> raw, floored;
+    auto take = [&](const landmarks::LocalizationResult& v, const common::Pose2& truth) {
+      if (!v.accepted) return;
+      e.push_back(v.pose);
+      r.push_back(truth);
+      raw.push_back(v.covariance);
+      floored.push_back(fusion::visualFixObservation(v.pose, v.covariance).cov);
+    };
+    for (const auto& t : trials) {
+      take(t.vision, t.truth);
+      for (const auto& v : t.other_views) take(v.result, v.truth);
+    }
+    s.one_view_nees = consistencyStats(e, raw, r);
+    s.one_view_fix_nees = consistencyStats(e, floored, r);
+  }
   s.vision_vs_tracker = errorStats(vt_e, vt_r);
   s.vision_vs_truth = errorStats(vg_e, vg_r);
   s.all_vs_truth = errorStats(all_e, all_r);
@@ -288,6 +306,8 @@ nlohmann::json toJson(const PositionSummary& s) {
   }
   return {{"positions", s.positions},
           {"one_view_by_direction", dirs},
+          {"one_view_nees", toJson(s.one_view_nees)},
+          {"one_view_fix_nees", toJson(s.one_view_fix_nees)},
           {"rejected", s.rejected},
           {"rejected_unmapped", s.rejected_unmapped},
           {"rejected_featureless", s.rejected_featureless},

@@ -16,6 +16,7 @@
 #include "common/pose2.h"
 #include "landmarks/map_localizer.h"
 #include "planner/floor_map.h"
+#include "session/experiment_consistency.h"
 #include "session/experiment_observer.h"
 #include "session/experiment_retrieval.h"
 #include "session/experiment_spec.h"
@@ -107,6 +108,10 @@ struct PositionSummary {
   ErrorStats tracker_vs_truth;
   // With the four views: each direction's views localized alone (view 0's direction first).
   std::vector<DirectionSummary> by_direction;
+  // Do the accepted one-view fixes' covariances cover their errors (against the truth, every
+  // direction measured)? With the localizer's own covariance, and as the EKF takes a fix (its
+  // floor for the landmark models' error, fusion/visual_fix_noise.h).
+  ConsistencyStats one_view_nees, one_view_fix_nees;
 };
 
 PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials);

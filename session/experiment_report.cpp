@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/angle.h"
+#include "fusion/visual_fix_noise.h"
 
 namespace tether::session {
 
@@ -156,6 +157,20 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
   statsRow(md, "baseline: nearest-neighbour image retrieval", s.retrieval_vs_truth, "–");
   statsRow(md, "baseline: odometry only", s.odometry_vs_truth, "–");
   statsRow(md, "the tracker's estimate", s.tracker_vs_truth, "–");
+  if (s.one_view_nees.n > 0) {
+    const fusion::VisualFixNoise floor;
+    md << "\nDo the covariances cover the errors? Over the " << s.one_view_nees.n
+       << " accepted one-view fixes (every direction measured), the NEES against the truth (x, y, "
+          "heading; a consistent estimator has median 2.37 and 95 % under "
+       << num(s.one_view_nees.bound_95, 2) << ") has median " << num(s.one_view_nees.median_nees, 1)
+       << ", " << num(100 * s.one_view_nees.share_within_95, 0)
+       << " % under the bound, with the localizer's covariance; as the EKF takes a fix (its floor "
+          "of "
+       << num(100 * floor.position_floor_m, 0) << " cm and "
+       << num(common::rad2deg(floor.heading_floor_rad), 0) << "° for the landmark models' error), "
+       << "median " << num(s.one_view_fix_nees.median_nees, 2) << ", "
+       << num(100 * s.one_view_fix_nees.share_within_95, 0) << " % under it.\n";
+  }
   if (!ctx.figures.empty()) {
     md << "\n## Figures\n\n";
     for (const auto& f : ctx.figures) md << "- [" << f << "](" << f << ")\n";
@@ -223,6 +238,12 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   m["rejected"] = s.rejected;
   m["rejected_unmapped"] = s.rejected_unmapped;
   m["rejected_featureless"] = s.rejected_featureless;
+  if (s.one_view_nees.n > 0) {
+    m["nees"] = {{"median", s.one_view_nees.median_nees},
+                 {"within_95", s.one_view_nees.share_within_95},
+                 {"fix_median", s.one_view_fix_nees.median_nees},
+                 {"fix_within_95", s.one_view_fix_nees.share_within_95}};
+  }
   if (spec.kind == ExperimentKind::kExp2 || spec.kind == ExperimentKind::kDemo) {
     m["mean_x_cm"] = s.vision_vs_tracker.mean_x_cm;
     m["mean_y_cm"] = s.vision_vs_tracker.mean_y_cm;

@@ -7,6 +7,7 @@ if(TARGET tether_session_lib AND TARGET tether_landmarks AND TARGET tether_track
     SOURCES
       ${CMAKE_CURRENT_LIST_DIR}/experiment_spec.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_stats.cpp
+      ${CMAKE_CURRENT_LIST_DIR}/experiment_consistency.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_observer.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_retrieval.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_odometry_tour.cpp

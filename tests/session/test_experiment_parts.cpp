@@ -1,11 +1,13 @@
 // The parts of the experiments: error statistics, the retrieval baseline, the observer (image
 // and tracker estimate at a pose), the odometry tour, test positions and the specs.
+#include <Eigen/Cholesky>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
 #include "common/angle.h"
 #include "planner/world_floor_map.h"
+#include "session/experiment_consistency.h"
 #include "session/experiment_observer.h"
 #include "session/experiment_odometry_tour.h"
 #include "session/experiment_positions.h"
@@ -33,6 +35,38 @@ TEST_CASE("errorStats gives mean, axis means, min, max and median in cm", "[expe
   CHECK(s.mean_heading_deg == Approx(common::rad2deg(0.1) / 3));
   CHECK(errorStats({}, {}).n == 0);
   CHECK_THROWS_AS(errorStats(est, {ref[0]}), std::invalid_argument);
+}
+
+TEST_CASE("consistencyStats: right covariances give NEES median 2.37 and 95 % in the bound",
+          "[experiment][nees]") {
+  // Errors drawn from N(0, P): the NEES is chi-square with 3 dof.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g;
+  Eigen::Matrix3d P;
+  P << 4e-4, 1e-4, 0.0, 1e-4, 1e-4, 2e-5, 0.0, 2e-5, 1e-4;
+  const Eigen::Matrix3d L = P.llt().matrixL();
+  std::vector<Pose2> est, ref;
+  std::vector<Eigen::Matrix3d> right, small;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d e = L * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    ref.emplace_back(1.0, 2.0, 0.5);
+    est.emplace_back(1.0 + e(0), 2.0 + e(1), 0.5 + e(2));
+    right.push_back(P);
+    small.push_back(P / 4.0);  // claims half the standard deviation
+  }
+  const ConsistencyStats s = consistencyStats(est, right, ref);
+  CHECK(s.n == 4000);
+  CHECK(s.bound_95 == Approx(7.8147).epsilon(1e-4));
+  CHECK(s.median_nees == Approx(2.366).epsilon(0.05));
+  CHECK(s.share_within_95 == Approx(0.95).margin(0.01));
+  const ConsistencyStats over = consistencyStats(est, small, ref);
+  CHECK(over.median_nees == Approx(4 * s.median_nees).epsilon(1e-9));
+  CHECK(over.share_within_95 < 0.6);
+  // A covariance that is not positive definite cannot cover anything.
+  const ConsistencyStats bad = consistencyStats({est[0]}, {Eigen::Matrix3d::Zero()}, {ref[0]});
+  CHECK(bad.share_within_95 == 0.0);
+  CHECK(consistencyStats({}, {}, {}).n == 0);
+  CHECK_THROWS_AS(consistencyStats(est, {P}, ref), std::invalid_argument);
 }
 
 TEST_CASE("experiment specs carry the paper's setups and numbers", "[experiment]") {

@@ -113,6 +113,15 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   }
   CHECK(s["rejected_unmapped"].get<int>() <= rejected);
   CHECK(s["rejected_featureless"].get<int>() == featureless_rejected);
+  // The covariance consistency of the accepted fixes: counted, bounded, and the EKF's floor
+  // only makes them cover more.
+  const auto& nees = s["one_view_nees"];
+  CHECK(nees["n"].get<int>() == s["positions"].get<int>() - rejected);
+  CHECK(nees["share_within_95"].get<double>() >= 0.0);
+  CHECK(nees["share_within_95"].get<double>() <= 1.0);
+  CHECK(s["one_view_fix_nees"]["share_within_95"].get<double>() >=
+        nees["share_within_95"].get<double>());
+  CHECK(s["one_view_fix_nees"]["median_nees"].get<double>() <= nees["median_nees"].get<double>());
   // The threshold sweep: the applied threshold reproduces the rejections, and a higher
   // threshold never rejects fewer.
   const auto& sweep = o.results["threshold_sweep"];
