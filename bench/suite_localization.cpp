@@ -7,13 +7,13 @@
 // ms are CPU time of the calling thread (OpenCV and Eigen set to one thread), so a loaded
 // machine does not inflate them; wall time is reported beside.
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <iostream>
+#include <limits>
+#include <opencv2/core.hpp>
 #include <random>
 
 #include "bench/suite_registry.h"
@@ -132,34 +132,45 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   for (const auto& h : full.headings) per_heading.push_back(h.landmarks.size());
   out["map"]["landmarks_per_heading"] = per_heading;
 
-  // Cost against the number of landmarks (no heading hint: every group is searched).
+  // Cost against the number of landmarks (no heading hint: every group is searched). Each image
+  // is localized `reps` times and its fastest run counts (CPU time of this thread): the cost of
+  // the computation, not of whatever else the machine ran meanwhile; wall_ms_per_image is the
+  // mean over every run.
+  const int reps = opt.quick ? 1 : 3;
   nlohmann::json by = nlohmann::json::object();
   double ms200 = 0.0, wall200 = 0.0, hinted200 = 0.0;
   for (int count : {25, 50, 100, 200}) {
     const landmarks::MapLocalizer loc(subsetMap(full, count));
     double cpu = 0.0, wall = 0.0, hinted = 0.0;
     for (const Test& t : tests) {
-      const double c0 = threadMs();
-      const auto w0 = std::chrono::steady_clock::now();
-      loc.localize(t.views[0]);
-      cpu += threadMs() - c0;
-      wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
-      // With a heading hint (as the experiments): one group searched.
-      landmarks::LocalizeOptions o;
-      o.heading_hint = common::kPi / 2;
-      const double h0 = threadMs();
-      loc.localize(t.views[0], o);
-      hinted += threadMs() - h0;
+      double fastest = std::numeric_limits<double>::infinity(), fastest_hinted = fastest;
+      for (int r = 0; r < reps; ++r) {
+        const double c0 = threadMs();
+        const auto w0 = std::chrono::steady_clock::now();
+        loc.localize(t.views[0]);
+        fastest = std::min(fastest, threadMs() - c0);
+        wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0)
+                    .count();
+        // With a heading hint (as the experiments): one group searched.
+        landmarks::LocalizeOptions o;
+        o.heading_hint = common::kPi / 2;
+        const double h0 = threadMs();
+        loc.localize(t.views[0], o);
+        fastest_hinted = std::min(fastest_hinted, threadMs() - h0);
+      }
+      cpu += fastest;
+      hinted += fastest_hinted;
     }
     by[std::to_string(count)] = cpu / tests.size();
     if (count == 200) {
       ms200 = cpu / tests.size();
-      wall200 = wall / tests.size();
+      wall200 = wall / (tests.size() * reps);
       hinted200 = hinted / tests.size();
     }
     std::cerr << "localization: " << count << " landmarks: " << cpu / tests.size() << " ms ("
               << hinted / tests.size() << " ms with a heading hint)\n";
   }
+  out["timing_repetitions"] = reps;
   out["ms_by_landmarks"] = by;
   out["ms_per_image"] = ms200;
   out["wall_ms_per_image"] = wall200;
