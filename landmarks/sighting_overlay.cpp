@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/angle.h"
+
 namespace tether::landmarks {
 namespace {
 
@@ -18,7 +20,7 @@ std::string header(const LocalizationResult& r) {
   char line[160];
   std::snprintf(line, sizeof line, "%s  %.3f m, %.3f m, %.1f deg  found %d/%d",
                 r.accepted ? "accepted" : "REJECTED", r.pose.x, r.pose.y,
-                r.pose.theta * 180.0 / 3.14159265358979, r.landmarks_found, r.landmarks_in_view);
+                common::rad2deg(r.pose.theta), r.landmarks_found, r.landmarks_in_view);
   return line;
 }
 
@@ -34,10 +36,10 @@ cv::Mat drawSightings(const cv::Mat& image, const LocalizationResult& r, int vie
     bgr = image.clone();
   }
   cv::resize(bgr, bgr, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  // Pixel centres: (u, v) of the image is at scale (u + 0.5) in the drawing.
+  // Pixel centres: the image's pixel u covers the drawing's scale u ... scale u + scale - 1.
   auto at = [&](const Eigen::Vector2d& uv) {
-    return cv::Point(static_cast<int>(std::lround(scale * (uv.x() + 0.5))),
-                     static_cast<int>(std::lround(scale * (uv.y() + 0.5))));
+    return cv::Point(static_cast<int>(std::lround(scale * (uv.x() + 0.5) - 0.5)),
+                     static_cast<int>(std::lround(scale * (uv.y() + 0.5) - 0.5)));
   };
   for (const LandmarkSighting& s : r.sightings) {
     if (s.view != view) continue;
