@@ -71,10 +71,13 @@ std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
   const Eigen::Index n = static_cast<Eigen::Index>(rows.size()), len = rows.front().size();
   Eigen::MatrixXf T(len, n);
   for (Eigen::Index k = 0; k < n; ++k) T.col(k) = rows[k];
-  // Per pair of landmarks, the best-correlated template pair; in blocks of rows (a dense-template
-  // map has tens of thousands of templates).
-  std::vector<float> best_c(static_cast<size_t>(nl) * nl, -1.0f);
-  std::vector<std::pair<int, int>> best_pair(best_c.size(), {-1, -1});
+  // Per pair of landmarks, their template pairs that correlate above min_correlation, in blocks
+  // of rows (a dense-template map has tens of thousands of templates).
+  struct Pair {
+    float c;
+    int mine, theirs;
+  };
+  std::vector<std::vector<Pair>> pairs(static_cast<size_t>(nl) * nl);
   constexpr Eigen::Index kBlock = 512;
   for (Eigen::Index b0 = 0; b0 < n; b0 += kBlock) {
     const Eigen::Index nb = std::min(kBlock, n - b0);
@@ -83,11 +86,8 @@ std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
       const auto [l, ti] = refs[b0 + i];
       for (Eigen::Index j = 0; j < n; ++j) {
         const auto [t, tj] = refs[j];
-        const size_t k = static_cast<size_t>(l) * nl + t;
-        if (t != l && C(i, j) > best_c[k]) {
-          best_c[k] = C(i, j);
-          best_pair[k] = {ti, tj};
-        }
+        if (t != l && C(i, j) >= p.min_correlation)
+          pairs[static_cast<size_t>(l) * nl + t].push_back({C(i, j), ti, tj});
       }
     }
   }
@@ -95,19 +95,27 @@ std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
   for (int l = 0; l < nl; ++l) {
     const LandmarkModel& lm = group.landmarks[l];
     for (int t = 0; t < nl; ++t) {
-      const size_t k = static_cast<size_t>(l) * nl + t;
-      if (t == l || best_c[k] < p.min_correlation) continue;
-      const LandmarkTemplate& mine = lm.templates[best_pair[k].first];
-      const LandmarkTemplate& theirs = group.landmarks[t].templates[best_pair[k].second];
-      const Eigen::Vector2d from(mine.x, mine.y);
-      Eigen::Vector2d d;
-      if (!solveShift(predictors[t], from, mine.theta, mine.uv,
-                      Eigen::Vector2d(theirs.x, theirs.y) - from, p.max_residual_px, &d))
-        continue;
-      if (d.norm() < p.min_shift_m) continue;
-      if (predictors[t].distanceToSupport(from.x() + d.x(), from.y() + d.y()) > p.max_support_m)
-        continue;
-      out[l].push_back({t, d});
+      std::vector<Pair>& cands = pairs[static_cast<size_t>(l) * nl + t];
+      if (t == l || cands.empty()) continue;
+      // The best-correlated template pair whose shift the twin's model reaches within its
+      // support: two copies of a tiled picture seen in one image correlate best, but from that
+      // pose the shift to the other copy may leave the map, while pairs seen a period apart
+      // give it directly.
+      std::sort(cands.begin(), cands.end(), [](const Pair& a, const Pair& b) { return a.c > b.c; });
+      for (const Pair& c : cands) {
+        const LandmarkTemplate& mine = lm.templates[c.mine];
+        const LandmarkTemplate& theirs = group.landmarks[t].templates[c.theirs];
+        const Eigen::Vector2d from(mine.x, mine.y);
+        Eigen::Vector2d d;
+        if (!solveShift(predictors[t], from, mine.theta, mine.uv,
+                        Eigen::Vector2d(theirs.x, theirs.y) - from, p.max_residual_px, &d))
+          continue;
+        if (d.norm() < p.min_shift_m) continue;
+        if (predictors[t].distanceToSupport(from.x() + d.x(), from.y() + d.y()) > p.max_support_m)
+          continue;
+        out[l].push_back({t, d});
+        break;
+      }
     }
   }
   return out;

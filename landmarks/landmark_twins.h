@@ -29,8 +29,9 @@ struct TwinShift {
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();  // m: a pose p looks like p + shift
 };
 
-// Per landmark of the group, its twins (at most one shift per twin: the best-correlated
-// template pair's). `predictors` are the group's, in landmark order.
+// Per landmark of the group, its twins (at most one shift per twin: that of the best-correlated
+// template pair whose shift the twin's model reaches within its support). `predictors` are the
+// group's, in landmark order.
 std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
                                               const std::vector<LandmarkPredictor>& predictors,
                                               const TwinParams& params = {});

@@ -102,6 +102,37 @@ TEST_CASE("landmarks of a tiled wall have twins a period apart", "[localizer][tw
   CHECK(at_period >= 0.8 * total);
 }
 
+TEST_CASE("twins are found when both copies of the picture share the best-matching image",
+          "[localizer][twins]") {
+  // 1.5-1.75 m from the wall each image shows both copies of the tiled picture, so a landmark's
+  // best-correlated template pair with its twin is two points of one image; from there the
+  // period's shift leaves the twin's support. The pairs seen a period apart must be tried too.
+  static const landmarks::LandmarkMap map =
+      gridMap(westWallMap().world, 1.5, 0.3, 0.125, 3, 12, common::kPi, 12);
+  REQUIRE(map.headings.size() == 1);
+  const auto& group = map.headings.front();
+  std::vector<landmarks::LandmarkPredictor> predictors;
+  for (const auto& lm : group.landmarks) predictors.emplace_back(lm);
+  const auto twins = landmarks::findTwins(group, predictors);
+  int with_period = 0, total = 0, at_period = 0;
+  for (const auto& ts : twins) {
+    bool any = false;
+    for (const auto& t : ts) {
+      ++total;
+      const bool period =
+          std::abs(std::abs(t.shift.y()) - 1.2) < 0.06 && std::abs(t.shift.x()) < 0.1;
+      at_period += period;
+      any = any || period;
+    }
+    with_period += any;
+  }
+  INFO(group.landmarks.size() << " landmarks, " << with_period << " with a twin at the period, "
+                              << total << " twins, " << at_period << " at the period");
+  // Measured: 17 of 37 landmarks; trying only the best-correlated template pair, 10.
+  CHECK(with_period >= 0.4 * group.landmarks.size());
+  CHECK(at_period >= 0.8 * total);
+}
+
 TEST_CASE("a view of a tiled wall is checked against the other period", "[localizer][twins]") {
   const auto& w = westWallMap();
   // Views of both periods. The map holds fewer landmarks near the strip's north end, so there
