@@ -167,11 +167,11 @@ void LandmarkMatcher::correlate(const PreparedImage& image, const cv::Rect& r, i
   const std::vector<float>& z = zero_mean_[t];
   const double tn = norms_[t];
   std::vector<float> acc(static_cast<size_t>(cols) + kMaxBlock);
+  const size_t step = image.grayf.step1();
   for (int y = 0; y < rows; ++y) {
     // Cross-correlation of this output row, in register blocks of 16, 12, 8 or 4 outputs (a
     // plain loop over the row, loading and storing its sums at every tap, took twice as long).
     const float* a = image.grayf.ptr<float>(r.y + y) + r.x;
-    const size_t step = image.grayf.step1();
     int x0 = 0;
     for (; cols - x0 > 12; x0 += 16) crossCorrelateBlock<4>(a + x0, step, z.data(), side, &acc[x0]);
     if (cols - x0 > 8)

@@ -35,7 +35,8 @@ struct LandmarkMatch {
 // An image prepared once for matching against any number of heading groups.
 struct PreparedImage {
   cv::Mat gray;                    // 8-bit
-  cv::Mat grayf;                   // CV_32F copy, for the correlations
+  cv::Mat grayf;                   // CV_32F copy, for the correlations: a view of a buffer
+                                   // padded on the right (the correlation reads past windows)
   cv::Mat sum, sqsum;              // CV_64F summed-area tables of gray and gray^2
   cv::Mat blurred;                 // CV_32F, for the descriptors
   cv::Mat edges;                   // CV_32F, the attention operator's edge map
