@@ -113,6 +113,7 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     t.vision = localizer.localize(image, opt);
     t.seconds_vision = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     t.landmarks_at_truth = localizer.expectedInView(t.truth);
+    t.facing_distance_m = facingDistance(observer.world(), t.truth);
     if (retrieval) t.retrieval = retrieval->query(image, t.nominal_heading);
     if (spec.four_views) {
       std::vector<landmarks::LocalizationView> views{{image, 0.0}};
@@ -280,6 +281,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
     s.one_view_nees = consistencyStats(e, raw, r);
     s.one_view_fix_nees = consistencyStats(e, floored, r);
   }
+  s.by_facing_distance = byFacingDistance(trials, facingDistanceEdges());
   s.vision_vs_tracker = errorStats(vt_e, vt_r);
   s.vision_vs_truth = errorStats(vg_e, vg_r);
   s.all_vs_truth = errorStats(all_e, all_r);
@@ -306,6 +308,7 @@ nlohmann::json toJson(const PositionSummary& s) {
   }
   return {{"positions", s.positions},
           {"one_view_by_direction", dirs},
+          {"one_view_by_facing_distance", toJson(s.by_facing_distance)},
           {"one_view_nees", toJson(s.one_view_nees)},
           {"one_view_fix_nees", toJson(s.one_view_fix_nees)},
           {"rejected", s.rejected},
@@ -364,6 +367,8 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
     j["vision"] = loc(t.vision);
     j["vision"]["ms"] = 1000.0 * t.seconds_vision;
     j["vision"]["landmarks_at_truth"] = t.landmarks_at_truth;
+    j["vision"]["facing_distance_m"] =
+        std::isfinite(t.facing_distance_m) ? nlohmann::json(t.facing_distance_m) : nlohmann::json();
     if (t.four_view) {
       j["four_view"] = loc(*t.four_view);
       j["four_view"]["views"] = t.views_fused;

@@ -17,6 +17,7 @@
 #include "landmarks/map_localizer.h"
 #include "planner/floor_map.h"
 #include "session/experiment_consistency.h"
+#include "session/experiment_facing_distance.h"
 #include "session/experiment_observer.h"
 #include "session/experiment_retrieval.h"
 #include "session/experiment_spec.h"
@@ -32,6 +33,8 @@ struct PositionTrial {
   // Landmarks of the map expected in view 0 at its true pose (MapLocalizer::expectedInView):
   // under min_map_landmarks, the map has nothing to offer there.
   int landmarks_at_truth = 0;
+  // From view 0's camera to the wall or box it faces (facingDistance), m.
+  double facing_distance_m = 0.0;
   // The four views fused (those whose direction the map has learned; views_fused of them).
   std::optional<landmarks::LocalizationResult> four_view;
   int views_fused = 0;
@@ -108,6 +111,8 @@ struct PositionSummary {
   ErrorStats tracker_vs_truth;
   // With the four views: each direction's views localized alone (view 0's direction first).
   std::vector<DirectionSummary> by_direction;
+  // View 0 by the distance to the surface it faces (facingDistanceEdges()).
+  std::vector<FacingDistanceBand> by_facing_distance;
   // Do the accepted one-view fixes' covariances cover their errors (against the truth, every
   // direction measured)? With the localizer's own covariance, and as the EKF takes a fix (its
   // floor for the landmark models' error, fusion/visual_fix_noise.h).

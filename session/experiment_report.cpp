@@ -78,6 +78,28 @@ void directionRows(std::ostringstream& md, const PositionSummary& s, bool truth)
   }
 }
 
+// The paper's rejected views were "very close to the wall it was facing": view 0's results by
+// the distance from the camera to the wall or box it faces.
+void facingDistanceTable(std::ostringstream& md, const PositionSummary& s) {
+  if (s.by_facing_distance.empty()) return;
+  md << "\n## Where one view fails: the distance to the wall faced\n\n"
+     << "View 0 of every position by the distance from the camera to the wall or box it faces. "
+        "The paper's rejected views were \"very close to the wall it was facing\"; close to a "
+        "wall the image holds a small patch of it, whose features change too much over the "
+        "training spacing to be tracked into landmarks.\n\n"
+     << "| distance faced | positions | rejected | of them unmapped | of them featureless | "
+        "mean error of the accepted, vs tracker (cm) |\n|---|---|---|---|---|---|\n";
+  for (const auto& b : s.by_facing_distance) {
+    const std::string range =
+        std::isfinite(b.to_m) ? (b.from_m > 0 ? num(b.from_m, 1) + "–" : std::string("under ")) +
+                                    num(b.to_m, 1) + " m"
+                              : num(b.from_m, 1) + " m or more";
+    md << "| " << range << " | " << b.views << " | " << b.rejected << " | " << b.rejected_unmapped
+       << " | " << b.rejected_featureless << " | "
+       << (b.vs_tracker.n ? num(b.vs_tracker.mean_cm) : std::string("–")) << " |\n";
+  }
+}
+
 }  // namespace
 
 std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
@@ -131,6 +153,7 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
        << d.rejected_featureless << " featureless of " << d.rejected;
   }
   md << ".\n";
+  facingDistanceTable(md, s);
   if (!sweep.empty()) {
     md << "\n## The likelihood threshold (one view)\n\n"
        << "Rejected estimates and the error of the accepted ones (against the tracker) for other "
@@ -266,6 +289,8 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
     }
     m["one_view_by_direction"] = d;
   }
+  if (!s.by_facing_distance.empty())
+    m["one_view_by_facing_distance"] = toJson(s.by_facing_distance);
   m["truth"] = {{"mean_cm", mean(s.vision_vs_truth)},
                 {"max_cm", s.vision_vs_truth.max_cm},
                 {"four_view_mean_cm", mean(s.four_view_vs_truth)},

@@ -12,6 +12,7 @@ if(TARGET tether_session_lib AND TARGET tether_landmarks AND TARGET tether_track
       ${CMAKE_CURRENT_LIST_DIR}/experiment_retrieval.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_odometry_tour.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_positions.cpp
+      ${CMAKE_CURRENT_LIST_DIR}/experiment_facing_distance.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_threshold_sweep.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_walk.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_mapping.cpp

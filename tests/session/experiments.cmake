@@ -3,6 +3,7 @@
 if(TARGET tether_experiments)
   tether_test(test_experiment
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_experiment_parts.cpp
+            ${CMAKE_CURRENT_LIST_DIR}/test_experiment_facing_distance.cpp
             ${CMAKE_CURRENT_LIST_DIR}/test_experiment_pipeline.cpp
     DEPS tether_experiments)
 endif()
