@@ -85,6 +85,11 @@ void LocalizerParams::validate() const {
     bad(g, "twin_min_correlation", twin_min_correlation, "0 < value <= 1");
   if (twin_min_votes < 0) bad(g, "twin_min_votes", twin_min_votes, ">= 0 (0: off)");
   if (twin_shifts < 1 || twin_shifts > 10) bad(g, "twin_shifts", twin_shifts, "1..10");
+  if (ridge_steps < 0 || ridge_steps > 10) bad(g, "ridge_steps", ridge_steps, "0..10");
+  if (!(ridge_step_m > 0.0 && ridge_step_m <= 2.0))
+    bad(g, "ridge_step_m", ridge_step_m, "(0, 2] m");
+  if (!(ridge_min_turn_deg >= 0.0 && ridge_min_turn_deg <= 90.0))
+    bad(g, "ridge_min_turn_deg", ridge_min_turn_deg, "0..90 degrees");
   if (min_inliers < 0) bad(g, "min_inliers", min_inliers, ">= 0");
   if (!(min_found_fraction >= 0.0 && min_found_fraction <= 1.0))
     bad(g, "min_found_fraction", min_found_fraction, "0..1");

@@ -94,6 +94,12 @@ struct LocalizerParams {
   double twin_min_correlation = 0.9;
   int twin_min_votes = 3;
   int twin_shifts = 2;
+  // The ridge (map_localizer.cpp): an estimate turned more than ridge_min_turn_deg from the
+  // heading searched around is also verified from ridge_step_m x 1..ridge_steps along the line
+  // where it trades position for heading, turning back (ridge_steps 0: off).
+  int ridge_steps = 2;
+  double ridge_step_m = 0.3;
+  double ridge_min_turn_deg = 3.0;
   // Acceptance: at least this many inliers (responsibility > 0.5) and a log-likelihood ratio
   // against "every match is an outlier" at least this large. With guided matching the ratio is
   // that of the guided matches, each against its search window (a match sought near a

@@ -53,6 +53,9 @@ LocalizerParams readLocalizerParams(const std::string& file, const LocalizerPara
   r.read("twin_min_correlation", p.twin_min_correlation);
   r.read("twin_min_votes", p.twin_min_votes);
   r.read("twin_shifts", p.twin_shifts);
+  r.read("ridge_steps", p.ridge_steps);
+  r.read("ridge_step_m", p.ridge_step_m);
+  r.read("ridge_min_turn_deg", p.ridge_min_turn_deg);
   r.read("min_inliers", p.min_inliers);
   r.read("min_log_likelihood_ratio", p.min_log_likelihood_ratio);
   r.read("min_found_fraction", p.min_found_fraction);

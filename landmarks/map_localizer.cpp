@@ -859,6 +859,45 @@ LocalizationResult MapLocalizer::solve(
     }
   }
 
+  // The ridge: a view of far surfaces hardly tells a sideways step from a turn, and along that
+  // line the guided refinement stops at local optima (lab views looking 5 m east were placed
+  // 20-70 cm sideways and 8-14 degrees turned from where the robot faced, while the right pose
+  // scored 40-70 higher). When the estimate is turned from the heading searched around (the
+  // hint, else the map's) by more than ridge_min_turn_deg, poses along the line where it trades
+  // position for heading, on the side that turns it back, are verified too; the better one is
+  // the estimate. They are not rivals for the ambiguity test: on 45 of 1860 lab views, right
+  // ones, a ridge pose 30 cm away scored within its margin.
+  if (guided && p.ridge_steps > 0 && best.post) {
+    const double turned = common::angleDiff(best.x(2), hyps[best.h].theta_center);
+    const Eigen::Matrix3d info = best.post->summarize(best.x).information;
+    Eigen::FullPivLU<Eigen::Matrix3d> inv(info);
+    if (std::abs(turned) > common::deg2rad(p.ridge_min_turn_deg) && inv.rank() == 3) {
+      // The heading's regression on the position: b = C_theta,xy C_xy^-1 (rad per m). Along b
+      // the position is traded for heading most; a step there turns by |b| per metre (1/|b|:
+      // the depth of what the view shows).
+      const Eigen::Matrix3d c = inv.inverse();
+      const Eigen::RowVector2d b = c.block<1, 2>(2, 0) * c.topLeftCorner<2, 2>().inverse();
+      if (b.norm() > 1e-3) {
+        const Eigen::Vector2d u = b.transpose() / b.norm();
+        // Unit step in position, turning back towards the centre.
+        const double back = turned > 0 ? -1.0 : 1.0;
+        const Eigen::Vector3d dir = back * Eigen::Vector3d(u.x(), u.y(), b.norm());
+        const Verified from = best;
+        Eigen::Vector3d lo, hi;
+        boundsOf(from.h, &lo, &hi);
+        for (int k = 1; k <= p.ridge_steps; ++k) {
+          const Eigen::Vector3d x = from.x + k * p.ridge_step_m * dir;
+          if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) break;
+          ++verified;
+          Verified v = verify(Optimum{0.0, from.h, x}, 1);
+          if (v.score <= best.score - 2.0 * p.ambiguity_margin) continue;
+          v = verify(Optimum{0.0, v.h, v.x}, p.guided_rounds);
+          if (v.score > best.score) best = std::move(v);
+        }
+      }
+    }
+  }
+
   const PosePosterior* final_post = best.post ? &*best.post : &*hs[best.h].post;
   const PosteriorSummary& sum = best.sum;
   LocalizationResult res;
