@@ -43,7 +43,8 @@ TEST_CASE("localizer parameters: a file overrides what it sets", "[localizer][pa
                                      "twin_min_votes: 0\n"
                                      "guided_matching: false\n"
                                      "matcher: {min_correlation: 0.8}\n"
-                                     "featureless_fraction: 0.05\n");
+                                     "featureless_fraction: 0.05\n"
+                                     "ridge_steps: 1\n");
   const LocalizerParams d;
   const LocalizerParams p = readLocalizerParams(file);
   CHECK(p.min_log_likelihood_ratio == 15.0);
@@ -51,6 +52,7 @@ TEST_CASE("localizer parameters: a file overrides what it sets", "[localizer][pa
   CHECK_FALSE(p.guided_matching);
   CHECK(p.matcher.min_correlation == 0.8);
   CHECK(p.featureless_fraction == 0.05);
+  CHECK(p.ridge_steps == 1);
   // Everything else: the defaults given.
   CHECK(p.min_found_fraction == d.min_found_fraction);
   CHECK(p.ambiguity_margin == d.ambiguity_margin);
@@ -74,6 +76,7 @@ TEST_CASE("localizer parameters: a bad file names the file, the key and the valu
       {"nested.yaml", "matcher: {min_corelation: 0.8}\n", {"matcher.min_corelation"}},
       {"range.yaml", "min_found_fraction: 1.5\n", {"min_found_fraction", "1.5"}},
       {"texture.yaml", "featureless_fraction: -0.1\n", {"featureless_fraction", "-0.1"}},
+      {"ridge.yaml", "ridge_step_m: 0\n", {"ridge_step_m", "0"}},
       // Two fields together: the false detection rate must stay under the detection rate.
       {"pair.yaml", "guided_false_detection: 0.96\n", {"guided_false_detection"}},
       {"type.yaml", "starts: many\n", {"starts", "many"}}};
