@@ -869,8 +869,7 @@ LocalizationResult MapLocalizer::solve(
   // ones, a ridge pose 30 cm away scored within its margin.
   if (guided && p.ridge_steps > 0 && best.post) {
     const double turned = common::angleDiff(best.x(2), hyps[best.h].theta_center);
-    const Eigen::Matrix3d info = best.post->summarize(best.x).information;
-    Eigen::FullPivLU<Eigen::Matrix3d> inv(info);
+    Eigen::FullPivLU<Eigen::Matrix3d> inv(best.sum.information);
     if (std::abs(turned) > common::deg2rad(p.ridge_min_turn_deg) && inv.rank() == 3) {
       // The heading's regression on the position: b = C_theta,xy C_xy^-1 (rad per m). Along b
       // the position is traded for heading most; a step there turns by |b| per metre (1/|b|:
@@ -882,14 +881,15 @@ LocalizationResult MapLocalizer::solve(
         // Unit step in position, turning back towards the centre.
         const double back = turned > 0 ? -1.0 : 1.0;
         const Eigen::Vector3d dir = back * Eigen::Vector3d(u.x(), u.y(), b.norm());
-        const Verified from = best;
+        const int h0 = best.h;
+        const Eigen::Vector3d x0 = best.x;
         Eigen::Vector3d lo, hi;
-        boundsOf(from.h, &lo, &hi);
+        boundsOf(h0, &lo, &hi);
         for (int k = 1; k <= p.ridge_steps; ++k) {
-          const Eigen::Vector3d x = from.x + k * p.ridge_step_m * dir;
+          const Eigen::Vector3d x = x0 + k * p.ridge_step_m * dir;
           if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) break;
           ++verified;
-          Verified v = verify(Optimum{0.0, from.h, x}, 1);
+          Verified v = verify(Optimum{0.0, h0, x}, 1);
           if (v.score <= best.score - 2.0 * p.ambiguity_margin) continue;
           v = verify(Optimum{0.0, v.h, v.x}, p.guided_rounds);
           if (v.score > best.score) best = std::move(v);
