@@ -88,7 +88,7 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
       for (const char* k :
            {"mean_cm", "mean_x_cm", "mean_y_cm", "min_cm", "max_cm", "rejected", "positions",
             "four_view_mean_cm", "four_view_rejected", "odometry_mean_cm", "rejected_unmapped",
-            "one_view_by_direction"}) {
+            "one_view_by_direction", "one_view_by_facing_distance"}) {
         e[k] = pick(m, k);
       }
       e["truth_mean_cm"] = m["truth"]["mean_cm"];
