@@ -30,7 +30,8 @@ double facingDistance(const sim::World& world, const common::Pose2& camera) {
 }
 
 const std::vector<double>& facingDistanceEdges() {
-  // Under 1 m the view holds under 1.15 m of the wall's width and its lowest metre only.
+  // Under 1 m the explorer camera (60°, 0.35 m high) sees under 1.15 m of the wall's width
+  // and only its lowest 0.8 m.
   static const std::vector<double> edges{1.0, 1.5, 2.5};
   return edges;
 }

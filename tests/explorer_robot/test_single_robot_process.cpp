@@ -255,12 +255,13 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
                          << 100 * odo_late << " cm");
   // Bounds from measurements, 30 steps (see explorer_robot/README.md): fused mean 0.4-2.3 cm,
   // largest 1.2-12.7 cm (a fix the localizer got ~10 cm wrong can pass the gate), second half
-  // 0.4-3.0 cm; odometry second half 5.8-9.9 cm; 7-22 fixes used, the rest rejected by the
-  // localizer or gated (the spread is the learner's: maps of 51 to 281 landmarks). With the
-  // fixes not fused the fused pose is the odometry's and the last three checks fail.
+  // 0.4-3.0 cm; odometry second half 5.8-9.9 cm, once 3.1 (the walk depends on the fresh map
+  // and on when fixes arrive); 7-30 fixes used, the rest rejected by the localizer or gated
+  // (the spread is the learner's: maps of 51 to 614 landmarks). With the fixes not fused the
+  // fused pose is the odometry's and the last three checks fail.
   CHECK(counters["fixes_used"] >= steps / 6);
   CHECK(max_fused < 0.15);
-  CHECK(odo_late > 0.04);
+  CHECK(odo_late > 0.025);  // the walk drifted: the test says something
   CHECK(mean_fused < 0.035);
   CHECK(fused_late < 0.045);
   CHECK(odo_late > 1.5 * fused_late);
