@@ -862,7 +862,7 @@ LocalizationResult MapLocalizer::solve(
   // The ridge: a view of far surfaces hardly tells a sideways step from a turn, and along that
   // line the guided refinement stops at local optima (lab views looking 5 m east were placed
   // 20-70 cm sideways and 8-14 degrees turned from where the robot faced, while the right pose
-  // scored 40-70 higher). When the estimate is turned from the heading searched around (the
+  // scored 20-75 higher). When the estimate is turned from the heading searched around (the
   // hint, else the map's) by more than ridge_min_turn_deg, poses along the line where it trades
   // position for heading, on the side that turns it back, are verified too; the better one is
   // the estimate. They are not rivals for the ambiguity test: on 45 of 1860 lab views, right
