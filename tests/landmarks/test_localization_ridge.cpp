@@ -34,7 +34,7 @@ TEST_CASE("views of a far wall stuck sideways and turned are walked back along t
   std::normal_distribution<double> jitter(0.0, common::deg2rad(1.5));
   std::vector<common::Pose2> poses;
   for (int i = 0; i < 22; ++i) poses.emplace_back(ux(pose_rng), uy(pose_rng), jitter(pose_rng));
-  // Two of them that the refinement leaves 50-54 cm sideways and 8-9 degrees turned (scanned
+  // Two of them that the refinement leaves 50-54 cm sideways and 7.5-9 degrees turned (scanned
   // over 120 such views: the walk changed 4, these two and one more to within 12 cm, and one
   // from rejected 73 cm off to accepted 46 cm off).
   for (const int i : {12, 21}) {
