@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       "random positions (exp1, exp2) or a random walk (walk), with errors against the tracker's "
       "estimate and the truth, odometry and nearest-neighbour retrieval baselines, results.md, "
       "results.json and figures in OUT"};
-  std::string name, out, session, map, learn_params, localize_params;
+  std::string name, out, session, map, learn_params, localize_params, world;
   unsigned seed = 1;
   bool quick = false, save_views = false;
   int positions = 0;
@@ -31,9 +31,14 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", quick,
                "reduced version: coarser spacing and fewer positions (about a minute after its "
                "mapping session)");
-  app.add_option("--session", session,
-                 "reuse this mapping session directory instead of running one (the world is "
-                 "read from its summary.json)");
+  CLI::Option* session_opt =
+      app.add_option("--session", session,
+                     "reuse this mapping session directory instead of running one (the world is "
+                     "read from its summary.json)");
+  app.add_option("--world", world,
+                 "map this world (sim/worlds/NAME.yaml or a file) instead of the experiment's "
+                 "own: exp1 two_rooms, exp2 and walk open_lab, --quick tiny")
+      ->excludes(session_opt);
   app.add_option("--map", map,
                  "reuse this map file instead of learning (needs --session too, "
                  "for the training images of the retrieval baseline)");
@@ -56,7 +61,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--map needs --session (the training images of the map)");
     }
     ExperimentOptions o;
-    o.spec = experimentSpec(parseExperimentKind(name), quick, seed);
+    o.spec = experimentSpec(parseExperimentKind(name), quick, seed, world);
     if (positions > 0) o.spec.positions = positions;
     if (speed > 0) o.spec.session_speed = speed;
     o.out_dir = out;

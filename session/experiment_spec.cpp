@@ -36,7 +36,8 @@ const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& ke
   return nullptr;
 }
 
-ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
+ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed,
+                              const std::string& world) {
   ExperimentSpec s;
   s.kind = kind;
   s.seed = seed;
@@ -62,7 +63,7 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
     case ExperimentKind::kDemo:
       // Quick: the small `tiny` world at 20 cm, mapped in about 45 s (the lab takes many
       // minutes; coarser spacing there leaves too few landmarks for the learner).
-      s.world = quick ? "tiny" : "lab";
+      s.world = quick ? "tiny" : "open_lab";
       s.spacing = quick ? 0.2 : 0.25;
       s.headings = 4;
       // The paper evaluated the view along +y (its camera "pointed parallel to the positive y
@@ -71,7 +72,7 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
       if (kind == ExperimentKind::kExp2 || kind == ExperimentKind::kDemo) {
         s.title = kind == ExperimentKind::kDemo
                       ? "Demo: Experiment 2's evaluation (paper 1.6.2) on the session's map"
-                      : "Experiment 2 (paper 1.6.2): lab, 25 cm spacing, 4 headings";
+                      : "Experiment 2 (paper 1.6.2): one large room, 25 cm spacing, 4 headings";
         s.positions = quick || kind == ExperimentKind::kDemo ? 20 : 93;
         s.four_views = true;
         s.paper_positions = 93;
@@ -90,10 +91,14 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed) {
       }
       break;
   }
+  const bool other_world = !world.empty() && world != s.world;
+  if (other_world) s.world = world;
   if (quick) {
     s.title += " (quick: world " + s.world + ", " +
                std::to_string(static_cast<int>(100 * s.spacing + 0.5)) + " cm)";
     s.session_speed = 40.0;
+  } else if (other_world) {
+    s.title += " (world " + s.world + ")";
   }
   return s;
 }

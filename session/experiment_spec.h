@@ -59,7 +59,9 @@ struct ExperimentSpec {
 const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& key);
 
 // The specification of `kind`; `quick` gives the reduced version (coarser spacing, fewer
-// positions) that runs in about a minute after its mapping session.
-ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed = 1);
+// positions) that runs in about a minute after its mapping session. A non-empty `world` maps
+// that world instead of the experiment's own (named in the title).
+ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed = 1,
+                              const std::string& world = "");
 
 }  // namespace tether::session

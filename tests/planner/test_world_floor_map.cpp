@@ -46,7 +46,7 @@ double routeDistance(const std::vector<planner::Waypoint>& wps, const Eigen::Vec
 
 TEST_CASE("explorer routes keep clear of the base and move ahead before it relocates",
           "[planner][world]") {
-  for (const std::string name : {"two_rooms", "lab", "tiny", "hall"}) {
+  for (const std::string name : {"two_rooms", "lab", "open_lab", "tiny", "hall"}) {
     for (const double spacing : {0.4, 0.25}) {
       INFO(name << " spacing " << spacing);
       const sim::World w = sim::loadWorld(name);

@@ -67,6 +67,35 @@ TEST_CASE("facingDistance is the range along the optical axis to the first wall 
   CHECK(facingDistance(sim::loadWorld("lab"), Pose2(3.0, 4.4, common::kPi / 2)) == Approx(0.6));
 }
 
+TEST_CASE("the open lab's mapped floor faces its walls from 1.6 m or more",
+          "[experiment][facing]") {
+  // Experiment 2's world: the paper's "larger open area". Along the four axes, only the table
+  // on the floor is nearer; everything else is the walls or corner furniture 1.6 m away or more.
+  const sim::World w = sim::loadWorld("open_lab");
+  REQUIRE(w.rooms.size() == 1u);
+  const auto& poly = w.rooms[0].polygon;
+  int views = 0, near_table = 0;
+  for (double x = poly[0].x() + 0.05; x < poly[2].x(); x += 0.25) {
+    for (double y = poly[0].y() + 0.05; y < poly[2].y(); y += 0.25) {
+      if (w.insideBox({x, y}) || w.clearance({x, y}) < 0.3) continue;
+      for (int k = 0; k < 4; ++k) {
+        const Pose2 view(x, y, k * common::kPi / 2);
+        const double d = facingDistance(w, view);
+        ++views;
+        INFO("at " << x << " " << y << " heading " << 90 * k);
+        if (d < 1.55) {
+          // The table at (6.5, 5.5), 0.6 m wide, turned 20 degrees.
+          CHECK((Eigen::Vector2d(x, y) - Eigen::Vector2d(6.5, 5.5)).norm() < 2.0);
+          ++near_table;
+        }
+      }
+    }
+  }
+  CHECK(views > 1500);
+  CHECK(near_table > 0);
+  CHECK(near_table < views / 20);
+}
+
 TEST_CASE("byFacingDistance counts views, rejections and errors per distance band",
           "[experiment][facing]") {
   const std::vector<PositionTrial> trials{

@@ -78,7 +78,7 @@ TEST_CASE("experiment specs carry the paper's setups and numbers", "[experiment]
   CHECK(e1.positions == 21);
   CHECK(e1.four_views);
   const auto e2 = experimentSpec(ExperimentKind::kExp2, false);
-  CHECK(e2.world == "lab");
+  CHECK(e2.world == "open_lab");  // "a larger open area" (paper 1.6.2)
   CHECK(e2.spacing == Approx(0.25));
   CHECK(e2.headings == 4);
   CHECK(e2.positions == 93);
@@ -90,6 +90,16 @@ TEST_CASE("experiment specs carry the paper's setups and numbers", "[experiment]
   CHECK(q.world == "tiny");  // a world small enough to map in under a minute
   CHECK(q.headings == 4);
   CHECK(experimentSpec(ExperimentKind::kWalk, false).walk_steps == 7);
+  CHECK(experimentSpec(ExperimentKind::kWalk, false).world == "open_lab");
+  // Another world on request, named in the title; --quick already names its world.
+  const auto lab = experimentSpec(ExperimentKind::kExp2, false, 1, "lab");
+  CHECK(lab.world == "lab");
+  CHECK(lab.spacing == Approx(0.25));
+  CHECK(lab.title.find("(world lab)") != std::string::npos);
+  CHECK(experimentSpec(ExperimentKind::kExp2, false, 1, "open_lab").title == e2.title);
+  const auto quick_lab = experimentSpec(ExperimentKind::kExp2, true, 1, "lab");
+  CHECK(quick_lab.world == "lab");
+  CHECK(quick_lab.title.find("quick: world lab") != std::string::npos);
   CHECK(parseExperimentKind("walk") == ExperimentKind::kWalk);
   CHECK_THROWS_AS(parseExperimentKind("exp3"), std::invalid_argument);
 }

@@ -62,7 +62,7 @@ TEST_CASE("a valid world loads with its segments, textures and poses", "[sim][wo
 
 TEST_CASE("the shipped worlds load and are listed", "[sim][world]") {
   const auto names = worldNames();
-  for (const char* n : {"hall", "lab", "tiny", "two_rooms"}) {
+  for (const char* n : {"hall", "lab", "open_lab", "tiny", "two_rooms"}) {
     CHECK(std::find(names.begin(), names.end(), n) != names.end());
   }
   for (const auto& n : names) {
