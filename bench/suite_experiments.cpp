@@ -112,6 +112,8 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
                      {"odometry_end_cm", pick(m, "odometry_end_cm")},
                      {"fused_end_cm", pick(m, "fused_end_cm")},
                      {"vision_end_accepted", pick(m, "vision_end_accepted")},
+                     {"vision_look_again_end_cm", pick(m, "vision_look_again_end_cm")},
+                     {"vision_look_again_views", pick(m, "vision_look_again_views")},
                      {"truth", m["truth"]},
                      {"wall_s", wall}};
       out["nn_retrieval"]["walk_end_cm"] = pick(m, "nn_retrieval_end_cm");

@@ -205,16 +205,20 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
                          const WalkResult& walk, const WalkEnd& e) {
   std::ostringstream md;
   header(md, spec, ctx);
-  int accepted = 0, used = 0;
+  int accepted = 0, used = 0, again = 0;
   for (const auto& s : walk.stops) {
     accepted += s.vision.accepted;
+    again += !s.vision.accepted && s.look_again.accepted;
     used += s.fix_used;
   }
   md << walk.planned.size() << " random steps from a random start (" << num(walk.start.x, 2) << ", "
      << num(walk.start.y, 2) << ") m; an image at each of the " << walk.stops.size()
      << " stops after turning to the nearest viewing direction of the map. The odometry estimate "
      << "starts at the tracker's estimate. Vision accepted at " << accepted << " of "
-     << walk.stops.size() << " stops; the EKF took " << used << " fixes.\n";
+     << walk.stops.size() << " stops; the EKF took " << used << " fixes. Looking again in the "
+     << "map's other directions where a view was rejected (beyond the paper; the EKF does not "
+     << "take these) placed " << again << " of the " << walk.stops.size() - accepted
+     << " others.\n";
   if (!walk.warning.empty()) md << "\n**warning:** " << walk.warning << "\n";
   md << "\n## End of the walk\n\n"
      << "| estimate | paper, vs tracker (cm) | vs tracker (cm) | vs truth (cm) |\n"
@@ -224,6 +228,10 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
   md << "| vision" << (e.vision_accepted ? "" : " (rejected)") << " | "
      << paperValue(spec, "vision_end_cm") << " | " << num(e.vision_vs_tracker) << " | "
      << num(e.vision_vs_truth) << " |\n";
+  md << "| vision, looking again when rejected (" << e.look_again_views << " view"
+     << (e.look_again_views > 1 ? "s" : "") << (e.look_again_accepted ? "" : ", rejected")
+     << "; beyond the paper) | – | " << num(e.look_again_vs_tracker) << " | "
+     << num(e.look_again_vs_truth) << " |\n";
   md << "| vision + odometry (EKF) | – | " << num(e.fused_vs_tracker) << " | "
      << num(e.fused_vs_truth) << " |\n";
   md << "| baseline: nearest-neighbour retrieval | – | " << num(e.retrieval_vs_tracker) << " | "
@@ -307,8 +315,11 @@ nlohmann::json walkMetrics(const WalkEnd& e) {
           {"fused_end_cm", n(e.fused_vs_tracker)},
           {"nn_retrieval_end_cm", n(e.retrieval_vs_tracker)},
           {"vision_end_accepted", e.vision_accepted},
+          {"vision_look_again_end_cm", n(e.look_again_vs_tracker)},
+          {"vision_look_again_views", e.look_again_views},
           {"truth",
            {{"vision_end_cm", n(e.vision_vs_truth)},
+            {"vision_look_again_end_cm", n(e.look_again_vs_truth)},
             {"odometry_end_cm", n(e.odometry_vs_truth)},
             {"fused_end_cm", n(e.fused_vs_truth)},
             {"nn_retrieval_end_cm", n(e.retrieval_vs_truth)},

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 #include "common/angle.h"
@@ -77,6 +78,8 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
   }
 
   ExperimentObserver observer(world, spec.seed + 3000);
+  std::mt19937_64 rng(spec.seed + 5000);
+  std::normal_distribution<double> turn_error(0.0, common::deg2rad(0.3));
   const int station = observer.stationFor(p0);
   sim::World w = world;
   w.explorer_start = walk.start;
@@ -117,6 +120,21 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
     o.heading_hint = nominal;
     s.vision = localizer.localize(image, o);
     if (retrieval) s.retrieval = retrieval->query(image, nominal);
+    s.look_again = s.vision;
+    // Looking again: turned on the spot by 90, 180, 270 degrees (turns measured by odometry,
+    // small errors), rendered without moving the walk's robot so that the walk stays the
+    // paper's.
+    std::vector<landmarks::LocalizationView> views{{image, 0.0}};
+    for (int k = 1; k < 4 && !s.look_again.accepted; ++k) {
+      const double off = k * common::kPi / 2;
+      if (std::abs(common::angleDiff(nearestHeading(nominal + off), nominal + off)) >
+          common::deg2rad(20.0))
+        continue;  // a direction the map has not learned
+      const common::Pose2 turned(s.truth.x, s.truth.y, s.truth.theta + off + turn_error(rng));
+      views.push_back({observer.image(turned, station), off});
+      s.look_again = localizer.localizeViews(views, o);
+      s.look_again_views = static_cast<int>(views.size());
+    }
     return s;
   };
 
@@ -179,6 +197,9 @@ WalkEnd walkEnd(const WalkResult& walk) {
   e.odometry_vs_truth = positionErrorCm(s.odometry, s.truth);
   e.fused_vs_truth = positionErrorCm(s.fused, s.truth);
   e.vision_vs_truth = positionErrorCm(s.vision.pose, s.truth);
+  e.look_again_accepted = s.look_again.accepted;
+  e.look_again_views = s.look_again_views;
+  e.look_again_vs_truth = positionErrorCm(s.look_again.pose, s.truth);
   const bool nn = s.retrieval.index >= 0;
   e.retrieval_vs_truth = nn ? positionErrorCm(s.retrieval.pose, s.truth) : nan;
   e.retrieval_vs_tracker = nan;
@@ -188,11 +209,14 @@ WalkEnd walkEnd(const WalkResult& walk) {
     e.odometry_vs_tracker = positionErrorCm(s.odometry, s.tracker->pose);
     e.fused_vs_tracker = positionErrorCm(s.fused, s.tracker->pose);
     e.vision_vs_tracker = positionErrorCm(s.vision.pose, s.tracker->pose);
+    e.look_again_vs_tracker = positionErrorCm(s.look_again.pose, s.tracker->pose);
   } else {
     e.tracker_vs_truth = e.odometry_vs_tracker = e.fused_vs_tracker = e.vision_vs_tracker = nan;
+    e.look_again_vs_tracker = nan;
   }
   // A rejected estimate is the search's centre, not a position: it has no error to report.
   if (!e.vision_accepted) e.vision_vs_truth = e.vision_vs_tracker = nan;
+  if (!e.look_again_accepted) e.look_again_vs_truth = e.look_again_vs_tracker = nan;
   return e;
 }
 
@@ -207,7 +231,11 @@ nlohmann::json toJson(const WalkEnd& e) {
           {"nn_retrieval_vs_tracker_cm", num(e.retrieval_vs_tracker)},
           {"nn_retrieval_vs_truth_cm", num(e.retrieval_vs_truth)},
           {"tracker_vs_truth_cm", num(e.tracker_vs_truth)},
-          {"vision_accepted", e.vision_accepted}};
+          {"vision_accepted", e.vision_accepted},
+          {"look_again_vs_tracker_cm", num(e.look_again_vs_tracker)},
+          {"look_again_vs_truth_cm", num(e.look_again_vs_truth)},
+          {"look_again_accepted", e.look_again_accepted},
+          {"look_again_views", e.look_again_views}};
 }
 
 nlohmann::json walkJson(const WalkResult& walk) {
@@ -227,6 +255,10 @@ nlohmann::json walkJson(const WalkResult& walk) {
     o["vision_accepted"] = s.vision.accepted;
     o["vision_reason"] = s.vision.reason;
     o["vision_log_likelihood_ratio"] = s.vision.log_likelihood_ratio;
+    o["look_again"] = {{"pose", poseJson(s.look_again.pose)},
+                       {"accepted", s.look_again.accepted},
+                       {"views", s.look_again_views},
+                       {"reason", s.look_again.reason}};
     o["fused"] = poseJson(s.fused);
     if (s.retrieval.index >= 0) o["nn_retrieval"] = poseJson(s.retrieval.pose);
     o["fix_used"] = s.fix_used;

@@ -32,6 +32,10 @@ struct WalkStop {
   std::optional<common::PoseWithCovariance> tracker;
   common::Pose2 odometry;  // odometry only, world frame
   landmarks::LocalizationResult vision;
+  // Beyond the paper: where `vision` is rejected, the robot looks again in the map's other
+  // directions (as tether-explorer --max-views 4), the views fused; `vision` itself if accepted.
+  landmarks::LocalizationResult look_again;
+  int look_again_views = 1;
   RetrievalResult retrieval;  // nearest-neighbour baseline on the same image
   common::Pose2 fused;        // EKF after this stop's visual fix
   Eigen::Matrix3d fused_cov = Eigen::Matrix3d::Zero();
@@ -51,7 +55,9 @@ struct WalkEnd {  // errors at the last stop, cm (NaN when the reference or esti
   double odometry_vs_truth = 0, vision_vs_truth = 0, fused_vs_truth = 0;
   double retrieval_vs_tracker = 0, retrieval_vs_truth = 0;
   double tracker_vs_truth = 0;
-  bool vision_accepted = false;
+  double look_again_vs_tracker = 0, look_again_vs_truth = 0;
+  bool vision_accepted = false, look_again_accepted = false;
+  int look_again_views = 0;
 };
 
 // Runs the walk (spec: walk_steps, clearance, seed). Throws std::runtime_error if the start is

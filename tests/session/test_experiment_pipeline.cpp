@@ -181,13 +181,24 @@ TEST_CASE("random walk on a rendered map: three estimates, odometry starts at th
     const common::Pose2 truth(s["truth"][0], s["truth"][1], s["truth"][2]);
     const common::Pose2 fused(s["fused"][0], s["fused"][1], s["fused"][2]);
     CHECK(positionErrorCm(fused, truth) < 5.0);
+    const auto& again = s["look_again"];
     if (s["vision_accepted"].get<bool>()) {
       ++accepted;
       const common::Pose2 vis(s["vision"][0], s["vision"][1], s["vision"][2]);
       CHECK(positionErrorCm(vis, truth) < 8.0);
+      // Accepted at once: no second look.
+      CHECK(again["views"] == 1);
+      CHECK(again["pose"] == s["vision"]);
+    } else {
+      CHECK(again["views"].get<int>() > 1);
+    }
+    if (again["accepted"].get<bool>()) {
+      const common::Pose2 p(again["pose"][0], again["pose"][1], again["pose"][2]);
+      CHECK(positionErrorCm(p, truth) < 8.0);
     }
   }
   CHECK(accepted >= 3);
+  CHECK(o.metrics.contains("vision_look_again_end_cm"));
   const auto& m = o.metrics;
   REQUIRE(m["odometry_end_cm"].is_number());
   REQUIRE(m["fused_end_cm"].is_number());
