@@ -449,6 +449,17 @@ Plan planCoverage(const FloorMap& map, const CoverageParams& p) {
     }
     plan.legs.push_back(std::move(leg));
   }
+  if (p.explorer_start && !plan.legs.empty() && !plan.legs[0].waypoints.empty()) {
+    Leg& first = plan.legs[0];
+    const FloorMap leg_map = withBaseAt(map, first.base_station, p.base_radius);
+    const Router router(leg_map, first.base_station, p,
+                        [&](const Vector2d& q) { return leg_map.isFree(q, p.clearance); });
+    // No way found (a start inside the base's margin) leaves the straight move.
+    const auto way = router.way(*p.explorer_start, first.waypoints.front().position);
+    std::vector<Waypoint> vias;
+    for (const Vector2d& v : way.value_or(std::vector<Vector2d>{})) vias.push_back({0, 0, v, {}});
+    first.waypoints.insert(first.waypoints.begin(), vias.begin(), vias.end());
+  }
   for (size_t k = 0; k + 1 < plan.legs.size(); ++k) addTransfer(map, p, plan.legs[k], plan.legs[k + 1]);
   int id = 0;
   for (auto& leg : plan.legs) {

@@ -21,7 +21,7 @@
 // way through it). Reaching it is tracked from the old station; the next leg starts there.
 
 #include <Eigen/Core>
-
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +42,10 @@ struct CoverageParams {
   // Sight lines passing this far either side of a waypoint must be clear too (the tracked
   // target's half-width: grazing an obstacle hides part of it). 0: the centre only.
   double sight_margin = 0.0;    // m
+  // Where the explorer stands when the plan starts: the first leg begins with the way from
+  // there to its first waypoint, around the base and obstacles (a straight drive may run into
+  // the base). Empty: the explorer starts at the first waypoint.
+  std::optional<Eigen::Vector2d> explorer_start;
 };
 
 struct Waypoint {

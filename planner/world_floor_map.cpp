@@ -27,6 +27,7 @@ CoverageParams coverageParamsFor(const sim::World& world, double spacing, int he
   p.base_radius = world.base.radius;
   p.sight_margin = common::ThreePlaneTarget{}.fin_length;
   p.clearance = std::max(p.clearance, world.explorer.radius + 0.1);
+  p.explorer_start = world.explorer_start.translation();
   return p;
 }
 

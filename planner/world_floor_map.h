@@ -16,7 +16,7 @@ FloorMap floorMapFromWorld(const sim::World& world);
 
 // Coverage parameters for the world's robots: tracker range = the base laser's range, the
 // base's body radius kept clear of, clearance = explorer radius + 10 cm, sight margin = the
-// three-plane target's fin length.
+// three-plane target's fin length, the route starting where the explorer starts.
 CoverageParams coverageParamsFor(const sim::World& world, double spacing, int headings);
 
 // The world's top-down map with the plan over it: each leg's route (a colour per leg), capture

@@ -181,12 +181,20 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
     cv::circle(img, fus[i], 3, kFused, -1, cv::LINE_AA);
   }
   for (const auto& p : vis) cv::circle(img, p, 5, kVision, 2, cv::LINE_AA);
+  // Where the one view was rejected: the estimate of looking again, if that was accepted.
+  bool looked_again = false;
+  for (const auto& s : walk.stops) {
+    if (s.vision.accepted || !s.look_again.accepted) continue;
+    const cv::Point2d p = px(t, s.look_again.pose);
+    cv::rectangle(img, p - cv::Point2d(5, 5), p + cv::Point2d(5, 5), kFourView, 2, cv::LINE_AA);
+    looked_again = true;
+  }
   for (const auto& p : trk) plus(img, p, 6, kTracker);
   if (!walk.stops.empty()) {
     star(img, walk.stops.front().tracker ? trk.front() : tru.front(), 9, cv::Scalar(0, 0, 0));
   }
   using Entry = std::pair<std::string, std::function<void(cv::Mat&, cv::Point)>>;
-  const std::vector<Entry> legend{
+  std::vector<Entry> legend{
       {"odometry (triangles, dashed)",
        [](cv::Mat& m, cv::Point p) { triangle(m, p, 5, kOdometry); }},
       {"robot tracker (+, solid)", [](cv::Mat& m, cv::Point p) { plus(m, p, 6, kTracker); }},
@@ -199,6 +207,12 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
          cv::line(m, p - cv::Point(8, 0), p + cv::Point(8, 0), kTruth, 1);
        }},
       {"start (*)", [](cv::Mat& m, cv::Point p) { star(m, p, 8, cv::Scalar(0, 0, 0)); }}};
+  if (looked_again) {
+    legend.push_back(
+        {"view rejected; looking again (square, not fused)", [](cv::Mat& m, cv::Point p) {
+           cv::rectangle(m, p - cv::Point(5, 5), p + cv::Point(5, 5), kFourView, 2);
+         }});
+  }
   return withLegend(img, title, legend);
 }
 

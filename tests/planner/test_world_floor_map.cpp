@@ -59,7 +59,9 @@ TEST_CASE("explorer routes keep clear of the base and move ahead before it reloc
         const auto& leg = plan.legs[k];
         REQUIRE_FALSE(leg.waypoints.empty());
         const Eigen::Vector2d s = leg.base_station.translation();
-        const Eigen::Vector2d* entry = k > 0 ? &plan.legs[k - 1].waypoints.back().position : nullptr;
+        // The first leg is entered from where the explorer starts.
+        const Eigen::Vector2d start = w.explorer_start.translation();
+        const Eigen::Vector2d* entry = k > 0 ? &plan.legs[k - 1].waypoints.back().position : &start;
         CHECK(routeDistance(leg.waypoints, s, entry) >= contact + 0.08);
         Eigen::Vector2d prev = entry ? *entry : leg.waypoints.front().position;
         for (const auto& wp : leg.waypoints) {
@@ -91,4 +93,29 @@ TEST_CASE("explorer routes keep clear of the base and move ahead before it reloc
         for (const auto& wp : leg.waypoints) CHECK(wp.id == id++);
     }
   }
+}
+
+TEST_CASE("the plan leads the explorer from its start around the base", "[planner][world]") {
+  // The open lab with the explorer started east of the base: the straight drive to the first
+  // waypoint (the floor's south-west corner) would run through the base's body.
+  sim::World w = sim::loadWorld("open_lab");
+  w.explorer_start = common::Pose2(3.4, 2.2, 0.0);
+  const Eigen::Vector2d start = w.explorer_start.translation();
+  const Eigen::Vector2d base = w.rooms[0].base_station.translation();
+  const double contact = w.base.radius + w.explorer.radius;
+  planner::CoverageParams p = planner::coverageParamsFor(w, 0.25, 4);
+  p.explorer_start.reset();
+  const auto straight = planner::planCoverage(planner::floorMapFromWorld(w), p);
+  REQUIRE_FALSE(straight.legs[0].waypoints.empty());
+  CHECK(planner::pointSegmentDistance(base, start, straight.legs[0].waypoints.front().position) <
+        contact);
+  const auto plan =
+      planner::planCoverage(planner::floorMapFromWorld(w), planner::coverageParamsFor(w, 0.25, 4));
+  const auto& wps = plan.legs[0].waypoints;
+  REQUIRE_FALSE(wps.empty());
+  CHECK_FALSE(wps.front().isCapture());  // a via-point first
+  CHECK(routeDistance(wps, base, &start) >= contact + 0.08);
+  // The same captures, in the same order: only the way in differs.
+  CHECK(plan.numCaptures() == straight.numCaptures());
+  CHECK(plan.numWaypoints() > straight.numWaypoints());
 }
