@@ -55,11 +55,8 @@ std::vector<FacingDistanceBand> byFacingDistance(const std::vector<PositionTrial
     while (k < edges.size() && t.facing_distance_m >= edges[k]) ++k;
     FacingDistanceBand& b = bands[k];
     ++b.views;
-    if (!t.vision.accepted) {
-      ++b.rejected;
-      b.rejected_unmapped += t.landmarks_at_truth < kMinMapLandmarks;
-      b.rejected_featureless += t.vision.featureless;
-    } else if (t.tracker.explorer) {
+    b.rejections.count(t.vision, t.landmarks_at_truth);
+    if (t.vision.accepted && t.tracker.explorer) {
       est[k].push_back(t.vision.pose);
       ref[k].push_back(t.tracker.explorer->pose);
     }
@@ -71,13 +68,12 @@ std::vector<FacingDistanceBand> byFacingDistance(const std::vector<PositionTrial
 nlohmann::json toJson(const std::vector<FacingDistanceBand>& bands) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& b : bands) {
-    a.push_back({{"from_m", b.from_m},
-                 {"to_m", std::isfinite(b.to_m) ? nlohmann::json(b.to_m) : nlohmann::json()},
-                 {"views", b.views},
-                 {"rejected", b.rejected},
-                 {"rejected_unmapped", b.rejected_unmapped},
-                 {"rejected_featureless", b.rejected_featureless},
-                 {"vs_tracker", toJson(b.vs_tracker)}});
+    nlohmann::json j = {{"from_m", b.from_m},
+                        {"to_m", std::isfinite(b.to_m) ? nlohmann::json(b.to_m) : nlohmann::json()},
+                        {"views", b.views},
+                        {"vs_tracker", toJson(b.vs_tracker)}};
+    j.update(toJson(b.rejections));
+    a.push_back(j);
   }
   return a;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/pose2.h"
+#include "session/experiment_rejections.h"
 #include "session/experiment_stats.h"
 #include "sim/world.h"
 
@@ -20,9 +21,9 @@ double facingDistance(const sim::World& world, const common::Pose2& camera);
 
 struct FacingDistanceBand {
   double from_m = 0.0, to_m = 0.0;  // [from, to); to may be +infinity
-  int views = 0, rejected = 0;
-  int rejected_unmapped = 0, rejected_featureless = 0;  // as PositionSummary's
-  ErrorStats vs_tracker;                                // accepted estimates
+  int views = 0;
+  Rejections rejections;
+  ErrorStats vs_tracker;  // accepted estimates
 };
 
 // View 0 of every trial, grouped by PositionTrial::facing_distance_m into the bands the

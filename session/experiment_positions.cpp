@@ -185,11 +185,8 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
         vt_e.push_back(t.vision.pose);
         vt_r.push_back(t.tracker.explorer->pose);
       }
-    } else {
-      ++s.rejected;
-      s.rejected_unmapped += t.landmarks_at_truth < kMinMapLandmarks;
-      s.rejected_featureless += t.vision.featureless;
     }
+    s.rejections.count(t.vision, t.landmarks_at_truth);
     if (t.four_view) {
       s.mean_views_fused += static_cast<double>(t.views_fused) / trials.size();
       if (t.four_view->accepted) {
@@ -216,7 +213,8 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
   struct Direction {
     long key = 0;  // degrees
     double heading = 0.0;
-    int views = 0, rejected = 0, rejected_unmapped = 0, rejected_featureless = 0;
+    int views = 0;
+    Rejections rejections;
     std::vector<common::Pose2> t_e, t_r, g_e, g_r;
   };
   std::vector<Direction> dirs;
@@ -231,12 +229,8 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
       d->heading = common::wrapAngle(heading);
     }
     ++d->views;
-    if (!r.accepted) {
-      ++d->rejected;
-      d->rejected_unmapped += at_truth < kMinMapLandmarks;
-      d->rejected_featureless += r.featureless;
-      return;
-    }
+    d->rejections.count(r, at_truth);
+    if (!r.accepted) return;
     d->g_e.push_back(r.pose);
     d->g_r.push_back(truth);
     if (t.tracker.explorer) {
@@ -257,9 +251,7 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
     DirectionSummary ds;
     ds.heading = d.heading;
     ds.views = d.views;
-    ds.rejected = d.rejected;
-    ds.rejected_unmapped = d.rejected_unmapped;
-    ds.rejected_featureless = d.rejected_featureless;
+    ds.rejections = d.rejections;
     ds.vs_tracker = errorStats(d.t_e, d.t_r);
     ds.vs_truth = errorStats(d.g_e, d.g_r);
     s.by_direction.push_back(ds);
@@ -298,35 +290,33 @@ PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
 nlohmann::json toJson(const PositionSummary& s) {
   nlohmann::json dirs = nlohmann::json::array();
   for (const auto& d : s.by_direction) {
-    dirs.push_back({{"heading", d.heading},
-                    {"views", d.views},
-                    {"rejected", d.rejected},
-                    {"rejected_unmapped", d.rejected_unmapped},
-                    {"rejected_featureless", d.rejected_featureless},
-                    {"vs_tracker", toJson(d.vs_tracker)},
-                    {"vs_truth", toJson(d.vs_truth)}});
+    nlohmann::json j = {{"heading", d.heading},
+                        {"views", d.views},
+                        {"vs_tracker", toJson(d.vs_tracker)},
+                        {"vs_truth", toJson(d.vs_truth)}};
+    j.update(toJson(d.rejections));
+    dirs.push_back(j);
   }
-  return {{"positions", s.positions},
-          {"one_view_by_direction", dirs},
-          {"one_view_by_facing_distance", toJson(s.by_facing_distance)},
-          {"one_view_nees", toJson(s.one_view_nees)},
-          {"one_view_fix_nees", toJson(s.one_view_fix_nees)},
-          {"rejected", s.rejected},
-          {"rejected_unmapped", s.rejected_unmapped},
-          {"rejected_featureless", s.rejected_featureless},
-          {"no_tracker", s.no_tracker},
-          {"vision_vs_tracker", toJson(s.vision_vs_tracker)},
-          {"vision_vs_truth", toJson(s.vision_vs_truth)},
-          {"all_estimates_vs_truth", toJson(s.all_vs_truth)},
-          {"four_view_vs_tracker", toJson(s.four_view_vs_tracker)},
-          {"four_view_vs_truth", toJson(s.four_view_vs_truth)},
-          {"four_view_rejected", s.four_view_rejected},
-          {"mean_views_fused", s.mean_views_fused},
-          {"nn_retrieval_vs_tracker", toJson(s.retrieval_vs_tracker)},
-          {"nn_retrieval_vs_truth", toJson(s.retrieval_vs_truth)},
-          {"odometry_vs_tracker", toJson(s.odometry_vs_tracker)},
-          {"odometry_vs_truth", toJson(s.odometry_vs_truth)},
-          {"tracker_vs_truth", toJson(s.tracker_vs_truth)}};
+  nlohmann::json j = {{"positions", s.positions},
+                      {"one_view_by_direction", dirs},
+                      {"one_view_by_facing_distance", toJson(s.by_facing_distance)},
+                      {"one_view_nees", toJson(s.one_view_nees)},
+                      {"one_view_fix_nees", toJson(s.one_view_fix_nees)},
+                      {"no_tracker", s.no_tracker},
+                      {"vision_vs_tracker", toJson(s.vision_vs_tracker)},
+                      {"vision_vs_truth", toJson(s.vision_vs_truth)},
+                      {"all_estimates_vs_truth", toJson(s.all_vs_truth)},
+                      {"four_view_vs_tracker", toJson(s.four_view_vs_tracker)},
+                      {"four_view_vs_truth", toJson(s.four_view_vs_truth)},
+                      {"four_view_rejected", s.four_view_rejected},
+                      {"mean_views_fused", s.mean_views_fused},
+                      {"nn_retrieval_vs_tracker", toJson(s.retrieval_vs_tracker)},
+                      {"nn_retrieval_vs_truth", toJson(s.retrieval_vs_truth)},
+                      {"odometry_vs_tracker", toJson(s.odometry_vs_tracker)},
+                      {"odometry_vs_truth", toJson(s.odometry_vs_truth)},
+                      {"tracker_vs_truth", toJson(s.tracker_vs_truth)}};
+  j.update(toJson(s.rejections));
+  return j;
 }
 
 nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {

@@ -19,6 +19,7 @@
 #include "session/experiment_consistency.h"
 #include "session/experiment_facing_distance.h"
 #include "session/experiment_observer.h"
+#include "session/experiment_rejections.h"
 #include "session/experiment_retrieval.h"
 #include "session/experiment_spec.h"
 #include "session/experiment_stats.h"
@@ -83,23 +84,16 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
                                              const TrialProgress& progress = {});
 
 // One-view results of the positions in one viewing direction.
-// A view with fewer landmarks of the map in view at its true pose is "unmapped": the map has
-// nothing there to localize it with (blank walls, a wall too near, the tracker's blind spots).
-constexpr int kMinMapLandmarks = 5;
-
 struct DirectionSummary {
   double heading = 0.0;  // nominal world heading, rad
-  int views = 0, rejected = 0;
-  int rejected_unmapped = 0;  // of the rejected, views the map had < kMinMapLandmarks for
-  int rejected_featureless = 0;  // of the rejected, blank views (LocalizationResult::featureless)
+  int views = 0;
+  Rejections rejections;
   ErrorStats vs_tracker, vs_truth;  // accepted estimates
 };
 
 struct PositionSummary {
   int positions = 0;
-  int rejected = 0;    // one-view estimates under the likelihood threshold
-  int rejected_unmapped = 0;  // of them, views the map had < kMinMapLandmarks for
-  int rejected_featureless = 0;  // of them, blank views: nothing to match, whatever the map
+  Rejections rejections;  // one-view estimates rejected by the localizer's tests
   int no_tracker = 0;  // positions the tracker did not see
   ErrorStats vision_vs_tracker, vision_vs_truth;  // accepted one-view estimates
   ErrorStats all_vs_truth;                        // every one-view estimate, rejected included

@@ -74,7 +74,7 @@ void directionRows(std::ostringstream& md, const PositionSummary& s, bool truth)
              "vision, one view looking at " + num(common::rad2deg(d.heading), 0) +
                  "° (beyond the paper)",
              truth ? d.vs_truth : d.vs_tracker,
-             std::to_string(d.rejected) + " of " + std::to_string(d.views));
+             std::to_string(d.rejections.rejected) + " of " + std::to_string(d.views));
   }
 }
 
@@ -94,8 +94,8 @@ void facingDistanceTable(std::ostringstream& md, const PositionSummary& s) {
         std::isfinite(b.to_m) ? (b.from_m > 0 ? num(b.from_m, 1) + "–" : std::string("under ")) +
                                     num(b.to_m, 1) + " m"
                               : num(b.from_m, 1) + " m or more";
-    md << "| " << range << " | " << b.views << " | " << b.rejected << " | " << b.rejected_unmapped
-       << " | " << b.rejected_featureless << " | "
+    md << "| " << range << " | " << b.views << " | " << b.rejections.rejected << " | "
+       << b.rejections.unmapped << " | " << b.rejections.featureless << " | "
        << (b.vs_tracker.n ? num(b.vs_tracker.mean_cm) : std::string("–")) << " |\n";
   }
 }
@@ -130,7 +130,8 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
      << " | " << paperValue(spec, "mean_cm") << " | " << paperValue(spec, "mean_x_cm") << " | "
      << paperValue(spec, "mean_y_cm") << " | – | " << paperValue(spec, "min_cm", 2) << " | "
      << paperValue(spec, "max_cm") << " | – |\n";
-  const std::string rej_one = std::to_string(s.rejected) + " of " + std::to_string(s.positions);
+  const std::string rej_one =
+      std::to_string(s.rejections.rejected) + " of " + std::to_string(s.positions);
   statsRow(md, "vision, one view", s.vision_vs_tracker, rej_one);
   if (spec.four_views) {
     statsRow(md, "vision, " + fusedViewsLabel(s) + " (beyond the paper)", s.four_view_vs_tracker,
@@ -140,17 +141,17 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
   statsRow(md, "baseline: nearest-neighbour image retrieval", s.retrieval_vs_tracker, "–");
   statsRow(md, "baseline: odometry only (tour of the positions)", s.odometry_vs_tracker, "–");
 
-  md << "\nOf the " << s.rejected << " rejected one-view estimates, " << s.rejected_unmapped
-     << " had fewer than " << kMinMapLandmarks
+  md << "\nOf the " << s.rejections.rejected << " rejected one-view estimates, "
+     << s.rejections.unmapped << " had fewer than " << kMinMapLandmarks
      << " landmarks of the map in view at their true pose (the map has nothing there to localize "
         "them with: blank wall areas, a wall or box too near), and "
-     << s.rejected_featureless << " were featureless (under "
+     << s.rejections.featureless << " were featureless (under "
      << num(100 * spec.localizer.featureless_fraction, 0)
      << " % of the image on an edge: a blank surface that no map and no localizer can place)";
   for (const auto& d : s.by_direction) {
     md << (&d == &s.by_direction.front() ? ". By direction: " : "; ")
-       << num(common::rad2deg(d.heading), 0) << "° " << d.rejected_unmapped << " unmapped and "
-       << d.rejected_featureless << " featureless of " << d.rejected;
+       << num(common::rad2deg(d.heading), 0) << "° " << d.rejections.unmapped << " unmapped and "
+       << d.rejections.featureless << " featureless of " << d.rejections.rejected;
   }
   md << ".\n";
   facingDistanceTable(md, s);
@@ -266,9 +267,7 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   m["mean_cm"] = mean(s.vision_vs_tracker);
   m["nn_retrieval_mean_cm"] = mean(s.retrieval_vs_tracker);
   m["odometry_mean_cm"] = mean(s.odometry_vs_tracker);
-  m["rejected"] = s.rejected;
-  m["rejected_unmapped"] = s.rejected_unmapped;
-  m["rejected_featureless"] = s.rejected_featureless;
+  m.update(toJson(s.rejections));
   if (s.one_view_nees.n > 0) {
     m["nees"] = {{"median", s.one_view_nees.median_nees},
                  {"within_95", s.one_view_nees.share_within_95},
@@ -288,12 +287,9 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   if (!s.by_direction.empty()) {
     nlohmann::json d = nlohmann::json::object();
     for (const auto& q : s.by_direction) {
-      d[std::to_string(std::lround(common::rad2deg(q.heading)))] = {
-          {"mean_cm", mean(q.vs_tracker)},
-          {"rejected", q.rejected},
-          {"rejected_unmapped", q.rejected_unmapped},
-          {"rejected_featureless", q.rejected_featureless},
-          {"views", q.views}};
+      nlohmann::json& j = d[std::to_string(std::lround(common::rad2deg(q.heading)))];
+      j = {{"mean_cm", mean(q.vs_tracker)}, {"views", q.views}};
+      j.update(toJson(q.rejections));
     }
     m["one_view_by_direction"] = d;
   }
