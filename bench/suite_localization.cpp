@@ -6,6 +6,10 @@
 // above the map's (flagged in the output) replicate landmarks.
 // ms are CPU time of the calling thread (OpenCV and Eigen set to one thread), so a loaded
 // machine does not inflate them; wall time is reported beside.
+// Arguments: `realistic` takes every image with the realistic camera (sim/camera_errors.h),
+// calibrated first from simulated chessboard images as a user would (tether-calibrate-camera's
+// library) and undistorted before learning and localization; `uncalibrated` skips that
+// calibration; `without=SOURCE` (repeatable) turns one camera error source off.
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -17,11 +21,14 @@
 #include <random>
 
 #include "bench/suite_registry.h"
+#include "calibration/chessboard_calibration.h"
 #include "common/angle.h"
 #include "landmarks/map_learner.h"
 #include "landmarks/map_localizer.h"
 #include "landmarks/training_set.h"
+#include "sim/camera_errors.h"
 #include "sim/camera_renderer.h"
+#include "sim/chessboard_views.h"
 #include "sim/world.h"
 
 namespace tether::bench {
@@ -64,9 +71,59 @@ landmarks::LandmarkMap subsetMap(const landmarks::LandmarkMap& full, int n) {
   return m;
 }
 
+// The camera the suite's arguments ask for (see the file comment), applied to the world.
+nlohmann::json setUpCamera(const BenchOptions& opt, sim::World* world, bool* calibrate) {
+  *calibrate = true;
+  nlohmann::json off = nlohmann::json::array();
+  for (const std::string& a : opt.args) {
+    if (a == "uncalibrated") {
+      *calibrate = false;
+    } else if (a.rfind("without=", 0) == 0) {
+      off.push_back(a.substr(8));
+    } else {
+      throw std::invalid_argument("localization: unknown argument '" + a +
+                                  "' (uncalibrated, without=SOURCE)");
+    }
+  }
+  // The profile (--profile) has set the camera's error sources; arguments switch some off.
+  for (const auto& name : off) {
+    sim::turnOff(world->explorer_camera.errors, sim::cameraErrorSourceFromName(name));
+  }
+  *calibrate = *calibrate && world->explorer_camera.errors.any();
+  return {{"without", off}, {"calibrated", *calibrate}};
+}
+
+// Calibrates the explorer camera from 25 simulated chessboard images at its start, as a user
+// would before mapping; the estimate's figures go into `report`.
+common::CameraCalibration calibrateExplorerCamera(const sim::World& world, unsigned seed,
+                                                  nlohmann::json* report) {
+  const sim::Chessboard board;
+  const auto placements =
+      sim::chessboardPlacements(world.explorer_start, world.explorer_camera, board, 25, seed);
+  sim::RenderEffects fx;
+  fx.noise_sigma = 2.0;
+  std::mt19937_64 rng(seed + 1);
+  const auto images = sim::renderChessboardViews(world, world.explorer_start, world.explorer_camera,
+                                                 board, placements, fx, &rng);
+  const auto rep = calibration::calibrateCamera(images, {}, {});
+  const common::CameraCalibration truth = sim::trueCalibration(world.explorer_camera);
+  const auto seen = calibration::observedCorners(rep);
+  (*report)["calibration"] = {
+      {"views", rep.used},
+      {"rms_px", rep.calibration.rms_px},
+      {"max_ray_error_px", calibration::maxRayDifferencePx(rep.calibration, truth, seen)},
+      {"max_lens_error_px", calibration::maxLensDifferencePx(rep.calibration, truth, seen)},
+      {"fx_error_px", rep.calibration.intrinsics.fx - truth.intrinsics.fx},
+      {"cx_error_px", rep.calibration.intrinsics.cx - truth.intrinsics.cx},
+      {"cy_error_px", rep.calibration.intrinsics.cy - truth.intrinsics.cy}};
+  return rep.calibration;
+}
+
 nlohmann::json runLocalization(const BenchOptions& opt) {
-  const sim::World world = loadBenchWorld(opt.world.empty() ? "lab" : opt.world, opt);
-  const landmarks::CameraInfo cam = cameraInfo(world.explorer_camera);
+  sim::World world = loadBenchWorld(opt.world.empty() ? "lab" : opt.world, opt);
+  bool calibrate = false;
+  nlohmann::json camera_report = setUpCamera(opt, &world, &calibrate);
+  landmarks::CameraInfo cam = cameraInfo(world.explorer_camera);
   std::mt19937_64 rng(opt.seed);
   const double x0 = opt.quick ? 1.5 : 1.0, x1 = opt.quick ? 3.5 : 4.0;
   const double y0 = x0, y1 = x1, spacing = 0.25, clearance = 0.35;
@@ -89,6 +146,10 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
         ti.heading_id = h;
         set.images.push_back(ti);
       }
+  if (calibrate) {
+    landmarks::undistortTrainingSet(set, calibrateExplorerCamera(world, opt.seed, &camera_report));
+    cam = set.camera;
+  }
   landmarks::LearnParams lp;
   lp.seed = opt.seed;
 
@@ -126,6 +187,7 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   nlohmann::json out;
   out["seed"] = opt.seed;
   out["world"] = world.name;
+  out["camera"] = camera_report;
   out["map"] = {{"landmarks", full.landmarkCount()}, {"training_images", set.images.size()},
                 {"learn_seconds", learn_s}};
   nlohmann::json per_heading = nlohmann::json::array();

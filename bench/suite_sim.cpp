@@ -1,11 +1,18 @@
 // Suite `sim`: simulator costs on one core — ms per explorer (320x240) and base (640x480)
 // camera frame, ms per 4096-beam laser scan, and how many times faster than real time the
 // simulation loop runs (physics 100 Hz, odometry/truth 50 Hz, laser 10 Hz; and with cameras).
+// Camera frames are timed for the world's cameras as loaded and, `*_realistic`, with every
+// camera error source of the realistic profile on (lens, tilt, vignetting, exposure, JPEG).
+// Frame and scan costs are CPU time of the calling thread with OpenCV on one thread, so that a
+// loaded machine does not inflate them; the speed factors are wall time.
 #include <chrono>
+#include <ctime>
 #include <iostream>
+#include <opencv2/core.hpp>
 
 #include "bench/suite_registry.h"
 #include "common/image_codec.h"
+#include "sim/camera_errors.h"
 #include "sim/simulation.h"
 
 namespace tether::bench {
@@ -15,6 +22,12 @@ using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double threadMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 // Runs `seconds` of simulation with the explorer driving arcs; cameras at the given rates
@@ -38,12 +51,17 @@ double speedFactor(const sim::World& world, unsigned seed, double seconds, doubl
     }
     if (ev.laser_due) sink = sink + s.laserScan()[0];
     const int64_t t = s.utime() - opt.start_utime;
+    // Sent as the driver sends it: the camera's own JPEG, else PNG.
+    std::vector<uint8_t> jpeg;
     if (ecam && t % ecam == 0) {
-      sink = sink +
-             common::encodeImage(s.renderExplorerCamera(), tether::image_t::PNG, s.utime()).size;
+      const cv::Mat img = s.renderExplorerCamera(&jpeg);
+      sink = sink + (jpeg.empty() ? common::encodeImage(img, tether::image_t::PNG, s.utime()).size
+                                  : static_cast<int>(jpeg.size()));
     }
     if (bcam && t % bcam == 0) {
-      sink = sink + common::encodeImage(s.renderBaseCamera(), tether::image_t::PNG, s.utime()).size;
+      const cv::Mat img = s.renderBaseCamera(&jpeg);
+      sink = sink + (jpeg.empty() ? common::encodeImage(img, tether::image_t::PNG, s.utime()).size
+                                  : static_cast<int>(jpeg.size()));
     }
   }
   return seconds / (msSince(t0) / 1000.0);
@@ -75,31 +93,52 @@ nlohmann::json runSim(const BenchOptions& opt) {
   nlohmann::json out;
   out["world"] = world_name;
   out["seed"] = opt.seed;
-  auto t0 = Clock::now();
+  const int cv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  double t0 = threadMs();
   for (int i = 0; i < frames; ++i) {
     sink = sink + sim::renderCamera(world, poses[i % poses.size()], world.explorer_camera, bodies,
                                     fx, &rng)
                       .data[0];
   }
-  out["render_ms_explorer"] = msSince(t0) / frames;
-  t0 = Clock::now();
+  out["render_ms_explorer"] = (threadMs() - t0) / frames;
+  t0 = threadMs();
   for (int i = 0; i < frames / 4; ++i) {
     sink = sink +
            sim::renderCamera(world, poses[i % poses.size()], world.base_camera, bodies, fx, &rng)
                .data[0];
   }
-  out["render_ms_base"] = msSince(t0) / (frames / 4);
-  t0 = Clock::now();
+  out["render_ms_base"] = (threadMs() - t0) / (frames / 4);
+  sim::World real = world;
+  sim::applyCameraProfile(real, sim::SensorProfile::kRealistic);
+  t0 = threadMs();
+  for (int i = 0; i < frames; ++i) {
+    sink = sink +
+           sim::renderCamera(real, poses[i % poses.size()], real.explorer_camera, bodies, fx, &rng)
+               .data[0];
+  }
+  out["render_ms_explorer_realistic"] = (threadMs() - t0) / frames;
+  t0 = threadMs();
+  for (int i = 0; i < frames / 4; ++i) {
+    sink =
+        sink + sim::renderCamera(real, poses[i % poses.size()], real.base_camera, bodies, fx, &rng)
+                   .data[0];
+  }
+  out["render_ms_base_realistic"] = (threadMs() - t0) / (frames / 4);
+  t0 = threadMs();
   for (int i = 0; i < scans; ++i) {
     sink = sink + sim::simulateLaserScan(world, poses[i % poses.size()], {world.explorer_start},
                                          world.laser, &rng)[0];
   }
-  out["laser_ms"] = msSince(t0) / scans;
+  out["laser_ms"] = (threadMs() - t0) / scans;
+  cv::setNumThreads(cv_threads);
   const double seconds = opt.quick ? 30.0 : 300.0;
   std::cerr << "sim: speed factor over " << seconds << " s of simulation\n";
   out["max_speed_factor"] = speedFactor(world, opt.seed, seconds, 0.0, 0.0);
   // With an explorer capture every 0.5 s and a base camera frame every second (PNG encoded).
   out["max_speed_factor_with_cameras"] = speedFactor(world, opt.seed, seconds / 3, 2.0, 1.0);
+  out["max_speed_factor_with_cameras_realistic"] =
+      speedFactor(real, opt.seed, seconds / 3, 2.0, 1.0);
   out["frames"] = frames;
   out["scans"] = scans;
   return out;

@@ -44,6 +44,28 @@ tether::image_t encodeImage(const cv::Mat& gray, int8_t encoding, int64_t utime,
   return msg;
 }
 
+tether::image_t jpegImageMessage(const std::vector<uint8_t>& jpeg, int width, int height,
+                                 int64_t utime, const CameraIntrinsics& k, double pan,
+                                 int64_t request_id) {
+  if (jpeg.size() < 2 || jpeg[0] != 0xFF || jpeg[1] != 0xD8) {
+    throw ImageCodecError("jpegImageMessage: the bytes are not a JPEG file");
+  }
+  tether::image_t msg;
+  msg.utime = utime;
+  msg.request_id = request_id;
+  msg.width = width;
+  msg.height = height;
+  msg.encoding = tether::image_t::JPEG;
+  msg.pan = pan;
+  msg.fx = k.fx;
+  msg.fy = k.fy;
+  msg.cx = k.cx;
+  msg.cy = k.cy;
+  msg.data = jpeg;
+  msg.size = static_cast<int32_t>(msg.data.size());
+  return msg;
+}
+
 namespace {
 bool hasSignature(const std::vector<uint8_t>& d, std::initializer_list<uint8_t> sig) {
   if (d.size() < sig.size()) return false;

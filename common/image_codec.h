@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/camera_intrinsics.h"
 #include "tether/image_t.hpp"
@@ -21,6 +22,12 @@ class ImageCodecError : public std::runtime_error {
 tether::image_t encodeImage(const cv::Mat& gray, int8_t encoding, int64_t utime,
                             const CameraIntrinsics& k = {}, double pan = 0.0,
                             int64_t request_id = -1, int jpeg_quality = 92);
+
+// A JPEG message from bytes a camera compressed itself (not compressed again). Throws
+// ImageCodecError when the bytes are not a JPEG file.
+tether::image_t jpegImageMessage(const std::vector<uint8_t>& jpeg, int width, int height,
+                                 int64_t utime, const CameraIntrinsics& k = {}, double pan = 0.0,
+                                 int64_t request_id = -1);
 
 // Decodes to an 8-bit single-channel image. Throws ImageCodecError when the payload is
 // truncated, not of the stated encoding, or of another size than width x height.

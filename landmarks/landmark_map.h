@@ -9,9 +9,11 @@
 #include <opencv2/core.hpp>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "common/camera_calibration.h"
 #include "landmarks/attention.h"
 #include "landmarks/camera_info.h"
 #include "landmarks/landmark_tracker.h"
@@ -64,7 +66,10 @@ struct HeadingMap {
 };
 
 struct LandmarkMap {
-  CameraInfo camera;
+  CameraInfo camera;  // the pinhole camera of the images learned (after undistortion)
+  // The lens the training images were undistorted with into `camera` (none: taken as pinhole
+  // images); the localizer undistorts new images of that camera the same way.
+  std::optional<common::CameraCalibration> calibration;
   AttentionParams attention;  // the operator to run on a new image
   TrackingParams tracking;    // patch size, search window, correlation threshold
   std::vector<HeadingMap> headings;

@@ -76,6 +76,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "map file to write")->required();
   app.add_option("--heading", heading, "learn only this heading group (default: all)");
   app.add_option("--params", params_file, "YAML learning parameters (landmarks/README.md)");
+  std::string calibration_file;
+  app.add_option("--calibration", calibration_file,
+                 "calibration of the camera (tether-calibrate-camera): the images are undistorted "
+                 "with it before learning, and the map records it");
   app.add_option("--hfov-deg", hfov_deg,
                  "horizontal field of view when the input does not give intrinsics")
       ->capture_default_str();
@@ -128,6 +132,12 @@ int main(int argc, char** argv) {
     } else {
       throw TrainingSetError("input '" + input + "' does not exist");
     }
+    if (!calibration_file.empty()) {
+      const auto cal = tether::common::loadCalibration(calibration_file);
+      undistortTrainingSet(set, cal);
+      std::cerr << "tether-learn: images undistorted with " << calibration_file << " ("
+                << cal.source << ", " << cal.rms_px << " px RMS)\n";
+    }
     CameraInfo camera = set.camera;
     const int w = set.images.front().image.cols, h = set.images.front().image.rows;
     if (!camera.valid()) camera = CameraInfo::fromHfov(w, h, tether::common::deg2rad(hfov_deg));
@@ -153,6 +163,7 @@ int main(int argc, char** argv) {
     }
     // How the map was made: the input, the seed and the parameters given (defaults otherwise).
     nlohmann::json provenance = {{"input", input}, {"seed", seed}, {"derotate", params.derotate}};
+    if (!calibration_file.empty()) provenance["calibration_file"] = calibration_file;
     if (!params_file.empty()) {
       std::ifstream in(params_file);
       provenance["params_file"] = params_file;

@@ -223,6 +223,11 @@ int main(int argc, char** argv) {
                  "DIR: also write DIR/IMAGE_fix.png per image, the image (twice the size) with "
                  "each expected landmark's search window (yellow), found (green) or missed "
                  "(red), and the estimate");
+  std::string calibration_file;
+  app.add_option("--calibration", calibration_file,
+                 "calibration of the camera taking the images (tether-calibrate-camera), when it "
+                 "is not the one the map was learned with: images are undistorted with it into "
+                 "the map's pinhole camera (default: the map's own calibration, if any)");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL or the project's)");
   app.add_option("--prefix", prefix, "channel prefix");
   CLI11_PARSE(app, argc, argv);
@@ -267,7 +272,9 @@ int main(int argc, char** argv) {
     const landmarks::LocalizerParams params =
         params_file.empty() ? landmarks::LocalizerParams{}
                             : landmarks::readLocalizerParams(params_file);
-    const landmarks::MapLocalizer loc(landmarks::loadMap(map_file), params);
+    landmarks::LandmarkMap map = landmarks::loadMap(map_file);
+    if (!calibration_file.empty()) map.calibration = common::loadCalibration(calibration_file);
+    const landmarks::MapLocalizer loc(std::move(map), params);
     if (lcm_mode) return runLcm(loc, options, url, prefix, !single_views);
 
     auto readImage = [&](const std::string& file) {
@@ -292,7 +299,8 @@ int main(int argc, char** argv) {
         const std::string out = (std::filesystem::path(draw_dir) /
                                  (std::filesystem::path(files[k]).stem().string() + "_fix.png"))
                                     .string();
-        if (!cv::imwrite(out, landmarks::drawSightings(views[k], r, static_cast<int>(k))))
+        if (!cv::imwrite(
+                out, landmarks::drawSightings(loc.undistorted(views[k]), r, static_cast<int>(k))))
           throw std::runtime_error("--draw: cannot write " + out);
       }
     };

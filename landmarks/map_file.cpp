@@ -129,6 +129,55 @@ void checkWritable(bool ok, const std::string& what) {
 
 bool finite2(const Eigen::Vector2d& v) { return v.allFinite(); }
 
+constexpr uint32_t kMaxSourceBytes = 4096;
+
+// Version 2: u32 present; if 1: i32 width, height, f64 fx, fy, cx, cy, k1, k2, p1, p2, k3,
+// rms_px, i32 views, u32 source length, source bytes.
+void writeCalibration(Writer& w, const LandmarkMap& map) {
+  w.u32(map.calibration ? 1u : 0u);
+  if (!map.calibration) return;
+  const common::CameraCalibration& k = *map.calibration;
+  checkWritable(k.valid() && k.width == map.camera.width && k.height == map.camera.height,
+                "the calibration must be valid and of the camera's size");
+  w.i32(k.width);
+  w.i32(k.height);
+  for (double v : {k.intrinsics.fx, k.intrinsics.fy, k.intrinsics.cx, k.intrinsics.cy}) {
+    checkWritable(std::isfinite(v), "calibration intrinsics not finite");
+    w.f64(v);
+  }
+  for (double v : k.distortion) {
+    checkWritable(std::isfinite(v), "calibration distortion not finite");
+    w.f64(v);
+  }
+  w.f64(k.rms_px);
+  w.i32(k.views);
+  const std::string src = k.source.substr(0, kMaxSourceBytes);
+  w.u32(static_cast<uint32_t>(src.size()));
+  w.bytes(src.data(), src.size());
+}
+
+std::optional<common::CameraCalibration> readCalibration(Reader& r, const CameraInfo& camera) {
+  const uint32_t present = r.u32("calibration.present");
+  if (present == 0) return std::nullopt;
+  if (present != 1)
+    r.fail("calibration.present", "= " + std::to_string(present) + ", expected 0 or 1");
+  common::CameraCalibration k;
+  k.width = r.range("calibration.width", camera.width, camera.width);
+  k.height = r.range("calibration.height", camera.height, camera.height);
+  k.intrinsics.fx = r.positive("calibration.fx");
+  k.intrinsics.fy = r.positive("calibration.fy");
+  k.intrinsics.cx = r.f64("calibration.cx");
+  k.intrinsics.cy = r.f64("calibration.cy");
+  for (double& d : k.distortion) d = r.f64("calibration.distortion");
+  k.rms_px = r.f64("calibration.rms_px");
+  k.views = r.range("calibration.views", 0, 1 << 30);
+  const uint32_t n = r.count("calibration.source_length", 1);
+  if (n > kMaxSourceBytes) r.fail("calibration.source_length", "exceeds 4096 bytes");
+  k.source.resize(n);
+  r.raw(k.source.data(), n, "calibration.source");
+  return k;
+}
+
 }  // namespace
 
 uint32_t crc32(const uint8_t* data, size_t size) {
@@ -156,6 +205,7 @@ std::vector<uint8_t> serializeMap(const LandmarkMap& map) {
   w.i32(c.width);
   w.i32(c.height);
   for (double v : {c.fx, c.fy, c.cx, c.cy}) w.f64(v);
+  writeCalibration(w, map);
   const AttentionParams& a = map.attention;
   for (double v : {a.presmooth_sigma_px, a.density_radius_px, a.threshold_sigmas, a.min_separation_px})
     w.f64(v);
@@ -239,9 +289,10 @@ LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name)
   }
   Reader hdr(bytes, kMagic.size(), bytes.size(), name);
   const uint32_t version = hdr.u32("version");
-  if (version != kMapFormatVersion) {
+  if (version != 1 && version != kMapFormatVersion) {
     throw MapFileError(pre + "format version " + std::to_string(version) +
-                       ", this program reads version " + std::to_string(kMapFormatVersion));
+                       ", this program reads version 1 (no calibration) and version " +
+                       std::to_string(kMapFormatVersion));
   }
   if (hdr.u32("byte_order") != kByteOrderMark) {
     throw MapFileError(pre + "byte-order mark is wrong (corrupt header)");
@@ -268,6 +319,7 @@ LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name)
   c.fy = r.positive("camera.fy");
   c.cx = r.f64("camera.cx");
   c.cy = r.f64("camera.cy");
+  if (version >= 2) map.calibration = readCalibration(r, c);
   AttentionParams& a = map.attention;
   a.presmooth_sigma_px = r.f64("attention.presmooth_sigma_px");
   a.density_radius_px = r.f64("attention.density_radius_px");

@@ -1,8 +1,9 @@
 #pragma once
-// The map file (format "tether-landmark-map", version 1; layout in landmarks/README.md): a text
+// The map file (format "tether-landmark-map", version 2; layout in landmarks/README.md): a text
 // magic line, the version, the payload size, a little-endian binary payload and its CRC-32.
-// The loader checks everything it reads — truncation, version, sizes that disagree, NaN or
-// out-of-range values, trailing bytes, the checksum — and names the field and where it is.
+// Version 2 adds the camera calibration the map was learned with; version 1 files (without it)
+// still load. The loader checks everything it reads — truncation, version, sizes that disagree,
+// NaN or out-of-range values, trailing bytes, the checksum — and names the field and where it is.
 
 #include <cstdint>
 #include <stdexcept>
@@ -19,7 +20,7 @@ class MapFileError : public std::runtime_error {
 };
 
 constexpr const char* kMapFormatName = "tether-landmark-map";
-constexpr uint32_t kMapFormatVersion = 1;
+constexpr uint32_t kMapFormatVersion = 2;  // written; 1 and 2 are read
 
 // Serializes; throws MapFileError if the map holds values the loader would reject (NaN, sizes
 // that disagree), so an invalid map is never written.

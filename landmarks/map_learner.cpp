@@ -472,6 +472,7 @@ LearnResult learnMap(const TrainingSet& set, const std::vector<HeadingGroup>& gr
   }
   LearnResult res;
   res.map.camera = camera;
+  res.map.calibration = set.calibration;
   res.map.attention = params.attention;
   res.map.tracking = params.tracking;
   bool found = only_heading < 0;

@@ -120,6 +120,10 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
   if (map_.landmarkCount() == 0) {
     throw std::invalid_argument("MapLocalizer: the map holds no landmarks");
   }
+  if (map_.calibration) {
+    undistort_ = common::Undistorter(
+        *map_.calibration, {map_.camera.fx, map_.camera.fy, map_.camera.cx, map_.camera.cy});
+  }
   // One grid over every group's bounds: the views of a multi-view fix share (x, y).
   double xa = kInf, xb = -kInf, ya = kInf, yb = -kInf;
   for (const auto& h : map_.headings) {
@@ -345,7 +349,8 @@ LocalizationResult MapLocalizer::rejected(const std::vector<Hypothesis>& hyps,
 std::vector<LandmarkMatch> MapLocalizer::matchImage(const cv::Mat& image,
                                                     int heading_index) const {
   checkImage(image);
-  const PreparedImage im = LandmarkMatcher::prepare(image, map_.attention, params_.matcher);
+  const PreparedImage im =
+      LandmarkMatcher::prepare(undistort_(image), map_.attention, params_.matcher);
   return groups_.at(heading_index).matcher.match(im);
 }
 
@@ -374,7 +379,8 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
   int candidates = 0;
   double textured = 0.0;
   for (size_t k = 0; k < views.size(); ++k) {
-    prepared.push_back(LandmarkMatcher::prepare(views[k].image, map_.attention, params_.matcher));
+    prepared.push_back(
+        LandmarkMatcher::prepare(undistort_(views[k].image), map_.attention, params_.matcher));
     const PreparedImage& im = prepared.back();
     candidates += static_cast<int>(im.candidates.size());
     textured = std::max(textured, texturedFraction(im.edges, params_.texture_min_gradient));

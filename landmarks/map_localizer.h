@@ -134,6 +134,8 @@ class MapLocalizer {
   // bad parameters.
   explicit MapLocalizer(LandmarkMap map, const LocalizerParams& params = {});
 
+  // Images are the camera's own: with a calibration in the map they are undistorted with it
+  // into the map's pinhole camera first.
   LocalizationResult localize(const cv::Mat& image, const LocalizeOptions& options = {}) const;
   LocalizationResult localizeViews(const std::vector<LocalizationView>& views,
                                    const LocalizeOptions& options = {}) const;
@@ -148,6 +150,8 @@ class MapLocalizer {
   void checkImage(const cv::Mat& image, const std::string& what = "image") const;
 
   const LandmarkMap& map() const { return map_; }
+  // An image of the map's camera as the localizer sees it (undistorted with the calibration).
+  cv::Mat undistorted(const cv::Mat& image) const { return undistort_(image); }
   const LocalizerParams& params() const { return params_; }
   double gridSpacing() const { return step_; }
   double supportRadius(int heading_index) const { return groups_.at(heading_index).support; }
@@ -201,6 +205,7 @@ class MapLocalizer {
 
   LandmarkMap map_;
   LocalizerParams params_;
+  common::Undistorter undistort_;  // images of the map's lens into its pinhole camera
   std::vector<Group> groups_;
   double x0_ = 0.0, y0_ = 0.0, step_ = 0.1;  // grid origin and spacing (m)
   int nx_ = 1, ny_ = 1;

@@ -198,4 +198,29 @@ std::vector<HeadingGroup> groupByHeading(const std::vector<TrainingImage>& image
   return out;
 }
 
+void undistortTrainingSet(TrainingSet& set, const common::CameraCalibration& calibration) {
+  if (set.calibration) {
+    throw TrainingSetError("undistortTrainingSet: the images are already undistorted (with " +
+                           set.calibration->source + ")");
+  }
+  const common::CameraIntrinsics k = common::undistortedIntrinsics(calibration);
+  const common::Undistorter undistort(calibration, k);
+  for (TrainingImage& t : set.images) {
+    if (t.image.cols != calibration.width || t.image.rows != calibration.height) {
+      throw TrainingSetError("'" + t.source + "' is " + std::to_string(t.image.cols) + "x" +
+                             std::to_string(t.image.rows) + " but the calibration (" +
+                             calibration.source + ") is for " + std::to_string(calibration.width) +
+                             "x" + std::to_string(calibration.height));
+    }
+    t.image = undistort(t.image);
+  }
+  set.camera.width = calibration.width;
+  set.camera.height = calibration.height;
+  set.camera.fx = k.fx;
+  set.camera.fy = k.fy;
+  set.camera.cx = k.cx;
+  set.camera.cy = k.cy;
+  set.calibration = calibration;
+}
+
 }  // namespace tether::landmarks

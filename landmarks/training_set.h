@@ -7,10 +7,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/camera_calibration.h"
 #include "common/pose2.h"
 #include "landmarks/camera_info.h"
 
@@ -32,7 +34,16 @@ struct TrainingImage {
 struct TrainingSet {
   std::vector<TrainingImage> images;
   CameraInfo camera;        // intrinsics when the input states them (fx = 0 otherwise)
+  // Set by undistortTrainingSet: the lens the images were undistorted with into `camera`
+  // (learnMap records it in the map).
+  std::optional<common::CameraCalibration> calibration;
 };
+
+// Undistorts every image with the calibration into its undistorted pinhole camera
+// (common::undistortedIntrinsics, every pixel valid), which becomes set.camera. Throws
+// TrainingSetError when an image is not of the calibration's size or the set is already
+// undistorted.
+void undistortTrainingSet(TrainingSet& set, const common::CameraCalibration& calibration);
 
 // Progress while loading: (done, total).
 using LoadProgress = std::function<void(size_t, size_t)>;

@@ -14,7 +14,8 @@ endif()
 
 set(sim_sources world.cpp texture.cpp laser_model.cpp laser_params.cpp realistic_laser.cpp
                 diff_drive.cpp odometry_model.cpp sensor_profile.cpp sensor_timing.cpp
-                floor_plan_export.cpp)
+                floor_plan_export.cpp camera_errors.cpp camera_optics.cpp camera_image.cpp
+                floor_rocking.cpp scene_variants.cpp chessboard_views.cpp)
 foreach(optional camera_renderer.cpp top_down_map.cpp simulation.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${optional})
     list(APPEND sim_sources ${optional})

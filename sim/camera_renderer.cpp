@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
-#include <stdexcept>
 
 #include "common/angle.h"
 #include "common/target_geometry.h"
 #include "sim/geometry2d.h"
+#include "sim/scene_variants.h"
 
 namespace tether::sim {
 
@@ -109,6 +109,8 @@ std::vector<Surface> collectSurfaces(const World& world, const std::vector<Robot
     body.top = r.height;
     body.intensity = r.intensity;
     body.heading = r.pose.theta;
+    body.tex = r.texture;
+    textureSize(r.texture, r.texture_scale, &body.tex_h_m, &body.tex_w_m);
     out.push_back(body);
     if (r.helix_target) {
       Surface h;
@@ -146,6 +148,35 @@ struct PlanFrame {
   }
 };
 
+// The scene's light at a point of the floor plan relative to the mapped scene's: the overall
+// intensity times the dimming of every lamp switched off near it.
+struct Lighting {
+  explicit Lighting(const Appearance& app)
+      : active(app.light_intensity != 1.0 || !app.lamps_off.empty()),
+        intensity(app.light_intensity),
+        off(app.lamps_off) {}
+  double at(double x, double y) const {
+    double m = intensity;
+    for (const LampOff& l : off) {
+      const double d2 = (x - l.at.x()) * (x - l.at.x()) + (y - l.at.y()) * (y - l.at.y());
+      const double r2 = l.radius * l.radius;
+      if (d2 < r2) m *= 1.0 - l.depth * (1.0 - d2 / r2) * (1.0 - d2 / r2);
+    }
+    return m;
+  }
+  // The ceiling panel of cell (gx, gy) (1.2 m x 2.4 m cells) is one of those switched off.
+  bool panelOff(double cell_x, double cell_y) const {
+    for (const LampOff& l : off) {
+      if (std::hypot((cell_x + 0.5) * 1.2 - l.at.x(), (cell_y + 0.5) * 2.4 - l.at.y()) < 0.6)
+        return true;
+    }
+    return false;
+  }
+  bool active;
+  double intensity;
+  const std::vector<LampOff>& off;
+};
+
 }  // namespace
 
 std::optional<Eigen::Vector2d> projectPoint(const Pose2& camera, const CameraModel& model,
@@ -163,265 +194,340 @@ std::optional<Eigen::Vector2d> projectPoint(const Pose2& camera, const CameraMod
   return Eigen::Vector2d(k.cx + k.fx * xc / zc, k.cy + k.fy * yc / zc);
 }
 
-cv::Mat renderCamera(const World& world, const Pose2& camera, const CameraModel& model,
-                     const std::vector<RobotBody>& robots, const RenderEffects& fx_in,
-                     std::mt19937_64* rng) {
-  if (std::abs(model.tilt) > 1e-12) {
-    throw std::invalid_argument("renderCamera: tilt must be 0 (level camera), got " +
-                                std::to_string(model.tilt));
-  }
-  const int W = model.width, H = model.height;
-  const auto K = model.intrinsics();
-  const double h = model.height_m;
-  const Appearance& app = world.appearance;
-  const double ceiling = app.ceiling_height;
-  PlanFrame pf;
-  pf.o = camera.translation();
-  pf.f = Eigen::Vector2d(std::cos(camera.theta), std::sin(camera.theta));
-  pf.l = Eigen::Vector2d(-pf.f.y(), pf.f.x());
-  const Eigen::Vector2d right = -pf.l;
+namespace {
 
-  const std::vector<Surface> surfaces = collectSurfaces(world, robots);
-  std::vector<std::vector<Hit>> cols(W);
-  for (auto& c : cols) c.reserve(8);
-  constexpr double kNear = 1e-3;
-
-  // Column i's ray: o + t * (f + x_i * right), t = depth along the optical axis.
-  std::vector<double> xr(W);
-  for (int i = 0; i < W; ++i) xr[i] = (i - K.cx) / K.fx;
-
-  for (int si = 0; si < static_cast<int>(surfaces.size()); ++si) {
-    const Surface& s = surfaces[si];
-    if (s.kind == Kind::kBody || s.kind == Kind::kHelix) {
-      const Eigen::Vector2d c = pf.toCam(s.a);
-      const double dist = c.norm();
-      if (dist <= s.radius + kNear || c.x() + s.radius < kNear) continue;
-      const double g = std::atan2(c.y(), c.x()), dlt = std::asin(s.radius / dist);
-      const double lo = std::max(g - dlt, -0.5 * kPi + 1e-6),
-                   hi = std::min(g + dlt, 0.5 * kPi - 1e-6);
-      if (lo >= hi) continue;
-      // Column u = cx - fx * tan(angle); a larger angle (more to the left) is a smaller u.
-      const int i0 = std::max(0, static_cast<int>(std::ceil(K.cx - K.fx * std::tan(hi))));
-      const int i1 = std::min(W - 1, static_cast<int>(std::floor(K.cx - K.fx * std::tan(lo))));
-      for (int i = i0; i <= i1; ++i) {
-        // |(t, -t x_i) - c|^2 = r^2 in the (forward, left) frame.
-        const Eigen::Vector2d d(1.0, -xr[i]);
-        const double A = d.squaredNorm(), B = -2.0 * d.dot(c),
-                     C = c.squaredNorm() - s.radius * s.radius;
-        const double disc = B * B - 4 * A * C;
-        if (disc < 0) continue;
-        const double t = (-B - std::sqrt(disc)) / (2 * A);
-        if (t < kNear) continue;
-        const Eigen::Vector2d pw = pf.o + t * (pf.f + xr[i] * right);
-        const double az = std::atan2(pw.y() - s.a.y(), pw.x() - s.a.x()) - s.heading;
-        cols[i].push_back({static_cast<float>(t), static_cast<float>(az), si});
+// The scene rasterised column by column for one level view (see camera_renderer.h).
+class LevelRasterizer {
+ public:
+  LevelRasterizer(const World& world, const LevelView& view, const std::vector<RobotBody>& robots)
+      : world_(world),
+        app_(world.appearance),
+        k_(view.k),
+        w_(view.width),
+        h_px_(view.height),
+        h_(view.position.z()),
+        surfaces_(collectSurfaces(world, robots)),
+        lighting_(world.appearance),
+        floor_tex_((world.textures && !app_.floor_texture.empty())
+                       ? world.textures->find(app_.floor_texture)
+                       : nullptr),
+        light_c_(std::cos(app_.light_azimuth)),
+        light_s_(std::sin(app_.light_azimuth)) {
+    pf_.o = view.position.head<2>();
+    pf_.f = Eigen::Vector2d(std::cos(view.yaw), std::sin(view.yaw));
+    pf_.l = Eigen::Vector2d(-pf_.f.y(), pf_.f.x());
+    right_ = -pf_.l;
+    // Column i's ray: o + t * (f + x_i * right), t = depth along the optical axis.
+    xr_.resize(w_);
+    for (int i = 0; i < w_; ++i) xr_[i] = (i - k_.cx) / k_.fx;
+    // Floor and ceiling depth and distance shading depend on the row only.
+    const double ceiling = app_.ceiling_height;
+    row_t_.assign(h_px_, 0.0);
+    row_shade_.assign(h_px_, 0.0);
+    for (int j = 0; j < h_px_; ++j) {
+      const double dv = j - k_.cy;
+      if (dv > 1e-9) {
+        row_t_[j] = k_.fy * h_ / dv;
+        row_shade_[j] = 0.7 + 0.3 * std::exp(-row_t_[j] / 5.0);
+      } else if (dv < -1e-9) {
+        row_t_[j] = k_.fy * (ceiling - h_) / -dv;
+        row_shade_[j] = 0.75 + 0.25 * std::exp(-row_t_[j] / 6.0);
       }
-      continue;
     }
-    Eigen::Vector2d a = pf.toCam(s.a), b = pf.toCam(s.b);
-    if (a.x() < kNear && b.x() < kNear) continue;
+  }
+
+  cv::Mat render() {
+    castSurfaces();
+    // Column-major radiance buffer: column i occupies buf[i*H .. i*H+H).
+    cv::Mat buf(w_, h_px_, CV_32F);
+    for (int i = 0; i < w_; ++i) {
+      float* col = buf.ptr<float>(i);
+      const Eigen::Vector2d d = pf_.f + xr_[i] * right_;
+      shadeBackground(d, col);
+      shadeHits(cols_[i], d, col);
+    }
+    cv::Mat img;
+    cv::transpose(buf, img);
+    return img;
+  }
+
+ private:
+  static constexpr double kNear = 1e-3;
+
+  // Every surface's hits, per column it spans.
+  void castSurfaces() {
+    cols_.assign(w_, {});
+    for (auto& c : cols_) c.reserve(8);
+    for (int si = 0; si < static_cast<int>(surfaces_.size()); ++si) {
+      const Surface& s = surfaces_[si];
+      if (s.kind == Kind::kBody || s.kind == Kind::kHelix) {
+        castCylinder(s, si);
+      } else {
+        castSegment(s, si);
+      }
+    }
+  }
+
+  void castCylinder(const Surface& s, int si) {
+    const Eigen::Vector2d c = pf_.toCam(s.a);
+    const double dist = c.norm();
+    if (dist <= s.radius + kNear || c.x() + s.radius < kNear) return;
+    const double g = std::atan2(c.y(), c.x()), dlt = std::asin(s.radius / dist);
+    const double lo = std::max(g - dlt, -0.5 * kPi + 1e-6),
+                 hi = std::min(g + dlt, 0.5 * kPi - 1e-6);
+    if (lo >= hi) return;
+    // Column u = cx - fx * tan(angle); a larger angle (more to the left) is a smaller u.
+    const int i0 = std::max(0, static_cast<int>(std::ceil(k_.cx - k_.fx * std::tan(hi))));
+    const int i1 = std::min(w_ - 1, static_cast<int>(std::floor(k_.cx - k_.fx * std::tan(lo))));
+    for (int i = i0; i <= i1; ++i) {
+      // |(t, -t x_i) - c|^2 = r^2 in the (forward, left) frame.
+      const Eigen::Vector2d d(1.0, -xr_[i]);
+      const double A = d.squaredNorm(), B = -2.0 * d.dot(c),
+                   C = c.squaredNorm() - s.radius * s.radius;
+      const double disc = B * B - 4 * A * C;
+      if (disc < 0) continue;
+      const double t = (-B - std::sqrt(disc)) / (2 * A);
+      if (t < kNear) continue;
+      const Eigen::Vector2d pw = pf_.o + t * (pf_.f + xr_[i] * right_);
+      const double az = std::atan2(pw.y() - s.a.y(), pw.x() - s.a.x()) - s.heading;
+      cols_[i].push_back({static_cast<float>(t), static_cast<float>(az), si});
+    }
+  }
+
+  void castSegment(const Surface& s, int si) {
+    Eigen::Vector2d a = pf_.toCam(s.a), b = pf_.toCam(s.b);
+    if (a.x() < kNear && b.x() < kNear) return;
     // Clip to the near plane for the column range only; hits use the exact segment.
     if (a.x() < kNear) a = a + (b - a) * ((kNear - a.x()) / (b.x() - a.x()));
     if (b.x() < kNear) b = b + (a - b) * ((kNear - b.x()) / (a.x() - b.x()));
-    const double ua = K.cx - K.fx * a.y() / a.x(), ub = K.cx - K.fx * b.y() / b.x();
+    const double ua = k_.cx - k_.fx * a.y() / a.x(), ub = k_.cx - k_.fx * b.y() / b.x();
     const int i0 = std::max(0, static_cast<int>(std::ceil(std::min(ua, ub))));
-    const int i1 = std::min(W - 1, static_cast<int>(std::floor(std::max(ua, ub))));
-    const Eigen::Vector2d e = s.b - s.a;
-    const double len = e.norm();
+    const int i1 = std::min(w_ - 1, static_cast<int>(std::floor(std::max(ua, ub))));
+    const double len = (s.b - s.a).norm();
     for (int i = i0; i <= i1; ++i) {
-      const Eigen::Vector2d d = pf.f + xr[i] * right;
+      const Eigen::Vector2d d = pf_.f + xr_[i] * right_;
       double frac = 0;
-      const auto t = raySegment(pf.o, d, s.a, s.b, &frac);
+      const auto t = raySegment(pf_.o, d, s.a, s.b, &frac);
       if (!t || *t < kNear) continue;
-      cols[i].push_back({static_cast<float>(*t), static_cast<float>(frac * len), si});
+      cols_[i].push_back({static_cast<float>(*t), static_cast<float>(frac * len), si});
     }
   }
 
-  // Column-major radiance buffer: column i occupies buf[i*H .. i*H+H).
-  cv::Mat buf(W, H, CV_32F);
-  const common::HelixTarget helix;
-  const Texture* floor_tex = (world.textures && !app.floor_texture.empty())
-                                 ? world.textures->find(app.floor_texture)
-                                 : nullptr;
-  const double light_c = std::cos(app.light_azimuth), light_s = std::sin(app.light_azimuth);
-
-  // Floor and ceiling depth and distance shading depend on the row only.
-  std::vector<double> row_t(H, 0.0), row_shade(H, 0.0);
-  for (int j = 0; j < H; ++j) {
-    const double dv = j - K.cy;
-    if (dv > 1e-9) {
-      row_t[j] = K.fy * h / dv;
-      row_shade[j] = 0.7 + 0.3 * std::exp(-row_t[j] / 5.0);
-    } else if (dv < -1e-9) {
-      row_t[j] = K.fy * (ceiling - h) / -dv;
-      row_shade[j] = 0.75 + 0.25 * std::exp(-row_t[j] / 6.0);
-    }
-  }
-  const double horizon = 0.5 * (app.floor_intensity + app.ceiling_intensity);
-
-  for (int i = 0; i < W; ++i) {
-    float* col = buf.ptr<float>(i);
-    const Eigen::Vector2d d = pf.f + xr[i] * right;
-    for (int j = 0; j < H; ++j) {
-      const double t = row_t[j];
+  // Floor and ceiling of the column along direction d.
+  void shadeBackground(const Eigen::Vector2d& d, float* col) const {
+    const double horizon = 0.5 * (app_.floor_intensity + app_.ceiling_intensity);
+    for (int j = 0; j < h_px_; ++j) {
+      const double t = row_t_[j];
       if (t == 0.0) {
         col[j] = static_cast<float>(horizon);
         continue;
       }
-      const double px = pf.o.x() + t * d.x(), py = pf.o.y() + t * d.y();
-      if (j > K.cy) {
-        double v = app.floor_intensity;
-        if (app.floor_tile > 0) {
-          const double gx = px / app.floor_tile, gy = py / app.floor_tile;
-          const double fxl = std::floor(gx), fyl = std::floor(gy);
-          v *= 0.9 + 0.2 * tileHash(static_cast<long>(fxl), static_cast<long>(fyl));
-          // Grout lines, faded out where a pixel covers more than the line.
-          const double foot = t / K.fy / app.floor_tile;  // tile fraction per pixel
-          if (foot < 0.02) {
-            const double ex = std::min(gx - fxl, 1 - (gx - fxl)),
-                         ey = std::min(gy - fyl, 1 - (gy - fyl));
-            if (std::min(ex, ey) < 0.012) v *= 0.55 + 0.45 * foot / 0.02;
-          }
-        }
-        if (floor_tex) {
-          const double per_m = floor_tex->height() / app.floor_texture_scale;
-          const int lvl = floor_tex->levelFor(per_m * t / K.fy * 1.5);
-          v *= 0.5 + floor_tex->sample(px * per_m, -py * per_m, lvl);
-        }
-        col[j] = static_cast<float>(v * row_shade[j]);
-      } else {
-        double v = app.ceiling_intensity;
-        if (app.ceiling_lights) {
-          const double gx = px / 1.2 - std::floor(px / 1.2), gy = py / 2.4 - std::floor(py / 2.4);
-          if (gx > 0.3 && gx < 0.7 && gy > 0.15 && gy < 0.85) v = 1.0;
-        }
-        col[j] = static_cast<float>(v * row_shade[j]);
+      const double px = pf_.o.x() + t * d.x(), py = pf_.o.y() + t * d.y();
+      const double v = j > k_.cy ? floorAt(px, py, t) : ceilingAt(px, py);
+      col[j] = static_cast<float>(v * row_shade_[j]);
+    }
+  }
+
+  double floorAt(double px, double py, double t) const {
+    double v = app_.floor_intensity;
+    if (app_.floor_tile > 0) {
+      const double gx = px / app_.floor_tile, gy = py / app_.floor_tile;
+      const double fxl = std::floor(gx), fyl = std::floor(gy);
+      v *= 0.9 + 0.2 * tileHash(static_cast<long>(fxl), static_cast<long>(fyl));
+      // Grout lines, faded out where a pixel covers more than the line.
+      const double foot = t / k_.fy / app_.floor_tile;  // tile fraction per pixel
+      if (foot < 0.02) {
+        const double ex = std::min(gx - fxl, 1 - (gx - fxl)),
+                     ey = std::min(gy - fyl, 1 - (gy - fyl));
+        if (std::min(ex, ey) < 0.012) v *= 0.55 + 0.45 * foot / 0.02;
       }
     }
-    auto& hits = cols[i];
-    if (hits.empty()) continue;
+    if (floor_tex_) {
+      const double per_m = floor_tex_->height() / app_.floor_texture_scale;
+      const int lvl = floor_tex_->levelFor(per_m * t / k_.fy * 1.5);
+      v *= 0.5 + floor_tex_->sample(px * per_m, -py * per_m, lvl);
+    }
+    if (lighting_.active) v *= lighting_.at(px, py);
+    return v;
+  }
+
+  double ceilingAt(double px, double py) const {
+    double v = app_.ceiling_intensity;
+    bool lamp = false;
+    if (app_.ceiling_lights) {
+      const double gx = px / 1.2 - std::floor(px / 1.2), gy = py / 2.4 - std::floor(py / 2.4);
+      lamp = gx > 0.3 && gx < 0.7 && gy > 0.15 && gy < 0.85;
+      if (lamp) v = 1.0;
+    }
+    if (lighting_.active) {
+      // The lamps shine as before unless switched off; the ceiling is lit like the room.
+      if (lamp && lighting_.panelOff(std::floor(px / 1.2), std::floor(py / 2.4))) lamp = false;
+      if (!lamp) v = app_.ceiling_intensity * lighting_.at(px, py);
+    }
+    return v;
+  }
+
+  // The column's surfaces, nearest last (nearer surfaces overwrite farther ones), up to the
+  // first opaque one.
+  void shadeHits(std::vector<Hit>& hits, const Eigen::Vector2d& d, float* col) const {
+    if (hits.empty()) return;
     std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.t < y.t; });
     std::size_t n = hits.size();
     for (std::size_t k = 0; k < hits.size(); ++k) {
-      if (surfaces[hits[k].surface].opaque) {
+      if (surfaces_[hits[k].surface].opaque) {
         n = k + 1;
         break;
       }
     }
-    // Back to front: nearer surfaces overwrite farther ones.
     for (std::size_t k = n; k-- > 0;) {
       const Hit& hit = hits[k];
-      const Surface& s = surfaces[hit.surface];
+      const Surface& s = surfaces_[hit.surface];
       const double t = hit.t;
-      const double m_per_px = t / K.fy;
-      const int j0 = std::max(0, static_cast<int>(std::ceil(K.cy + (h - s.top) / m_per_px)));
+      const double m_per_px = t / k_.fy;
+      const int j0 = std::max(0, static_cast<int>(std::ceil(k_.cy + (h_ - s.top) / m_per_px)));
       const int j1 =
-          std::min(H - 1, static_cast<int>(std::floor(K.cy + (h - s.bottom) / m_per_px)));
+          std::min(h_px_ - 1, static_cast<int>(std::floor(k_.cy + (h_ - s.bottom) / m_per_px)));
       if (j0 > j1) continue;
-      const double light = 0.8 + 0.2 * std::exp(-t / 6.0);
+      double light = 0.8 + 0.2 * std::exp(-t / 6.0);
+      if (lighting_.active) light *= lighting_.at(pf_.o.x() + t * d.x(), pf_.o.y() + t * d.y());
+      const Span span{j0, j1, m_per_px, light};
       switch (s.kind) {
         case Kind::kWall:
-        case Kind::kBoxFace: {
+        case Kind::kBoxFace:
           if (s.kind == Kind::kBoxFace && d.dot(s.outward) > 0) {
             // Seen from inside: only the part above the near face shows, i.e. the box top.
             const float v = static_cast<float>(std::min(1.0, s.intensity * 1.2) * light);
             for (int j = j0; j <= j1; ++j) col[j] = v;
-            break;
-          }
-          const double shade = s.shade * light;
-          const Poster* poster = nullptr;
-          if (s.wall) {
-            for (const auto& p : s.wall->posters) {
-              if (hit.s >= p.at && hit.s < p.at + p.width) poster = &p;
-            }
-          }
-          // The poster's picture and mip level are fixed along the column.
-          const Texture* pt = poster ? world.textures->find(poster->texture) : nullptr;
-          const int pl = pt ? pt->levelFor(pt->height() / poster->height * m_per_px) : 0;
-          int lvl = 0;
-          double per_m_u = 0, per_m_v = 0;
-          if (s.tex) {
-            per_m_v = s.tex->height() / s.tex_h_m;
-            per_m_u = s.tex->width() / s.tex_w_m;
-            lvl = s.tex->levelFor(per_m_v * m_per_px);
-          }
-          const double scale = s.intensity / 0.6;
-          for (int j = j0; j <= j1; ++j) {
-            const double z = h - (j - K.cy) * m_per_px;
-            double v;
-            if (poster && z >= poster->bottom && z < poster->bottom + poster->height) {
-              const double fu = (hit.s - poster->at) / poster->width;
-              const double fv = 1.0 - (z - poster->bottom) / poster->height;
-              const double edge = std::min(std::min(fu, 1 - fu) * poster->width,
-                                           std::min(fv, 1 - fv) * poster->height);
-              if (edge < 0.012) {
-                v = 0.12;  // frame
-              } else {
-                const double pv = pt->sample(fu * pt->width(), fv * pt->height(), pl);
-                v = 0.5 + poster->contrast * (pv - 0.5);
-              }
-              v *= shade;
-            } else if (s.tex) {
-              v = shade * scale * s.tex->sample(hit.s * per_m_u, -z * per_m_v, lvl);
-            } else {
-              v = shade * s.intensity;
-            }
-            col[j] = static_cast<float>(v);
+          } else {
+            shadeFace(s, hit, span, col);
           }
           break;
-        }
         case Kind::kFin: {
           const float v = static_cast<float>(s.intensity * s.shade * light);
           for (int j = j0; j <= j1; ++j) col[j] = v;
           break;
         }
-        case Kind::kBody: {
-          // Lambert-like shading across the cylinder.
-          const double wa = hit.s + s.heading;
-          const double lam =
-              0.6 + 0.4 * std::max(0.0, std::cos(wa) * light_c + std::sin(wa) * light_s);
-          const float v = static_cast<float>(s.intensity * lam * light);
-          for (int j = j0; j <= j1; ++j) col[j] = v;
-          // A lighter band around the body's top edge makes it read as a robot.
-          const int jt = std::max(0, static_cast<int>(std::ceil(K.cy + (h - s.top) / m_per_px)));
-          const int jb =
-              std::min(j1, static_cast<int>(std::floor(K.cy + (h - s.top + 0.03) / m_per_px)));
-          for (int j = jt; j <= jb; ++j) col[j] = static_cast<float>(0.55 * lam * light);
+        case Kind::kBody:
+          shadeBody(s, hit, span, col);
           break;
-        }
-        case Kind::kHelix: {
-          const double wa = hit.s + s.heading;
-          const double lam =
-              0.75 + 0.25 * std::max(0.0, std::cos(wa) * light_c + std::sin(wa) * light_s);
-          const double zh = helix.helixHeightAt(hit.s);
-          for (int j = j0; j <= j1; ++j) {
-            const double z = h - (j - K.cy) * m_per_px;
-            bool dark = std::abs(z - zh) < 0.5 * helix.helix_band;
-            for (const auto& st : helix.stripes) dark = dark || (z >= st[0] && z < st[1]);
-            col[j] = static_cast<float>((dark ? 0.08 : 0.92) * lam * light);
-          }
+        case Kind::kHelix:
+          shadeHelix(s, hit, span, col);
           break;
-        }
       }
     }
   }
 
-  cv::Mat img;
-  cv::transpose(buf, img);
-  if (fx_in.blur_px >= 1.0) {
-    const int k = std::max(1, static_cast<int>(std::lround(fx_in.blur_px)));
-    cv::blur(img, img, cv::Size(k, 1), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+  // Rows j0..j1 of a hit at m_per_px metres per pixel, lit by `light`.
+  struct Span {
+    int j0, j1;
+    double m_per_px, light;
+  };
+
+  void shadeFace(const Surface& s, const Hit& hit, const Span& sp, float* col) const {
+    const double shade = s.shade * sp.light;
+    const Poster* poster = nullptr;
+    if (s.wall) {
+      for (const auto& p : s.wall->posters) {
+        if (hit.s >= p.at && hit.s < p.at + p.width) poster = &p;
+      }
+    }
+    // The poster's picture and mip level are fixed along the column.
+    const Texture* pt = poster ? world_.textures->find(poster->texture) : nullptr;
+    const int pl = pt ? pt->levelFor(pt->height() / poster->height * sp.m_per_px) : 0;
+    int lvl = 0;
+    double per_m_u = 0, per_m_v = 0;
+    if (s.tex) {
+      per_m_v = s.tex->height() / s.tex_h_m;
+      per_m_u = s.tex->width() / s.tex_w_m;
+      lvl = s.tex->levelFor(per_m_v * sp.m_per_px);
+    }
+    const double scale = s.intensity / 0.6;
+    for (int j = sp.j0; j <= sp.j1; ++j) {
+      const double z = h_ - (j - k_.cy) * sp.m_per_px;
+      double v;
+      if (poster && z >= poster->bottom && z < poster->bottom + poster->height) {
+        const double fu = (hit.s - poster->at) / poster->width;
+        const double fv = 1.0 - (z - poster->bottom) / poster->height;
+        const double edge =
+            std::min(std::min(fu, 1 - fu) * poster->width, std::min(fv, 1 - fv) * poster->height);
+        if (edge < 0.012) {
+          v = 0.12;  // frame
+        } else {
+          const double pv = pt->sample(fu * pt->width(), fv * pt->height(), pl);
+          v = 0.5 + poster->contrast * (pv - 0.5);
+        }
+        v *= shade;
+      } else if (s.tex) {
+        v = shade * scale * s.tex->sample(hit.s * per_m_u, -z * per_m_v, lvl);
+      } else {
+        v = shade * s.intensity;
+      }
+      col[j] = static_cast<float>(v);
+    }
   }
-  cv::Mat out;
-  img.convertTo(img, CV_32F, 255.0 * fx_in.gain, fx_in.offset);
-  if (rng && fx_in.noise_sigma > 0) {
-    cv::RNG cvrng((*rng)());
-    cv::Mat noise(img.size(), CV_32F);
-    cvrng.fill(noise, cv::RNG::NORMAL, 0.0, fx_in.noise_sigma);
-    img += noise;
+
+  void shadeBody(const Surface& s, const Hit& hit, const Span& sp, float* col) const {
+    // Lambert-like shading across the cylinder.
+    const double wa = hit.s + s.heading;
+    const double lam = 0.6 + 0.4 * std::max(0.0, std::cos(wa) * light_c_ + std::sin(wa) * light_s_);
+    if (s.tex) {
+      // A person: the texture wrapped around the cylinder, tiled upwards from the floor.
+      const double per_m_v = s.tex->height() / s.tex_h_m;
+      const double per_m_u = s.tex->width() / s.tex_w_m;
+      const int lvl = s.tex->levelFor(per_m_v * sp.m_per_px);
+      const double arc = (hit.s + common::kPi) * s.radius;
+      const double scale = s.intensity / 0.6 * lam * sp.light;
+      for (int j = sp.j0; j <= sp.j1; ++j) {
+        const double z = h_ - (j - k_.cy) * sp.m_per_px;
+        col[j] = static_cast<float>(scale * s.tex->sample(arc * per_m_u, -z * per_m_v, lvl));
+      }
+      return;
+    }
+    const float v = static_cast<float>(s.intensity * lam * sp.light);
+    for (int j = sp.j0; j <= sp.j1; ++j) col[j] = v;
+    // A lighter band around the body's top edge makes it read as a robot.
+    const int jt = std::max(0, static_cast<int>(std::ceil(k_.cy + (h_ - s.top) / sp.m_per_px)));
+    const int jb =
+        std::min(sp.j1, static_cast<int>(std::floor(k_.cy + (h_ - s.top + 0.03) / sp.m_per_px)));
+    for (int j = jt; j <= jb; ++j) col[j] = static_cast<float>(0.55 * lam * sp.light);
   }
-  img.convertTo(out, CV_8U);  // saturates to [0, 255]
-  return out;
+
+  void shadeHelix(const Surface& s, const Hit& hit, const Span& sp, float* col) const {
+    const double wa = hit.s + s.heading;
+    const double lam =
+        0.75 + 0.25 * std::max(0.0, std::cos(wa) * light_c_ + std::sin(wa) * light_s_);
+    const double zh = helix_.helixHeightAt(hit.s);
+    for (int j = sp.j0; j <= sp.j1; ++j) {
+      const double z = h_ - (j - k_.cy) * sp.m_per_px;
+      bool dark = std::abs(z - zh) < 0.5 * helix_.helix_band;
+      for (const auto& st : helix_.stripes) dark = dark || (z >= st[0] && z < st[1]);
+      col[j] = static_cast<float>((dark ? 0.08 : 0.92) * lam * sp.light);
+    }
+  }
+
+  const World& world_;
+  const Appearance& app_;
+  const common::CameraIntrinsics k_;
+  const int w_, h_px_;
+  const double h_;  // m, the view's height above the floor
+  const std::vector<Surface> surfaces_;
+  const Lighting lighting_;
+  const Texture* floor_tex_;
+  const double light_c_, light_s_;
+  const common::HelixTarget helix_;
+  PlanFrame pf_;
+  Eigen::Vector2d right_;
+  std::vector<double> xr_, row_t_, row_shade_;
+  std::vector<std::vector<Hit>> cols_;
+};
+
+}  // namespace
+
+cv::Mat renderLevelRadiance(const World& world, const LevelView& view,
+                            const std::vector<RobotBody>& robots, double time_s) {
+  std::vector<RobotBody> bodies = robots;
+  for (const RobotBody& p : peopleAt(world, time_s)) bodies.push_back(p);
+  return LevelRasterizer(world, view, bodies).render();
 }
 
 }  // namespace tether::sim

@@ -1,5 +1,8 @@
 #include "sim/sensor_profile.h"
 
+#include "sim/camera_errors.h"
+#include "sim/world.h"
+
 #include <stdexcept>
 
 namespace tether::sim {
@@ -18,8 +21,7 @@ void applySensorProfile(World& world, SensorProfile profile) {
   const bool realistic = profile == SensorProfile::kRealistic;
   world.laser.errors.enabled = realistic;
   world.timing.enabled = realistic;
-  // The camera's error sources are set by their own function, called here (and only here):
-  // applyCameraProfile(world, profile);
+  applyCameraProfile(world, profile);
 }
 
 }  // namespace tether::sim

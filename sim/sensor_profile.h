@@ -7,9 +7,9 @@
 
 #include <string>
 
-#include "sim/world.h"
-
 namespace tether::sim {
+
+struct World;
 
 enum class SensorProfile { kIdeal, kRealistic };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 
 #include "common/angle.h"
 #include "sim/geometry2d.h"
@@ -186,7 +187,9 @@ Pose2 Simulation::baseCameraPose() const {
   return truePose(RobotId::kBase).compose(Pose2(0, 0, pan_));
 }
 
-cv::Mat Simulation::render(const Pose2& camera, const CameraModel& model, RobotId viewer) {
+cv::Mat Simulation::render(const Pose2& camera, const CameraModel& model, RobotId viewer,
+                           std::vector<uint8_t>* jpeg) {
+  if (jpeg) jpeg->clear();
   std::vector<RobotBody> bodies;
   for (RobotId id : {RobotId::kBase, RobotId::kExplorer}) {
     if (id == viewer) continue;
@@ -206,16 +209,24 @@ cv::Mat Simulation::render(const Pose2& camera, const CameraModel& model, RobotI
   // Rotation smears the image sideways by the angle turned during the exposure.
   const double omega = robot(viewer).drive.omega();
   fx.blur_px = std::abs(omega) * options_.exposure_s * model.intrinsics().fx;
+  fx.yaw_rate = omega;
+  fx.time_s = time();
   ++counters_.images;
-  return renderCamera(world_, camera, model, bodies, fx, &rng_camera_);
+  const cv::Mat sensor = renderSensorImage(world_, camera, model, bodies, fx, &rng_camera_);
+  if (model.errors.jpeg_quality <= 0) return sensor;
+  // The camera compresses: the image is what a subscriber decodes from the bytes it sends.
+  std::vector<uint8_t> bytes = encodeJpeg(sensor, model.errors.jpeg_quality);
+  cv::Mat delivered = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  if (jpeg) *jpeg = std::move(bytes);
+  return delivered;
 }
 
-cv::Mat Simulation::renderExplorerCamera() {
-  return render(truePose(RobotId::kExplorer), world_.explorer_camera, RobotId::kExplorer);
+cv::Mat Simulation::renderExplorerCamera(std::vector<uint8_t>* jpeg) {
+  return render(truePose(RobotId::kExplorer), world_.explorer_camera, RobotId::kExplorer, jpeg);
 }
 
-cv::Mat Simulation::renderBaseCamera() {
-  return render(baseCameraPose(), world_.base_camera, RobotId::kBase);
+cv::Mat Simulation::renderBaseCamera(std::vector<uint8_t>* jpeg) {
+  return render(baseCameraPose(), world_.base_camera, RobotId::kBase, jpeg);
 }
 
 }  // namespace tether::sim

@@ -89,9 +89,11 @@ class Simulation {
   std::vector<float> laserScan();
   // When beam 0 of the scan that ends now was taken.
   int64_t laserScanStartUtime() const;
-  // Camera images now: the explorer's forward camera, and the base camera at the current pan.
-  cv::Mat renderExplorerCamera();
-  cv::Mat renderBaseCamera();
+  // Camera images now: the explorer's forward camera, and the base camera at the current pan,
+  // as a subscriber receives them. A camera that compresses (errors.jpeg_quality) returns the
+  // decoded image and, when `jpeg` is given, the bytes it sent; otherwise `jpeg` is cleared.
+  cv::Mat renderExplorerCamera(std::vector<uint8_t>* jpeg = nullptr);
+  cv::Mat renderBaseCamera(std::vector<uint8_t>* jpeg = nullptr);
   common::Pose2 baseCameraPose() const;
 
   const SimulationCounters& counters() const { return counters_; }
@@ -112,7 +114,8 @@ class Simulation {
   Robot& robot(RobotId id) { return robots_[static_cast<int>(id)]; }
   const Robot& robot(RobotId id) const { return robots_[static_cast<int>(id)]; }
   void stepRobot(RobotId id, double dt);
-  cv::Mat render(const common::Pose2& camera, const CameraModel& model, RobotId viewer);
+  cv::Mat render(const common::Pose2& camera, const CameraModel& model, RobotId viewer,
+                 std::vector<uint8_t>* jpeg);
   bool due(double rate_hz) const;
 
   struct PastPoses {

@@ -27,6 +27,8 @@
 #include "occupancy/map_server_file.h"
 #include "sim/floor_plan_export.h"
 #include "sim/sensor_profile.h"
+#include "sim/chessboard_views.h"
+#include "sim/scene_variants.h"
 #include "sim/simulation.h"
 #include "sim/top_down_map.h"
 #include "tether/camera_request_t.hpp"
@@ -66,6 +68,40 @@ int writeSnapshot(Simulation& sim, const std::string& dir) {
   return 0;
 }
 
+// Chessboard images for tether-calibrate-camera: the board held in front of one camera at its
+// robot's start, written as the camera delivers them, with the simulator's truth beside them.
+int writeChessboardImages(const Simulation& sim, const std::string& dir, const std::string& which,
+                          int views, uint64_t seed) {
+  namespace fs = std::filesystem;
+  const auto& w = sim.world();
+  const bool base = which == "base";
+  const tether::sim::CameraModel& model = base ? w.base_camera : w.explorer_camera;
+  const Pose2 at = base ? w.base_start : w.explorer_start;
+  const tether::sim::Chessboard board;
+  const auto placements = tether::sim::chessboardPlacements(at, model, board, views, seed);
+  tether::sim::RenderEffects fx;
+  fx.noise_sigma = sim.options().image_noise;
+  std::mt19937_64 rng(seed + 1);
+  fs::create_directories(dir);
+  const auto images = tether::sim::renderChessboardViews(w, at, model, board, placements, fx, &rng);
+  for (size_t i = 0; i < images.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "board_%03zu.png", i);
+    if (!cv::imwrite((fs::path(dir) / name).string(), images[i])) {
+      std::cerr << "tether-sim: cannot write chessboard images into '" << dir << "'\n";
+      return 1;
+    }
+  }
+  tether::common::CameraCalibration truth = tether::sim::trueCalibration(model);
+  truth.source = "tether-sim truth: world " + w.name + ", " + which + " camera (not an estimate)";
+  tether::common::saveCalibration(truth, (fs::path(dir) / "simulated_truth.yaml").string());
+  std::cout << "tether-sim: wrote " << images.size() << " chessboard images (" << board.inner_cols
+            << "x" << board.inner_rows << " inner corners, " << board.square_m
+            << " m squares) of the " << which << " camera and simulated_truth.yaml into " << dir
+            << " (seed " << seed << ")\n";
+  return 0;
+}
+
 struct CameraJob {
   RobotId camera;
   int64_t request_id;
@@ -101,6 +137,8 @@ int main(int argc, char** argv) {
   std::string world_name = "two_rooms", lcm_url, prefix, snapshot, encoding_name = "png";
   std::string profile_name = "realistic";
   bool free_clocks = false;
+  std::string scene = "mapped", chessboard_dir, chessboard_camera = "explorer";
+  int chessboard_views = 20;
   double speed = 1.0, camera_rate = 0.0, duration = 0.0;
   uint64_t seed = 1;
   tether::sim::SimulationOptions opt;
@@ -124,6 +162,19 @@ int main(int argc, char** argv) {
                  "m per cell of --export-floor-plan")
       ->check(CLI::Range(0.005, 1.0))
       ->capture_default_str();
+  app.add_option("--scene", scene,
+                 "scene of the world: mapped (as its file describes it), changed or another "
+                 "variant the world declares (sim/worlds/README.md)")
+      ->capture_default_str();
+  app.add_option("--chessboard-images", chessboard_dir,
+                 "write images of a calibration chessboard held in front of a camera into DIR "
+                 "(for tether-calibrate-camera) and exit");
+  app.add_option("--chessboard-camera", chessboard_camera, "camera of --chessboard-images")
+      ->check(CLI::IsMember({"explorer", "base"}))
+      ->capture_default_str();
+  app.add_option("--chessboard-views", chessboard_views, "images of --chessboard-images")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   app.add_option("--camera-rate", camera_rate,
                  "also stream EXPLORER_CAMERA at this rate (Hz of sim time; 0: only on request)")
       ->check(CLI::Range(0.0, 100.0))
@@ -131,7 +182,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration,
                  "end after this many simulation seconds (0: run until signalled)")
       ->check(CLI::Range(0.0, 1e9));
-  app.add_option("--image-encoding", encoding_name, "gray8, png or jpeg")->capture_default_str();
+  app.add_option("--image-encoding", encoding_name,
+                 "gray8, png or jpeg (a camera that compresses itself always sends its JPEG)")
+      ->capture_default_str();
   app.add_option("--physics-rate", opt.physics_rate_hz, "physics steps per simulation second")
       ->check(CLI::Range(10.0, 10000.0))
       ->capture_default_str();
@@ -158,6 +211,7 @@ int main(int argc, char** argv) {
     tether::sim::World world = tether::sim::loadWorld(world_name);
     tether::sim::applySensorProfile(world, tether::sim::sensorProfileFromName(profile_name));
     if (free_clocks) world.timing.synchronised = false;
+    tether::sim::applyScene(world, scene);
     sim = std::make_unique<Simulation>(std::move(world), opt);
   } catch (const std::exception& e) {
     std::cerr << "tether-sim: " << e.what() << "\n";
@@ -178,6 +232,14 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  if (!chessboard_dir.empty()) {
+    try {
+      return writeChessboardImages(*sim, chessboard_dir, chessboard_camera, chessboard_views, seed);
+    } catch (const std::exception& e) {
+      std::cerr << "tether-sim: " << e.what() << "\n";
+      return 2;
+    }
+  }
 
   tether::common::installShutdownHandlers();
   std::unique_ptr<tether::common::LcmNode> node;
@@ -190,7 +252,7 @@ int main(int argc, char** argv) {
   using tether::sim::Stream;
   tether::sim::DriverTiming timing(sim->world().timing, seed * 7919 + 5, sim->utime());
   std::cerr << "tether-sim: world '" << sim->world().name << "' (" << sim->world().source
-            << "), seed " << seed << ", profile " << profile_name << ", speed " << speed << ", LCM "
+            << "), scene " << sim->world().scene << ", seed " << seed << ", profile " << profile_name << ", speed " << speed << ", LCM "
             << node->url() << ", prefix '" << prefix << "'\n";
   if (sim->world().timing.enabled) {
     std::cerr << "tether-sim: explorer clock " << 1e3 * timing.explorerClockOffset(sim->utime())
@@ -240,12 +302,18 @@ int main(int argc, char** argv) {
   int64_t published = 0;
   auto publish_image = [&](RobotId cam, int64_t request_id) {
     const bool base = cam == RobotId::kBase;
-    const cv::Mat img = base ? sim->renderBaseCamera() : sim->renderExplorerCamera();
+    std::vector<uint8_t> jpeg;
+    const cv::Mat img = base ? sim->renderBaseCamera(&jpeg) : sim->renderExplorerCamera(&jpeg);
+    // A camera driver reports the nominal intrinsics; calibrations come from files.
     const auto k = (base ? sim->world().base_camera : sim->world().explorer_camera).intrinsics();
+    const double pan = base ? sim->pan() : 0.0;
     const auto d =
         timing.deliver(base ? Stream::kBaseCamera : Stream::kExplorerCamera, sim->utime());
-    auto m = std::make_shared<tether::image_t>(tether::common::encodeImage(
-        img, encoding, d.stamp, k, base ? sim->pan() : 0.0, request_id));
+    auto m = std::make_shared<tether::image_t>(
+        jpeg.empty()
+            ? tether::common::encodeImage(img, encoding, d.stamp, k, pan, request_id)
+            : tether::common::jpegImageMessage(jpeg, img.cols, img.rows, d.stamp, k, pan,
+                                               request_id));
     outbox.add(d.publish_utime, [&node, m, base] {
       node->publish(base ? ch::kBaseCamera : ch::kExplorerCamera, *m);
     });
@@ -321,7 +389,7 @@ int main(int argc, char** argv) {
       st.process = "sim";
       st.state = "running";
       std::ostringstream detail;
-      detail << "world " << sim->world().name << " seed " << seed << " speed " << speed
+      detail << "world " << sim->world().name << " scene " << sim->world().scene << " seed " << seed << " speed " << speed
              << " achieved " << (wall_s > 0 ? sim->time() / wall_s : 0.0) << " profile "
              << profile_name;
       st.detail = detail.str();

@@ -8,6 +8,7 @@
 #include "common/angle.h"
 #include "common/param_reader.h"
 #include "sim/geometry2d.h"
+#include "sim/scene_variants.h"
 
 #ifndef TETHER_WORLDS_DIR
 #define TETHER_WORLDS_DIR "sim/worlds"
@@ -156,7 +157,8 @@ void readCamera(ParamReader& r, CameraModel& c) {
   r.read("height", c.height, 16, 4096);
   readAngleDeg(r, "hfov_deg", c.hfov, 5.0, 170.0);
   r.read("height_m", c.height_m, 0.01, 5.0);
-  readAngleDeg(r, "tilt_deg", c.tilt, 0.0, 0.0);  // the column renderer needs a level camera
+  readAngleDeg(r, "tilt_deg", c.tilt, -30.0, 30.0);
+  readCameraErrors(r, c.errors);
 }
 
 void needTexture(ParamReader& r, const std::string& key, const std::string& name,
@@ -306,6 +308,7 @@ World parse(ParamReader& r, const std::string& source) {
   readCamera(r.child("explorer_camera"), w.explorer_camera);
   readCamera(r.child("base_camera"), w.base_camera);
   r.read("camera_sees_fins", w.camera_sees_fins);
+  w.scenes = readScenes(r.child("scenes"), w, *lib);
   r.finish();
 
   // Semantic checks, each naming the entry.

@@ -16,6 +16,7 @@
 #include "sim/laser_params.h"
 #include "sim/odometry_model.h"
 #include "sim/sensor_timing.h"
+#include "sim/scene.h"
 #include "sim/texture.h"
 
 namespace tether::sim {
@@ -80,6 +81,8 @@ struct Appearance {
   double floor_texture_scale = 1.0;  // m per texture copy
   double light_azimuth = 0.6;        // rad, direction the light comes from (wall shading)
   bool ceiling_lights = true;        // bright panels in the ceiling
+  double light_intensity = 1.0;      // scales all reflected light (the lamps stay bright)
+  std::vector<LampOff> lamps_off;    // ceiling panels switched off, darkening the room near them
 };
 
 // Body and noise parameters of one robot.
@@ -104,10 +107,13 @@ struct World {
   LaserParams laser;                                                // on the base
   SensorTiming timing;  // drivers' latency and the robots' clocks
   CameraModel explorer_camera;                                      // forward-looking, fixed
-  CameraModel base_camera{640, 480, 1.0471975511965976, 0.5, 0.0};  // on a pan head
+  CameraModel base_camera{640, 480, 1.0471975511965976, 0.5, 0.0, {}};  // on a pan head
   Appearance appearance;
   bool camera_sees_fins = false;                   // draw the three-plane target in camera images
   std::shared_ptr<const TextureLibrary> textures;  // every texture the world names, loaded
+  std::vector<Person> people;        // walking about in the current scene (camera only)
+  std::vector<SceneVariant> scenes;  // variants the file declares (scene.h)
+  std::string scene = "mapped";      // the scene shown (applyScene)
 
   // All line segments that block motion, laser beams and line of sight (walls and box edges),
   // walls first in file order, then the four edges of each box.

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "common/image_codec.h"
@@ -59,4 +60,20 @@ TEST_CASE("truncated or mislabelled image payloads are rejected", "[image_codec]
     raw.size = static_cast<int32_t>(raw.data.size());
     CHECK_THROWS_AS(decodeImage(raw), ImageCodecError);
   }
+}
+
+TEST_CASE("a camera's own JPEG bytes go into a message as they are", "[image_codec]") {
+  const cv::Mat img = testImage();
+  std::vector<uint8_t> bytes;
+  cv::imencode(".jpg", img, bytes, {cv::IMWRITE_JPEG_QUALITY, 60});
+  const tether::image_t msg =
+      jpegImageMessage(bytes, img.cols, img.rows, 42, {300, 301, 159.5, 119.5}, 0.25, 7);
+  CHECK(static_cast<int>(msg.encoding) == static_cast<int>(tether::image_t::JPEG));
+  CHECK(msg.data == bytes);
+  CHECK(msg.fy == 301);
+  CHECK(msg.request_id == 7);
+  CHECK(cv::norm(decodeImage(msg), cv::imdecode(bytes, cv::IMREAD_GRAYSCALE), cv::NORM_INF) == 0);
+  std::vector<uint8_t> png;
+  cv::imencode(".png", img, png);
+  CHECK_THROWS_AS(jpegImageMessage(png, img.cols, img.rows, 0), ImageCodecError);
 }

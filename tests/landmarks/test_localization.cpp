@@ -458,17 +458,17 @@ TEST_CASE("images and maps that do not fit give clear errors", "[localizer][erro
   CHECK_THROWS_WITH(MapLocalizer(f.map, wrong_params), Catch::Contains("ambiguity_distance_m"));
 
   // A map file of another format version is refused by the loader, naming the version.
-  const std::string file = std::string(TETHER_BINARY_DIR) + "/test_localization_v2.tlm";
+  const std::string file = std::string(TETHER_BINARY_DIR) + "/test_localization_v3.tlm";
   saveMap(f.map, file);
   {
     std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
     io.seekp(20);  // after the 20-byte magic line: u32 version
-    const char v2[4] = {2, 0, 0, 0};
-    io.write(v2, 4);
+    const char v3[4] = {3, 0, 0, 0};
+    io.write(v3, 4);
   }
   try {
     loadMap(file);
-    FAIL("a version 2 map loaded");
+    FAIL("a version 3 map loaded");
   } catch (const MapFileError& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains("version"));
   }

@@ -197,3 +197,52 @@ TEST_CASE("an invalid map is never written", "[map_file]") {
   map.headings[0].landmarks[0].templates[0].patch = cv::Mat(5, 5, CV_8UC1, cv::Scalar(0));
   CHECK_THROWS_WITH(serializeMap(map), Catch::Contains("13x13"));
 }
+
+TEST_CASE("the map records the calibration it was learned with", "[landmarks][mapfile]") {
+  LandmarkMap map = sampleMap();
+  tether::common::CameraCalibration c;
+  c.width = 320;
+  c.height = 240;
+  c.intrinsics = {277.3, 277.0, 171.2, 117.4};
+  c.distortion = {-0.266, -0.039, 0.0018, -0.0003, 0.238};
+  c.rms_px = 0.13;
+  c.views = 24;
+  c.source = "tether-calibrate-camera boards/ (9x6 board, 24 of 25 images)";
+  map.calibration = c;
+  const LandmarkMap back = parseMap(serializeMap(map), "cal.tlm");
+  REQUIRE(back.calibration);
+  CHECK(back.calibration->intrinsics.cx == c.intrinsics.cx);
+  CHECK(back.calibration->distortion == c.distortion);
+  CHECK(back.calibration->views == 24);
+  CHECK(back.calibration->source == c.source);
+  CHECK_FALSE(parseMap(serializeMap(sampleMap()), "none.tlm").calibration);
+
+  // A calibration of another size than the map's camera is refused on both sides.
+  map.calibration->width = 640;
+  CHECK_THROWS_AS(serializeMap(map), MapFileError);
+  map.calibration->width = 320;
+  std::vector<uint8_t> b = serializeMap(map);
+  b[36 + 40 + 4] = 0x80;  // calibration.width, after the camera block and the presence flag
+  fixChecksum(&b);
+  CHECK_THROWS_WITH(parseMap(b, "w.tlm"), Catch::Contains("calibration.width"));
+}
+
+TEST_CASE("version 1 map files (before calibrations) still load", "[landmarks][mapfile]") {
+  // Version 1's layout is version 2's without the calibration's presence flag, which follows
+  // the camera block (i32 width, height, f64 fx, fy, cx, cy: 40 bytes) at the payload's start.
+  const LandmarkMap map = sampleMap();
+  const std::vector<uint8_t> v2 = serializeMap(map);
+  std::vector<uint8_t> v1(v2.begin(), v2.begin() + 36);
+  v1[20] = 1;  // version
+  const uint64_t payload = v2.size() - 40 - 4;
+  for (int i = 0; i < 8; ++i) v1[28 + i] = static_cast<uint8_t>(payload >> (8 * i));
+  v1.insert(v1.end(), v2.begin() + 36, v2.begin() + 36 + 40);
+  v1.insert(v1.end(), v2.begin() + 36 + 44, v2.end() - 4);
+  v1.resize(v1.size() + 4);
+  fixChecksum(&v1);
+  const LandmarkMap back = parseMap(v1, "old.tlm");
+  CHECK_FALSE(back.calibration);
+  CHECK(back.landmarkCount() == map.landmarkCount());
+  CHECK(back.camera.fx == map.camera.fx);
+  CHECK(back.headings[1].landmarks[2].rbf.weights()(1, 1) == kMarker);
+}

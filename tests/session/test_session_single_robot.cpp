@@ -66,13 +66,13 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   // A timed-out fix means the fix timeout the launcher set does not cover the localizer's time.
   CHECK(s["fixes"]["timed_out"].get<int>() == 0);
   CHECK(s["fixes"]["no_image"].get<int>() == 0);
-  // Measured (session/README.md), this seed: 9-11 fixes used, fused mean 0.8-1.2 cm, largest
-  // 2-3 cm, final 0.3-0.7 cm; odometry mean 10-12 cm (other seeds drift 3-5 cm). A fix the
+  // The bounds are the walk's target under the realistic profile (camera tilt on the uneven
+  // floor, lens and mounting errors cost a few cm per fix; session/README.md). A fix the
   // localizer got ~10 cm wrong can pass the gate (explorer_robot/README.md), hence the room left
   // on the largest error. Without fused fixes the fused pose is the odometry's: the comparison
   // with odometry and (at this seed's drift) the bound on the mean fail.
   CHECK(s["fixes"]["used"].get<int>() >= steps / 5);
-  CHECK(stat(s, "fused_cm", "mean") < 4.0);
+  CHECK(stat(s, "fused_cm", "mean") < 5.0);
   CHECK(stat(s, "fused_cm", "max") < 15.0);
   CHECK(stat(s, "fused_cm", "mean") < 0.7 * stat(s, "odometry_cm", "mean"));
   CHECK(stat(s, "fused_cm", "final") < 10.0);
@@ -135,7 +135,7 @@ TEST_CASE("a robot that looks again after a rejected view gets fused multi-view 
   CHECK(fused >= views - steps);
   CHECK(fused < views);
   // The estimate stays as good as with one view (bounds of the test above).
-  CHECK(stat(s, "fused_cm", "mean") < 4.0);
+  CHECK(stat(s, "fused_cm", "mean") < 5.0);
   CHECK(stat(s, "fused_cm", "mean") < 0.7 * stat(s, "odometry_cm", "mean"));
   CHECK(s["fixes"]["used"].get<int>() >= steps / 5);
 }

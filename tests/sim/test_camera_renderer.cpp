@@ -135,7 +135,8 @@ TEST_CASE("renders are repeatable for a seed and change with gain, noise and blu
   cv::blur(clean, expected, cv::Size(9, 1), cv::Point(-1, -1), cv::BORDER_REPLICATE);
   CHECK(cv::norm(blurred, expected, cv::NORM_INF) <= 1.0);
   CHECK(cv::norm(blurred, clean, cv::NORM_L1) > 3.0 * blurred.total());
-  m.tilt = 0.1;
+  // A camera looking nearly straight up has no level view to be resampled from.
+  m.tilt = deg2rad(80.0);
   CHECK_THROWS_AS(renderCamera(w, cam, m, {}, {}, nullptr), std::invalid_argument);
 }
 
