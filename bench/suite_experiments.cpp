@@ -1,7 +1,8 @@
 // Suite `experiments`: the paper's experiments (§1.6) end to end, each a tether-experiment
 // subprocess (mapping session, learning, evaluation): exp1, exp2, and the random walk in exp2's
-// map. Reports the headline numbers from their results.json. Arguments: any of exp1, exp2, walk
-// to run only those (walk needs exp2), and "keep" to keep the output directory.
+// map, and exp2_changed (exp2's map localizing in the changed scene). Reports the headline
+// numbers from their results.json. Arguments: any of exp1, exp2, exp2_changed, walk to run only
+// those (the last two need exp2), and "keep" to keep the output directory.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,7 +14,7 @@
 #include <iostream>
 #include <set>
 
-#include "bench/sibling_programs.h"
+#include "bench/experiment_runs.h"
 #include "bench/suite_registry.h"
 
 namespace tether::bench {
@@ -21,26 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json runExperiment(const std::string& name, const fs::path& out, const BenchOptions& opt,
-                             const std::string& extra, double* wall_s) {
-  const std::string cmd = programDir() + "/tether-experiment " + name + " --out '" + out.string() +
-                          "' --seed " + std::to_string(opt.seed) + " --profile " +
-                          profileName(opt) + (opt.quick ? " --quick" : "") + extra;
-  *wall_s = runProgram(cmd, "tether-experiment " + name);
-  std::ifstream in(out / "results.json");
-  if (!in) throw std::runtime_error("no results.json in " + out.string());
-  return nlohmann::json::parse(in);
-}
-
-nlohmann::json pick(const nlohmann::json& m, const char* key) {
-  return m.contains(key) ? m[key] : nlohmann::json();
-}
-
 nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
   std::set<std::string> which(opt.args.begin(), opt.args.end());
   const bool keep = which.erase("keep") > 0;
-  if (which.empty()) which = {"exp1", "exp2", "walk"};
-  if (which.count("walk")) which.insert("exp2");
+  if (which.empty()) which = {"exp1", "exp2", "exp2_changed", "walk"};
+  if (which.count("walk") || which.count("exp2_changed")) which.insert("exp2");
   const fs::path root =
       fs::temp_directory_path() / ("tether_bench_experiments_" + std::to_string(::getpid()));
   fs::remove_all(root);
@@ -84,21 +70,20 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
     guarded("exp2", [&] {
       const auto r = runExperiment("exp2", root / "exp2", opt, "", &wall);
       const auto& m = r["metrics"];
-      nlohmann::json e;
-      for (const char* k :
-           {"mean_cm", "mean_x_cm", "mean_y_cm", "min_cm", "max_cm", "rejected", "positions",
-            "four_view_mean_cm", "four_view_rejected", "odometry_mean_cm", "rejected_unmapped",
-            "one_view_by_direction", "one_view_by_facing_distance"}) {
-        e[k] = pick(m, k);
-      }
-      e["truth_mean_cm"] = m["truth"]["mean_cm"];
-      e["truth_four_view_mean_cm"] = m["truth"]["four_view_mean_cm"];
-      e["landmarks"] = r["landmarks"];
-      e["median_ms_per_image"] = r["median_ms_per_image"];
-      e["wall_s"] = wall;
-      out["exp2"] = e;
+      out["exp2"] = exp2Figures(r, wall);
       out["nn_retrieval"]["exp2_mean_cm"] = pick(m, "nn_retrieval_mean_cm");
       note("exp2", r);
+    });
+  // The map of exp2 in the changed scene: other lights, people, a box moved, a poster replaced.
+  if (which.count("exp2_changed") && !out["exp2"].contains("error"))
+    guarded("exp2_changed", [&] {
+      const fs::path e2 = root / "exp2";
+      const auto r = runExperiment("exp2", root / "exp2_changed", opt,
+                                   " --scene changed --session '" + (e2 / "session").string() +
+                                       "' --map '" + (e2 / "map.tlm").string() + "'",
+                                   &wall);
+      out["exp2_changed"] = exp2Figures(r, wall);
+      note("exp2_changed", r);
     });
   if (which.count("walk") && !out["exp2"].contains("error"))
     guarded("walk", [&] {
@@ -130,8 +115,8 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
 
 const bool registered = registerSuite(
     "experiments",
-    "the paper's experiments end to end (exp1, exp2, random walk): errors in cm [args: exp1 "
-    "exp2 walk keep]",
+    "the paper's experiments end to end (exp1, exp2, exp2 in the changed scene, random walk): "
+    "errors in cm [args: exp1 exp2 exp2_changed walk keep]",
     runExperimentsSuite);
 
 }  // namespace

@@ -44,6 +44,11 @@ LearnParams readLearnParams(const std::string& file, const LearnParams& defaults
   r.read("max_bootstraps", p.max_bootstraps, 1, 10000);
   r.read("min_coverage", p.min_coverage, 0, 100000);
   r.read("derotate", p.derotate);
+  r.read("level_images", p.level_images);
+  r.read("attitude_sigma_spacings", p.attitude_sigma_spacings, 0.1, 100.0);
+  r.read("attitude_lambda", p.attitude_lambda, 1e-9, 1e3);
+  r.read("attitude_min_support", p.attitude_min_support, 3, 10000);
+  r.read("attitude_min_median_px", p.attitude_min_median_px, 0.0, 100.0);
   r.read("epipolar_search", p.epipolar_search);
   r.read("scale_templates", p.scale_templates);
   int seed = static_cast<int>(p.seed);

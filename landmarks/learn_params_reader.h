@@ -9,7 +9,8 @@
 //               max_evals, max_points}
 //   min_observations, max_cv_rms_px, max_cv_pose_m, outlier_sigmas, outlier_min_px,
 //   duplicate_px, duplicate_model_px, max_templates, template_spacing, max_bootstraps,
-//   min_coverage, derotate, epipolar_search, scale_templates, seed
+//   min_coverage, derotate, level_images, attitude_sigma_spacings, attitude_lambda,
+//   attitude_min_support, attitude_min_median_px, epipolar_search, scale_templates, seed
 
 #include <string>
 

@@ -91,6 +91,8 @@ nlohmann::json learningSummary(const LearnResult& result) {
     h["duplicate_tracks"] = st.duplicates;
     h["repetitive_candidates"] = st.repetitive;
     h["tracked"] = st.tracked;
+    h["images_levelled"] = st.images_levelled;
+    h["median_attitude_shift_px"] = st.median_attitude_shift_px;
     h["kept"] = st.kept;
     h["max_heading_deviation_deg"] = st.max_heading_deviation * 180.0 / M_PI;
     h["seconds"] = {{"attention", st.seconds_attention},

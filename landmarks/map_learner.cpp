@@ -1,5 +1,7 @@
 #include "landmarks/map_learner.h"
 
+#include "landmarks/image_attitude.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -74,8 +76,12 @@ struct ModelInput {
   std::vector<int> obs;     // indices into the track's observations
 };
 
+// The track's observations as model input: derotated to the group's heading when `derotate`,
+// and levelled by their image's attitude when `attitudes` is given (indexed by group image).
 ModelInput modelInput(const Track& t, const std::vector<int>& members, const TrainingSet& set,
-                      const CameraInfo& camera, double reference_theta, bool derotate) {
+                      const CameraInfo& camera, double reference_theta, bool derotate,
+                      const std::vector<ImageAttitude>* attitudes = nullptr) {
+  const Eigen::Vector2d centre(camera.cx, camera.cy);
   ModelInput in;
   std::vector<Eigen::Vector2d> z;
   for (size_t k = 0; k < t.observations.size(); ++k) {
@@ -89,6 +95,7 @@ ModelInput modelInput(const Track& t, const std::vector<int>& members, const Tra
         continue;  // a heading far off the group's: the observation is not usable
       }
     }
+    if (attitudes) uv = (*attitudes)[o.image].level(uv, centre);
     in.obs.push_back(static_cast<int>(k));
     z.push_back(uv);
   }
@@ -121,10 +128,12 @@ ModelInput subset(const ModelInput& in, const std::vector<char>& keep) {
 // Fits one landmark; fills the diagnostics; returns false if the landmark is dropped.
 bool buildModel(const Track& t, int id, const std::vector<int>& members, const TrainingSet& set,
                 const CameraInfo& camera, const HeadingGroup& g, const LearnParams& p,
-                double spacing, LandmarkModel* model, LandmarkDiagnostics* diag) {
+                const std::vector<ImageAttitude>& attitudes, double spacing, LandmarkModel* model,
+                LandmarkDiagnostics* diag) {
   diag->id = id;
   diag->track_length = static_cast<int>(t.observations.size());
-  ModelInput in = modelInput(t, members, set, camera, g.reference_theta, p.derotate);
+  ModelInput in = modelInput(t, members, set, camera, g.reference_theta, p.derotate,
+                             attitudes.empty() ? nullptr : &attitudes);
   auto tooFew = [&](int n) {
     if (n >= std::max(p.min_observations, 4)) return false;
     diag->reason = "too few observations (" + std::to_string(n) + ")";
@@ -221,6 +230,45 @@ bool buildModel(const Track& t, int id, const std::vector<int>& members, const T
   }
   diag->kept = true;
   return true;
+}
+
+// Every image's attitude from the residuals of all its tracked landmarks against models fitted
+// with fixed, smooth hyper-parameters (leave-one-out, so an image's own rocking does not enter
+// its prediction); twice, the second round on levelled observations (image_attitude.h).
+std::vector<ImageAttitude> estimateAttitudes(const std::vector<Track>& tracks,
+                                             const std::vector<int>& members,
+                                             const TrainingSet& set, const CameraInfo& camera,
+                                             const HeadingGroup& g, const LearnParams& p,
+                                             double spacing) {
+  const int n = static_cast<int>(members.size());
+  std::vector<ImageAttitude> att(n);
+  const Eigen::Vector2d centre(camera.cx, camera.cy);
+  for (int round = 0; round < 2; ++round) {
+    std::vector<std::vector<Eigen::Vector2d>> uv(n), res(n);
+    for (const Track& t : tracks) {
+      if (static_cast<int>(t.observations.size()) < std::max(p.min_observations, 8)) continue;
+      const ModelInput in =
+          modelInput(t, members, set, camera, g.reference_theta, p.derotate, &att);
+      Eigen::MatrixXd E;
+      try {
+        E = looResiduals(in.X, in.Z, p.attitude_sigma_spacings * spacing, p.attitude_lambda);
+      } catch (const std::exception&) {
+        continue;
+      }
+      for (Eigen::Index r = 0; r < E.rows(); ++r) {
+        const int image = t.observations[in.obs[r]].image;
+        uv[image].push_back(in.Z.row(r).transpose());
+        res[image].push_back(E.row(r).transpose());
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      const ImageAttitude d = fitImageAttitude(uv[i], res[i], centre, p.attitude_min_support);
+      att[i].shift_px += d.shift_px;
+      att[i].roll_rad += d.roll_rad;
+      att[i].support = d.support;
+    }
+  }
+  return att;
 }
 
 void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
@@ -384,6 +432,21 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   t0 = std::chrono::steady_clock::now();
   const double spacing = medianSpacing(poses);
   const int nt = static_cast<int>(st->tracks.size());
+  std::vector<ImageAttitude> attitudes;
+  if (p.level_images) {
+    attitudes = estimateAttitudes(st->tracks, g.members, set, camera, g, p, spacing);
+    std::vector<double> shift;
+    for (const auto& a : attitudes) {
+      if (a.support > 0) shift.push_back(a.shift_px.norm());
+    }
+    st->median_attitude_shift_px = median(shift);
+    // Images that do not rock beyond the models' noise are left as they are.
+    if (st->median_attitude_shift_px < p.attitude_min_median_px) {
+      attitudes.clear();
+    } else {
+      st->images_levelled = static_cast<int>(shift.size());
+    }
+  }
   std::vector<LandmarkModel> models(nt);
   std::vector<char> ok(nt, 0);
   st->landmarks.assign(nt, {});
@@ -391,8 +454,8 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
     ProgressSink sink(progress, tag + "models", nt);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < nt; ++k) {
-      ok[k] = buildModel(st->tracks[k], k, g.members, set, camera, g, p, spacing, &models[k],
-                         &st->landmarks[k]);
+      ok[k] = buildModel(st->tracks[k], k, g.members, set, camera, g, p, attitudes, spacing,
+                         &models[k], &st->landmarks[k]);
       sink.tick();
     }
   }

@@ -71,6 +71,16 @@ struct LearnParams {
   int max_bootstraps = 32;       // bootstrap images per heading group (see above) ...
   int min_coverage = 30;         // ... until every image is seen by this many tracked landmarks
   bool derotate = true;          // see above
+  // Each training image's attitude (tilt, roll, heading error: image_attitude.h) estimated
+  // from its landmarks' residuals and taken out before the models are fitted; the first fits
+  // use an RBF width of attitude_sigma_spacings median spacings and ridge attitude_lambda, and
+  // an image needs attitude_min_support residuals. Where the images' median tilt is under
+  // attitude_min_median_px (a level camera) they are left as they are.
+  bool level_images = true;
+  double attitude_min_median_px = 1.0;
+  double attitude_sigma_spacings = 3.0;
+  double attitude_lambda = 1e-3;
+  int attitude_min_support = 6;
   bool epipolar_search = true;   // underdetermined tracking steps search along the epipolar
                                  // segment (landmark_tracker.h; needs the intrinsics)
   bool scale_templates = false;  // tracking templates resampled by the depth ratio (ditto)
@@ -107,6 +117,8 @@ struct HeadingStats {
   int duplicates = 0;              // tracks merged as the same landmark
   int repetitive = 0;              // bootstrap candidates not tracked: not distinctive
   int tracked = 0;                 // tracks with at least min_observations matches
+  int images_levelled = 0;         // images whose attitude was estimated (level_images)
+  double median_attitude_shift_px = 0.0;  // their median common feature motion
   int kept = 0;
   double max_heading_deviation = 0.0;  // rad
   double seconds_attention = 0.0, seconds_tracking = 0.0, seconds_models = 0.0;

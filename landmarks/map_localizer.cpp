@@ -240,6 +240,10 @@ std::optional<Eigen::Vector2d> MapLocalizer::Group::predictInImage(size_t l, dou
   return uv;
 }
 
+double MapLocalizer::tiltSigmaPx() const {
+  return map_.camera.fy * std::tan(params_.tilt_sigma_deg * common::kPi / 180.0);
+}
+
 int MapLocalizer::expectedInView(const common::Pose2& pose) const {
   const HeadingMap* hm = map_.nearestHeading(pose.theta);
   if (!hm) return 0;
@@ -507,7 +511,7 @@ LocalizationResult MapLocalizer::solve(
     any = any || !hs[h].obs.empty();
     // The support radius is the group's of view 0 (groups are learned with one spacing).
     hs[h].post.emplace(hs[h].obs, eps, area, p.min_sigma_px, groups_[hyps[h].g0].support,
-                       prior);
+                       prior, tiltSigmaPx());
   }
   // A start pose is verified by guided matching even when nothing matched bottom-up.
   const bool from_start = o.start && p.verify_start && p.guided_matching && !images.empty();
@@ -741,7 +745,7 @@ LocalizationResult MapLocalizer::solve(
       }
       if (v.best_view_fit < 0.0) v.best_view_fit = 1.0;  // nothing expected: no test
       v.post.emplace(std::move(obs), eps, area, p.min_sigma_px,
-                     groups_[hyps[v.h].g0].support, prior);
+                     groups_[hyps[v.h].g0].support, prior, tiltSigmaPx());
       Eigen::Vector3d lo, hi;
       boundsOf(v.h, &lo, &hi);
       const Eigen::Vector3d searched_at = v.x;
@@ -852,7 +856,7 @@ LocalizationResult MapLocalizer::solve(
       Eigen::Vector3d lo, hi;
       boundsOf(h0, &lo, &hi);
       const PosePosterior twins(std::move(obs), eps, area, p.min_sigma_px,
-                                groups_[hyps[h0].g0].support, prior);
+                                groups_[hyps[h0].g0].support, prior, tiltSigmaPx());
       shifted.x = optimise(twins, shifted.x, lo, hi, 0.0, p.max_evaluations);
       // One round first (most twin places are far worse): only a contender gets the full
       // verification.

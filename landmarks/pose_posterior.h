@@ -8,7 +8,10 @@
 // visibility: 1 within r of a training pose that saw it, exp(-(d - r)^2 / 2 r^2) beyond, since
 // far from its support the model only returns its mean.
 // The matches of several images taken at one position (views with known heading offsets, each
-// evaluated at theta + offset) multiply, as does an optional Gaussian prior.
+// evaluated at theta + offset) multiply, as does an optional Gaussian prior. A robot on an
+// uneven floor tilts its camera by about a degree from image to image, moving every feature of
+// the image up or down alike: with tilt_sigma_px > 0 each image's common vertical shift b is a
+// nuisance with prior N(0, tilt_sigma_px^2), set to its most probable value at every x.
 
 #include <Eigen/Core>
 
@@ -47,7 +50,7 @@ class PosePosterior {
  public:
   PosePosterior(std::vector<PoseObservation> observations, double outlier_fraction,
                 double image_area_px2, double min_sigma_px, double support_radius_m,
-                std::optional<PosePrior> prior = std::nullopt);
+                std::optional<PosePrior> prior = std::nullopt, double tilt_sigma_px = 0.0);
 
   // log p(x | Z) up to a constant, with every S_i widened by extra_sigma_px (for a coarse to
   // fine optimisation); grad = d/dx if given.
@@ -63,13 +66,27 @@ class PosePosterior {
   double areaOf(const PoseObservation& o) const {
     return o.search_area_px2 > 0.0 ? o.search_area_px2 : area_;
   }
-  // One term: log p_i, its gradient, and the Gaussian's responsibility and J^T S^-1 J.
-  double term(const PoseObservation& o, const Eigen::Vector3d& x, double var_extra,
+  struct Prediction {
+    bool ok = false;  // false: the model does not predict at this pose
+    Eigen::Vector2d f, dgrad;
+    Eigen::Matrix<double, 2, 3> J;
+    double d = 0.0;  // m from the landmark's support
+    Eigen::Matrix2d Si;
+    double log_det = 0.0;
+  };
+  bool predict(const PoseObservation& o, const Eigen::Vector3d& x, double var_extra,
+               Prediction* p) const;
+  // One term: log p_i with the image shifted down by shift_v, its gradient, and the Gaussian's
+  // responsibility and J^T S^-1 J.
+  double term(const PoseObservation& o, const Prediction& p, double shift_v,
               Eigen::Vector3d* grad, double* resp, Eigen::Matrix3d* info) const;
+  // Each observation's view shift b and the shifts' log prior.
+  std::vector<double> viewShifts(const std::vector<Prediction>& pr, double* log_prior) const;
 
   std::vector<PoseObservation> obs_;
   double eps_, area_, min_var_, support_;
   std::optional<PosePrior> prior_;
+  double tilt_sigma_px_ = 0.0;
 };
 
 }  // namespace tether::landmarks

@@ -57,6 +57,17 @@ int main(int argc, char** argv) {
                  "walk): realistic or ideal")
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
+  std::vector<std::string> sensors_off;
+  app.add_option("--sensor-off", sensors_off,
+                 "switch these error sources off on top of the profile, in the mapping session "
+                 "and the test views (comma separated: laser, timing or a camera source such as "
+                 "rocking; tether-sim --sensor-off)")
+      ->delimiter(',');
+  std::string scene = "mapped";
+  app.add_option("--scene", scene,
+                 "scene of the test views and the walk: mapped (as the mapping session saw it) "
+                 "or changed (other lights, people walking, a box moved, a poster replaced)")
+      ->capture_default_str();
   app.add_flag("--save-views", save_views,
                "also write every test view to OUT/views/NNN_view_DEG.png (position, world "
                "heading): to see what a rejected estimate looked at");
@@ -69,6 +80,8 @@ int main(int argc, char** argv) {
     ExperimentOptions o;
     o.spec = experimentSpec(parseExperimentKind(name), quick, seed, world);
     o.spec.profile = tether::sim::sensorProfileFromName(profile);
+    o.spec.sensors_off = sensors_off;
+    o.spec.scene = scene;
     if (positions > 0) o.spec.positions = positions;
     if (speed > 0) o.spec.session_speed = speed;
     o.out_dir = out;

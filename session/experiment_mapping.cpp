@@ -15,6 +15,7 @@
 #include "landmarks/learning_report.h"
 #include "landmarks/map_file.h"
 #include "landmarks/map_learner.h"
+#include "sim/scene_variants.h"
 
 namespace tether::session {
 
@@ -57,6 +58,13 @@ bool regroupSingleHeading(landmarks::TrainingSet& set) {
   return true;
 }
 
+// " --sensor-off a,b" for the session's command line ("" when none is off).
+static std::string sensorsOffArg(const ExperimentSpec& spec) {
+  std::string list;
+  for (const auto& s : spec.sensors_off) list += (list.empty() ? "" : ",") + s;
+  return list.empty() ? "" : " --sensor-off " + common::shellQuote(list);
+}
+
 MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& options,
                              const MappingLog& log) {
   auto say = [&](const std::string& s) {
@@ -70,7 +78,8 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
     cmd << common::shellQuote(bin + "/tether-session") << " --world "
         << common::shellQuote(spec.world) << " --spacing " << spec.spacing << " --headings "
         << spec.headings << " --speed " << spec.session_speed << " --seed " << spec.seed
-        << " --profile " << sim::sensorProfileName(spec.profile) << " --stall-timeout "
+        << " --profile " << sim::sensorProfileName(spec.profile) << sensorsOffArg(spec)
+        << " --stall-timeout "
         << options.stall_timeout_s << " --out " << common::shellQuote(dir.string()) << " 1>&2";
     say("mapping session: " + cmd.str());
     const auto t0 = std::chrono::steady_clock::now();
@@ -106,6 +115,8 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   }
   env.world = sim::loadWorld(world_name);
   sim::applySensorProfile(env.world, spec.profile);  // the test views' and the walk's sensors
+  sim::switchOffErrorSources(env.world, spec.sensors_off);
+  sim::applyScene(env.world, spec.scene);  // the mapping session saw the mapped scene
 
   if (!fs::exists(dir / "captures" / "index.csv")) {
     throw std::runtime_error("the mapping session '" + dir.string() + "' has no captures");

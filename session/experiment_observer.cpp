@@ -64,6 +64,8 @@ cv::Mat ExperimentObserver::image(const common::Pose2& explorer, int station) {
   fx.gain = std::clamp(1.0 + options_.gain_jitter * n(rng_camera_), 0.6, 1.4);
   fx.offset = options_.offset_jitter * n(rng_camera_);
   fx.noise_sigma = options_.image_noise;
+  fx.time_s = scene_time_s_;
+  scene_time_s_ += 4.0;  // s a robot takes to turn or drive to its next view
   return sim::renderCamera(world_, explorer, world_.explorer_camera, bodies, fx, &rng_camera_);
 }
 

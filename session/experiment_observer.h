@@ -63,6 +63,8 @@ class ExperimentObserver {
   ObserverOptions options_;
   tracker::LaserTargetTracker tracker_;
   std::mt19937_64 rng_camera_, rng_laser_;
+  // Scene time of the next image: the people of a changed scene walk on between views.
+  double scene_time_s_ = 0.0;
 };
 
 }  // namespace tether::session

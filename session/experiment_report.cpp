@@ -33,7 +33,9 @@ std::string paperValue(const ExperimentSpec& spec, const std::string& key, int p
 void header(std::ostringstream& md, const ExperimentSpec& spec, const ReportContext& ctx) {
   md << "# " << spec.title << "\n\n";
   md << "- world `" << ctx.world << "`, sensor profile `" << sim::sensorProfileName(spec.profile)
-     << "`, seed-spreader spacing " << num(100 * spec.spacing, 0) << " cm, " << spec.headings
+     << "`";
+  for (const auto& off : spec.sensors_off) md << " without `" << off << "`";
+  md << ", localization in the `" << spec.scene << "` scene, seed-spreader spacing " << num(100 * spec.spacing, 0) << " cm, " << spec.headings
      << " capture heading(s); mapping session `" << ctx.session_dir << "`";
   if (!ctx.session_stopped.empty()) md << " (stopped: " << ctx.session_stopped << ")";
   md << "\n";

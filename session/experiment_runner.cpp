@@ -103,6 +103,8 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
   r["headings"] = spec.headings;
   r["seed"] = spec.seed;
   r["profile"] = sim::sensorProfileName(spec.profile);
+  r["sensors_off"] = spec.sensors_off;
+  r["scene"] = spec.scene;
   r["quick"] = spec.quick;
   r["session_dir"] = session_dir;
   r["map_file"] = map_file;

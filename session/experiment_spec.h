@@ -48,6 +48,10 @@ struct ExperimentSpec {
   double heading_jitter_deg = 1.5;  // robot's heading error when it turns to a view, sigma
   uint32_t seed = 1;                // positions, rendering noise, the walk; reported
   sim::SensorProfile profile = sim::SensorProfile::kRealistic;  // of every simulated sensor
+  std::vector<std::string> sensors_off;  // error sources switched off on top of the profile
+  // The scene the test views and the walk see (sim/scene_variants.h): "mapped" is the one the
+  // mapping session saw, "changed" has other lights, people, a moved box and a new poster.
+  std::string scene = "mapped";
   std::string views_dir;            // write every test view here (empty: not written)
   // The localizer's parameters: the defaults unless read from localizer_params_file (reported).
   landmarks::LocalizerParams localizer;

@@ -27,6 +27,7 @@
 #include "occupancy/map_server_file.h"
 #include "planner/site_file.h"
 #include "sim/floor_plan_export.h"
+#include "sim/sensor_profile.h"
 #include "sim/world.h"
 
 namespace fs = std::filesystem;
@@ -49,6 +50,16 @@ std::string writeReport(bool single_robot, const std::string& out_dir,
 }
 
 // A robot's start pose as its --start option: X,Y,THETA_DEG.
+// "a,b" -> {"a", "b"} (empty: none).
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
 std::string startArg(const tether::common::Pose2& p) {
   std::ostringstream o;
   o.precision(10);
@@ -160,6 +171,10 @@ int main(int argc, char** argv) {
                  "drivers' latency, robot clocks) or ideal (exact geometry)")
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
+  std::string sensors_off;
+  app.add_option("--sensor-off", sensors_off,
+                 "Switch these error sources off on top of the profile (comma separated, as "
+                 "tether-sim --sensor-off)");
   bool free_clocks = false;
   app.add_flag("--free-clocks", free_clocks,
                "realistic: the robots' clocks are left unsynchronised (tether-sim --free-clocks)");
@@ -182,6 +197,8 @@ int main(int argc, char** argv) {
   tether::sim::World world;
   try {
     world = tether::sim::loadWorld(world_name);
+    tether::sim::World probe = world;
+    tether::sim::switchOffErrorSources(probe, splitList(sensors_off));
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 2;
@@ -278,6 +295,10 @@ int main(int argc, char** argv) {
                                       "--lcm-url",
                                       url};
     if (free_clocks) sim_args.push_back("--free-clocks");
+    if (!sensors_off.empty()) {
+      sim_args.push_back("--sensor-off");
+      sim_args.push_back(sensors_off);
+    }
     launcher.start("tether-sim", sim_args);
     // What an operator tells the robots: start poses, stations, a floor plan if there is one.
     if (single_robot && floor_plan.empty()) floor_plan = "world";

@@ -6,6 +6,7 @@
 // Every figure a report or benchmark gives names the profile it was measured with.
 
 #include <string>
+#include <vector>
 
 namespace tether::sim {
 
@@ -23,5 +24,13 @@ const char* sensorProfileName(SensorProfile profile);
 // the world's `laser.realistic` block, by default the AccuRange 4000's) and the drivers' timing
 // and clocks (`timing`). Applying it again with the other profile undoes it.
 void applySensorProfile(World& world, SensorProfile profile);
+
+// The error sources that can be switched off one at a time on top of a profile, by name:
+// "laser" (all of the laser's), "timing" (drivers' latency and clocks) and each camera source
+// by its world-file key (camera_errors.h), for both cameras.
+std::vector<std::string> errorSourceNames();
+// Switches the named sources off (after applySensorProfile). Throws std::invalid_argument
+// naming the unknown name and the known ones.
+void switchOffErrorSources(World& world, const std::vector<std::string>& names);
 
 }  // namespace tether::sim

@@ -200,6 +200,11 @@ int main(int argc, char** argv) {
   app.add_flag("--free-clocks", free_clocks,
                "realistic: the robots' clocks are not synchronised (offset and drift of the "
                "world's timing.free_*)");
+  std::vector<std::string> sensors_off;
+  app.add_option("--sensor-off", sensors_off,
+                 "switch these error sources off on top of the profile (comma separated: laser, "
+                 "timing or a camera source, e.g. rocking; see tether-bench error_sources)")
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   opt.seed = seed;
   opt.truth_rate_hz = opt.odom_rate_hz;
@@ -210,6 +215,7 @@ int main(int argc, char** argv) {
     encoding = tether::common::encodingFromName(encoding_name);
     tether::sim::World world = tether::sim::loadWorld(world_name);
     tether::sim::applySensorProfile(world, tether::sim::sensorProfileFromName(profile_name));
+    tether::sim::switchOffErrorSources(world, sensors_off);
     if (free_clocks) world.timing.synchronised = false;
     tether::sim::applyScene(world, scene);
     sim = std::make_unique<Simulation>(std::move(world), opt);

@@ -22,10 +22,14 @@ double positionError(const LocalizationResult& r, const common::Pose2& truth) {
 TEST_CASE("views of a far wall stuck sideways and turned are walked back along the ridge",
           "[localizer][ridge]") {
   const auto& f = testing::labMap();
-  LocalizerParams off;
+  // The views are level renders; without the tilt nuisance, whose extra freedom lets these two
+  // views reach the truth unaided, the walk alone is tested.
+  LocalizerParams walk;
+  walk.tilt_sigma_deg = 0.0;
+  LocalizerParams off = walk;
   off.ridge_steps = 0;
   const MapLocalizer without(f.map, off);
-  const MapLocalizer& with = *f.localizer;  // the defaults walk the ridge
+  const MapLocalizer with(f.map, walk);  // the defaults walk the ridge
   // East views (the wall 3.4-4.4 m away) at random poses over the map, as a robot that turned
   // east would take them (heading error sigma 1.5 degrees).
   std::mt19937_64 pose_rng(11);

@@ -1,0 +1,82 @@
+// An image's attitude (common shift and roll of its features) from landmark residuals, and the
+// localizer's tilt nuisance on a view taken with the camera tilted.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/angle.h"
+#include "landmarks/image_attitude.h"
+#include "landmarks/map_localizer.h"
+#include "tests/landmarks/test_localization_fixture.h"
+
+using namespace tether::landmarks;
+using tether::common::Pose2;
+
+TEST_CASE("an image's shift and roll are recovered from its residuals despite wrong matches",
+          "[landmarks][attitude]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 640.0), v(0.0, 480.0);
+  std::normal_distribution<double> noise(0.0, 0.7);
+  const Eigen::Vector2d centre(320.0, 240.0);
+  ImageAttitude truth;
+  truth.shift_px = {0.0, 5.0};
+  truth.roll_rad = tether::common::deg2rad(0.6);
+  std::vector<Eigen::Vector2d> uv, res;
+  for (int j = 0; j < 30; ++j) {
+    uv.emplace_back(u(rng), v(rng));
+    res.push_back(truth.motion(uv.back(), centre) + Eigen::Vector2d(noise(rng), noise(rng)));
+  }
+  // A common sideways motion (a heading error, or a step along a wall) is the models' to keep.
+  for (auto& e : res) e.x() += 2.0;
+  for (int j = 0; j < 5; ++j) res[j] += Eigen::Vector2d(25.0, -30.0);  // wrong matches
+  const ImageAttitude a = fitImageAttitude(uv, res, centre);
+  CHECK(a.support >= 24);
+  CHECK(a.support <= 25);
+  CHECK(a.shift_px.x() == 0.0);
+  CHECK(std::abs(a.shift_px.y() - truth.shift_px.y()) < 0.5);
+  CHECK(std::abs(a.roll_rad - truth.roll_rad) < tether::common::deg2rad(0.1));
+  // Levelling undoes the motion.
+  CHECK((a.level(uv[10] + truth.motion(uv[10], centre), centre) - uv[10]).norm() < 0.5);
+  // Too few residuals: no attitude.
+  const ImageAttitude none = fitImageAttitude({uv[0], uv[1]}, {res[0], res[1]}, centre);
+  CHECK(none.support == 0);
+  CHECK(none.shift_px.norm() == 0.0);
+}
+
+TEST_CASE("a view with the camera tilted is placed better with the tilt nuisance",
+          "[localizer][attitude]") {
+  const auto& f = tether::testing::labMap();
+  LocalizerParams level_params, tilt_params;
+  level_params.tilt_sigma_deg = 0.0;
+  tilt_params.tilt_sigma_deg = 1.0;
+  const MapLocalizer level(f.map, level_params), tilt(f.map, tilt_params);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(f.x_min + 0.1, f.x_max - 0.1),
+      uy(f.y_min + 0.1, f.y_max - 0.1);
+  // A camera pitched down by about 0.8 degrees moves the whole image up by f tan(0.8 deg).
+  const double shift = f.camera.fy * std::tan(tether::common::deg2rad(0.8));
+  double level_err = 0.0, tilt_err = 0.0;
+  int n = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Pose2 truth(ux(rng), uy(rng), f.theta);
+    cv::Mat image = tether::testing::renderAt(f.world, truth, &rng), tilted;
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 0, 0, 1, -shift);
+    cv::warpAffine(image, tilted, m, image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    LocalizeOptions o;
+    o.heading_hint = f.theta;
+    const auto a = level.localize(tilted, o), b = tilt.localize(tilted, o);
+    if (!a.accepted || !b.accepted) continue;
+    level_err += std::hypot(a.pose.x - truth.x, a.pose.y - truth.y);
+    tilt_err += std::hypot(b.pose.x - truth.x, b.pose.y - truth.y);
+    ++n;
+  }
+  REQUIRE(n >= 5);
+  INFO("mean error level " << level_err / n << " m, with tilt " << tilt_err / n << " m");
+  CHECK(tilt_err < 0.7 * level_err);
+  CHECK(tilt_err / n < 0.03);
+}
