@@ -1,0 +1,78 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "common/param_reader.h"
+#include "relay/echo_filter.h"
+#include "relay/fault_params.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+std::string writeYaml(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+}  // namespace
+
+TEST_CASE("burst outages are S@T", "[relay]") {
+  const auto o = tether::relay::parseBurstOutage("5@30.5");
+  CHECK(o.duration_s == 5.0);
+  CHECK(o.start_s == 30.5);
+  CHECK(o.covers(30.5));
+  CHECK_FALSE(o.covers(35.5));
+  CHECK(tether::relay::formatBurstOutage(o) == "5@30.5");
+  for (const char* bad : {"5", "5@", "@3", "x@3", "-1@3", "5@3s"})
+    CHECK_THROWS_WITH(tether::relay::parseBurstOutage(bad), Contains(bad));
+}
+
+TEST_CASE("a faults file is read, and a bad one names file, key and value", "[relay]") {
+  const std::string good = writeYaml("tether_faults_good.yaml",
+                                     "loss: 0.1\nburst_outage: 5@20\ndelay_ms: 30\n"
+                                     "jitter_ms: 5\nduplicate: 0.01\nreorder: 0.02\nseed: 4\n"
+                                     "channels: EXPLORER_.*\n");
+  const auto p = tether::relay::readFaultsFile(good);
+  CHECK(p.loss == 0.1);
+  CHECK(p.outage.duration_s == 5.0);
+  CHECK(p.outage.start_s == 20.0);
+  CHECK(p.delay_ms == 30.0);
+  CHECK(p.jitter_ms == 5.0);
+  CHECK(p.duplicate == 0.01);
+  CHECK(p.reorder == 0.02);
+  CHECK(p.seed == 4);
+  CHECK(p.channels == "EXPLORER_.*");
+
+  struct Bad {
+    std::string yaml, key, value;
+  };
+  for (const Bad& b : {Bad{"loss: 1.5\n", "loss", "1.5"}, Bad{"loss: lots\n", "loss", "lots"},
+                       Bad{"burst_outage: 5\n", "burst_outage", "5"},
+                       Bad{"channels: '(['\n", "channels", "(["}, Bad{"los: 0.1\n", "los", ""}}) {
+    const std::string f = writeYaml("tether_faults_bad.yaml", b.yaml);
+    INFO(b.yaml);
+    try {
+      tether::relay::readFaultsFile(f);
+      FAIL("accepted");
+    } catch (const tether::common::ParamError& e) {
+      CHECK_THAT(e.what(), Contains(f) && Contains(b.key) && Contains(b.value));
+    }
+  }
+}
+
+TEST_CASE("the echo filter recognises each publication once and forgets old ones", "[relay]") {
+  tether::relay::EchoFilter f(1.0);
+  const uint8_t a[] = {1, 2, 3}, b[] = {1, 2, 4};
+  f.remember("X", a, 3, 0.0);
+  f.remember("X", a, 3, 0.0);  // a duplicate published twice comes back twice
+  CHECK_FALSE(f.isEcho("X", b, 3, 0.1));
+  CHECK_FALSE(f.isEcho("Y", a, 3, 0.1));
+  CHECK(f.isEcho("X", a, 3, 0.1));
+  CHECK(f.isEcho("X", a, 3, 0.2));
+  CHECK_FALSE(f.isEcho("X", a, 3, 0.3));  // a third copy is someone else's
+  f.remember("X", b, 3, 1.0);
+  CHECK(f.waiting() == 1);
+  CHECK_FALSE(f.isEcho("X", b, 3, 2.5));  // too late: forgotten
+  CHECK(f.waiting() == 0);
+}
