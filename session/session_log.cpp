@@ -51,6 +51,9 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
     } else if (name == ch::kTracker) {
       tether::tracker_t m{};
       if ((ok = decode(ev, m))) s.tracker.push_back(m);
+    } else if (name == ch::kPlan) {
+      tether::plan_t m{};
+      if ((ok = decode(ev, m))) s.last_plan = std::move(m);
     } else if (name == ch::kStatus) {
       tether::status_t m{};
       if ((ok = decode(ev, m))) s.last_status[m.process] = m;

@@ -10,6 +10,7 @@
 
 #include "common/pose2.h"
 #include "tether/capture_t.hpp"
+#include "tether/plan_t.hpp"
 #include "tether/pose_estimate_t.hpp"
 #include "tether/status_t.hpp"
 #include "tether/tracker_t.hpp"
@@ -27,6 +28,7 @@ struct SessionLog {
   std::vector<tether::capture_t> captures;  // image payloads cleared
   std::vector<tether::tracker_t> tracker;
   std::map<std::string, tether::status_t> last_status;  // by process name
+  tether::plan_t last_plan{};  // the explorer's last PLAN (num_waypoints 0: none)
   std::map<std::string, int64_t> events_by_channel;
   int64_t bad_events = 0;
 };

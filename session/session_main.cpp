@@ -10,22 +10,24 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <fstream>
-#include <sstream>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
+#include "common/angle.h"
 #include "common/lcm_node.h"
 #include "landmarks/localizer_params_reader.h"
+#include "occupancy/map_server_file.h"
+#include "planner/site_file.h"
+#include "session/capture_log_repair.h"
 #include "session/localization_report.h"
 #include "session/map_check.h"
+#include "session/radio_link.h"
 #include "session/session_launcher.h"
 #include "session/session_report.h"
 #include "session/walk_stops.h"
-#include "common/angle.h"
-#include "occupancy/map_server_file.h"
-#include "planner/site_file.h"
 #include "sim/floor_plan_export.h"
 #include "sim/world.h"
 
@@ -42,10 +44,23 @@ constexpr double kFixWallSeconds = 5.0;
 std::string writeReport(bool single_robot, const std::string& out_dir,
                         const tether::sim::World& world, const std::string& stop_reason,
                         const std::string& map_file,
-                        const std::optional<tether::session::LiveProgress>& live = std::nullopt) {
+                        const std::optional<tether::session::LiveProgress>& live = std::nullopt,
+                        const nlohmann::json& extra = nlohmann::json::object()) {
   return single_robot
              ? tether::session::writeLocalizationReport(out_dir, world, stop_reason, map_file)
-             : tether::session::writeSessionReport(out_dir, world, stop_reason, live);
+             : tether::session::writeSessionReport(out_dir, world, stop_reason, live, extra);
+}
+
+// A complete record: what the logger missed of the capture index goes into the log from the
+// capture store (session/capture_log_repair.h). The summary says how much was missing.
+nlohmann::json completeTheLog(const std::string& log_path, const std::string& out_dir) {
+  const auto before = tether::session::completeCaptureLog(log_path, out_dir);
+  if (before.missing > 0) {
+    std::cerr << "tether-session: the log missed " << before.missing << " of " << before.captures
+              << " captures; appended them from the capture store\n";
+  }
+  return {{"captures_missing_from_log_before_repair", before.missing},
+          {"captures_appended_to_log", before.missing}};
 }
 
 // A robot's start pose as its --start option: X,Y,THETA_DEG.
@@ -176,6 +191,13 @@ int main(int argc, char** argv) {
   app.add_option("--stall-timeout", stall_s,
                  "Wall seconds without explorer progress before giving up")
       ->capture_default_str();
+  std::string faults_file;
+  auto* o_faults = app.add_option(
+      "--faults", faults_file,
+      "Mapping: a radio link between the robots and the simulator, with the faults of FILE.yaml "
+      "(keys loss, burst_outage S@T, delay_ms, jitter_ms, duplicate, reorder, seed, channels; "
+      "relay/README.md): the simulator runs on a bus of its own, tether-relay between");
+  f_single->excludes(o_faults);
   CLI11_PARSE(app, argc, argv);
 
   // Everything that can be wrong with the input is checked before anything starts.
@@ -196,6 +218,15 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       std::cerr << "tether-session: " << e.what() << "\n";
       return 1;
+    }
+  }
+  std::optional<tether::relay::FaultParams> faults;
+  if (!faults_file.empty()) {
+    try {
+      faults = tether::session::readSessionFaults(faults_file);
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: " << e.what() << "\n";
+      return 2;
     }
   }
   int landmarks = 0;
@@ -245,8 +276,13 @@ int main(int argc, char** argv) {
               << headings << " heading(s), tracker " << tracker;
   }
   const std::string& url = lo.url;
+  // With a radio link the simulator has a bus of its own (another free port).
+  std::string sim_url = url;
+  while (faults && sim_url == url) sim_url = tether::session::freshSessionUrl();
   std::cerr << ", profile " << profile << ", speed x" << speed << ", seed " << seed << "\n  LCM "
-            << url << "\n  session " << out_dir << "\n";
+            << url
+            << (faults ? " (robots), " + sim_url + " (simulator), radio link " + faults_file : "")
+            << "\n  session " << out_dir << "\n";
 
   SessionLauncher launcher(lo);
   try {
@@ -254,6 +290,12 @@ int main(int argc, char** argv) {
     launcher.start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url),
                                   "--flush-interval=200", "-f", log_path});
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
+    if (faults) {
+      auto& relay = launcher.start(
+          "tether-relay",
+          tether::session::relayCommand(bin + "/tether-relay", url, sim_url, *faults));
+      launcher.waitUntilLogged(relay, " <-> ", 10.0);
+    }
     const std::string seed_s = std::to_string(seed);
     if (single_robot) {
       // Listening before the first image is taken.
@@ -276,7 +318,7 @@ int main(int argc, char** argv) {
                                       "--profile",
                                       profile,
                                       "--lcm-url",
-                                      url};
+                                      sim_url};
     if (free_clocks) sim_args.push_back("--free-clocks");
     launcher.start("tether-sim", sim_args);
     // What an operator tells the robots: start poses, stations, a floor plan if there is one.
@@ -342,11 +384,26 @@ int main(int argc, char** argv) {
   launcher.stopAll(end.stop_reason == lo.done_reason);
 
   int rc = end.rc;
+  nlohmann::json extra = nlohmann::json::object();
+  if (faults) {
+    extra["faults"] = tether::session::faultsJson(faults_file, *faults);
+    const auto counts =
+        tether::session::relayCounts((fs::path(out_dir) / "logs" / "tether-relay.log").string());
+    extra["radio_link"] = counts ? *counts : nlohmann::json();
+  }
+  if (!single_robot && fs::exists(log_path)) {
+    try {
+      extra.update(completeTheLog(log_path, out_dir));
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: could not complete the log: " << e.what() << "\n";
+      if (rc == 0) rc = 1;
+    }
+  }
   try {
     std::optional<tether::session::LiveProgress> live;
     if (const auto p = launcher.explorerProgress()) live = tether::session::LiveProgress{p->done, p->total};
     const std::string summary =
-        writeReport(single_robot, out_dir, world, end.stop_reason, map_file, live);
+        writeReport(single_robot, out_dir, world, end.stop_reason, map_file, live, extra);
     std::cerr << "tether-session: report in " << out_dir << " (" << summary << ")\n";
   } catch (const std::exception& e) {
     std::cerr << "tether-session: could not write the report: " << e.what() << "\n";

@@ -37,7 +37,8 @@ void writeTrajectoryMap(const SessionLog& log, const std::vector<explorer_robot:
 
 std::string writeSessionReport(const std::string& session_dir, const sim::World& world,
                                const std::string& stop_reason,
-                               const std::optional<LiveProgress>& live) {
+                               const std::optional<LiveProgress>& live,
+                               const nlohmann::json& extra) {
   const std::string log_path = (fs::path(session_dir) / "session.lcmlog").string();
   if (!fs::exists(log_path)) throw std::runtime_error("no session log at " + log_path);
   const SessionLog log = readSessionLog(log_path);
@@ -72,6 +73,7 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   } else if (logged) {
     j["waypoints"] = {{"done", logged->done}, {"total", logged->total}};
   }
+  j.update(extra);
   std::ofstream(fs::path(session_dir) / "summary.json") << j.dump(2) << "\n";
 
   writeTrajectoryMap(log, store.records(), world, (fs::path(session_dir) / "trajectories.png").string());

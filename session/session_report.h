@@ -4,6 +4,7 @@
 // true trajectories, as the paper's Fig. 1.8a / 1.11a) and odometry_error.png (position error
 // against distance travelled, Fig. 1.8b / 1.11b).
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -18,8 +19,11 @@ namespace tether::session {
 struct LiveProgress {
   int done = 0, total = 0;
 };
+// `extra`: keys the launcher adds to summary.json (the log repair, the radio link's faults and
+// counts).
 std::string writeSessionReport(const std::string& session_dir, const sim::World& world,
                                const std::string& stop_reason,
-                               const std::optional<LiveProgress>& live = std::nullopt);
+                               const std::optional<LiveProgress>& live = std::nullopt,
+                               const nlohmann::json& extra = nlohmann::json::object());
 
 }  // namespace tether::session

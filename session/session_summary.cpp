@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 #include "common/angle.h"
@@ -83,7 +85,15 @@ SessionSummary summarize(const SessionLog& log,
   s.in_place_rotations = track.in_place_rotations;
 
   s.captures = static_cast<int>(captures.size());
-  s.captures_logged = static_cast<int>(log.captures.size());
+  std::map<int64_t, int> logged;
+  for (const auto& c : log.captures) ++logged[c.capture_id];
+  for (const auto& [id, n] : logged) s.capture_events_duplicated += n - 1;
+  std::set<std::pair<int, int>> taken;
+  for (const auto& c : captures) {
+    s.captures_logged += logged.count(c.capture_id) ? 1 : 0;
+    s.captures_duplicated += taken.insert({c.waypoint_id, c.heading_id}).second ? 0 : 1;
+  }
+  for (const auto& w : log.last_plan.waypoints) s.captures_planned += w.num_headings;
   for (const auto& c : captures) {
     const common::Pose2 truth = poseAt(tr, c.utime);
     s.fused.add(positionError(c.fused, truth));
@@ -146,6 +156,9 @@ nlohmann::json toJson(const SessionSummary& s) {
   j["in_place_rotations"] = s.in_place_rotations;
   j["captures"] = s.captures;
   j["captures_in_log"] = s.captures_logged;
+  j["captures_planned"] = s.captures_planned;
+  j["captures_duplicated"] = s.captures_duplicated;
+  j["capture_events_duplicated_in_log"] = s.capture_events_duplicated;
   j["tracker"] = {{"messages", s.tracker_messages}, {"valid", s.tracker_valid},
                   {"fixes_used", s.fixes_used}, {"fixes_rejected", s.fixes_rejected}};
   j["base"] = {{"relocations", s.base_relocations}, {"sigma_m_by_station", s.base_sigma_by_station}};

@@ -10,6 +10,19 @@ if(TARGET tether-session AND TARGET tether-base AND TARGET tether-explorer)
   add_dependencies(test_three_hosts tether-session tether-sim tether-base tether-explorer)
   add_dependencies(test_replay tether-base)
 endif()
+if(TARGET tether_session_lib)
+  # The log-completeness repair, read back with tether-learn's own readers.
+  tether_test(test_capture_log_repair
+    SOURCES test_capture_log_repair.cpp ${TETHER_SOURCE_DIR}/landmarks/capture_log_reader.cpp
+    DEPS tether_session_lib tether_landmarks)
+endif()
+if(TARGET tether-session AND TARGET tether-relay)
+  # Sessions over a lossy radio link (tether-relay between the robots and the simulator).
+  tether_test(test_session_faults SERIAL SOURCES test_session_faults.cpp session_runs.cpp
+    DEPS tether_session_lib nlohmann_json::nlohmann_json)
+  add_dependencies(test_session_faults tether-session tether-sim tether-base tether-explorer
+                   tether-relay)
+endif()
 if(TARGET tether_session_lib AND TARGET tether_explorer_walk)
   tether_test(test_session_localization_summary SOURCES test_session_localization_summary.cpp
     DEPS tether_session_lib tether_explorer_walk)
