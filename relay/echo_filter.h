@@ -15,7 +15,7 @@ namespace tether::relay {
 class EchoFilter {
  public:
   // What was published is recognised for `memory_s` seconds.
-  explicit EchoFilter(double memory_s = 2.0) : memory_s_(memory_s) {}
+  explicit EchoFilter(double memory_s = 5.0) : memory_s_(memory_s) {}
 
   // The relay published this at `now_s`.
   void remember(const std::string& channel, const uint8_t* data, std::size_t size, double now_s);
