@@ -90,6 +90,23 @@ std::string writeWorldFloorPlan(const tether::sim::World& world, const std::stri
       (fs::path(out_dir) / "world_floor_plan").string(), world.name);
 }
 
+// What only the launcher knew (the log's repair, the radio link), kept from an existing
+// summary when the report is written again.
+nlohmann::json launcherFigures(const std::string& out_dir) {
+  nlohmann::json kept = nlohmann::json::object();
+  std::ifstream in(fs::path(out_dir) / "summary.json");
+  if (!in) return kept;
+  try {
+    const nlohmann::json old = nlohmann::json::parse(in);
+    for (const char* key : {"faults", "radio_link", "captures_missing_from_log_before_repair",
+                            "captures_appended_to_log"})
+      if (old.contains(key)) kept[key] = old[key];
+  } catch (const nlohmann::json::exception&) {
+    // a damaged summary is rewritten without them
+  }
+  return kept;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,7 +229,9 @@ int main(int argc, char** argv) {
     try {
       const bool walk =
           single_robot || fs::exists(fs::path(out_dir) / tether::session::kWalkStopsFile);
-      std::cerr << "tether-session: " << writeReport(walk, out_dir, world, "report only", map_file)
+      std::cerr << "tether-session: "
+                << writeReport(walk, out_dir, world, "report only", map_file, std::nullopt,
+                               launcherFigures(out_dir))
                 << "\n";
       return 0;
     } catch (const std::exception& e) {

@@ -58,6 +58,13 @@ TEST_CASE("a tiny session over a 10 % lossy radio link completes with no capture
   CHECK(s["radio_link"]["b_to_a"]["passed"].get<int>() > 0);  // TRUTH crossed unharmed
   // The tracker still corrects the explorer.
   CHECK(s["capture_error"]["fused_cm"]["rms"].get<double>() <= 2.0);
+  // Written again from the log, the report keeps what only the launcher knew.
+  REQUIRE(runSessionProgram({"--world", "tiny", "--report-only", "--out", out},
+                            out + ".report.log", 60.0) == 0);
+  const auto again = readSummary(out);
+  CHECK(again["radio_link"] == s["radio_link"]);
+  CHECK(again["faults"] == s["faults"]);
+  CHECK(again["captures_in_log"] == s["captures"]);
 }
 
 TEST_CASE("a bad faults file stops the session before anything starts, naming file, key, value",
