@@ -50,6 +50,17 @@ std::string formatBurstOutage(const BurstOutage& o) {
   return os.str();
 }
 
+FaultParams onWallClock(const FaultParams& p, double time_scale) {
+  if (!(time_scale > 0.0) || !std::isfinite(time_scale))
+    throw std::invalid_argument("time scale " + std::to_string(time_scale) + ": expected > 0");
+  FaultParams w = p;
+  w.outage.duration_s /= time_scale;
+  w.outage.start_s /= time_scale;
+  w.delay_ms /= time_scale;
+  w.jitter_ms /= time_scale;
+  return w;
+}
+
 void validateFaultParams(const FaultParams& p) {
   checkProbability("loss", p.loss);
   checkProbability("duplicate", p.duplicate);

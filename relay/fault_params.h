@@ -32,6 +32,11 @@ struct FaultParams {
 BurstOutage parseBurstOutage(const std::string& text);
 // "S@T" again, for command lines and summaries.
 std::string formatBurstOutage(const BurstOutage& o);
+// The faults with their times (outage, delay, jitter) on the wall clock, when they are given in
+// the time of a simulation running `time_scale` times faster than the wall clock (tether-sim
+// --speed): a 5 s outage of the robots' radio lasts 5 / speed wall seconds. Throws
+// std::invalid_argument unless time_scale > 0.
+FaultParams onWallClock(const FaultParams& p, double time_scale);
 // Throws std::invalid_argument naming the field and value when a value is out of range
 // (probabilities in [0, 1], times >= 0) or the channel regex does not compile.
 void validateFaultParams(const FaultParams& p);

@@ -56,7 +56,8 @@ struct BusSide {
   }
 };
 
-nlohmann::json countsJson(const FaultyLink& link, int64_t echoes) {
+// Delays are reported in the faults' time (simulated when --time-scale is given).
+nlohmann::json countsJson(const FaultyLink& link, int64_t echoes, double time_scale) {
   const auto& c = link.counts();
   const int64_t faulty = c.forwarded - c.passed;
   return {{"offered", c.offered},
@@ -67,7 +68,7 @@ nlohmann::json countsJson(const FaultyLink& link, int64_t echoes) {
           {"duplicated", c.duplicated},
           {"reordered", c.reordered},
           {"delayed", c.delayed},
-          {"mean_delay_ms", faulty > 0 ? 1e3 * c.delay_sum_s / faulty : 0.0},
+          {"mean_delay_ms", faulty > 0 ? 1e3 * time_scale * c.delay_sum_s / faulty : 0.0},
           {"echoes_skipped", echoes}};
 }
 
@@ -126,13 +127,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--seed", p.seed, "Random seed (B to A uses seed + 1)")->capture_default_str();
+  double time_scale = 1.0;
+  app.add_option("--time-scale", time_scale,
+                 "The buses carry a simulation running this many times faster than the wall "
+                 "clock (tether-sim --speed): outage, delay and jitter are simulated seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::unique_ptr<FaultyLink> a_to_b, b_to_a;
   try {
     if (!outage.empty()) p.outage = tether::relay::parseBurstOutage(outage);
-    a_to_b = std::make_unique<FaultyLink>(p);
-    tether::relay::FaultParams back = p;
+    const tether::relay::FaultParams wall = tether::relay::onWallClock(p, time_scale);
+    a_to_b = std::make_unique<FaultyLink>(wall);
+    tether::relay::FaultParams back = wall;
     back.seed = p.seed + 1;
     b_to_a = std::make_unique<FaultyLink>(back);
   } catch (const std::invalid_argument& e) {
@@ -169,9 +177,10 @@ int main(int argc, char** argv) {
     b.publish(a_to_b->takeDue(t));
     a.publish(b_to_a->takeDue(t));
   }
-  const nlohmann::json counts = {{"a_to_b", countsJson(*a_to_b, b.echoes_skipped)},
-                                 {"b_to_a", countsJson(*b_to_a, a.echoes_skipped)},
+  const nlohmann::json counts = {{"a_to_b", countsJson(*a_to_b, b.echoes_skipped, time_scale)},
+                                 {"b_to_a", countsJson(*b_to_a, a.echoes_skipped, time_scale)},
                                  {"seed", p.seed},
+                                 {"time_scale", time_scale},
                                  {"wall_s", secondsSince(t0)}};
   std::cout << counts.dump() << std::endl;
   const auto& ab = a_to_b->counts();

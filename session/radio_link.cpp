@@ -21,7 +21,8 @@ relay::FaultParams readSessionFaults(const std::string& path) {
 }
 
 std::vector<std::string> relayCommand(const std::string& relay_exe, const std::string& robots_url,
-                                      const std::string& sim_url, const relay::FaultParams& p) {
+                                      const std::string& sim_url, const relay::FaultParams& p,
+                                      double speed) {
   std::vector<std::string> args{relay_exe,
                                 "--from",
                                 robots_url,
@@ -41,6 +42,8 @@ std::vector<std::string> relayCommand(const std::string& relay_exe, const std::s
                                 std::to_string(p.seed),
                                 "--channels",
                                 p.channels};
+  args.push_back("--time-scale");
+  args.push_back(number(speed));
   if (p.outage.active()) {
     args.push_back("--burst-outage");
     args.push_back(relay::formatBurstOutage(p.outage));

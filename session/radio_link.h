@@ -20,9 +20,11 @@ constexpr const char* kRadioChannels = "(?!TRUTH$).*";
 // them. Throws common::ParamError naming the file, key and value.
 relay::FaultParams readSessionFaults(const std::string& path);
 
-// The relay's command line between the robots' bus (A) and the simulator's (B).
+// The relay's command line between the robots' bus (A) and the simulator's (B); the faults'
+// times are simulated seconds of a simulation at `speed`.
 std::vector<std::string> relayCommand(const std::string& relay_exe, const std::string& robots_url,
-                                      const std::string& sim_url, const relay::FaultParams& p);
+                                      const std::string& sim_url, const relay::FaultParams& p,
+                                      double speed);
 
 // The last JSON object line of the relay's log (its counts at exit); nothing if there is none.
 std::optional<nlohmann::json> relayCounts(const std::string& relay_log);

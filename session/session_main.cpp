@@ -312,7 +312,7 @@ int main(int argc, char** argv) {
     if (faults) {
       auto& relay = launcher.start(
           "tether-relay",
-          tether::session::relayCommand(bin + "/tether-relay", url, sim_url, *faults));
+          tether::session::relayCommand(bin + "/tether-relay", url, sim_url, *faults, speed));
       launcher.waitUntilLogged(relay, " <-> ", 10.0);
     }
     const std::string seed_s = std::to_string(seed);

@@ -28,6 +28,21 @@ TEST_CASE("burst outages are S@T", "[relay]") {
     CHECK_THROWS_WITH(tether::relay::parseBurstOutage(bad), Contains(bad));
 }
 
+TEST_CASE("faults in simulated time are scaled to the wall clock", "[relay]") {
+  tether::relay::FaultParams p;
+  p.loss = 0.1;
+  p.outage = tether::relay::parseBurstOutage("5@30");
+  p.delay_ms = 60;
+  p.jitter_ms = 30;
+  const auto w = tether::relay::onWallClock(p, 30.0);
+  CHECK(w.outage.duration_s == Approx(5.0 / 30));
+  CHECK(w.outage.start_s == Approx(1.0));
+  CHECK(w.delay_ms == Approx(2.0));
+  CHECK(w.jitter_ms == Approx(1.0));
+  CHECK(w.loss == 0.1);
+  CHECK_THROWS_WITH(tether::relay::onWallClock(p, 0.0), Contains("time scale"));
+}
+
 TEST_CASE("a faults file is read, and a bad one names file, key and value", "[relay]") {
   const std::string good = writeYaml("tether_faults_good.yaml",
                                      "loss: 0.1\nburst_outage: 5@20\ndelay_ms: 30\n"

@@ -1,0 +1,125 @@
+// Suite `faults`: tiny mapping sessions over a lossy radio link (tether-session --faults, the
+// simulator on a bus of its own, tether-relay between it and the robots) at several loss rates,
+// and one with a 5 s outage (simulated time) of every channel in the middle of the session. Per
+// run: whether it completed, captures lost (planned but not taken, or not in the log) or
+// duplicated, the fused capture error, the explorer's recovery events, wall time.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "bench/sibling_programs.h"
+#include "bench/suite_registry.h"
+
+namespace tether::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kSpeed = 30.0;
+
+// Explorer counter `name` of a summary (-1 when it has none).
+int64_t explorerCounter(const nlohmann::json& s, const std::string& name) {
+  const auto& p = s.value("processes", nlohmann::json::object());
+  if (!p.contains("explorer")) return -1;
+  return p["explorer"]["counters"].value(name, int64_t{-1});
+}
+
+// One session over a link with the faults of `yaml`; its figures.
+nlohmann::json runOverLink(const BenchOptions& opt, const std::string& yaml,
+                           const std::string& tag) {
+  const std::string world = opt.world.empty() ? "tiny" : opt.world;
+  const fs::path dir =
+      fs::temp_directory_path() / ("tether_bench_faults_" + std::to_string(::getpid()));
+  const fs::path out = dir / tag, faults = dir / (tag + ".yaml");
+  fs::create_directories(dir);
+  fs::remove_all(out);
+  std::ofstream(faults) << yaml;
+  std::ostringstream cmd;
+  cmd << programDir() << "/tether-session --world " << world << " --speed " << kSpeed << " --seed "
+      << opt.seed << " --profile " << profileName(opt) << " --spacing 0.5"
+      << " --stall-timeout 60 --faults " << faults.string() << " --out " << out.string();
+  nlohmann::json r;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool exited_ok = true;
+  try {
+    runProgram(cmd.str(), "tether-session");
+  } catch (const std::exception& e) {
+    std::cerr << "bench: " << e.what() << "\n";
+    exited_ok = false;
+  }
+  r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ifstream in(out / "summary.json");
+  if (!in) {
+    r["completed"] = false;
+    r["error"] = "no summary.json (see " + out.string() + ")";
+    return r;
+  }
+  const nlohmann::json s = nlohmann::json::parse(in);
+  const int captures = s["captures"], planned = s.value("captures_planned", 0);
+  const int in_log = s["captures_in_log"];
+  r["completed"] = exited_ok && s["stopped_because"] == "plan done";
+  r["captures"] = captures;
+  r["captures_planned"] = planned;
+  r["captures_lost"] = std::max(0, planned - captures) + (captures - in_log);
+  r["captures_duplicated"] =
+      s.value("captures_duplicated", 0) + s.value("capture_events_duplicated_in_log", 0);
+  r["captures_missing_from_log_before_repair"] =
+      s.value("captures_missing_from_log_before_repair", 0);
+  r["fused_rms_cm"] = s["capture_error"]["fused_cm"]["rms"];
+  r["fused_max_cm"] = s["capture_error"]["fused_cm"]["max"];
+  r["recovery"] = {
+      {"capture_retries", explorerCounter(s, "capture_retries")},
+      {"lost_events", explorerCounter(s, "lost_events")},
+      {"captures_without_fresh_fix", explorerCounter(s, "captures_without_fresh_fix")}};
+  r["radio_link"] = s.value("radio_link", nlohmann::json());
+  r["sim_s"] = s["sim_s"];
+  if (r["completed"] == true) fs::remove_all(out);  // a failed run is kept for a look
+  return r;
+}
+
+std::string lossYaml(double loss, unsigned seed) {
+  std::ostringstream y;
+  y << "loss: " << loss << "\nseed: " << seed << "\n";
+  return y.str();
+}
+
+nlohmann::json runFaultsSuite(const BenchOptions& opt) {
+  const std::vector<double> rates =
+      opt.quick ? std::vector<double>{0.0, 0.1} : std::vector<double>{0.0, 0.01, 0.05, 0.1, 0.2};
+  nlohmann::json out;
+  out["world"] = opt.world.empty() ? "tiny" : opt.world;
+  out["speed"] = kSpeed;
+  double clean_sim_s = 0.0;
+  for (double loss : rates) {
+    std::cerr << "bench: faults: loss " << loss << "\n";
+    nlohmann::json r = runOverLink(opt, lossYaml(loss, opt.seed), "loss" + std::to_string(loss));
+    r["loss"] = loss;
+    if (loss == 0.0 && r.contains("sim_s")) clean_sim_s = r["sim_s"];
+    out["loss"].push_back(r);
+  }
+  // Half way through the clean run's simulated time, when the explorer is on its legs; the
+  // session gives the relay its speed, so the outage lasts 5 s of the robots' time.
+  const int at = static_cast<int>(std::max(10.0, 0.5 * clean_sim_s));
+  std::ostringstream y;
+  y << "burst_outage: \"5@" << at << "\"\nchannels: \".*\"\nseed: " << opt.seed << "\n";
+  std::cerr << "bench: faults: outage 5 s at " << at << " s\n";
+  nlohmann::json o = runOverLink(opt, y.str(), "outage");
+  o["loss"] = 0.0;
+  o["burst_outage"] = "5@" + std::to_string(at);
+  out["outage"] = o;
+  return out;
+}
+
+const bool registered = registerSuite(
+    "faults",
+    "tiny sessions over a lossy radio link (tether-relay): 0-20 % loss and a 5 s outage; "
+    "completed, captures lost / duplicated, fused error, wall time",
+    runFaultsSuite);
+
+}  // namespace
+}  // namespace tether::bench
