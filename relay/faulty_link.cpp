@@ -30,6 +30,7 @@ void FaultyLink::releaseHeld(double after_due_s) {
 
 void FaultyLink::offer(Datagram message, double now_s) {
   ++counts_.offered;
+  ++counts_.offered_by_channel[message.channel];
   if (!std::regex_match(message.channel, channels_)) {
     ++counts_.passed;
     ++counts_.forwarded;
@@ -42,10 +43,12 @@ void FaultyLink::offer(Datagram message, double now_s) {
   const double delay = drawDelay();
   if (p_.outage.covers(now_s)) {
     ++counts_.lost_in_outage;
+    ++counts_.lost_by_channel[message.channel];
     return;
   }
   if (u_loss < p_.loss) {
     ++counts_.lost;
+    ++counts_.lost_by_channel[message.channel];
     return;
   }
   ++counts_.forwarded;

@@ -5,6 +5,7 @@
 // it, tests measure it.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <queue>
 #include <random>
@@ -32,6 +33,8 @@ struct LinkCounts {
   int64_t reordered = 0;  // overtaken by a later message
   int64_t delayed = 0;    // held back by a delay > 0
   double delay_sum_s = 0.0;
+  std::map<std::string, int64_t> offered_by_channel;
+  std::map<std::string, int64_t> lost_by_channel;  // at random and in the outage
 };
 
 class FaultyLink {

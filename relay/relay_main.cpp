@@ -69,7 +69,9 @@ nlohmann::json countsJson(const FaultyLink& link, int64_t echoes, double time_sc
           {"reordered", c.reordered},
           {"delayed", c.delayed},
           {"mean_delay_ms", faulty > 0 ? 1e3 * time_scale * c.delay_sum_s / faulty : 0.0},
-          {"echoes_skipped", echoes}};
+          {"echoes_skipped", echoes},
+          {"offered_by_channel", c.offered_by_channel},
+          {"lost_by_channel", c.lost_by_channel}};
 }
 
 // Waits until a bus has a message or the next delayed one is due (at most 100 ms).
@@ -82,6 +84,14 @@ void waitForWork(int fd_a, int fd_b, std::optional<double> due_in_s) {
   FD_SET(fd_b, &fds);
   timeval tv{0, static_cast<suseconds_t>(wait_s * 1e6)};
   ::select(std::max(fd_a, fd_b) + 1, &fds, nullptr, nullptr, &tv);
+}
+
+void printProgress(const FaultyLink& a_to_b, const FaultyLink& b_to_a) {
+  const auto& ab = a_to_b.counts();
+  const auto& ba = b_to_a.counts();
+  std::cerr << "tether-relay: A->B " << ab.forwarded << " forwarded, "
+            << ab.lost + ab.lost_in_outage << " lost; B->A " << ba.forwarded << " forwarded, "
+            << ba.lost + ba.lost_in_outage << " lost" << std::endl;
 }
 
 std::optional<double> earliest(std::optional<double> a, std::optional<double> b) {
@@ -164,8 +174,13 @@ int main(int argc, char** argv) {
             << "\n";
 
   const int fd_a = a.lcm.getFileno(), fd_b = b.lcm.getFileno();
+  double last_progress = 0.0;
   while (!tether::common::shutdownRequested()) {
     const double now = secondsSince(t0);
+    if (now - last_progress >= 10.0) {
+      last_progress = now;
+      printProgress(*a_to_b, *b_to_a);
+    }
     const auto due = earliest(a_to_b->nextDue(), b_to_a->nextDue());
     waitForWork(fd_a, fd_b, due ? std::optional<double>(*due - now) : std::nullopt);
     // Everything waiting on either bus, then what is due.
@@ -183,10 +198,6 @@ int main(int argc, char** argv) {
                                  {"time_scale", time_scale},
                                  {"wall_s", secondsSince(t0)}};
   std::cout << counts.dump() << std::endl;
-  const auto& ab = a_to_b->counts();
-  const auto& ba = b_to_a->counts();
-  std::cerr << "tether-relay: A->B " << ab.forwarded << " forwarded, "
-            << ab.lost + ab.lost_in_outage << " lost; B->A " << ba.forwarded << " forwarded, "
-            << ba.lost + ba.lost_in_outage << " lost\n";
+  printProgress(*a_to_b, *b_to_a);
   return 0;
 }

@@ -146,6 +146,9 @@ TEST_CASE("channels outside the regex cross unharmed", "[relay]") {
   CHECK(due[0].channel == "TRUTH");
   CHECK(link.counts().passed == 1);
   CHECK(link.counts().lost == 1);
+  CHECK(link.counts().offered_by_channel.at("TRUTH") == 1);
+  CHECK(link.counts().lost_by_channel.at("EXPLORER_CAMERA") == 1);
+  CHECK(link.counts().lost_by_channel.count("TRUTH") == 0);
 }
 
 TEST_CASE("a held message with nobody to overtake it comes out after the longest hold", "[relay]") {

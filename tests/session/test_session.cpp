@@ -51,6 +51,10 @@ TEST_CASE("a tiny session completes with accurate fused capture poses", "[sessio
   CHECK(fs::exists(fs::path(out) / "odometry_error.png"));
   tether::explorer_robot::CaptureStore store(out);
   CHECK(static_cast<int>(store.size()) == s["captures"].get<int>());
+  // A complete record: what the logger missed was appended from the capture store.
+  CHECK(s["captures_in_log"] == s["captures"]);
+  CHECK(s["captures_planned"] == s["captures"]);
+  CHECK(s["captures_missing_from_log_before_repair"].get<int>() >= 0);
   for (pid_t c : childPids(out)) CHECK_FALSE(alive(c));
   // The waypoints reported are those the launcher received live; when the log's last STATUS
   // says otherwise (a datagram the logger lost), the summary says so.

@@ -59,12 +59,38 @@ TEST_CASE("a tiny session over a 10 % lossy radio link completes with no capture
   // The tracker still corrects the explorer.
   CHECK(s["capture_error"]["fused_cm"]["rms"].get<double>() <= 2.0);
   // Written again from the log, the report keeps what only the launcher knew.
-  REQUIRE(runSessionProgram({"--world", "tiny", "--report-only", "--out", out},
-                            out + ".report.log", 60.0) == 0);
+  REQUIRE(runSessionProgram({"--world", "tiny", "--report-only", "--out", out}, out + ".report.log",
+                            60.0) == 0);
   const auto again = readSummary(out);
   CHECK(again["radio_link"] == s["radio_link"]);
   CHECK(again["faults"] == s["faults"]);
   CHECK(again["captures_in_log"] == s["captures"]);
+}
+
+TEST_CASE("a tiny session through a 5 s outage of every channel completes with no capture lost",
+          "[session][faults][multiprocess]") {
+  const std::string out = freshDir("tether_session_outage");
+  // 5 s of the robots' time (the relay runs at the session's speed), 40 s in: on the first leg.
+  const std::string faults =
+      writeFaults("tether_outage.yaml", "burst_outage: \"5@40\"\nchannels: \".*\"\n");
+  const int rc = runSessionProgram({"--world", "tiny", "--speed", "30", "--seed", "1", "--spacing",
+                                    "0.5", "--faults", faults, "--out", out},
+                                   out + ".launcher.log", 240.0);
+  INFO("launcher log: " << out << ".launcher.log\n" << readText(out + ".launcher.log"));
+  REQUIRE(rc == 0);
+  const auto s = readSummary(out);
+  INFO(s.dump(2));
+  CHECK(s["stopped_because"] == "plan done");
+  CHECK(s["faults"]["burst_outage"] == "5@40");
+  // Nothing crossed from the simulator for 5 s: at 30x, about 5 / 30 s of its messages.
+  const auto& from_sim = s["radio_link"]["b_to_a"];
+  CHECK(from_sim["lost_in_outage"].get<int>() > 100);
+  CHECK(from_sim["lost"] == 0);
+  CHECK(s["captures"].get<int>() >= 6);
+  CHECK(s["captures"] == s["captures_planned"]);
+  CHECK(s["captures_duplicated"] == 0);
+  CHECK(s["captures_in_log"] == s["captures"]);
+  CHECK(s["capture_error"]["fused_cm"]["rms"].get<double>() <= 2.0);
 }
 
 TEST_CASE("a bad faults file stops the session before anything starts, naming file, key, value",
