@@ -2,6 +2,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -70,6 +71,11 @@ TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
     set.images.push_back(std::move(ti));
     if (progress && fp && total > 0) progress(static_cast<size_t>(std::ftell(fp)), total);
   }
+  // In capture order, as a session directory lists them: captures appended to a log after the
+  // session (session/capture_log_repair.h) come last in the file but not in time.
+  std::stable_sort(
+      set.images.begin(), set.images.end(),
+      [](const TrainingImage& a, const TrainingImage& b) { return a.utime < b.utime; });
   if (set.images.empty()) {
     throw TrainingSetError("LCM log '" + file + "' holds no usable " + channel + " event (" +
                            std::to_string(st.events) + " seen, " + std::to_string(st.bad) +

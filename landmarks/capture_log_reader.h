@@ -15,6 +15,7 @@ struct CaptureLogStats {
   std::string first_error;
 };
 
+// The images come in time order (capture utime), whatever their order in the file.
 // `channel` is the full channel name (prefix included). Throws TrainingSetError if the log cannot
 // be opened or holds no usable capture.
 TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,

@@ -19,9 +19,9 @@ endif()
 if(TARGET tether-session AND TARGET tether-relay)
   # Sessions over a lossy radio link (tether-relay between the robots and the simulator).
   tether_test(test_session_faults SERIAL SOURCES test_session_faults.cpp session_runs.cpp
-    DEPS tether_session_lib nlohmann_json::nlohmann_json)
+    DEPS tether_session_lib tether_lcmtypes nlohmann_json::nlohmann_json)
   add_dependencies(test_session_faults tether-session tether-sim tether-base tether-explorer
-                   tether-relay)
+                   tether-relay tether-learn)
 endif()
 if(TARGET tether_session_lib AND TARGET tether_explorer_walk)
   tether_test(test_session_localization_summary SOURCES test_session_localization_summary.cpp

@@ -127,6 +127,8 @@ TEST_CASE("after the repair tether-learn reads the same images from the log and 
   const auto from_dir = tether::landmarks::loadSessionDir(dir);
   REQUIRE(from_log.images.size() == 10);
   REQUIRE(from_dir.images.size() == 10);
+  // In the same order too (the learner's bootstrap choice goes by index).
+  for (std::size_t i = 0; i < 10; ++i) CHECK(from_log.images[i].utime == from_dir.images[i].utime);
   std::map<int64_t, const tether::landmarks::TrainingImage*> by_time;
   for (const auto& ti : from_dir.images) by_time[ti.utime] = &ti;
   for (const auto& ti : from_log.images) {

@@ -2,12 +2,16 @@
 // own with tether-relay between it and the robots.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <lcm/lcm-cpp.hpp>
+#include <set>
 
 #include "explorer_robot/capture_store.h"
 #include "session/capture_log_repair.h"
 #include "tests/session/session_runs.h"
+#include "tether/capture_t.hpp"
 
 namespace fs = std::filesystem;
 using tether::testing::freshDir;
@@ -21,6 +25,35 @@ std::string writeFaults(const std::string& name, const std::string& yaml) {
   std::ofstream(p) << yaml;
   return p.string();
 }
+// Rewrites the log without the CAPTURE events of `ids` (what a logger dropping them leaves).
+void dropCaptureEvents(const std::string& log_path, const std::set<int64_t>& ids) {
+  const std::string tmp = log_path + ".tmp";
+  {
+    lcm::LogFile in(log_path, "r"), out(tmp, "w");
+    REQUIRE(in.good());
+    while (const lcm::LogEvent* ev = in.readNextEvent()) {
+      if (ev->channel == "CAPTURE") {
+        tether::capture_t c;
+        REQUIRE(c.decode(ev->data, 0, ev->datalen) == ev->datalen);
+        if (ids.count(c.capture_id)) continue;
+      }
+      lcm::LogEvent copy = *ev;
+      REQUIRE(out.writeEvent(&copy) == 0);
+    }
+  }
+  fs::rename(tmp, log_path);
+}
+
+// tether-learn's report of INPUT (what it read, by heading).
+nlohmann::json learnReport(const std::string& input, const std::string& map) {
+  const std::string cmd = tether::testing::binDir() + "/tether-learn " + input + " --out " + map +
+                          " --quiet > " + map + ".log 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream in(fs::path(map).replace_extension(".report") / "report.json");
+  REQUIRE(in.good());
+  return nlohmann::json::parse(in);
+}
+
 }  // namespace
 
 TEST_CASE("a tiny session over a 10 % lossy radio link completes with no capture lost",
@@ -65,6 +98,31 @@ TEST_CASE("a tiny session over a 10 % lossy radio link completes with no capture
   CHECK(again["radio_link"] == s["radio_link"]);
   CHECK(again["faults"] == s["faults"]);
   CHECK(again["captures_in_log"] == s["captures"]);
+
+  // The logger drops three captures; the repair puts them back, and tether-learn reads the same
+  // images from the log as from the directory.
+  const std::string log = (fs::path(out) / "session.lcmlog").string();
+  const int n = s["captures"];
+  dropCaptureEvents(log, {0, 3, n - 1});
+  CHECK(tether::session::checkCaptureLog(log, out).missing == 3);
+  CHECK(tether::session::completeCaptureLog(log, out).missing_ids ==
+        std::vector<int64_t>{0, 3, n - 1});
+  CHECK(tether::session::checkCaptureLog(log, out).missing == 0);
+  const auto from_dir = learnReport(out, out + "/from_dir.tlm");
+  const auto from_log = learnReport(log, out + "/from_log.tlm");
+  REQUIRE(from_dir["headings"].size() == from_log["headings"].size());
+  int images = 0;
+  for (std::size_t h = 0; h < from_dir["headings"].size(); ++h) {
+    const auto& d = from_dir["headings"][h];
+    const auto& l = from_log["headings"][h];
+    INFO("heading " << d["heading_id"]);
+    CHECK(d["images"] == l["images"]);
+    CHECK(d["bootstrap_images"] == l["bootstrap_images"]);
+    CHECK(d["candidates_bootstrap"] == l["candidates_bootstrap"]);
+    CHECK(d["tracked"] == l["tracked"]);
+    images += d["images"].get<int>();
+  }
+  CHECK(images == n);
 }
 
 TEST_CASE("a tiny session through a 5 s outage of every channel completes with no capture lost",
