@@ -39,6 +39,7 @@ struct BusSide {
   BusSide(const std::string& url, FaultyLink* link, std::chrono::steady_clock::time_point start)
       : lcm(url), out(link), t0(start) {}
   void onMessage(const lcm::ReceiveBuffer* rb, const std::string& channel) {
+    if (channel == "LCM_SELF_TEST") return;  // each bus's own start-up check, not traffic
     const auto* d = static_cast<const uint8_t*>(rb->data);
     const double now = secondsSince(t0);
     if (echoes.isEcho(channel, d, rb->data_size, now)) {

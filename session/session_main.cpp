@@ -90,6 +90,16 @@ std::string writeWorldFloorPlan(const tether::sim::World& world, const std::stri
       (fs::path(out_dir) / "world_floor_plan").string(), world.name);
 }
 
+// The radio link's faults and what the relay did (its counts at exit, from its log).
+nlohmann::json radioLinkFigures(const std::string& faults_file,
+                                const tether::relay::FaultParams& faults,
+                                const std::string& out_dir) {
+  const auto counts =
+      tether::session::relayCounts((fs::path(out_dir) / "logs" / "tether-relay.log").string());
+  return {{"faults", tether::session::faultsJson(faults_file, faults)},
+          {"radio_link", counts ? *counts : nlohmann::json()}};
+}
+
 // What only the launcher knew (the log's repair, the radio link), kept from an existing
 // summary when the report is written again.
 nlohmann::json launcherFigures(const std::string& out_dir) {
@@ -404,12 +414,7 @@ int main(int argc, char** argv) {
 
   int rc = end.rc;
   nlohmann::json extra = nlohmann::json::object();
-  if (faults) {
-    extra["faults"] = tether::session::faultsJson(faults_file, *faults);
-    const auto counts =
-        tether::session::relayCounts((fs::path(out_dir) / "logs" / "tether-relay.log").string());
-    extra["radio_link"] = counts ? *counts : nlohmann::json();
-  }
+  if (faults) extra = radioLinkFigures(faults_file, *faults, out_dir);
   if (!single_robot && fs::exists(log_path)) {
     try {
       extra.update(completeTheLog(log_path, out_dir));

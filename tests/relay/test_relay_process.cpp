@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
@@ -97,7 +99,8 @@ TEST_CASE("tether-relay loses the share asked for, counts it and never loops",
   Counter on_a, on_b;
   a.subscribe("PING", &Counter::onMessage, &on_a);
   b.subscribe("PING", &Counter::onMessage, &on_b);
-  const std::string out = std::string(P_tmpdir) + "/tether_relay_loss.json";
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "tether_relay_loss.json").string();
   const pid_t pid = spawnRelay({"--loss", "0.2", "--seed", "5"}, out);
   pump(a, b, 1.0);  // the relay subscribes
   const int n = 2000;
@@ -123,7 +126,8 @@ TEST_CASE("tether-relay delays by the mean asked for, in both directions",
   Counter on_a, on_b;
   a.subscribe("PING", &Counter::onMessage, &on_a);
   b.subscribe("PING", &Counter::onMessage, &on_b);
-  const std::string out = std::string(P_tmpdir) + "/tether_relay_delay.json";
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "tether_relay_delay.json").string();
   const pid_t pid = spawnRelay({"--delay-ms", "50", "--jitter-ms", "5"}, out);
   pump(a, b, 1.0);
   const int n = 300;
