@@ -112,6 +112,19 @@ nlohmann::json runFaultsSuite(const BenchOptions& opt) {
   o["loss"] = 0.0;
   o["burst_outage"] = "5@" + std::to_string(at);
   out["outage"] = o;
+  if (!opt.quick) {
+    // Beyond loss: latency (simulated ms each way, jitter a third of it), where the robots'
+    // control loops meet it.
+    for (int delay : {50, 150, 300, 600}) {
+      std::cerr << "bench: faults: delay " << delay << " ms\n";
+      std::ostringstream d;
+      d << "delay_ms: " << delay << "\njitter_ms: " << delay / 3 << "\nseed: " << opt.seed << "\n";
+      nlohmann::json r = runOverLink(opt, d.str(), "delay" + std::to_string(delay));
+      r["delay_ms"] = delay;
+      r["jitter_ms"] = delay / 3;
+      out["delay"].push_back(r);
+    }
+  }
   return out;
 }
 

@@ -172,6 +172,9 @@ int main(int argc, char** argv) {
             << (p.outage.active() ? ", outage " + tether::relay::formatBurstOutage(p.outage) : "")
             << ", delay " << p.delay_ms << " ms +- " << p.jitter_ms << ", duplicate " << p.duplicate
             << ", reorder " << p.reorder << ", seed " << p.seed << ", channels " << p.channels
+            << (time_scale != 1.0
+                    ? ", times x1/" + std::to_string(time_scale) + " on the wall clock"
+                    : "")
             << "\n";
 
   const int fd_a = a.lcm.getFileno(), fd_b = b.lcm.getFileno();
