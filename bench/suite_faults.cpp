@@ -22,6 +22,11 @@ namespace fs = std::filesystem;
 
 constexpr double kSpeed = 30.0;
 
+// Where this bench's sessions and faults files go.
+fs::path runsDir() {
+  return fs::temp_directory_path() / ("tether_bench_faults_" + std::to_string(::getpid()));
+}
+
 // Explorer counter `name` of a summary (-1 when it has none).
 int64_t explorerCounter(const nlohmann::json& s, const std::string& name) {
   const auto& p = s.value("processes", nlohmann::json::object());
@@ -33,8 +38,7 @@ int64_t explorerCounter(const nlohmann::json& s, const std::string& name) {
 nlohmann::json runOverLink(const BenchOptions& opt, const std::string& yaml,
                            const std::string& tag) {
   const std::string world = opt.world.empty() ? "tiny" : opt.world;
-  const fs::path dir =
-      fs::temp_directory_path() / ("tether_bench_faults_" + std::to_string(::getpid()));
+  const fs::path dir = runsDir();
   const fs::path out = dir / tag, faults = dir / (tag + ".yaml");
   fs::create_directories(dir);
   fs::remove_all(out);
@@ -78,7 +82,10 @@ nlohmann::json runOverLink(const BenchOptions& opt, const std::string& yaml,
       {"captures_without_fresh_fix", explorerCounter(s, "captures_without_fresh_fix")}};
   r["radio_link"] = s.value("radio_link", nlohmann::json());
   r["sim_s"] = s["sim_s"];
-  if (r["completed"] == true) fs::remove_all(out);  // a failed run is kept for a look
+  if (r["completed"] == true) {  // a failed run is kept for a look
+    fs::remove_all(out);
+    fs::remove(faults);
+  }
   return r;
 }
 
@@ -112,6 +119,7 @@ nlohmann::json runFaultsSuite(const BenchOptions& opt) {
   o["loss"] = 0.0;
   o["burst_outage"] = "5@" + std::to_string(at);
   out["outage"] = o;
+  const fs::path dir = runsDir();
   if (!opt.quick) {
     // Beyond loss: latency (simulated ms each way, jitter a third of it), where the robots'
     // control loops meet it.
@@ -125,6 +133,8 @@ nlohmann::json runFaultsSuite(const BenchOptions& opt) {
       out["delay"].push_back(r);
     }
   }
+  std::error_code ec;
+  fs::remove(dir, ec);  // only when every run completed and left nothing
   return out;
 }
 
