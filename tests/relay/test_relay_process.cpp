@@ -21,9 +21,10 @@
 namespace {
 
 const std::string kExe = std::string(TETHER_BINARY_DIR) + "/bin/tether-relay";
-// Ports unique to these tests.
-const std::string kUrlA = "udpm://239.255.76.67:17711?ttl=0";
-const std::string kUrlB = "udpm://239.255.76.67:17712?ttl=0";
+// Ports unique to this process: ctest runs the test cases of this file side by side.
+const int kPortA = 20000 + 2 * static_cast<int>(getpid() % 15000);
+const std::string kUrlA = "udpm://239.255.76.67:" + std::to_string(kPortA) + "?ttl=0";
+const std::string kUrlB = "udpm://239.255.76.67:" + std::to_string(kPortA + 1) + "?ttl=0";
 
 pid_t spawnRelay(std::vector<std::string> args, const std::string& out) {
   const pid_t pid = fork();
