@@ -23,6 +23,7 @@ bool registerSuite(const std::string& name, const std::string& description, Suit
 sim::World loadBenchWorld(const std::string& name, const BenchOptions& opt) {
   sim::World w = sim::loadWorld(name);
   sim::applySensorProfile(w, opt.profile);
+  sim::switchOffErrorSources(w, opt.sensors_off);
   return w;
 }
 
@@ -46,6 +47,10 @@ int main(int argc, char** argv) {
                  "ideal (exact geometry)")
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
+  app.add_option("--sensor-off", opt.sensors_off,
+                 "Switch these error sources off on top of the profile (comma separated; "
+                 "simulator-world suites)")
+      ->delimiter(',');
   std::string markdown_file;
   app.add_option("--markdown", markdown_file,
                  "Also write the suite's Markdown table (suites that make one, e.g. "
@@ -68,6 +73,7 @@ int main(int argc, char** argv) {
     out["suite"] = suite;
     out["seed"] = opt.seed;
     if (!out.contains("profile")) out["profile"] = profile;  // a suite may fix its own
+    if (!opt.sensors_off.empty()) out["sensors_off"] = opt.sensors_off;
     out["quick"] = opt.quick;
     out["bench_wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,6 +1,6 @@
 // Suite `error_sources`: what each error source of the realistic profile costs localization.
 // Experiment 2 (tether-experiment exp2: its own mapping session, learning and one-view
-// evaluation; --quick: its reduced version) with every source on, then with each switched off
+// evaluation; --quick: its reduced version on 60 positions) with every source on, then with each switched off
 // alone (tether-experiment --sensor-off), then with the ideal profile. The source whose removal
 // helps most is the one to spend on first (a better lens, a stiffer mount, a flatter floor).
 #include <filesystem>
@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 
 nlohmann::json oneRun(const fs::path& dir, const BenchOptions& opt, const std::string& extra) {
   double wall = 0.0;
-  const nlohmann::json r = runExperiment("exp2", dir, opt, extra, &wall);
+  // The reduced experiment's 20 positions leave a mean to one or two outliers: 60 cost seconds.
+  const nlohmann::json r =
+      runExperiment("exp2", dir, opt, extra + (opt.quick ? " --positions 60" : ""), &wall);
   const auto& m = r["metrics"];
   return {{"mean_cm", pick(m, "mean_cm")},
           {"rejected", pick(m, "rejected")},

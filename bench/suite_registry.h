@@ -20,6 +20,7 @@ struct BenchOptions {
   std::string world;               // for suites that run the simulator (empty: the suite's default)
   std::vector<std::string> args;   // positional arguments after the suite name
   sim::SensorProfile profile = sim::SensorProfile::kRealistic;  // of every simulated sensor
+  std::vector<std::string> sensors_off;  // error sources off on top of it (loadBenchWorld)
 };
 
 // A world with the sensor profile of the options applied.
