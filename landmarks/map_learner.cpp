@@ -271,6 +271,25 @@ std::vector<ImageAttitude> estimateAttitudes(const std::vector<Track>& tracks,
   return att;
 }
 
+// The attitudes to take out of the group's images (empty: a level camera, nothing to take
+// out); the median shift and the images levelled go into the stats.
+std::vector<ImageAttitude> levelling(const std::vector<Track>& tracks,
+                                     const std::vector<int>& members, const TrainingSet& set,
+                                     const CameraInfo& camera, const HeadingGroup& g,
+                                     const LearnParams& p, double spacing, HeadingStats* st) {
+  std::vector<ImageAttitude> attitudes =
+      estimateAttitudes(tracks, members, set, camera, g, p, spacing);
+  std::vector<double> shift;
+  for (const auto& a : attitudes) {
+    if (a.support > 0) shift.push_back(a.shift_px.norm());
+  }
+  st->median_attitude_shift_px = median(shift);
+  // Images that do not rock beyond the models' noise are left as they are.
+  if (st->median_attitude_shift_px < p.attitude_min_median_px) return {};
+  st->images_levelled = static_cast<int>(shift.size());
+  return attitudes;
+}
+
 void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
                 const LearnParams& p, const LearnProgress& progress, HeadingMap* hm,
                 HeadingStats* st) {
@@ -432,21 +451,9 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   t0 = std::chrono::steady_clock::now();
   const double spacing = medianSpacing(poses);
   const int nt = static_cast<int>(st->tracks.size());
-  std::vector<ImageAttitude> attitudes;
-  if (p.level_images) {
-    attitudes = estimateAttitudes(st->tracks, g.members, set, camera, g, p, spacing);
-    std::vector<double> shift;
-    for (const auto& a : attitudes) {
-      if (a.support > 0) shift.push_back(a.shift_px.norm());
-    }
-    st->median_attitude_shift_px = median(shift);
-    // Images that do not rock beyond the models' noise are left as they are.
-    if (st->median_attitude_shift_px < p.attitude_min_median_px) {
-      attitudes.clear();
-    } else {
-      st->images_levelled = static_cast<int>(shift.size());
-    }
-  }
+  const std::vector<ImageAttitude> attitudes =
+      p.level_images ? levelling(st->tracks, g.members, set, camera, g, p, spacing, st)
+                     : std::vector<ImageAttitude>();
   std::vector<LandmarkModel> models(nt);
   std::vector<char> ok(nt, 0);
   st->landmarks.assign(nt, {});
