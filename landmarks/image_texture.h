@@ -1,9 +1,7 @@
 #pragma once
 // How much of a view has anything to match: the share of its pixels on a visible edge. A view of
 // a blank wall (or of a wall's plain band) has next to none, and no map, however dense, gives it
-// a landmark; a rejection there is the image's, not the map's or the localizer's. On the lab's
-// recorded session no accepted view had under 7 % of its pixels on an edge, and 91 of 494
-// rejected ones had under 2 % (session/README.md).
+// a landmark; a rejection there is the image's, not the map's or the localizer's.
 
 #include <opencv2/core.hpp>
 

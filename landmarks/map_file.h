@@ -1,5 +1,5 @@
 #pragma once
-// The map file (format "tether-landmark-map", version 2; layout in landmarks/README.md): a text
+// The map file (format "tether-landmark-map", version 2; layout in docs/MAP_FORMAT.md): a text
 // magic line, the version, the payload size, a little-endian binary payload and its CRC-32.
 // Version 2 adds the camera calibration the map was learned with; version 1 files (without it)
 // still load. The loader checks everything it reads — truncation, version, sizes that disagree,

@@ -64,7 +64,7 @@ struct LearnParams {
   double template_spacing = 0.0;
   // A bootstrap candidate whose patch correlates above this anywhere else in its image (more
   // than a patch away) is a period of a repeated texture (feature_distinctiveness.h). 1: no
-  // test. Measured options (landmarks/README.md, "Options measured"): dense templates and
+  // test. Dense templates and
   // scaled tracking templates halve the rejections at 40 cm spacing but admit aliased poses on
   // periodic textures; this test removes those and many good features with them.
   double max_self_similarity = 1.0;
