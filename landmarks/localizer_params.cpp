@@ -45,6 +45,8 @@ void LocalizerParams::validate() const {
     bad(g, "min_sigma_px", min_sigma_px, "0 <= value < 100");
   if (!(tilt_sigma_deg >= 0.0 && tilt_sigma_deg <= 10.0))
     bad(g, "tilt_sigma_deg", tilt_sigma_deg, "0 <= value <= 10");
+  if (!(roll_sigma_deg >= 0.0 && roll_sigma_deg <= 10.0))
+    bad(g, "roll_sigma_deg", roll_sigma_deg, "0 <= value <= 10");
   if (!(support_radius_m >= 0.0 && std::isfinite(support_radius_m)))
     bad(g, "support_radius_m", support_radius_m, ">= 0 (0: automatic)");
   if (!(grid_spacing_m >= 0.0 && std::isfinite(grid_spacing_m)))

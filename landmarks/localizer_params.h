@@ -36,10 +36,12 @@ struct LocalizerParams {
   // pose that saw it, falling off as a Gaussian of that width beyond).
   double outlier_fraction = 0.3;   // eps
   double min_sigma_px = 1.5;       // s: matching noise added to the LOO covariance C
-  // The camera's tilt from image to image (a robot rocking on an uneven floor), sigma: each
-  // image's common vertical feature shift is estimated with this prior (pose_posterior.h).
-  // 0: the camera is taken as level.
+  // The camera's tilt and roll from image to image (a robot rocking on an uneven floor), sigma:
+  // each image's common vertical feature shift and turn about the principal point are estimated
+  // with these priors (pose_posterior.h), and the guided search looks where they put the
+  // landmarks. 0: the camera is taken as level (no tilt) or upright (no roll).
   double tilt_sigma_deg = 1.0;
+  double roll_sigma_deg = 1.0;
   double support_radius_m = 0.0;   // 0: 1.5 median training spacings of the heading group
   // Coarse grid over the map's pose bounds (+ margin), the starting points of the optimiser.
   double grid_spacing_m = 0.0;     // 0: chosen so the grid has about grid_cells cells

@@ -24,6 +24,7 @@ LocalizerParams readLocalizerParams(const std::string& file, const LocalizerPara
   r.read("outlier_fraction", p.outlier_fraction);
   r.read("min_sigma_px", p.min_sigma_px);
   r.read("tilt_sigma_deg", p.tilt_sigma_deg);
+  r.read("roll_sigma_deg", p.roll_sigma_deg);
   r.read("support_radius_m", p.support_radius_m);
   r.read("grid_spacing_m", p.grid_spacing_m);
   r.read("grid_cells", p.grid_cells);

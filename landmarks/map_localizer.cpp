@@ -240,8 +240,13 @@ std::optional<Eigen::Vector2d> MapLocalizer::Group::predictInImage(size_t l, dou
   return uv;
 }
 
-double MapLocalizer::tiltSigmaPx() const {
-  return map_.camera.fy * std::tan(params_.tilt_sigma_deg * common::kPi / 180.0);
+ViewAttitudePrior MapLocalizer::attitudePrior() const {
+  ViewAttitudePrior a;
+  a.tilt_sigma_px = map_.camera.fy * std::tan(common::deg2rad(params_.tilt_sigma_deg));
+  a.roll_sigma_rad = common::deg2rad(params_.roll_sigma_deg);
+  a.cx = map_.camera.cx;
+  a.cy = map_.camera.cy;
+  return a;
 }
 
 int MapLocalizer::expectedInView(const common::Pose2& pose) const {
@@ -511,7 +516,7 @@ LocalizationResult MapLocalizer::solve(
     any = any || !hs[h].obs.empty();
     // The support radius is the group's of view 0 (groups are learned with one spacing).
     hs[h].post.emplace(hs[h].obs, eps, area, p.min_sigma_px, groups_[hyps[h].g0].support,
-                       prior, tiltSigmaPx());
+                       prior, attitudePrior());
   }
   // A start pose is verified by guided matching even when nothing matched bottom-up.
   const bool from_start = o.start && p.verify_start && p.guided_matching && !images.empty();
@@ -687,7 +692,12 @@ LocalizationResult MapLocalizer::solve(
         rounds < p.guided_rounds ? rounds : std::max(rounds, p.guided_max_rounds);
     std::vector<double> seen;
     double detection = 0.0;  // the detection evidence of the last round
+    const ViewAttitudePrior ap = attitudePrior();
     for (int round = 0; round < max_rounds; ++round) {
+      // Where the camera's tilt and roll put the landmarks: the attitudes most probable under
+      // the last posterior (the bottom-up one at first).
+      const std::vector<ViewAttitude> atts =
+          (round == 0 ? *hs[opt.h].post : *v.post).attitudes(v.x);
       std::vector<PoseObservation> obs;
       std::vector<int> counts(offsets.size(), 0);
       v.in_view = v.found = 0;
@@ -701,10 +711,13 @@ LocalizationResult MapLocalizer::solve(
         const Group& grp = groups_[g];
         const HeadingMap& hm = map_.headings[g];
         grp.seenFractions(v.x(0), v.x(1), &seen);
+        ViewAttitude att;
+        for (const ViewAttitude& a : atts)
+          if (a.heading_offset == offsets[k]) att = a;
         for (size_t l = 0; l < hm.landmarks.size(); ++l) {
           const auto at = grp.predictInImage(l, v.x(0), v.x(1), v.x(2) + offsets[k], cam, ph);
           if (!at) continue;
-          const Eigen::Vector2d uv = *at;
+          const Eigen::Vector2d uv = *at + att.shiftAt(*at, ap);
           const int ti = nearestTemplateIndex(hm.landmarks[l], v.x(0), v.x(1));
           const int radius = grp.radius[l];
           const auto m = grp.matcher.matchNear(*images[k], static_cast<int>(l), ti, uv, radius);
@@ -745,7 +758,7 @@ LocalizationResult MapLocalizer::solve(
       }
       if (v.best_view_fit < 0.0) v.best_view_fit = 1.0;  // nothing expected: no test
       v.post.emplace(std::move(obs), eps, area, p.min_sigma_px,
-                     groups_[hyps[v.h].g0].support, prior, tiltSigmaPx());
+                     groups_[hyps[v.h].g0].support, prior, attitudePrior());
       Eigen::Vector3d lo, hi;
       boundsOf(v.h, &lo, &hi);
       const Eigen::Vector3d searched_at = v.x;
@@ -856,7 +869,7 @@ LocalizationResult MapLocalizer::solve(
       Eigen::Vector3d lo, hi;
       boundsOf(h0, &lo, &hi);
       const PosePosterior twins(std::move(obs), eps, area, p.min_sigma_px,
-                                groups_[hyps[h0].g0].support, prior, tiltSigmaPx());
+                                groups_[hyps[h0].g0].support, prior, attitudePrior());
       shifted.x = optimise(twins, shifted.x, lo, hi, 0.0, p.max_evaluations);
       // One round first (most twin places are far worse): only a contender gets the full
       // verification.

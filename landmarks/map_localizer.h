@@ -160,8 +160,8 @@ class MapLocalizer {
   // poses near it). For evaluation: at the true pose it tells a map with nothing to offer
   // there from a localizer that missed what the map has.
   int expectedInView(const common::Pose2& pose) const;
-  // LocalizerParams::tilt_sigma_deg as a vertical shift in the map's camera (px).
-  double tiltSigmaPx() const;
+  // LocalizerParams::tilt_sigma_deg and roll_sigma_deg in the map's camera.
+  ViewAttitudePrior attitudePrior() const;
   const LandmarkPredictor& predictor(int heading_index, int landmark) const {
     return groups_.at(heading_index).predictors.at(landmark);
   }

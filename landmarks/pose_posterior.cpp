@@ -1,5 +1,6 @@
 #include "landmarks/pose_posterior.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <cmath>
@@ -12,18 +13,19 @@ namespace tether::landmarks {
 
 PosePosterior::PosePosterior(std::vector<PoseObservation> observations, double outlier_fraction,
                              double image_area_px2, double min_sigma_px, double support_radius_m,
-                             std::optional<PosePrior> prior, double tilt_sigma_px)
+                             std::optional<PosePrior> prior, ViewAttitudePrior attitude)
     : obs_(std::move(observations)),
       eps_(outlier_fraction),
       area_(image_area_px2),
       min_var_(min_sigma_px * min_sigma_px),
       support_(support_radius_m),
       prior_(std::move(prior)),
-      tilt_sigma_px_(tilt_sigma_px) {
-  if (!(eps_ > 0.0 && eps_ < 1.0) || !(area_ > 0.0) || !(support_ > 0.0)) {
+      attitude_(attitude) {
+  if (!(eps_ > 0.0 && eps_ < 1.0) || !(area_ > 0.0) || !(support_ > 0.0) ||
+      !(attitude_.tilt_sigma_px >= 0.0) || !(attitude_.roll_sigma_rad >= 0.0)) {
     throw std::invalid_argument("PosePosterior: outlier fraction " + std::to_string(eps_) +
                                 ", area " + std::to_string(area_) + ", support radius " +
-                                std::to_string(support_) + " out of range");
+                                std::to_string(support_) + " or attitude prior out of range");
   }
   for (const auto& o : obs_) {
     if (!o.model) throw std::invalid_argument("PosePosterior: observation without a model");
@@ -45,8 +47,9 @@ bool PosePosterior::predict(const PoseObservation& o, const Eigen::Vector3d& x, 
   return true;
 }
 
-double PosePosterior::term(const PoseObservation& o, const Prediction& p, double shift_v,
-                           Eigen::Vector3d* grad, double* resp, Eigen::Matrix3d* info) const {
+double PosePosterior::term(const PoseObservation& o, const Prediction& p,
+                           const Eigen::Vector2d& shift, Eigen::Vector3d* grad, double* resp,
+                           Eigen::Matrix3d* info) const {
   const double out = eps_ / areaOf(o);
   if (!p.ok) {
     if (grad) grad->setZero();
@@ -54,7 +57,7 @@ double PosePosterior::term(const PoseObservation& o, const Prediction& p, double
     if (info) info->setZero();
     return std::log(out);
   }
-  const Eigen::Vector2d e = o.z - p.f - Eigen::Vector2d(0.0, shift_v);
+  const Eigen::Vector2d e = o.z - p.f - shift;
   const double m2 = e.dot(p.Si * e);
   double logv = 0.0, dlogv = 0.0;  // log visibility and its derivative w.r.t. d
   if (p.d > support_) {
@@ -82,11 +85,45 @@ double PosePosterior::term(const PoseObservation& o, const Prediction& p, double
   return lp;
 }
 
-std::vector<double> PosePosterior::viewShifts(const std::vector<Prediction>& pr,
-                                              double* log_prior) const {
-  std::vector<double> shift(obs_.size(), 0.0);
+ViewAttitude PosePosterior::solveAttitude(const std::vector<Prediction>& pr,
+                                          const std::vector<size_t>& view) const {
+  const ViewAttitudePrior& ap = attitude_;
+  const bool tilt = ap.tilt_sigma_px > 0.0, roll = ap.roll_sigma_rad > 0.0;
+  ViewAttitude a;
+  a.heading_offset = obs_[view.front()].heading_offset;
+  // The MAP attitude, weighting each match by its responsibility, from a level camera. The
+  // shift is linear in (b, rho): shift = A (b, rho), A = [0, -(v - cy); 1, u - cx].
+  for (int round = 0; round < 2; ++round) {
+    Eigen::Matrix2d N = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    N(0, 0) = tilt ? 1.0 / (ap.tilt_sigma_px * ap.tilt_sigma_px) : 1.0;
+    N(1, 1) = roll ? 1.0 / (ap.roll_sigma_rad * ap.roll_sigma_rad) : 1.0;
+    for (size_t i : view) {
+      if (!pr[i].ok) continue;
+      double r = 0.0;
+      term(obs_[i], pr[i], a.shiftAt(pr[i].f, ap), nullptr, &r, nullptr);
+      Eigen::Matrix2d A;
+      A << 0.0, -(pr[i].f.y() - ap.cy), 1.0, pr[i].f.x() - ap.cx;
+      if (!tilt) A.col(0).setZero();
+      if (!roll) A.col(1).setZero();
+      const Eigen::Matrix2d AtSi = A.transpose() * pr[i].Si;
+      N += r * AtSi * A;
+      rhs += r * AtSi * (obs_[i].z - pr[i].f);
+    }
+    const Eigen::Vector2d sol = N.ldlt().solve(rhs);
+    a.shift_px = sol(0);
+    a.roll_rad = sol(1);
+  }
+  return a;
+}
+
+std::vector<ViewAttitude> PosePosterior::solveAttitudes(const std::vector<Prediction>& pr,
+                                                        std::vector<Eigen::Vector2d>* shift,
+                                                        double* log_prior) const {
+  shift->assign(obs_.size(), Eigen::Vector2d::Zero());
   *log_prior = 0.0;
-  if (!(tilt_sigma_px_ > 0.0)) return shift;
+  std::vector<ViewAttitude> out;
+  if (!(attitude_.tilt_sigma_px > 0.0) && !(attitude_.roll_sigma_rad > 0.0)) return out;
   std::vector<char> done(obs_.size(), 0);
   for (size_t first = 0; first < obs_.size(); ++first) {
     if (done[first]) continue;
@@ -97,35 +134,37 @@ std::vector<double> PosePosterior::viewShifts(const std::vector<Prediction>& pr,
         done[i] = 1;
       }
     }
-    // The MAP common vertical shift, weighting each match by its responsibility (two rounds
-    // of expectation-maximization from no shift).
-    double b = 0.0;
-    for (int round = 0; round < 2; ++round) {
-      double num = 0.0, den = 1.0 / (tilt_sigma_px_ * tilt_sigma_px_);
-      for (size_t i : view) {
-        if (!pr[i].ok) continue;
-        double r = 0.0;
-        term(obs_[i], pr[i], b, nullptr, &r, nullptr);
-        const Eigen::Vector2d e = obs_[i].z - pr[i].f;
-        num += r * (pr[i].Si * e)(1);
-        den += r * pr[i].Si(1, 1);
-      }
-      b = num / den;
-    }
-    for (size_t i : view) shift[i] = b;
-    *log_prior -= 0.5 * b * b / (tilt_sigma_px_ * tilt_sigma_px_);
+    const ViewAttitude a = solveAttitude(pr, view);
+    for (size_t i : view) (*shift)[i] = pr[i].ok ? a.shiftAt(pr[i].f, attitude_) : Eigen::Vector2d::Zero();
+    if (attitude_.tilt_sigma_px > 0.0)
+      *log_prior -= 0.5 * std::pow(a.shift_px / attitude_.tilt_sigma_px, 2);
+    if (attitude_.roll_sigma_rad > 0.0)
+      *log_prior -= 0.5 * std::pow(a.roll_rad / attitude_.roll_sigma_rad, 2);
+    out.push_back(a);
   }
-  return shift;
+  return out;
+}
+
+std::vector<PosePosterior::Prediction> PosePosterior::predictAll(const Eigen::Vector3d& x,
+                                                                 double var_extra) const {
+  std::vector<Prediction> pr(obs_.size());
+  for (size_t i = 0; i < obs_.size(); ++i) predict(obs_[i], x, var_extra, &pr[i]);
+  return pr;
+}
+
+std::vector<ViewAttitude> PosePosterior::attitudes(const Eigen::Vector3d& x) const {
+  std::vector<Eigen::Vector2d> shift;
+  double lp = 0.0;
+  return solveAttitudes(predictAll(x, 0.0), &shift, &lp);
 }
 
 double PosePosterior::logPosterior(const Eigen::Vector3d& x, Eigen::Vector3d* grad,
                                    double extra_sigma_px) const {
-  const double var_extra = extra_sigma_px * extra_sigma_px;
-  std::vector<Prediction> pr(obs_.size());
-  for (size_t i = 0; i < obs_.size(); ++i) predict(obs_[i], x, var_extra, &pr[i]);
+  const std::vector<Prediction> pr = predictAll(x, extra_sigma_px * extra_sigma_px);
   double lp = 0.0;
-  // The shifts maximize the posterior for this x, so its gradient needs no term of theirs.
-  const std::vector<double> shift = viewShifts(pr, &lp);
+  // The attitudes maximize the posterior for this x, so its gradient needs no term of theirs.
+  std::vector<Eigen::Vector2d> shift;
+  solveAttitudes(pr, &shift, &lp);
   if (grad) grad->setZero();
   Eigen::Vector3d g;
   for (size_t i = 0; i < obs_.size(); ++i) {
@@ -144,10 +183,10 @@ double PosePosterior::logPosterior(const Eigen::Vector3d& x, Eigen::Vector3d* gr
 
 PosteriorSummary PosePosterior::summarize(const Eigen::Vector3d& x) const {
   PosteriorSummary s;
-  std::vector<Prediction> pr(obs_.size());
-  for (size_t i = 0; i < obs_.size(); ++i) predict(obs_[i], x, 0.0, &pr[i]);
+  const std::vector<Prediction> pr = predictAll(x, 0.0);
   double shift_prior = 0.0;
-  const std::vector<double> shift = viewShifts(pr, &shift_prior);
+  std::vector<Eigen::Vector2d> shift;
+  solveAttitudes(pr, &shift, &shift_prior);
   for (size_t i = 0; i < obs_.size(); ++i) {
     const PoseObservation& o = obs_[i];
     double r = 0.0;

@@ -9,9 +9,10 @@
 // far from its support the model only returns its mean.
 // The matches of several images taken at one position (views with known heading offsets, each
 // evaluated at theta + offset) multiply, as does an optional Gaussian prior. A robot on an
-// uneven floor tilts its camera by about a degree from image to image, moving every feature of
-// the image up or down alike: with tilt_sigma_px > 0 each image's common vertical shift b is a
-// nuisance with prior N(0, tilt_sigma_px^2), set to its most probable value at every x.
+// uneven floor tilts and rolls its camera by about a degree from image to image: the tilt moves
+// every feature of the image up or down alike (a shift b), the roll turns the image about the
+// principal point (an angle rho). Each image's (b, rho) is a nuisance with a Gaussian prior
+// (ViewAttitudePrior), set to its most probable value at every x.
 
 #include <Eigen/Core>
 
@@ -25,6 +26,24 @@ namespace tether::landmarks {
 struct PosePrior {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();         // x, y (m), theta (rad)
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  // inverse covariance
+};
+
+// The prior of each image's attitude nuisance; a sigma of 0 holds that part at 0.
+struct ViewAttitudePrior {
+  double tilt_sigma_px = 0.0;   // b: the common vertical shift, px
+  double roll_sigma_rad = 0.0;  // rho: the turn of the image about (cx, cy)
+  double cx = 0.0, cy = 0.0;    // the principal point, px
+};
+
+// One image's attitude nuisance at a pose: the image shift of a feature predicted at uv is
+// (-rho (v - cy), b + rho (u - cx)).
+struct ViewAttitude {
+  double heading_offset = 0.0;
+  double shift_px = 0.0;  // b
+  double roll_rad = 0.0;  // rho
+  Eigen::Vector2d shiftAt(const Eigen::Vector2d& uv, const ViewAttitudePrior& p) const {
+    return {-roll_rad * (uv.y() - p.cy), shift_px + roll_rad * (uv.x() - p.cx)};
+  }
 };
 
 struct PoseObservation {
@@ -50,13 +69,16 @@ class PosePosterior {
  public:
   PosePosterior(std::vector<PoseObservation> observations, double outlier_fraction,
                 double image_area_px2, double min_sigma_px, double support_radius_m,
-                std::optional<PosePrior> prior = std::nullopt, double tilt_sigma_px = 0.0);
+                std::optional<PosePrior> prior = std::nullopt, ViewAttitudePrior attitude = {});
 
   // log p(x | Z) up to a constant, with every S_i widened by extra_sigma_px (for a coarse to
   // fine optimisation); grad = d/dx if given.
   double logPosterior(const Eigen::Vector3d& x, Eigen::Vector3d* grad = nullptr,
                       double extra_sigma_px = 0.0) const;
   PosteriorSummary summarize(const Eigen::Vector3d& x) const;
+  // Each image's most probable attitude at x (one per distinct heading offset).
+  std::vector<ViewAttitude> attitudes(const Eigen::Vector3d& x) const;
+  const ViewAttitudePrior& attitudePrior() const { return attitude_; }
 
   const std::vector<PoseObservation>& observations() const { return obs_; }
   const std::optional<PosePrior>& prior() const { return prior_; }
@@ -76,17 +98,23 @@ class PosePosterior {
   };
   bool predict(const PoseObservation& o, const Eigen::Vector3d& x, double var_extra,
                Prediction* p) const;
-  // One term: log p_i with the image shifted down by shift_v, its gradient, and the Gaussian's
-  // responsibility and J^T S^-1 J.
-  double term(const PoseObservation& o, const Prediction& p, double shift_v,
+  // One term: log p_i with the feature shifted by `shift` in the image, its gradient, and the
+  // Gaussian's responsibility and J^T S^-1 J.
+  double term(const PoseObservation& o, const Prediction& p, const Eigen::Vector2d& shift,
               Eigen::Vector3d* grad, double* resp, Eigen::Matrix3d* info) const;
-  // Each observation's view shift b and the shifts' log prior.
-  std::vector<double> viewShifts(const std::vector<Prediction>& pr, double* log_prior) const;
+  // Each image's attitude and each observation's shift from it, and the attitudes' log prior.
+  std::vector<ViewAttitude> solveAttitudes(const std::vector<Prediction>& pr,
+                                           std::vector<Eigen::Vector2d>* shift,
+                                           double* log_prior) const;
+  // One image's attitude from its observations (two rounds of expectation-maximization).
+  ViewAttitude solveAttitude(const std::vector<Prediction>& pr,
+                             const std::vector<size_t>& view) const;
+  std::vector<Prediction> predictAll(const Eigen::Vector3d& x, double var_extra) const;
 
   std::vector<PoseObservation> obs_;
   double eps_, area_, min_var_, support_;
   std::optional<PosePrior> prior_;
-  double tilt_sigma_px_ = 0.0;
+  ViewAttitudePrior attitude_;
 };
 
 }  // namespace tether::landmarks

@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/camera_calibration.h"
 #include "common/shell_quote.h"
 #include "landmarks/learn_params_reader.h"
 #include "landmarks/learning_report.h"
@@ -65,6 +67,29 @@ static std::string sensorsOffArg(const ExperimentSpec& spec) {
   return list.empty() ? "" : " --sensor-off " + common::shellQuote(list);
 }
 
+std::optional<common::CameraCalibration> calibrateExplorerCamera(
+    const ExperimentSpec& spec, const sim::World& world, const std::string& world_name,
+    const std::string& bin, const fs::path& dir, const MappingLog& say) {
+  const sim::CameraErrors& e = world.explorer_camera.errors;
+  if (!e.distortion.any() && e.principal_offset_px.isZero()) return std::nullopt;
+  const fs::path file = dir / "camera.yaml";
+  if (!fs::exists(file)) {
+    fs::create_directories(dir);
+    std::ostringstream cmd;
+    cmd << common::shellQuote(bin + "/tether-sim") << " --world " << common::shellQuote(world_name)
+        << " --profile " << sim::sensorProfileName(spec.profile) << sensorsOffArg(spec)
+        << " --seed " << spec.seed << " --chessboard-images "
+        << common::shellQuote((dir / "images").string()) << " 1>&2 && "
+        << common::shellQuote(bin + "/tether-calibrate-camera") << " "
+        << common::shellQuote((dir / "images").string()) << " --quiet --out "
+        << common::shellQuote(file.string()) << " 1>&2";
+    if (say) say("calibrating the explorer camera: " + cmd.str());
+    if (std::system(cmd.str().c_str()) != 0)
+      throw std::runtime_error("calibrating the explorer camera failed: " + cmd.str());
+  }
+  return common::loadCalibration(file.string());
+}
+
 MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& options,
                              const MappingLog& log) {
   auto say = [&](const std::string& s) {
@@ -72,8 +97,8 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   };
   MappedEnvironment env;
   const fs::path dir(options.session_dir);
+  const std::string bin = options.bin_dir.empty() ? executableDir() : options.bin_dir;
   if (!options.reuse_session) {
-    const std::string bin = options.bin_dir.empty() ? executableDir() : options.bin_dir;
     std::ostringstream cmd;
     cmd << common::shellQuote(bin + "/tether-session") << " --world "
         << common::shellQuote(spec.world) << " --spacing " << spec.spacing << " --headings "
@@ -148,6 +173,17 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
     }
   }
   if (groups.empty()) throw std::runtime_error("no heading group has enough training images");
+  // The map is learned from undistorted images, as tether-learn --calibration learns them; the
+  // training set keeps the camera's own images for the retrieval baseline.
+  landmarks::TrainingSet learned_set = env.training;
+  const fs::path map_file(options.map_file);
+  const auto calibration = calibrateExplorerCamera(spec, env.world, world_name, bin,
+                                                   map_file.parent_path() / "calibration", say);
+  if (calibration) {
+    landmarks::undistortTrainingSet(learned_set, *calibration);
+    env.calibration_file = (map_file.parent_path() / "calibration" / "camera.yaml").string();
+    say("training images undistorted with " + env.calibration_file);
+  }
   landmarks::LearnParams params;
   if (!options.learn_params_file.empty()) {
     params = landmarks::readLearnParams(options.learn_params_file);
@@ -158,7 +194,7 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   const auto t0 = std::chrono::steady_clock::now();
   std::string last_stage;
   const landmarks::LearnResult res = landmarks::learnMap(
-      env.training, groups, env.training.camera, params,
+      learned_set, groups, learned_set.camera, params,
       [&](const std::string& stage, size_t done, size_t total) {
         if (stage != last_stage || done == total) {
           say("  learning: " + stage + " " + std::to_string(done) + "/" + std::to_string(total));
@@ -167,12 +203,11 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
       });
   env.seconds_learning = secondsSince(t0);
   if (res.map.landmarkCount() == 0) throw std::runtime_error("learning kept no landmark");
-  const fs::path map_file(options.map_file);
   if (!map_file.parent_path().empty()) fs::create_directories(map_file.parent_path());
   landmarks::saveMap(res.map, map_file.string());
   const fs::path report = map_file.parent_path() / (map_file.stem().string() + ".report");
   const auto files =
-      landmarks::writeLearningReport(res, env.training, report.string(), map_file.string());
+      landmarks::writeLearningReport(res, learned_set, report.string(), map_file.string());
   for (const auto& w : files.warnings) say("learning report: " + w);
   env.learning = landmarks::learningSummary(res);
   env.map = res.map;

@@ -49,6 +49,8 @@ void header(std::ostringstream& md, const ExperimentSpec& spec, const ReportCont
     }
     md << ")";
   }
+  if (!ctx.calibration.empty())
+    md << "; the images undistorted with the explorer camera's calibration (" << ctx.calibration << ")";
   md << "\n- seed " << spec.seed << (spec.quick ? " (quick version)" : "") << "\n";
   if (!spec.localizer_params_file.empty())
     md << "- localizer parameters from `" << spec.localizer_params_file << "` (not the defaults)\n";

@@ -20,6 +20,7 @@ struct ReportContext {
   std::string session_dir, map_file;
   int training_images = 0;
   int landmarks = 0;
+  std::string calibration;  // the lens the map's images were undistorted with ("": none)
   std::vector<std::pair<double, int>> landmarks_by_heading;  // reference theta (rad), count
   std::string session_stopped;  // summary.json's stopped_because ("" if unknown)
   std::vector<std::string> warnings;

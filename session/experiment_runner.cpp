@@ -43,6 +43,7 @@ ReportContext contextFor(const MappedEnvironment& env, const std::string& sessio
   c.map_file = map_file;
   c.training_images = static_cast<int>(env.training.images.size());
   c.landmarks = env.map.landmarkCount();
+  if (env.map.calibration) c.calibration = env.map.calibration->source;
   for (const auto& h : env.map.headings) {
     c.landmarks_by_heading.push_back({h.reference_theta, static_cast<int>(h.landmarks.size())});
   }
@@ -108,6 +109,9 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
   r["quick"] = spec.quick;
   r["session_dir"] = session_dir;
   r["map_file"] = map_file;
+  // The lens the map was learned with (and the localizer undistorts with): the map's own.
+  r["calibrated"] = env.map.calibration.has_value();
+  if (!env.calibration_file.empty()) r["calibration_file"] = env.calibration_file;
   if (!spec.localizer_params_file.empty()) r["localizer_params_file"] = spec.localizer_params_file;
   r["training_images"] = env.training.images.size();
   r["landmarks"] = env.map.landmarkCount();

@@ -1,5 +1,6 @@
-// An image's attitude (common shift and roll of its features) from landmark residuals, and the
-// localizer's tilt nuisance on a view taken with the camera tilted.
+// An image's attitude (common shift and roll of its features) from landmark residuals, the
+// posterior's attitude nuisance, and the localizer's on views taken with the camera tilted or
+// rolled.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -12,6 +13,7 @@
 #include "common/angle.h"
 #include "landmarks/image_attitude.h"
 #include "landmarks/map_localizer.h"
+#include "landmarks/pose_posterior.h"
 #include "tests/landmarks/test_localization_fixture.h"
 
 using namespace tether::landmarks;
@@ -79,4 +81,73 @@ TEST_CASE("a view with the camera tilted is placed better with the tilt nuisance
   INFO("mean error level " << level_err / n << " m, with tilt " << tilt_err / n << " m");
   CHECK(tilt_err < 0.7 * level_err);
   CHECK(tilt_err / n < 0.03);
+}
+
+TEST_CASE("the posterior recovers a view's tilt and roll from its matches",
+          "[localizer][attitude]") {
+  const auto& f = tether::testing::labMap();
+  const MapLocalizer& loc = *f.localizer;
+  const ViewAttitudePrior prior = loc.attitudePrior();
+  REQUIRE(prior.tilt_sigma_px > 0.0);
+  REQUIRE(prior.roll_sigma_rad > 0.0);
+  ViewAttitude truth;
+  truth.shift_px = 3.0;
+  truth.roll_rad = tether::common::deg2rad(0.8);
+  const Eigen::Vector3d x(2.0, 2.0, f.theta);
+  std::vector<PoseObservation> obs;
+  const int h = 0;  // the north group
+  REQUIRE(std::abs(f.map.headings[h].reference_theta - f.theta) < 0.1);
+  for (size_t l = 0; l < f.map.headings[h].landmarks.size(); ++l) {
+    const LandmarkPredictor& m = loc.predictor(h, static_cast<int>(l));
+    Eigen::Vector2d uv;
+    if (!m.predict(x(0), x(1), x(2), &uv, nullptr, nullptr, nullptr)) continue;
+    if (uv.x() < 0 || uv.y() < 0 || uv.x() >= f.camera.width || uv.y() >= f.camera.height) continue;
+    obs.push_back({&m, uv + truth.shiftAt(uv, prior), 0.0});
+  }
+  REQUIRE(obs.size() >= 20);
+  const PosePosterior post(obs, 0.3, 320.0 * 240.0, 1.5, 0.15, std::nullopt, prior);
+  const std::vector<ViewAttitude> a = post.attitudes(x);
+  REQUIRE(a.size() == 1);
+  CHECK(a[0].shift_px == Approx(truth.shift_px).margin(0.15));
+  CHECK(a[0].roll_rad == Approx(truth.roll_rad).margin(tether::common::deg2rad(0.05)));
+  // Without the nuisance the same matches fit worse at the true pose.
+  const PosePosterior level(obs, 0.3, 320.0 * 240.0, 1.5, 0.15);
+  CHECK(post.logPosterior(x) > level.logPosterior(x) + 10.0);
+  CHECK(level.attitudes(x).empty());
+}
+
+TEST_CASE("a view with the camera rolled is placed better with the roll nuisance",
+          "[localizer][attitude]") {
+  const auto& f = tether::testing::labMap();
+  LocalizerParams upright_params, roll_params;
+  upright_params.roll_sigma_deg = 0.0;
+  roll_params.roll_sigma_deg = 1.0;
+  const MapLocalizer upright(f.map, upright_params), roll(f.map, roll_params);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> ux(f.x_min + 0.1, f.x_max - 0.1),
+      uy(f.y_min + 0.1, f.y_max - 0.1);
+  double upright_err = 0.0, roll_err = 0.0;
+  int n = 0, upright_accepted = 0, roll_accepted = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Pose2 truth(ux(rng), uy(rng), f.theta);
+    cv::Mat image = tether::testing::renderAt(f.world, truth, &rng), rolled;
+    // The camera rolled by 1.2 degrees turns the image about its principal point.
+    const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(f.camera.cx, f.camera.cy), 1.2, 1.0);
+    cv::warpAffine(image, rolled, m, image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    LocalizeOptions o;
+    o.heading_hint = f.theta;
+    const auto a = upright.localize(rolled, o), b = roll.localize(rolled, o);
+    upright_accepted += a.accepted;
+    roll_accepted += b.accepted;
+    if (!a.accepted || !b.accepted) continue;
+    upright_err += std::hypot(a.pose.x - truth.x, a.pose.y - truth.y);
+    roll_err += std::hypot(b.pose.x - truth.x, b.pose.y - truth.y);
+    ++n;
+  }
+  INFO("accepted upright " << upright_accepted << ", with roll " << roll_accepted);
+  CHECK(roll_accepted >= upright_accepted);
+  REQUIRE(n >= 5);
+  INFO("mean error upright " << upright_err / n << " m, with roll " << roll_err / n << " m");
+  CHECK(roll_err < 0.8 * upright_err);
+  CHECK(roll_err / n < 0.03);
 }

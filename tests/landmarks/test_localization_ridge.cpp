@@ -22,10 +22,11 @@ double positionError(const LocalizationResult& r, const common::Pose2& truth) {
 TEST_CASE("views of a far wall stuck sideways and turned are walked back along the ridge",
           "[localizer][ridge]") {
   const auto& f = testing::labMap();
-  // The views are level renders; without the tilt nuisance, whose extra freedom lets these two
-  // views reach the truth unaided, the walk alone is tested.
+  // The views are level renders; without the attitude nuisance, whose extra freedom changes
+  // where these two views settle, the walk alone is tested.
   LocalizerParams walk;
   walk.tilt_sigma_deg = 0.0;
+  walk.roll_sigma_deg = 0.0;
   LocalizerParams off = walk;
   off.ridge_steps = 0;
   const MapLocalizer without(f.map, off);

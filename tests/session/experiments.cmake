@@ -6,4 +6,6 @@ if(TARGET tether_experiments)
             ${CMAKE_CURRENT_LIST_DIR}/test_experiment_facing_distance.cpp
             ${CMAKE_CURRENT_LIST_DIR}/test_experiment_pipeline.cpp
     DEPS tether_experiments)
+  # The calibration of the explorer camera runs the simulator and the calibration program.
+  add_dependencies(test_experiment tether-sim tether-calibrate-camera)
 endif()

@@ -15,6 +15,8 @@
 #include "session/experiment_runner.h"
 #include "session/experiment_stats.h"
 #include "sim/camera_renderer.h"
+#include "sim/sensor_profile.h"
+#include "sim/world.h"
 
 using namespace tether;
 using namespace tether::session;
@@ -226,4 +228,33 @@ TEST_CASE("a single-heading session is regrouped by world heading", "[experiment
   set.images[0].heading_id = 0;
   set.images[1].heading_id = 1;
   CHECK_FALSE(regroupSingleHeading(set));
+}
+
+TEST_CASE("a camera with lens errors is calibrated as a user calibrates it, a perfect one is not",
+          "[experiment][calibration]") {
+  const ExperimentSpec spec = experimentSpec(ExperimentKind::kExp2, true, 1);
+  const std::string bin = std::string(TETHER_BINARY_DIR) + "/bin";
+  sim::World world = sim::loadWorld("tiny");
+  sim::applySensorProfile(world, sim::SensorProfile::kIdeal);
+  const fs::path dir = tempDir("calibration");
+  CHECK_FALSE(calibrateExplorerCamera(spec, world, "tiny", bin, dir));
+  CHECK_FALSE(fs::exists(dir / "camera.yaml"));
+
+  ExperimentSpec realistic = spec;
+  realistic.profile = sim::SensorProfile::kRealistic;
+  sim::applySensorProfile(world, sim::SensorProfile::kRealistic);
+  const auto cal = calibrateExplorerCamera(realistic, world, "tiny", bin, dir);
+  REQUIRE(cal);
+  CHECK(fs::exists(dir / "camera.yaml"));
+  // The lens the simulator renders with, recovered from its chessboard images.
+  const sim::CameraModel& cam = world.explorer_camera;
+  const common::CameraIntrinsics truth = cam.trueIntrinsics();
+  CHECK(cal->intrinsics.fx == Approx(truth.fx).epsilon(0.01));
+  CHECK(cal->intrinsics.cx == Approx(truth.cx).margin(2.0));
+  CHECK(cal->intrinsics.cy == Approx(truth.cy).margin(2.0));
+  CHECK(cal->distortion[0] == Approx(cam.errors.distortion.k1).margin(0.05));
+  // The file is reused, not made again.
+  const auto again = calibrateExplorerCamera(realistic, world, "tiny", "/nonexistent", dir);
+  REQUIRE(again);
+  CHECK(again->intrinsics.fx == cal->intrinsics.fx);
 }
