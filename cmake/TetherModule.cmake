@@ -37,5 +37,8 @@ function(tether_test name)
   if(ARG_SERIAL)
     list(APPEND props RUN_SERIAL TRUE)
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${props})
+  # --warn NoTests: a test whose name CTest cannot pass to Catch whole (a ';' splits it) ran
+  # nothing and passed; now it fails.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests
+                       PROPERTIES ${props})
 endfunction()

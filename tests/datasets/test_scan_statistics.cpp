@@ -68,7 +68,7 @@ TEST_CASE("an edge with a point between its surfaces counts as a mixed pixel",
   CHECK(clean.edges_with_mixed == 0);
 }
 
-TEST_CASE("beams missing on a surface are dropouts; lone points off it are isolated",
+TEST_CASE("beams missing on a surface are dropouts, lone points off it are isolated",
           "[datasets][scan_statistics]") {
   const auto s = datasets::scanStatistics(scanOf([](int i, double a) {
     if (std::abs(a) > deg2rad(60)) return 0.0;

@@ -97,7 +97,7 @@ TEST_CASE("seed-spreader plan at 25 cm with 4 headings", "[planner][coverage]") 
   CHECK(plan.numCaptures() == 4 * plan.numCaptureWaypoints());
 }
 
-TEST_CASE("forward heading points along the route; range limits drop waypoints",
+TEST_CASE("forward heading points along the route, range limits drop waypoints",
           "[planner][coverage]") {
   auto m = testing::twoRooms();
   planner::CoverageParams p;

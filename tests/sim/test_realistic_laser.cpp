@@ -286,7 +286,7 @@ TEST_CASE("ranges come in steps of the output resolution", "[sim][laser]") {
   CHECK(seen > 300);
 }
 
-TEST_CASE("the ideal profile gives today's scans exactly; realistic differs", "[sim][laser]") {
+TEST_CASE("the ideal profile gives today's scans exactly, realistic differs", "[sim][laser]") {
   World w = loadWorld("tiny");
   const World untouched = w;
   applySensorProfile(w, SensorProfile::kRealistic);

@@ -62,7 +62,7 @@ TEST_CASE("messages arrive late by the latency and are stamped within the jitter
   CHECK(cam_delay.mean() == Approx(0.060).margin(0.001));
 }
 
-TEST_CASE("synchronised clocks agree to the sync error; free ones drift apart", "[sim][timing]") {
+TEST_CASE("synchronised clocks agree to the sync error, free ones drift apart", "[sim][timing]") {
   SensorTiming t;
   t.enabled = true;
   t.sync_error = 50e-6;

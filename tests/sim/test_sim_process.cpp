@@ -170,7 +170,7 @@ TEST_CASE("a subscriber receives every channel of tether-sim over udpm", "[sim][
   CHECK(scan == first_scan.ranges);
 }
 
-TEST_CASE("realistic tether-sim: scans stamped at beam 0 arrive after the turn; clocks differ",
+TEST_CASE("realistic tether-sim: scans stamped at beam 0 arrive after the turn, clocks differ",
           "[sim][multiprocess]") {
   const std::string url = "udpm://239.255.76.67:17633?ttl=0";
   tether::common::LcmNode node(url, "SIMR_");
