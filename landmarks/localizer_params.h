@@ -102,8 +102,7 @@ struct LocalizerParams {
   int twin_shifts = 2;
   // The ridge (map_localizer.cpp): an estimate turned more than ridge_min_turn_deg from the
   // heading searched around is also verified from ridge_step_m x 1..ridge_steps along the line
-  // where it trades position for heading, turning back, and from where that line turns it
-  // fully back (ridge_steps 0: off).
+  // where it trades position for heading, turning back (ridge_steps 0: off).
   int ridge_steps = 2;
   double ridge_step_m = 0.3;
   double ridge_min_turn_deg = 3.0;

@@ -887,8 +887,8 @@ LocalizationResult MapLocalizer::solve(
   // 20-70 cm sideways and 8-14 degrees turned from where the robot faced, while the right pose
   // scored 20-75 higher). When the estimate is turned from the heading searched around (the
   // hint, else the map's) by more than ridge_min_turn_deg, poses along the line where it trades
-  // position for heading, on the side that turns it back (steps, and the pose turned fully
-  // back), are verified too; the better one is the estimate. They are not rivals for the ambiguity test: on 45 of 1860 lab views, right
+  // position for heading, on the side that turns it back, are verified too; the better one is
+  // the estimate. They are not rivals for the ambiguity test: on 45 of 1860 lab views, right
   // ones, a ridge pose 30 cm away scored within its margin.
   if (guided && p.ridge_steps > 0 && best.post) {
     const double turned = common::angleDiff(best.x(2), hyps[best.h].theta_center);
@@ -908,14 +908,8 @@ LocalizationResult MapLocalizer::solve(
         const Eigen::Vector3d x0 = best.x;
         Eigen::Vector3d lo, hi;
         boundsOf(h0, &lo, &hi);
-        // The steps, and the pose turned all the way back (a far view can be turned by 8
-        // degrees and placed a metre sideways, beyond the steps).
-        std::vector<double> along;
-        for (int k = 1; k <= p.ridge_steps; ++k) along.push_back(k * p.ridge_step_m);
-        const double full = std::abs(turned) / b.norm();
-        if (full > along.back() + 0.5 * p.ridge_step_m) along.push_back(full);
-        for (const double t : along) {
-          const Eigen::Vector3d x = x0 + t * dir;
+        for (int k = 1; k <= p.ridge_steps; ++k) {
+          const Eigen::Vector3d x = x0 + k * p.ridge_step_m * dir;
           if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) break;
           ++verified;
           Verified v = verify(Optimum{0.0, h0, x}, 1);
