@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       "floor map."};
   std::string lcm_url, prefix, site_file, base_pose_text, base_sigma_text = "0,0,0", params_file;
   std::string tracker_mode = "laser", log_in, log_out;
-  std::string helix_calibration = tracker::HelixCalibration::defaultPath(), helix_params_file;
+  std::string helix_calibration = tracker::HelixCalibration::realisticPath(), helix_params_file;
   int status_every = 10;
   base_robot::BaseNodeParams params;
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or the udpm default)");
@@ -112,7 +112,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"laser", "helix", "both"}))
       ->capture_default_str();
   app.add_option("--helix-calibration", helix_calibration,
-                 "helix tracker look-up table (tether-calibrate-helix); with --tracker laser a "
+                 "helix tracker calibration of this base camera as mounted (tether-calibrate-helix:"
+                 " lens, mount, look-up table); the default is tether-sim's realistic base "
+                 "camera's, tracker/helix_calibration.yaml its ideal one; with --tracker laser a "
                  "table that cannot be loaded only disables the fallback")
       ->capture_default_str();
   app.add_option("--helix-params", helix_params_file,

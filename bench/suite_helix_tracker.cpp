@@ -1,7 +1,10 @@
 // Suite `helix_tracker`: accuracy, detection rate and speed of the helix visual tracker
 // (tracker/helix_tracker.h) on base-camera images (640x480) rendered by the simulator in the
 // `hall` world (or --world), with the simulator's photometric noise (gain, offset, 2 grey levels
-// per pixel), using the shipped calibration table (tracker/helix_calibration.yaml).
+// per pixel), using the shipped calibration of the profile's camera: the ideal level pinhole's
+// (tracker/helix_calibration.yaml) or the realistic camera's, calibrated as a user does
+// (tracker/helix_calibration_realistic.yaml); a suite argument names another calibration file
+// (e.g. one made with tether-calibrate-helix --sensor-off for the same sources off).
 //  - sweep: the base at the world's start; the explorer at distances uniform in 1.5 .. 4.5 m
 //    (bins of 0.25 m), every 5° of relative heading in each bin, at a random bearing with a
 //    clear line of sight; the camera panned at the true bearing plus N(0, 3°) (tether-base
@@ -14,6 +17,7 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <opencv2/core.hpp>
@@ -165,7 +169,14 @@ nlohmann::json runHelixTracker(const BenchOptions& opt) {
   s.base = s.world.base_start;
   const auto ki = s.world.base_camera.intrinsics();
   s.k = {ki.fx, ki.fy, ki.cx, ki.cy};
-  const auto cal = tracker::HelixCalibration::load(tracker::HelixCalibration::defaultPath());
+  std::string cal_path = opt.profile == sim::SensorProfile::kRealistic
+                             ? tracker::HelixCalibration::realisticPath()
+                             : tracker::HelixCalibration::defaultPath();
+  if (opt.args.size() > 1) {
+    throw std::invalid_argument("helix_tracker: at most one argument (a calibration file)");
+  }
+  if (!opt.args.empty()) cal_path = opt.args.front();
+  const auto cal = tracker::HelixCalibration::load(cal_path);
   const tracker::HelixTracker tracker({}, cal);
   std::mt19937_64 rng(opt.seed);
   const double head_step = opt.quick ? 30.0 : 5.0;
@@ -231,7 +242,8 @@ nlohmann::json runHelixTracker(const BenchOptions& opt) {
   }
   out["targets"] = {{"position_rms_cm", 3.0}, {"heading_rms_deg", 3.0}, {"frames_per_s", 100}};
   out["paper"] = "a few cm, 3-5 deg, range 1.5-4.5 m";
-  out["calibration"] = tracker::HelixCalibration::defaultPath();
+  // The file's name only: the JSON is kept in the repository.
+  out["calibration"] = std::filesystem::path(cal_path).filename().string();
   cv::setNumThreads(threads);
   return out;
 }

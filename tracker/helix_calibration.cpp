@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/angle.h"
 #include "common/param_reader.h"
 
 namespace tether::tracker {
@@ -41,7 +42,8 @@ std::string fmt(double v, int precision) {
 HelixCalibration HelixCalibration::fromSamples(const std::vector<HelixCalibrationSample>& samples,
                                                int width, int height,
                                                const CameraIntrinsics& k,
-                                               double pattern_mean_height, double pattern_span_m) {
+                                               double pattern_mean_height, double pattern_span_m,
+                                               bool rows_from_span) {
   std::vector<HelixCalibrationSample> s = samples;
   std::sort(s.begin(), s.end(),
             [](const auto& a, const auto& b) { return a.distance < b.distance; });
@@ -75,6 +77,9 @@ HelixCalibration HelixCalibration::fromSamples(const std::vector<HelixCalibratio
   }
   // row = fy (h - z̄) / t and span = fy L / t at the same depth t, so row / span = (h - z̄) / L.
   c.camera_height = pattern_mean_height + pattern_span_m * num / den;
+  if (rows_from_span) {
+    for (auto& e : c.entries) e.row_px = e.span_px * num / den;
+  }
   c.validate("helix calibration from samples");
   return c;
 }
@@ -162,7 +167,24 @@ std::string HelixCalibration::toYaml() const {
      << "version: " << kVersion << "\n"
      << "camera: {width: " << width << ", height: " << height << ", fx: " << fmt(intrinsics.fx, 10)
      << ", fy: " << fmt(intrinsics.fy, 10) << ", cx: " << fmt(intrinsics.cx, 10)
-     << ", cy: " << fmt(intrinsics.cy, 10) << "}\n"
+     << ", cy: " << fmt(intrinsics.cy, 10) << "}\n";
+  if (lens) {
+    const auto& k = lens->intrinsics;
+    const auto& d = lens->distortion;
+    std::string src = lens->source;
+    for (char& ch : src) {
+      if (ch == '"' || ch == '\\' || ch == '\n') ch = '_';
+    }
+    os << "lens: {fx: " << fmt(k.fx, 10) << ", fy: " << fmt(k.fy, 10) << ", cx: " << fmt(k.cx, 10)
+       << ", cy: " << fmt(k.cy, 10) << ", k1: " << fmt(d[0], 10) << ", k2: " << fmt(d[1], 10)
+       << ", p1: " << fmt(d[2], 10) << ", p2: " << fmt(d[3], 10) << ", k3: " << fmt(d[4], 10)
+       << ", source: \"" << src << "\"}\n";
+  }
+  os << "mount: {yaw_deg: " << fmt(common::rad2deg(mount.yaw), 6)
+     << ", pitch_deg: " << fmt(common::rad2deg(mount.pitch), 6)
+     << ", roll_deg: " << fmt(common::rad2deg(mount.roll), 6) << "}\n"
+     << "tilt_sigma_deg: " << fmt(common::rad2deg(tilt_sigma), 5) << "\n"
+     << "camera_forward_m: " << fmt(camera_forward, 5) << "\n"
      << "camera_height_m: " << fmt(camera_height, 7) << "\n"
      << "entries:\n";
   for (const auto& e : entries) {
@@ -174,6 +196,40 @@ std::string HelixCalibration::toYaml() const {
   return os.str();
 }
 
+namespace {
+
+// The optional blocks of version 2 (lens, mount, tilt_sigma_deg).
+void readVersion2(common::ParamReader& r, HelixCalibration* c) {
+  if (r.has("lens")) {
+    common::ParamReader& l = r.child("lens");
+    common::CameraCalibration cam;
+    cam.width = c->width;
+    cam.height = c->height;
+    l.require("fx", cam.intrinsics.fx, 1e-6, 1e9);
+    l.require("fy", cam.intrinsics.fy, 1e-6, 1e9);
+    l.require("cx", cam.intrinsics.cx);
+    l.require("cy", cam.intrinsics.cy);
+    const char* keys[] = {"k1", "k2", "p1", "p2", "k3"};
+    for (int i = 0; i < 5; ++i) l.require(keys[i], cam.distortion[i], -10.0, 10.0);
+    l.read("source", cam.source);
+    c->lens = cam;
+  }
+  if (r.has("mount")) {
+    common::ParamReader& m = r.child("mount");
+    double yaw = 0, pitch = 0, roll = 0;
+    m.require("yaw_deg", yaw, -30.0, 30.0);
+    m.require("pitch_deg", pitch, -30.0, 30.0);
+    m.require("roll_deg", roll, -30.0, 30.0);
+    c->mount = {common::deg2rad(yaw), common::deg2rad(pitch), common::deg2rad(roll)};
+  }
+  double tilt = 0.0;
+  r.read("tilt_sigma_deg", tilt, 0.0, 30.0);
+  c->tilt_sigma = common::deg2rad(tilt);
+  r.read("camera_forward_m", c->camera_forward, -0.5, 0.5);
+}
+
+}  // namespace
+
 HelixCalibration HelixCalibration::fromYaml(const std::string& text, const std::string& source) {
   common::ParamReader r = common::ParamReader::fromString(text, source);
   std::string format;
@@ -183,8 +239,9 @@ HelixCalibration HelixCalibration::fromYaml(const std::string& text, const std::
   }
   int version = 0;
   r.require("version", version);
-  if (version != kVersion) {
-    r.fail("version", "must be " + std::to_string(kVersion) + ", got " + std::to_string(version));
+  if (version != 1 && version != kVersion) {
+    r.fail("version",
+           "must be 1 or " + std::to_string(kVersion) + ", got " + std::to_string(version));
   }
   HelixCalibration c;
   if (!r.has("camera")) r.fail("camera", "is required but missing");
@@ -195,6 +252,7 @@ HelixCalibration HelixCalibration::fromYaml(const std::string& text, const std::
   cam.require("fy", c.intrinsics.fy, 1e-6, 1e9);
   cam.require("cx", c.intrinsics.cx);
   cam.require("cy", c.intrinsics.cy);
+  if (version >= 2) readVersion2(r, &c);
   r.require("camera_height_m", c.camera_height, 1e-6, 100.0);
   if (!r.has("entries")) r.fail("entries", "is required but missing");
   for (common::ParamReader* e : r.list("entries")) {
@@ -234,5 +292,7 @@ HelixCalibration HelixCalibration::load(const std::string& path) {
 }
 
 std::string HelixCalibration::defaultPath() { return TETHER_HELIX_CALIBRATION_DEFAULT; }
+
+std::string HelixCalibration::realisticPath() { return TETHER_HELIX_CALIBRATION_REALISTIC; }
 
 }  // namespace tether::tracker

@@ -68,6 +68,7 @@ void HelixTrackerParams::read(common::ParamReader& r) {
   r.read("min_helix_columns", min_helix_columns, 1, 10000);
   r.read("max_helix_spread", max_helix_spread, 0.0, kPi);
   r.read("max_azimuth_offset", max_azimuth_offset, 0.0, 0.5 * kPi);
+  r.read("max_tilt", max_tilt, 0.0, 0.5);
   if (min_width_ratio >= max_width_ratio) {
     r.fail("min_width_ratio", "must be below max_width_ratio");
   }
@@ -87,7 +88,11 @@ HelixTracker::HelixTracker(const HelixTrackerParams& p, std::optional<HelixCalib
   double sum = 0;
   for (double z : edge_z_) sum += z;
   edge_mean_ = sum / edge_z_.size();
-  if (cal_) cal_->validate("HelixTracker calibration");
+  if (cal_) {
+    cal_->validate("HelixTracker calibration");
+    levelling_ = HelixLevelling(cal_->lens, cal_->mount, cal_->intrinsics, cal_->width,
+                                cal_->height);
+  }
 }
 
 std::optional<double> HelixTracker::azimuthOffset(double d, double r, double delta, double* range) {
@@ -245,10 +250,14 @@ std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
     m.bearing = 0.5 * (psi_l + psi_r);
     const double uc = 0.5 * (m.u_left + m.u_right);
     const double half = 0.5 * p_.central_fraction * (m.u_right - m.u_left);
-    double row = 0, span = 0, rms = 0;
+    double row = 0, span = 0, rms = 0, su = 0, suu = 0, suv = 0, sv = 0;
     int n = 0;
     for (const auto& f : pt.fits) {
       rms += f.rms * f.rms;
+      su += f.u - uc;
+      suu += (f.u - uc) * (f.u - uc);
+      sv += f.vmean;
+      suv += (f.u - uc) * f.vmean;
       if (std::abs(f.u - uc) > std::max(half, 0.6)) continue;
       const double c = std::cos(std::atan2(k.cx - f.u, k.fx));
       row += (f.vmean - k.cy) * c;
@@ -256,6 +265,9 @@ std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
       ++n;
     }
     m.fit_rms = std::sqrt(rms / pt.fits.size());
+    const double nf = static_cast<double>(pt.fits.size());
+    const double var_u = suu - su * su / nf;
+    m.row_slope = var_u > 0 ? (suv - su * sv / nf) / var_u : 0.0;
     if (n > 0) {
       m.row_px = row / n;
       m.span_px = span / n;
@@ -267,9 +279,13 @@ std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
 
 std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern& pat,
                                                  const CameraIntrinsics& k, double rho,
-                                                 int* used, std::string* reason) const {
+                                                 double rel_scale_sigma, double pitch, int* used,
+                                                 std::string* reason) const {
   const common::HelixTarget& tg = p_.target;
   const double h = cal_->camera_height;
+  // The cylinder seen from the camera, which may sit ahead of the pan axis (a 2 cm error in the
+  // depth at 1 m is a 2 % error of the band's height above the stripes: 8 deg of heading).
+  const double rho_cam = rho - cal_->camera_forward;
   double top_stripe = 0;
   for (const auto& st : tg.stripes) top_stripe = std::max(top_stripe, st[1]);
   const double z_lo = top_stripe + 0.25 * (tg.helix_bottom - 0.5 * tg.helix_band - top_stripe);
@@ -279,14 +295,19 @@ std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern
   std::vector<Run> runs;
   std::vector<double> az;
   int found_any = 0;
+  // The image's roll: the stripes' rows slope by it, beyond the slope a level camera sees on a
+  // pattern off its axis (-(h - z̄) sin ψ / ρ', i.e. -row sin ψ / fy).
+  const double roll = pat.m.row_slope + pat.m.row_px / k.fy * std::sin(pat.m.bearing);
   for (const auto& f : pat.fits) {
     if (std::abs(f.u - uc) > std::max(half, 0.6)) continue;
     const double psi = std::atan2(k.cx - f.u, k.fx);
     double range = 0;
-    const auto beta = azimuthOffset(rho, tg.radius, psi - pat.m.bearing, &range);
+    const auto beta = azimuthOffset(rho_cam, tg.radius, psi - pat.m.bearing, &range);
     if (!beta || std::abs(*beta) > p_.max_azimuth_offset) continue;
     const double scale = k.fy / (range * std::cos(psi));  // px per m at this column's depth
-    const double row_lo = k.cy + (h - z_hi) * scale, row_hi = k.cy + (h - z_lo) * scale;
+    // Rows of heights in this column, from its own stripes: a tilt moves both alike.
+    const double p0 = f.vmean + edge_mean_ * scale;
+    const double row_lo = p0 - z_hi * scale, row_hi = p0 - z_lo * scale;
     const double band = tg.helix_band * scale;
     columnRuns(pl, f.u, 0, &runs);
     int count = 0;
@@ -301,9 +322,27 @@ std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern
     }
     if (count != 1) continue;
     ++found_any;
-    const double z = h - (centre - k.cy) / scale;
+    // Undo this image's pitch on the angles of band and stripes: a tilt moves rows by the same
+    // angle, not by the same number of pixels.
+    auto unpitch = [&](double v) {
+      return k.cy + k.fy * std::tan(std::atan((v - k.cy) / k.fy) - pitch);
+    };
+    const double z_rel = edge_mean_ + (unpitch(f.vmean) - unpitch(centre)) / scale;
+    // From the horizon instead (camera height h): exact for a level camera, off by range · tilt
+    // otherwise. Each is off by its lever arm times the scale's relative error too.
+    const double z_abs = h - (centre - k.cy) / scale;
+    const double var_rel = std::pow((z_rel - edge_mean_) * rel_scale_sigma, 2) + 1e-12;
+    const double var_abs = std::pow((h - z_abs) * rel_scale_sigma, 2) +
+                           std::pow(range * std::tan(cal_->tilt_sigma), 2) + 1e-12;
+    const double z = (z_rel * var_abs + z_abs * var_rel) / (var_rel + var_abs);
     const double a = std::clamp(tg.azimuthAtHeight(z), 0.0, 2 * kPi);
-    az.push_back(a - *beta);
+    // In a rolled image the band above is displaced sideways from the stripes below it: the
+    // band's point lies on the cylinder's vertical line through column u + γ Δv.
+    const double u_line = f.u + roll * (centre - f.vmean);
+    const auto beta_line = azimuthOffset(rho_cam, tg.radius,
+                                         std::atan2(k.cx - u_line, k.fx) - pat.m.bearing, nullptr);
+    if (!beta_line) continue;
+    az.push_back(a - *beta_line);
   }
   *used = 0;
   if (static_cast<int>(az.size()) < p_.min_helix_columns) {
@@ -375,6 +414,44 @@ std::optional<HelixPatternMeasurement> HelixTracker::measurePattern(const cv::Ma
   return best->m;
 }
 
+std::optional<HelixTracker::Range> HelixTracker::fusedDistance(const Pattern& pt,
+                                                              const CameraIntrinsics& k) const {
+  const HelixCalibration& cal = *cal_;
+  double slope_span = 0, slope_row = 0;
+  const auto by_span = cal.distanceFromSpan(pt.m.span_px, &slope_span);
+  if (!by_span) return std::nullopt;
+  // The row a level camera sees at that distance, and how the distance goes with the row there
+  // (linearised at the span's distance: the row itself may be far off with a tilt).
+  const double row_level = cal.at(*by_span).row_px;
+  if (!cal.distanceFromRow(row_level, &slope_row)) slope_row = -*by_span / row_level;
+  // Pixel noise of the central columns' edges: quantisation of each edge, independent.
+  int central = 0;
+  const double uc = 0.5 * (pt.m.u_left + pt.m.u_right);
+  for (const auto& f : pt.fits) {
+    if (std::abs(f.u - uc) <= std::max(0.5 * p_.central_fraction * pt.m.width_px, 0.6)) ++central;
+  }
+  const double n = std::max(central, 1);
+  double szz = 0;
+  for (double z : edge_z_) szz += (z - edge_mean_) * (z - edge_mean_);
+  const double q2 = kQuantSigma * kQuantSigma;
+  const double var_span_px = q2 * edgeSpan() * edgeSpan() / (szz * n);
+  const double tilt_px = k.fy * std::tan(cal.tilt_sigma);
+  const double var_row_px = q2 / (edge_z_.size() * n) + tilt_px * tilt_px;
+  // The row against the level camera's row for the span: within noise and tilt, and the
+  // table's own relative tolerance.
+  const double d_row = pt.m.row_px - row_level;
+  const double row_per_span = row_level / pt.m.span_px;
+  const double sigma_d = std::sqrt(var_row_px + row_per_span * row_per_span * var_span_px);
+  Range r;
+  r.consistent = std::abs(d_row) <= 3 * sigma_d + p_.max_span_disagreement * row_level + 1.0;
+  const double var_s = slope_span * slope_span * var_span_px;
+  const double var_r = slope_row * slope_row * var_row_px;
+  r.rho = *by_span + var_s / (var_s + var_r) * slope_row * d_row;
+  r.pitch = std::atan(d_row / k.fy);
+  r.sigma = std::sqrt(var_s * var_r / (var_s + var_r));
+  return r;
+}
+
 TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& k,
                                    double pan) const {
   TrackerResult res;
@@ -395,11 +472,14 @@ TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& 
     res.reason = "camera_mismatch";
     return res;
   }
-  const Planes pl = prepare(gray);
-  // A level camera above the stripes sees them below the horizon row only.
+  const Planes pl = prepare(levelling_(gray));
+  // A level camera above the stripes sees them below the horizon row only, a tilted one up to
+  // max_tilt above it.
   double top_stripe = 0;
   for (const auto& st : p_.target.stripes) top_stripe = std::max(top_stripe, st[1]);
-  const int j_begin = cal.camera_height > top_stripe ? static_cast<int>(std::floor(k.cy)) - 1 : 0;
+  const int j_begin = cal.camera_height > top_stripe
+                          ? static_cast<int>(std::floor(k.cy - k.fy * std::tan(p_.max_tilt))) - 1
+                          : 0;
   const auto pats = findPatterns(pl, k, j_begin);
   res.hypotheses = static_cast<int>(pats.size());
   std::string why = "no_pattern";
@@ -419,20 +499,19 @@ TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& 
       reject("width");
       continue;
     }
-    double slope = 0;
-    const auto rho = cal.distanceFromRow(m.row_px, &slope);
-    if (!rho) {
+    const auto range = fusedDistance(pt, k);
+    if (!range) {
       reject("out_of_range");
       continue;
     }
-    const auto rho_span = cal.distanceFromSpan(m.span_px);
-    if (!rho_span || std::abs(*rho_span - *rho) > p_.max_span_disagreement * *rho + 0.03) {
+    if (!range->consistent) {
       reject("span_mismatch");
       continue;
     }
+    const auto rho = std::optional<double>(range->rho);
     int used = 0;
     std::string hr;
-    const auto a_f = helixAzimuth(pl, pt, k, *rho, &used, &hr);
+    const auto a_f = helixAzimuth(pl, pt, k, *rho, range->sigma / *rho, range->pitch, &used, &hr);
     if (!a_f) {
       reject(hr.c_str());
       continue;
@@ -447,9 +526,8 @@ TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& 
     for (const auto& f : pt.fits) {
       if (std::abs(f.u - uc) <= std::max(0.5 * p_.central_fraction * m.width_px, 0.6)) ++central;
     }
+    const double s_rho = std::max(e.sigma_rho, range->sigma);
     central = std::max(central, 1);
-    const double s_rho = std::max(
-        e.sigma_rho, std::abs(slope) * kQuantSigma / std::sqrt(double(edge_z_.size()) * central));
     const double s_phi = std::max(e.sigma_phi, kQuantSigma / k.fx);
     const double turn = 2 * kPi / (p_.target.helix_top - p_.target.helix_bottom);  // rad / m
     const double s_helix = turn * kQuantSigma / (pt.scale * std::sqrt(2.0 * used));
@@ -482,3 +560,4 @@ TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& 
 }
 
 }  // namespace tether::tracker
+

@@ -14,13 +14,20 @@
 //    cylinder, 2 r, while each is 2 cm thick). The silhouette's left and right ends give the
 //    bearing: φ = pan + mean of their angles (a cylinder's silhouette is symmetric about the
 //    direction of its axis).
-// 3. Distance. The mean edge row of the central columns, times cos ψ of each column (a level
-//    camera's depth along column angle ψ), is the pattern row; the calibration table
-//    (HelixCalibration) maps it to ρ. The pattern span maps to ρ too and must agree (a striped
-//    thing of the right ratios at the wrong height or size is not the target).
+// 0. Levelling. With a calibration that holds the camera's lens and mount (HelixLevelling), the
+//    image is first resampled into the level nominal pinhole view; the steps below assume one.
+// 3. Distance. The pattern's span (its scale) maps to ρ through the calibration table
+//    (HelixCalibration); so does its row (the mean edge row of the central columns): times
+//    cos ψ of each column (a level camera's depth along column angle ψ). The row moves with
+//    every tilt of the camera (1 deg is 10 px, as much as the row itself at 4.5 m), the span
+//    hardly: the two are averaged with weights from pixel noise and the calibration's tilt from
+//    image to image, and must agree within both (a striped thing of the right ratios at the
+//    wrong height for its size is not the target).
 // 4. Heading. In each central column the helix band (one dark run of the band's thickness
-//    above the stripes) gives its height z = h - (v - cy) t / fy, t the column's depth on the
-//    cylinder of radius r at distance ρ; the band's height is the body azimuth a at that point
+//    above the stripes) gives its height relative to the column's own stripes:
+//    z = z̄ + (v̄ - v) t / fy, v̄ the column's mean edge row at mean edge height z̄ and t the
+//    column's depth on the cylinder of radius r at distance ρ (a tilt moves band and stripes
+//    alike); the band's height is the body azimuth a at that point
 //    (HelixTarget::azimuthAtHeight), and subtracting the column's azimuth offset β from the
 //    point facing the camera gives the body azimuth a_f of the direction to the camera
 //    (circular mean over the columns, so the helix's seam at a = 0 is harmless). The camera
@@ -32,8 +39,8 @@
 // no detection with the reason.
 //
 // Frames: the camera's optical centre is on the pan axis at the base's origin; pan is the
-// optical axis' angle in the base frame (counter-clockwise). Image: 8-bit grey; the camera is
-// level (zero tilt), as the calibration's.
+// optical axis' angle in the base frame (counter-clockwise). Image: 8-bit grey, of the camera
+// the calibration was made with; after levelling, level up to the rocking of the floor.
 
 #include <opencv2/core.hpp>
 #include <optional>
@@ -44,6 +51,7 @@
 #include "common/param_reader.h"
 #include "common/target_geometry.h"
 #include "tracker/helix_calibration.h"
+#include "tracker/helix_levelling.h"
 #include "tracker/tracker_detection.h"
 
 namespace tether::tracker {
@@ -60,11 +68,14 @@ struct HelixTrackerParams {
   double min_width_ratio = 0.7;         // pattern width / (2 r · scale), lower bound
   double max_width_ratio = 1.2;         // upper bound
   double central_fraction = 0.5;        // of the pattern width, used for row and helix
-  double max_span_disagreement = 0.08;  // relative, ρ from span vs ρ from row (plus 3 σ)
+  double max_span_disagreement = 0.08;  // relative, row vs the span's row (beyond 3 σ and 1 px)
   double helix_band_tolerance = 0.45;   // relative thickness error of the helix band (+ 1 px)
   int min_helix_columns = 3;
   double max_helix_spread = common::deg2rad(25.0);    // rad, of a column's a_f from the mean
   double max_azimuth_offset = common::deg2rad(55.0);  // rad, |β| of columns used for the helix
+  // rad: the largest tilt of the levelled camera from level (rocking, calibration error); the
+  // stripes are searched from this far above the horizon row down.
+  double max_tilt = common::deg2rad(4.0);
 
   // Reads the keys of a YAML mapping (same names as the fields; target is not read).
   void read(common::ParamReader& r);
@@ -80,6 +91,7 @@ struct HelixPatternMeasurement {
   int columns = 0;                     // matching columns
   int width_px = 0;                    // u_right - u_left
   double fit_rms = 0.0;                // px, RMS of the column fits
+  double row_slope = 0.0;  // px / px, of the columns' mean edge row against the column (roll)
 };
 
 // A candidate pattern with the reason it was rejected (diagnostics, tests).
@@ -104,7 +116,8 @@ class HelixTracker {
   TrackerResult detect(const cv::Mat& gray, const CameraIntrinsics& k, double pan) const;
 
   // Steps 1-2 only: the best pattern candidate's measurement (no table needed), or nullopt.
-  // `reason` (optional) gets why there is none.
+  // `reason` (optional) gets why there is none. The image is measured as it is (level it first
+  // with HelixLevelling if the camera needs it).
   std::optional<HelixPatternMeasurement> measurePattern(const cv::Mat& gray,
                                                         const CameraIntrinsics& k,
                                                         std::string* reason = nullptr) const;
@@ -131,13 +144,25 @@ class HelixTracker {
   // camera is above them).
   std::vector<Pattern> findPatterns(const Planes& pl, const CameraIntrinsics& k,
                                     int j_begin) const;
-  // Step 4 for one pattern at distance rho: the body azimuth facing the camera, or the reason.
+  // Step 3: ρ from span and row, its sigma from pixel noise and tilt, and whether the row is
+  // where a camera within its tilt would see the span's pattern; nullopt when the span is
+  // outside the table.
+  struct Range {
+    double rho = 0, sigma = 0;
+    double pitch = 0;  // rad, the image's tilt up from level that the row shows
+    bool consistent = false;
+  };
+  std::optional<Range> fusedDistance(const Pattern& pat, const CameraIntrinsics& k) const;
+  // Step 4 for one pattern at distance rho (relative sigma of its scale), the image pitched by
+  // `pitch`: the body azimuth facing the camera, or the reason.
   std::optional<double> helixAzimuth(const Planes& pl, const Pattern& pat,
-                                     const CameraIntrinsics& k, double rho, int* used,
+                                     const CameraIntrinsics& k, double rho,
+                                     double rel_scale_sigma, double pitch, int* used,
                                      std::string* reason) const;
 
   HelixTrackerParams p_;
   std::optional<HelixCalibration> cal_;
+  HelixLevelling levelling_;
   std::vector<double> edge_z_;
   double edge_mean_ = 0.0;
 };

@@ -219,6 +219,15 @@ TEST_CASE("helix calibration saves, loads and interpolates", "[tracker][helix]")
   CHECK_FALSE(c.distanceFromRow(1000.0));
 
   HelixCalibration with_sigma = c;
+  common::CameraCalibration lens;
+  lens.width = 640;
+  lens.height = 480;
+  lens.intrinsics = {501, 502, 320.5, 238.5};
+  lens.distortion = {-0.25, 0.03, 0.001, -0.002, 0.1};
+  lens.source = "test";
+  with_sigma.lens = lens;
+  with_sigma.mount = {deg2rad(0.5), deg2rad(-1.5), deg2rad(2.0)};
+  with_sigma.tilt_sigma = deg2rad(1.2);
   with_sigma.entries[1].sigma_rho = 0.004;
   with_sigma.entries[1].sigma_theta = 0.02;
   const std::string f = tempFile("roundtrip.yaml");
@@ -233,6 +242,15 @@ TEST_CASE("helix calibration saves, loads and interpolates", "[tracker][helix]")
     CHECK(back.entries[i].row_px == Approx(c.entries[i].row_px).epsilon(1e-7));
     CHECK(back.entries[i].span_px == Approx(c.entries[i].span_px).epsilon(1e-7));
   }
+  REQUIRE(back.lens);
+  CHECK(back.lens->intrinsics.fy == Approx(502));
+  CHECK(back.lens->distortion[4] == Approx(0.1));
+  CHECK(back.lens->source == "test");
+  CHECK(back.mount.pitch == Approx(deg2rad(-1.5)).epsilon(1e-6));
+  CHECK(back.mount.roll == Approx(deg2rad(2.0)).epsilon(1e-6));
+  CHECK(back.tilt_sigma == Approx(deg2rad(1.2)).epsilon(1e-4));
+  CHECK(back.needsLevelling());
+  CHECK_FALSE(c.needsLevelling());
   CHECK(back.entries[1].sigma_rho == Approx(0.004));
   CHECK(back.at(1.25).sigma_rho == Approx(0.002));  // interpolated halfway
   std::remove(f.c_str());
@@ -264,7 +282,18 @@ TEST_CASE("helix calibration rejects bad files with the file, key and value", "[
     REQUIRE(p != std::string::npos);
     return t.replace(p, from.size(), to);
   };
-  expectError(replaced("version: 1", "version: 2"), "version");
+  expectError(replaced("version: 2", "version: 3"), "version");
+  // The realistic camera's file: its lens and mount are checked too.
+  const std::string real = HelixCalibration::load(HelixCalibration::realisticPath()).toYaml();
+  auto replacedReal = [&real](const std::string& from, const std::string& to) {
+    std::string t = real;
+    const auto p = t.find(from);
+    REQUIRE(p != std::string::npos);
+    return t.replace(p, from.size(), to);
+  };
+  expectError(replacedReal("k1: ", "k1: abc, x: "), "k1");
+  expectError(replacedReal("pitch_deg: ", "pitch_deg: 45, x: "), "pitch_deg");
+  expectError(replacedReal("tilt_sigma_deg: ", "tilt_sigma_deg: -"), "tilt_sigma_deg");
   expectError(replaced("format: tether_helix_calibration", "format: something_else"),
               "something_else");
   expectError(replaced("camera_height_m:", "camera_hieght_m:"), "camera_height_m");  // missing
