@@ -100,8 +100,8 @@ Pose2 randomExplorer(const Setup& s, double rho, std::mt19937_64& rng) {
 
 // Step 1: the mount's rotation and the camera height from views at random distances in
 // [lo, hi] and bearings within the spread, measured in the lens-undistorted view.
-tr::HelixMountFit calibrateMount(const Setup& s, const tr::HelixTracker& raw, int views,
-                                 double lo, double hi, std::mt19937_64& rng) {
+tr::HelixMountFit calibrateMount(const Setup& s, const tr::HelixTracker& raw, int views, double lo,
+                                 double hi, std::mt19937_64& rng) {
   const tr::HelixLevelling undistort(s.lens, {}, s.k, s.world.base_camera.width,
                                      s.world.base_camera.height);
   std::uniform_real_distribution<double> ud(lo, hi);
@@ -111,8 +111,8 @@ tr::HelixMountFit calibrateMount(const Setup& s, const tr::HelixTracker& raw, in
     const auto m = raw.measurePattern(undistort(render(s, e, rng)), s.k);
     if (!m) continue;
     const Pose2 rel = s.base.between(e);
-    obs.push_back({rel.translation().norm(), std::atan2(rel.y, rel.x), m->bearing, m->row_px,
-                   m->row_slope});
+    obs.push_back(
+        {rel.translation().norm(), std::atan2(rel.y, rel.x), m->bearing, m->row_px, m->row_slope});
   }
   const auto fit = tr::fitHelixMount(obs, s.k, raw.edgeMeanHeight(), raw.params().target.radius,
                                      raw.params().central_fraction, s.world.base_camera.height_m);
@@ -147,8 +147,7 @@ void smoothSpans(const std::vector<tr::HelixCalibrationSample>& samples,
     const double a = (n * sxy - sx * sy) / (n * sxx - sx * sx), c = (sy - a * sx) / n;
     double sse = 0;
     for (const auto& x : samples) {
-      const double e =
-          x.span_px - a / (tr::helixCentralDepth(x.distance, r, cf) + b) - c;
+      const double e = x.span_px - a / (tr::helixCentralDepth(x.distance, r, cf) + b) - c;
       sse += e * e;
     }
     if (sse < best) std::tie(best, best_a, best_b, best_c) = std::make_tuple(sse, a, b, c);
@@ -253,8 +252,8 @@ void validate(const Setup& s, const tr::HelixTrackerParams& params, int validati
     std::fprintf(stderr,
                  "  validation %.3f m: %d/%d detected, rho %.1f cm, phi %.2f deg, "
                  "theta %.2f deg RMS\n",
-                 std::sqrt(cal.entries[i].distance * cal.entries[i + 1].distance), cnt[i],
-                 tried[i], 100 * std::sqrt(se_rho[i] / cnt[i]),
+                 std::sqrt(cal.entries[i].distance * cal.entries[i + 1].distance), cnt[i], tried[i],
+                 100 * std::sqrt(se_rho[i] / cnt[i]),
                  tether::common::rad2deg(std::sqrt(se_phi[i] / cnt[i])),
                  tether::common::rad2deg(std::sqrt(se_th[i] / cnt[i])));
   }
@@ -355,11 +354,10 @@ int main(int argc, char** argv) {
       }
     }
     std::mt19937_64 rng(seed);
-    std::cerr << "tether-calibrate-helix: world " << s.world.name << " (" << profile
-              << "), camera " << cam.width << "x" << cam.height << " at " << cam.height_m
-              << " m, base at " << s.base.x << " " << s.base.y << " " << s.base.theta
-              << ", lens " << (s.lens ? camera_calibration : "nominal pinhole") << ", seed "
-              << seed << "\n";
+    std::cerr << "tether-calibrate-helix: world " << s.world.name << " (" << profile << "), camera "
+              << cam.width << "x" << cam.height << " at " << cam.height_m << " m, base at "
+              << s.base.x << " " << s.base.y << " " << s.base.theta << ", lens "
+              << (s.lens ? camera_calibration : "nominal pinhole") << ", seed " << seed << "\n";
 
     const tr::HelixTracker raw(params);
     tr::HelixMount mount;

@@ -40,8 +40,7 @@ std::string fmt(double v, int precision) {
 }  // namespace
 
 HelixCalibration HelixCalibration::fromSamples(const std::vector<HelixCalibrationSample>& samples,
-                                               int width, int height,
-                                               const CameraIntrinsics& k,
+                                               int width, int height, const CameraIntrinsics& k,
                                                double pattern_mean_height, double pattern_span_m,
                                                bool rows_from_span) {
   std::vector<HelixCalibrationSample> s = samples;

@@ -76,8 +76,8 @@ class HelixCalibration {
   CameraIntrinsics intrinsics;  // of the images given to the tracker (the driver's nominal)
   // The camera's own calibration (tether-calibrate-camera); none: images are ideal pinholes.
   std::optional<common::CameraCalibration> lens;
-  HelixMount mount;             // estimated by tether-calibrate-helix (zero: level)
-  double tilt_sigma = 0.0;      // rad, RMS tilt from image to image (rocking)
+  HelixMount mount;         // estimated by tether-calibrate-helix (zero: level)
+  double tilt_sigma = 0.0;  // rad, RMS tilt from image to image (rocking)
   // m, the camera's optical centre ahead of the pan axis (mount and floor): the table's
   // distances are the pan axis', the pattern's geometry is seen from the camera.
   double camera_forward = 0.0;

@@ -93,8 +93,9 @@ HelixMountFit fitHelixMount(const std::vector<HelixMountObservation>& obs,
   fit.rms_row_rad = std::sqrt(sr / n);
   fit.rms_slope_rad = std::sqrt(ss / n);
   if (!x.allFinite() || std::abs(x(0)) > 0.3 || std::abs(x(1)) > 0.3 || std::abs(x(2)) > 0.3) {
-    throw std::invalid_argument("helix mount fit: no plausible mount (yaw, pitch, roll beyond 17 "
-                                "deg); are the observations' distances and bearings right?");
+    throw std::invalid_argument(
+        "helix mount fit: no plausible mount (yaw, pitch, roll beyond 17 "
+        "deg); are the observations' distances and bearings right?");
   }
   return fit;
 }

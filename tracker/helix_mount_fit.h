@@ -19,8 +19,8 @@
 namespace tether::tracker {
 
 struct HelixMountObservation {
-  double distance = 0.0;  // m, true ρ to the cylinder's axis
-  double bearing = 0.0;   // rad, true bearing of the axis from the pan direction (CCW)
+  double distance = 0.0;          // m, true ρ to the cylinder's axis
+  double bearing = 0.0;           // rad, true bearing of the axis from the pan direction (CCW)
   double measured_bearing = 0.0;  // rad, HelixPatternMeasurement::bearing
   double row_px = 0.0;            // px, HelixPatternMeasurement::row_px
   double row_slope = 0.0;         // px / px, HelixPatternMeasurement::row_slope

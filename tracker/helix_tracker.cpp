@@ -90,8 +90,8 @@ HelixTracker::HelixTracker(const HelixTrackerParams& p, std::optional<HelixCalib
   edge_mean_ = sum / edge_z_.size();
   if (cal_) {
     cal_->validate("HelixTracker calibration");
-    levelling_ = HelixLevelling(cal_->lens, cal_->mount, cal_->intrinsics, cal_->width,
-                                cal_->height);
+    levelling_ =
+        HelixLevelling(cal_->lens, cal_->mount, cal_->intrinsics, cal_->width, cal_->height);
   }
 }
 
@@ -339,8 +339,8 @@ std::optional<double> HelixTracker::helixAzimuth(const Planes& pl, const Pattern
     // In a rolled image the band above is displaced sideways from the stripes below it: the
     // band's point lies on the cylinder's vertical line through column u + γ Δv.
     const double u_line = f.u + roll * (centre - f.vmean);
-    const auto beta_line = azimuthOffset(rho_cam, tg.radius,
-                                         std::atan2(k.cx - u_line, k.fx) - pat.m.bearing, nullptr);
+    const auto beta_line =
+        azimuthOffset(rho_cam, tg.radius, std::atan2(k.cx - u_line, k.fx) - pat.m.bearing, nullptr);
     if (!beta_line) continue;
     az.push_back(a - *beta_line);
   }
@@ -415,7 +415,7 @@ std::optional<HelixPatternMeasurement> HelixTracker::measurePattern(const cv::Ma
 }
 
 std::optional<HelixTracker::Range> HelixTracker::fusedDistance(const Pattern& pt,
-                                                              const CameraIntrinsics& k) const {
+                                                               const CameraIntrinsics& k) const {
   const HelixCalibration& cal = *cal_;
   double slope_span = 0, slope_row = 0;
   const auto by_span = cal.distanceFromSpan(pt.m.span_px, &slope_span);
@@ -560,4 +560,3 @@ TrackerResult HelixTracker::detect(const cv::Mat& gray, const CameraIntrinsics& 
 }
 
 }  // namespace tether::tracker
-

@@ -156,9 +156,8 @@ class HelixTracker {
   // Step 4 for one pattern at distance rho (relative sigma of its scale), the image pitched by
   // `pitch`: the body azimuth facing the camera, or the reason.
   std::optional<double> helixAzimuth(const Planes& pl, const Pattern& pat,
-                                     const CameraIntrinsics& k, double rho,
-                                     double rel_scale_sigma, double pitch, int* used,
-                                     std::string* reason) const;
+                                     const CameraIntrinsics& k, double rho, double rel_scale_sigma,
+                                     double pitch, int* used, std::string* reason) const;
 
   HelixTrackerParams p_;
   std::optional<HelixCalibration> cal_;
