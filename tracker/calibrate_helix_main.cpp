@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
       "tether-calibrate-helix: calibrates the mounted base camera (yaw, pitch, roll, height) and "
       "builds the helix tracker's distance look-up table from simulated base-camera images of "
       "the explorer at known places"};
-  std::string world_name = "hall", out = tr::HelixCalibration::defaultPath(), params_file;
+  std::string world_name = "hall", out, params_file;
   std::string profile = "realistic", camera_calibration;
   std::vector<std::string> sensors_off;
   double min_d = 1.0, max_d = 8.0, step_ratio = 1.04, spread_deg = 12.0;
@@ -291,11 +291,13 @@ int main(int argc, char** argv) {
                "take the mount as level (no rotation estimated or applied; for the ideal profile)");
   double floor_tilt_deg = 1.0;
   app.add_option("--floor-tilt", floor_tilt_deg,
-                 "deg, RMS slope of the floors the base will stand on (the issue's uneven floors: "
-                 "about 1 deg), beyond the one it is calibrated on; 0 with --assume-level")
+                 "deg, RMS slope of the floors the base will stand on (uneven floors: about 1 deg),"
+                 " beyond the one it is calibrated on; 0 with --assume-level")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
-  app.add_option("--out", out, "table to write")->capture_default_str();
+  app.add_option("--out", out,
+                 "calibration to write (default: the shipped one of the profile, "
+                 "tracker/helix_calibration_realistic.yaml or tracker/helix_calibration.yaml)");
   app.add_option("--params", params_file, "helix tracker parameters (YAML mapping)");
   app.add_option("--min", min_d, "nearest distance, m")->capture_default_str();
   app.add_option("--max", max_d, "farthest distance, m")->capture_default_str();
@@ -335,6 +337,10 @@ int main(int argc, char** argv) {
       auto r = tether::common::ParamReader::fromFile(params_file);
       params.read(r);
       r.finish();
+    }
+    if (out.empty()) {
+      out = profile == "ideal" ? tr::HelixCalibration::defaultPath()
+                               : tr::HelixCalibration::realisticPath();
     }
     s.world = sim::loadWorld(world_name);
     sim::applySensorProfile(s.world, sim::sensorProfileFromName(profile));
