@@ -191,6 +191,7 @@ tr::HelixCalibration buildTable(const Setup& s, const tr::HelixTracker& raw,
   double se = 0;
   for (const auto& x : samples) se += std::pow(x.row_px - ratio * x.span_px, 2);
   if (rows_from_span) smoothSpans(samples, raw, &cal);
+  cal.validate("tether-calibrate-helix table");
   const double per_image = std::atan(std::sqrt(se / samples.size()) / s.k.fy);
   // Where the base stands later, and whichever way it pans, the floor tilts it differently
   // from here: that adds to the tilt the rows must allow for.

@@ -77,7 +77,9 @@ HelixCalibration HelixCalibration::fromSamples(const std::vector<HelixCalibratio
   // row = fy (h - z̄) / t and span = fy L / t at the same depth t, so row / span = (h - z̄) / L.
   c.camera_height = pattern_mean_height + pattern_span_m * num / den;
   if (rows_from_span) {
+    // The caller fits the spans (averages of a few images may not decrease) and validates.
     for (auto& e : c.entries) e.row_px = e.span_px * num / den;
+    return c;
   }
   c.validate("helix calibration from samples");
   return c;

@@ -89,8 +89,9 @@ class HelixCalibration {
   // (pattern_mean_height and pattern_span_m are the target's, see HelixTracker).
   // With rows_from_span each entry's row is the one a level camera at that height sees with
   // the entry's span: for a camera that tilts from image to image, whose averaged rows scatter
-  // by more than the table's steps. Throws std::invalid_argument if fewer than two distances
-  // remain or the table is not monotonic. The sigmas are left 0 (the validation fills them).
+  // by more than the table's steps; the table is then not validated (the caller smooths the
+  // spans first). Throws std::invalid_argument if fewer than two distances remain or the table
+  // is not monotonic. The sigmas are left 0 (the validation fills them).
   static HelixCalibration fromSamples(const std::vector<HelixCalibrationSample>& samples, int width,
                                       int height, const CameraIntrinsics& k,
                                       double pattern_mean_height, double pattern_span_m,
