@@ -497,11 +497,29 @@ class LevelRasterizer {
     const double lam =
         0.75 + 0.25 * std::max(0.0, std::cos(wa) * light_c_ + std::sin(wa) * light_s_);
     const double zh = helix_.helixHeightAt(hit.s);
+    // The dark bands (heights), merged where they overlap.
+    std::vector<std::pair<double, double>> dark;
+    dark.emplace_back(zh - 0.5 * helix_.helix_band, zh + 0.5 * helix_.helix_band);
+    for (const auto& st : helix_.stripes) dark.emplace_back(st[0], st[1]);
+    std::sort(dark.begin(), dark.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& d : dark) {
+      if (!merged.empty() && d.first <= merged.back().second) {
+        merged.back().second = std::max(merged.back().second, d.second);
+      } else {
+        merged.push_back(d);
+      }
+    }
+    // A pixel integrates the light over its height: an edge inside it gives a grey between the
+    // two (a sensor does; one sample per pixel puts every edge on the pixel grid).
     for (int j = sp.j0; j <= sp.j1; ++j) {
       const double z = h_ - (j - k_.cy) * sp.m_per_px;
-      bool dark = std::abs(z - zh) < 0.5 * helix_.helix_band;
-      for (const auto& st : helix_.stripes) dark = dark || (z >= st[0] && z < st[1]);
-      col[j] = static_cast<float>((dark ? 0.08 : 0.92) * lam * sp.light);
+      const double lo = z - 0.5 * sp.m_per_px, hi = z + 0.5 * sp.m_per_px;
+      double covered = 0.0;
+      for (const auto& d : merged)
+        covered += std::max(0.0, std::min(hi, d.second) - std::max(lo, d.first));
+      const double f = sp.m_per_px > 0.0 ? std::min(1.0, covered / sp.m_per_px) : 0.0;
+      col[j] = static_cast<float>((0.92 - 0.84 * f) * lam * sp.light);
     }
   }
 
