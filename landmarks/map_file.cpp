@@ -280,8 +280,16 @@ std::vector<uint8_t> serializeMap(const LandmarkMap& map) {
   return out.buf;
 }
 
-LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name) {
-  const std::string pre = "map file '" + name + "': ";
+namespace {
+
+struct MapHeader {
+  uint32_t version;
+  uint64_t payload;
+};
+
+// Checks the magic line, version, byte-order mark and announced payload size against the file.
+MapHeader readHeader(const std::vector<uint8_t>& bytes, const std::string& name,
+                     const std::string& pre) {
   if (bytes.size() < kMagic.size() ||
       std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0) {
     throw MapFileError(pre + "not a " + kMapFormatName + " file (the first line must read '" +
@@ -308,10 +316,11 @@ LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name)
     throw MapFileError(pre + std::to_string(bytes.size() - kHeaderSize - 4 - payload) +
                        " unexpected bytes after the checksum");
   }
-  const size_t end = kHeaderSize + payload;
-  Reader r(bytes, kHeaderSize, end, name);
+  return {version, payload};
+}
 
-  LandmarkMap map;
+// Camera, optional calibration (version 2), attention and tracking parameters, validated.
+void readCameraAndParams(Reader& r, uint32_t version, const std::string& pre, LandmarkMap& map) {
   CameraInfo& c = map.camera;
   c.width = r.range("camera.width", 1, 100000);
   c.height = r.range("camera.height", 1, 100000);
@@ -341,86 +350,100 @@ LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name)
   } catch (const std::invalid_argument& e) {
     throw MapFileError(pre + e.what());
   }
-  const int side = 2 * t.patch_half + 1;
-  const uint32_t nh = r.count("heading_count", 48);
-  std::set<int> heading_ids;
-  for (uint32_t hi = 0; hi < nh; ++hi) {
-    HeadingMap h;
-    r.where = "heading #" + std::to_string(hi);
-    h.heading_id = r.i32("heading_id");
-    if (!heading_ids.insert(h.heading_id).second) r.fail("heading_id", "repeats an earlier one");
-    h.reference_theta = r.f64("reference_theta");
-    h.bounds.x_min = r.f64("x_min");
-    h.bounds.x_max = r.f64("x_max");
-    h.bounds.y_min = r.f64("y_min");
-    h.bounds.y_max = r.f64("y_max");
-    if (h.bounds.x_min > h.bounds.x_max || h.bounds.y_min > h.bounds.y_max)
-      r.fail("bounds", "are inverted (min > max)");
-    h.training_images = r.range("training_images", 0, 1 << 30);
-    const uint32_t nl = r.count("landmark_count", 100);
-    std::set<int> ids;
-    for (uint32_t li = 0; li < nl; ++li) {
-      LandmarkModel l;
-      r.where = "heading " + std::to_string(h.heading_id) + " landmark #" + std::to_string(li);
-      l.id = r.i32("id");
-      if (!ids.insert(l.id).second) r.fail("id", "= " + std::to_string(l.id) + " repeats");
-      l.observation_count = r.range("observation_count", 1, 1 << 30);
-      l.prototype_uv.x() = r.f64("prototype_u");
-      l.prototype_uv.y() = r.f64("prototype_v");
-      const double sigma = r.positive("sigma");
-      const double lambda = r.positive("lambda");
-      for (int k = 0; k < 4; ++k) l.cv_covariance(k / 2, k % 2) = r.f64("cv_covariance");
-      if (std::abs(l.cv_covariance(0, 1) - l.cv_covariance(1, 0)) >
-              1e-9 * (1.0 + l.cv_covariance.cwiseAbs().maxCoeff()) ||
-          l.cv_covariance(0, 0) < 0.0 || l.cv_covariance(1, 1) < 0.0 ||
-          l.cv_covariance.determinant() < -1e-9 * (1.0 + l.cv_covariance.squaredNorm())) {
-        r.fail("cv_covariance", "is not a symmetric positive semi-definite 2x2 matrix");
-      }
-      const uint32_t n = r.count("centre_count", 32);
-      if (n == 0) r.fail("centre_count", "= 0, a model needs at least one centre");
-      const uint32_t din = r.u32("input_dim");
-      const uint32_t dout = r.u32("output_dim");
-      if (din != 2 || dout != 2) {
-        r.fail("input_dim/output_dim", "= " + std::to_string(din) + "/" + std::to_string(dout) +
-                                           ", version 1 models map (x, y) to (u, v): 2/2");
-      }
-      if (static_cast<int>(n) > l.observation_count) {
-        r.fail("centre_count", "= " + std::to_string(n) + " exceeds observation_count " +
-                                   std::to_string(l.observation_count));
-      }
-      Eigen::VectorXd bias(2);
-      bias << r.f64("bias"), r.f64("bias");
-      Eigen::MatrixXd centres(n, 2), weights(n, 2);
-      for (uint32_t i = 0; i < n; ++i)
-        for (int d = 0; d < 2; ++d) centres(i, d) = r.f64("centres");
-      for (uint32_t i = 0; i < n; ++i)
-        for (int d = 0; d < 2; ++d) weights(i, d) = r.f64("weights");
-      l.rbf = RbfModel::fromParts(std::move(centres), std::move(weights), std::move(bias), sigma,
-                                  lambda);
-      l.reference_theta = h.reference_theta;
-      l.camera = map.camera;
-      const uint32_t nt = r.count("template_count", 40 + side * side);
-      if (nt == 0) r.fail("template_count", "= 0, a landmark needs a template to be matched");
-      for (uint32_t ti = 0; ti < nt; ++ti) {
-        LandmarkTemplate tp;
-        tp.x = r.f64("template.x");
-        tp.y = r.f64("template.y");
-        tp.theta = r.f64("template.theta");
-        tp.uv.x() = r.f64("template.u");
-        tp.uv.y() = r.f64("template.v");
-        tp.patch.create(side, side, CV_8UC1);
-        r.raw(tp.patch.data, static_cast<size_t>(side) * side, "template.pixels");
-        l.templates.push_back(std::move(tp));
-      }
-      h.landmarks.push_back(std::move(l));
-    }
-    map.headings.push_back(std::move(h));
+}
+
+// The RBF model's dimensions, bias, centres and weights; needs the landmark's observation count.
+RbfModel readRbf(Reader& r, int observation_count, double sigma, double lambda) {
+  const uint32_t n = r.count("centre_count", 32);
+  if (n == 0) r.fail("centre_count", "= 0, a model needs at least one centre");
+  const uint32_t din = r.u32("input_dim");
+  const uint32_t dout = r.u32("output_dim");
+  if (din != 2 || dout != 2) {
+    r.fail("input_dim/output_dim", "= " + std::to_string(din) + "/" + std::to_string(dout) +
+                                       ", version 1 models map (x, y) to (u, v): 2/2");
   }
-  r.where.clear();
-  if (r.pos() != end) {
-    r.fail("(end of payload)", std::to_string(end - r.pos()) +
-                                   " bytes left over after the last heading: sizes disagree");
+  if (static_cast<int>(n) > observation_count) {
+    r.fail("centre_count", "= " + std::to_string(n) + " exceeds observation_count " +
+                               std::to_string(observation_count));
   }
+  Eigen::VectorXd bias(2);
+  bias << r.f64("bias"), r.f64("bias");
+  Eigen::MatrixXd centres(n, 2), weights(n, 2);
+  for (uint32_t i = 0; i < n; ++i)
+    for (int d = 0; d < 2; ++d) centres(i, d) = r.f64("centres");
+  for (uint32_t i = 0; i < n; ++i)
+    for (int d = 0; d < 2; ++d) weights(i, d) = r.f64("weights");
+  return RbfModel::fromParts(std::move(centres), std::move(weights), std::move(bias), sigma,
+                             lambda);
+}
+
+void readTemplates(Reader& r, int side, LandmarkModel& l) {
+  const uint32_t nt = r.count("template_count", 40 + side * side);
+  if (nt == 0) r.fail("template_count", "= 0, a landmark needs a template to be matched");
+  for (uint32_t ti = 0; ti < nt; ++ti) {
+    LandmarkTemplate tp;
+    tp.x = r.f64("template.x");
+    tp.y = r.f64("template.y");
+    tp.theta = r.f64("template.theta");
+    tp.uv.x() = r.f64("template.u");
+    tp.uv.y() = r.f64("template.v");
+    tp.patch.create(side, side, CV_8UC1);
+    r.raw(tp.patch.data, static_cast<size_t>(side) * side, "template.pixels");
+    l.templates.push_back(std::move(tp));
+  }
+}
+
+// Landmark #li of heading h; `ids` holds the ids read so far in this heading.
+LandmarkModel readLandmark(Reader& r, const HeadingMap& h, uint32_t li, const CameraInfo& camera,
+                           int side, std::set<int>& ids) {
+  LandmarkModel l;
+  r.where = "heading " + std::to_string(h.heading_id) + " landmark #" + std::to_string(li);
+  l.id = r.i32("id");
+  if (!ids.insert(l.id).second) r.fail("id", "= " + std::to_string(l.id) + " repeats");
+  l.observation_count = r.range("observation_count", 1, 1 << 30);
+  l.prototype_uv.x() = r.f64("prototype_u");
+  l.prototype_uv.y() = r.f64("prototype_v");
+  const double sigma = r.positive("sigma");
+  const double lambda = r.positive("lambda");
+  for (int k = 0; k < 4; ++k) l.cv_covariance(k / 2, k % 2) = r.f64("cv_covariance");
+  if (std::abs(l.cv_covariance(0, 1) - l.cv_covariance(1, 0)) >
+          1e-9 * (1.0 + l.cv_covariance.cwiseAbs().maxCoeff()) ||
+      l.cv_covariance(0, 0) < 0.0 || l.cv_covariance(1, 1) < 0.0 ||
+      l.cv_covariance.determinant() < -1e-9 * (1.0 + l.cv_covariance.squaredNorm())) {
+    r.fail("cv_covariance", "is not a symmetric positive semi-definite 2x2 matrix");
+  }
+  l.rbf = readRbf(r, l.observation_count, sigma, lambda);
+  l.reference_theta = h.reference_theta;
+  l.camera = camera;
+  readTemplates(r, side, l);
+  return l;
+}
+
+// Heading #hi with its landmarks; `heading_ids` holds the heading ids read so far.
+HeadingMap readHeading(Reader& r, uint32_t hi, const CameraInfo& camera, int side,
+                       std::set<int>& heading_ids) {
+  HeadingMap h;
+  r.where = "heading #" + std::to_string(hi);
+  h.heading_id = r.i32("heading_id");
+  if (!heading_ids.insert(h.heading_id).second) r.fail("heading_id", "repeats an earlier one");
+  h.reference_theta = r.f64("reference_theta");
+  h.bounds.x_min = r.f64("x_min");
+  h.bounds.x_max = r.f64("x_max");
+  h.bounds.y_min = r.f64("y_min");
+  h.bounds.y_max = r.f64("y_max");
+  if (h.bounds.x_min > h.bounds.x_max || h.bounds.y_min > h.bounds.y_max)
+    r.fail("bounds", "are inverted (min > max)");
+  h.training_images = r.range("training_images", 0, 1 << 30);
+  const uint32_t nl = r.count("landmark_count", 100);
+  std::set<int> ids;
+  for (uint32_t li = 0; li < nl; ++li)
+    h.landmarks.push_back(readLandmark(r, h, li, camera, side, ids));
+  return h;
+}
+
+void checkChecksum(const std::vector<uint8_t>& bytes, const std::string& name,
+                   const std::string& pre, uint64_t payload) {
+  const size_t end = kHeaderSize + payload;
   const uint32_t stored = Reader(bytes, end, end + 4, name).u32("checksum");
   const uint32_t actual = crc32(bytes.data() + kHeaderSize, payload);
   if (stored != actual) {
@@ -429,6 +452,29 @@ LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name)
       << "): the file is corrupted";
     throw MapFileError(s.str());
   }
+}
+
+}  // namespace
+
+LandmarkMap parseMap(const std::vector<uint8_t>& bytes, const std::string& name) {
+  const std::string pre = "map file '" + name + "': ";
+  const MapHeader header = readHeader(bytes, name, pre);
+  const size_t end = kHeaderSize + header.payload;
+  Reader r(bytes, kHeaderSize, end, name);
+
+  LandmarkMap map;
+  readCameraAndParams(r, header.version, pre, map);
+  const int side = 2 * map.tracking.patch_half + 1;
+  const uint32_t nh = r.count("heading_count", 48);
+  std::set<int> heading_ids;
+  for (uint32_t hi = 0; hi < nh; ++hi)
+    map.headings.push_back(readHeading(r, hi, map.camera, side, heading_ids));
+  r.where.clear();
+  if (r.pos() != end) {
+    r.fail("(end of payload)", std::to_string(end - r.pos()) +
+                                   " bytes left over after the last heading: sizes disagree");
+  }
+  checkChecksum(bytes, name, pre, header.payload);
   return map;
 }
 
