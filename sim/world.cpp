@@ -189,11 +189,8 @@ void checkRobotPlace(const World& w, ParamReader& r, const std::string& key, con
   if (w.roomAt(t) < 0) r.fail(key, what + " at " + describe(t) + " is outside every room");
 }
 
-World parse(ParamReader& r, const std::string& source) {
-  World w;
-  w.source = source;
-  w.name = fs::path(source).stem().string();
-  r.read("name", w.name);
+// texture_dir is relative to the world file; empty means the default directory.
+std::shared_ptr<TextureLibrary> readTextureLibrary(ParamReader& r, const std::string& source) {
   std::string texture_dir;
   r.read("texture_dir", texture_dir);
   if (texture_dir.empty()) {
@@ -201,73 +198,107 @@ World parse(ParamReader& r, const std::string& source) {
   } else if (fs::path(texture_dir).is_relative()) {
     texture_dir = (fs::path(source).parent_path() / texture_dir).string();
   }
-  auto lib = std::make_shared<TextureLibrary>(texture_dir);
+  return std::make_shared<TextureLibrary>(texture_dir);
+}
 
-  ParamReader& app = r.child("appearance");
-  app.read("ceiling_height", w.appearance.ceiling_height, 0.5, 20.0);
-  app.read("floor_intensity", w.appearance.floor_intensity, 0.0, 1.0);
-  app.read("ceiling_intensity", w.appearance.ceiling_intensity, 0.0, 1.0);
-  app.read("floor_tile", w.appearance.floor_tile, 0.0, 10.0);
-  app.read("floor_texture", w.appearance.floor_texture);
-  app.read("floor_texture_scale", w.appearance.floor_texture_scale, 0.01, 100.0);
-  readAngleDeg(app, "light_azimuth_deg", w.appearance.light_azimuth, -360.0, 360.0);
-  app.read("ceiling_lights", w.appearance.ceiling_lights);
-  needTexture(app, "floor_texture", w.appearance.floor_texture, *lib);
+void readAppearance(ParamReader& app, Appearance& a, TextureLibrary& lib) {
+  app.read("ceiling_height", a.ceiling_height, 0.5, 20.0);
+  app.read("floor_intensity", a.floor_intensity, 0.0, 1.0);
+  app.read("ceiling_intensity", a.ceiling_intensity, 0.0, 1.0);
+  app.read("floor_tile", a.floor_tile, 0.0, 10.0);
+  app.read("floor_texture", a.floor_texture);
+  app.read("floor_texture_scale", a.floor_texture_scale, 0.01, 100.0);
+  readAngleDeg(app, "light_azimuth_deg", a.light_azimuth, -360.0, 360.0);
+  app.read("ceiling_lights", a.ceiling_lights);
+  needTexture(app, "floor_texture", a.floor_texture, lib);
+}
 
-  for (ParamReader* e : r.list("walls")) {
-    Wall wall;
-    wall.a = readPoint(*e, "a");
-    wall.b = readPoint(*e, "b");
-    e->read("height", wall.height, 0.01, 20.0);
-    e->read("texture", wall.texture);
-    e->read("texture_scale", wall.texture_scale, 0.01, 100.0);
-    e->read("intensity", wall.intensity, 0.0, 1.0);
-    if ((wall.b - wall.a).norm() < 1e-6) {
-      e->fail("b", "equals a " + describe(wall.a) + ": zero-length wall");
+Poster readPoster(ParamReader& pr, const Wall& wall, double len, TextureLibrary& lib) {
+  Poster p;
+  pr.require("at", p.at, 0.0, len);
+  pr.require("texture", p.texture);
+  pr.read("width", p.width, 0.01, len);
+  pr.read("bottom", p.bottom, 0.0, wall.height);
+  pr.read("height", p.height, 0.01, wall.height);
+  pr.read("contrast", p.contrast, 0.0, 2.0);
+  if (p.at + p.width > len + 1e-9) pr.fail("width", "makes the poster run past the wall's end");
+  if (p.bottom + p.height > wall.height + 1e-9)
+    pr.fail("height", "makes the poster run above the wall");
+  needTexture(pr, "texture", p.texture, lib);
+  return p;
+}
+
+Wall readWall(ParamReader& e, TextureLibrary& lib) {
+  Wall wall;
+  wall.a = readPoint(e, "a");
+  wall.b = readPoint(e, "b");
+  e.read("height", wall.height, 0.01, 20.0);
+  e.read("texture", wall.texture);
+  e.read("texture_scale", wall.texture_scale, 0.01, 100.0);
+  e.read("intensity", wall.intensity, 0.0, 1.0);
+  if ((wall.b - wall.a).norm() < 1e-6) {
+    e.fail("b", "equals a " + describe(wall.a) + ": zero-length wall");
+  }
+  needTexture(e, "texture", wall.texture, lib);
+  const double len = (wall.b - wall.a).norm();
+  for (ParamReader* pr : e.list("posters")) wall.posters.push_back(readPoster(*pr, wall, len, lib));
+  return wall;
+}
+
+Box readBox(ParamReader& e, TextureLibrary& lib) {
+  Box b;
+  b.center = readPoint(e, "center");
+  b.size = readPoint(e, "size");
+  readAngleDeg(e, "angle_deg", b.angle, -360.0, 360.0);
+  e.read("height", b.height, 0.01, 20.0);
+  e.read("texture", b.texture);
+  e.read("intensity", b.intensity, 0.0, 1.0);
+  e.read("texture_scale", b.texture_scale, 0.01, 100.0);
+  if (b.size.x() < 0.01 || b.size.y() < 0.01)
+    e.fail("size", "must be at least 0.01 m on each side");
+  needTexture(e, "texture", b.texture, lib);
+  return b;
+}
+
+Hazard readHazard(ParamReader& e) {
+  Hazard h;
+  h.a = readPoint(e, "a");
+  h.b = readPoint(e, "b");
+  double deg = 0.0;
+  e.require("heading_jolt_deg", deg, -90.0, 90.0);
+  h.heading_jolt = common::deg2rad(deg);
+  if ((h.b - h.a).norm() < 1e-6) e.fail("b", "equals a: zero-length hazard");
+  return h;
+}
+
+Room readRoom(ParamReader& e) {
+  Room room;
+  e.require("name", room.name);
+  const YAML::Node poly = e.raw("polygon");
+  if (!poly || !poly.IsSequence() || poly.size() < 3) {
+    e.fail("polygon", "must be a list of at least 3 points [x, y]");
+  }
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    if (!poly[i].IsSequence() || poly[i].size() != 2) {
+      e.fail("polygon", "point " + std::to_string(i) + " must be [x, y]");
     }
-    needTexture(*e, "texture", wall.texture, *lib);
-    const double len = (wall.b - wall.a).norm();
-    for (ParamReader* pr : e->list("posters")) {
-      Poster p;
-      pr->require("at", p.at, 0.0, len);
-      pr->require("texture", p.texture);
-      pr->read("width", p.width, 0.01, len);
-      pr->read("bottom", p.bottom, 0.0, wall.height);
-      pr->read("height", p.height, 0.01, wall.height);
-      pr->read("contrast", p.contrast, 0.0, 2.0);
-      if (p.at + p.width > len + 1e-9)
-        pr->fail("width", "makes the poster run past the wall's end");
-      if (p.bottom + p.height > wall.height + 1e-9)
-        pr->fail("height", "makes the poster run above the wall");
-      needTexture(*pr, "texture", p.texture, *lib);
-      wall.posters.push_back(p);
+    try {
+      room.polygon.emplace_back(poly[i][0].as<double>(), poly[i][1].as<double>());
+    } catch (const YAML::Exception&) {
+      e.fail("polygon", "point " + std::to_string(i) + " must hold two numbers");
     }
-    w.walls.push_back(wall);
   }
-  for (ParamReader* e : r.list("boxes")) {
-    Box b;
-    b.center = readPoint(*e, "center");
-    b.size = readPoint(*e, "size");
-    readAngleDeg(*e, "angle_deg", b.angle, -360.0, 360.0);
-    e->read("height", b.height, 0.01, 20.0);
-    e->read("texture", b.texture);
-    e->read("intensity", b.intensity, 0.0, 1.0);
-    e->read("texture_scale", b.texture_scale, 0.01, 100.0);
-    if (b.size.x() < 0.01 || b.size.y() < 0.01)
-      e->fail("size", "must be at least 0.01 m on each side");
-    needTexture(*e, "texture", b.texture, *lib);
-    w.boxes.push_back(b);
-  }
-  for (ParamReader* e : r.list("hazards")) {
-    Hazard h;
-    h.a = readPoint(*e, "a");
-    h.b = readPoint(*e, "b");
-    double deg = 0.0;
-    e->require("heading_jolt_deg", deg, -90.0, 90.0);
-    h.heading_jolt = common::deg2rad(deg);
-    if ((h.b - h.a).norm() < 1e-6) e->fail("b", "equals a: zero-length hazard");
-    w.hazards.push_back(h);
-  }
+  if (signedArea2(room.polygon) <= 0)
+    e.fail("polygon", "must be counter-clockwise with positive area");
+  room.base_station = readPose(e, "base_station");
+  return room;
+}
+
+// Walls, boxes, hazards, doorways and rooms; returns the room readers for the later checks.
+std::vector<ParamReader*> readGeometry(ParamReader& r, World& w, TextureLibrary& lib) {
+  for (ParamReader* e : r.list("walls")) w.walls.push_back(readWall(*e, lib));
+  for (ParamReader* e : r.list("boxes")) w.boxes.push_back(readBox(*e, lib));
+  for (ParamReader* e : r.list("hazards")) w.hazards.push_back(readHazard(*e));
   for (ParamReader* e : r.list("doorways")) {
     Doorway d;
     d.center = readPoint(*e, "center");
@@ -276,28 +307,33 @@ World parse(ParamReader& r, const std::string& source) {
   }
   std::vector<ParamReader*> room_readers = r.list("rooms");
   if (room_readers.empty()) r.fail("rooms", "must list at least one room (free floor polygon)");
-  for (ParamReader* e : room_readers) {
-    Room room;
-    e->require("name", room.name);
-    const YAML::Node poly = e->raw("polygon");
-    if (!poly || !poly.IsSequence() || poly.size() < 3) {
-      e->fail("polygon", "must be a list of at least 3 points [x, y]");
-    }
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      if (!poly[i].IsSequence() || poly[i].size() != 2) {
-        e->fail("polygon", "point " + std::to_string(i) + " must be [x, y]");
-      }
-      try {
-        room.polygon.emplace_back(poly[i][0].as<double>(), poly[i][1].as<double>());
-      } catch (const YAML::Exception&) {
-        e->fail("polygon", "point " + std::to_string(i) + " must hold two numbers");
-      }
-    }
-    if (signedArea2(room.polygon) <= 0)
-      e->fail("polygon", "must be counter-clockwise with positive area");
-    room.base_station = readPose(*e, "base_station");
-    w.rooms.push_back(room);
+  for (ParamReader* e : room_readers) w.rooms.push_back(readRoom(*e));
+  return room_readers;
+}
+
+// Semantic checks, each naming the entry.
+void checkPlaces(const World& w, ParamReader& r, const std::vector<ParamReader*>& room_readers) {
+  checkRobotPlace(w, r.child("base"), "start", w.base_start, w.base.radius, "the base");
+  checkRobotPlace(w, r.child("explorer"), "start", w.explorer_start, w.explorer.radius,
+                  "the explorer");
+  for (std::size_t i = 0; i < w.rooms.size(); ++i) {
+    checkRobotPlace(w, *room_readers[i], "base_station", w.rooms[i].base_station, w.base.radius,
+                    "the base station of room '" + w.rooms[i].name + "'");
   }
+  if ((w.base_start.translation() - w.explorer_start.translation()).norm() <
+      w.base.radius + w.explorer.radius) {
+    r.fail("explorer", "start overlaps the base's start");
+  }
+}
+
+World parse(ParamReader& r, const std::string& source) {
+  World w;
+  w.source = source;
+  w.name = fs::path(source).stem().string();
+  r.read("name", w.name);
+  auto lib = readTextureLibrary(r, source);
+  readAppearance(r.child("appearance"), w.appearance, *lib);
+  const std::vector<ParamReader*> room_readers = readGeometry(r, w, *lib);
 
   readRobot(r.child("base"), w.base, w.base_start);
   readRobot(r.child("explorer"), w.explorer, w.explorer_start);
@@ -311,18 +347,7 @@ World parse(ParamReader& r, const std::string& source) {
   w.scenes = readScenes(r.child("scenes"), w, *lib);
   r.finish();
 
-  // Semantic checks, each naming the entry.
-  checkRobotPlace(w, r.child("base"), "start", w.base_start, w.base.radius, "the base");
-  checkRobotPlace(w, r.child("explorer"), "start", w.explorer_start, w.explorer.radius,
-                  "the explorer");
-  for (std::size_t i = 0; i < w.rooms.size(); ++i) {
-    checkRobotPlace(w, *room_readers[i], "base_station", w.rooms[i].base_station, w.base.radius,
-                    "the base station of room '" + w.rooms[i].name + "'");
-  }
-  if ((w.base_start.translation() - w.explorer_start.translation()).norm() <
-      w.base.radius + w.explorer.radius) {
-    r.fail("explorer", "start overlaps the base's start");
-  }
+  checkPlaces(w, r, room_readers);
   w.textures = lib;
   return w;
 }
