@@ -107,6 +107,109 @@ void Mission::advanceToNextWork(const MissionInputs& in) {
   enter(State::kDriving, in.utime);
 }
 
+void Mission::stepDriving(const MissionInputs& in, MissionOutputs& out) {
+  if (!fixFresh(in, p_.fix_timeout_s)) {
+    ++lost_events_;
+    resume_state_ = State::kDriving;
+    enter(State::kLost, in.utime);
+    return;
+  }
+  bool arrived = false;
+  out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
+  if (arrived && wps_[wp_].headings.empty()) {
+    via_reached_ = true;
+    advanceToNextWork(in);
+  } else if (arrived) {
+    enter(State::kSettling, in.utime);
+  }
+}
+
+void Mission::stepSettling(const MissionInputs& in, MissionOutputs& out) {
+  // Stopped: wait for a fix taken after the robot came to rest, then correct the position.
+  if (seconds(in.utime - state_since_) >= p_.settle_s &&
+      fixSince(in, state_since_ + static_cast<int64_t>(p_.settle_s * 1e6))) {
+    bool arrived = false;
+    out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
+    if (arrived) {
+      enter(State::kTurning, in.utime);
+    } else {
+      enter(State::kDriving, in.utime);
+    }
+  } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
+    // Arrived on fresh fixes but none since stopping (at this heading the target may show
+    // the tracker a single fin): turn to the first capture heading, which may show two.
+    ++unfixed_stops_;
+    enter(State::kTurning, in.utime);
+  }
+}
+
+void Mission::stepSettlingForCapture(const MissionInputs& in, MissionOutputs& out) {
+  if (seconds(in.utime - state_since_) >= p_.settle_s &&
+      fixSince(in, state_since_ + static_cast<int64_t>(p_.settle_s * 1e6))) {
+    // The fix may have moved the estimate: check the heading once more before the image.
+    bool arrived = false;
+    ctrl_.turnTo(in.pose, wps_[wp_].headings[heading_], &arrived);
+    if (!arrived) {
+      enter(State::kTurning, in.utime);
+      return;
+    }
+    out.request_capture = true;
+    enter(State::kCapturing, in.utime);
+  } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
+    // Standing where the last fix was taken, only turned on the spot since: take the image
+    // at the filter's pose (its covariance says how good) rather than wait for ever.
+    ++unfixed_captures_;
+    out.request_capture = true;
+    enter(State::kCapturing, in.utime);
+  }
+}
+
+void Mission::stepLost(const MissionInputs& in) {
+  if (fixFresh(in, p_.fix_timeout_s)) {
+    enter(resume_state_, in.utime);
+  } else if (seconds(in.utime - state_since_) > p_.lost_wait_s && in.last_fixed_pose) {
+    // Back up part of the way towards where the tracker last saw us; once there, turn on
+    // the spot: another heading shows the tracker other fins.
+    const common::Pose2 last = *in.last_fixed_pose;
+    const double dx = last.x - in.pose.x, dy = last.y - in.pose.y;
+    const double d = std::hypot(dx, dy);
+    if (d < 2 * ctrl_.params().position_tol || backups_in_a_row_ >= 2) {
+      backups_in_a_row_ = 0;
+      turn_target_ = in.pose.theta + p_.search_turn;
+      enter(State::kSearchTurn, in.utime);
+      return;
+    }
+    const double f = d > p_.backup_step_m ? p_.backup_step_m / d : 1.0;
+    backup_target_ = {in.pose.x + f * dx, in.pose.y + f * dy, in.pose.theta};
+    ++backups_in_a_row_;
+    enter(State::kBackingUp, in.utime);
+  }
+}
+
+void Mission::stepBackingUp(const MissionInputs& in, MissionOutputs& out) {
+  if (fixFresh(in, p_.fix_timeout_s)) {
+    enter(resume_state_, in.utime);
+    return;
+  }
+  // Reverse rather than turn around: the last tracked pose is usually behind us.
+  bool arrived = false;
+  const common::Pose2 flipped{in.pose.x, in.pose.y, in.pose.theta + common::kPi};
+  VelocityCommand c = ctrl_.driveTo(flipped, backup_target_.x, backup_target_.y, &arrived);
+  out.cmd = {-c.v, c.omega};
+  // Arrived, or blocked (something behind us): wait again, then turn on the spot.
+  if (arrived || seconds(in.utime - state_since_) > p_.lost_wait_s) enter(State::kLost, in.utime);
+}
+
+void Mission::stepSearchTurn(const MissionInputs& in, MissionOutputs& out) {
+  if (fixFresh(in, p_.fix_timeout_s)) {
+    enter(resume_state_, in.utime);
+    return;
+  }
+  bool arrived = false;
+  out.cmd = ctrl_.turnTo(in.pose, turn_target_, &arrived);
+  if (arrived) enter(State::kLost, in.utime);
+}
+
 MissionOutputs Mission::step(const MissionInputs& in) {
   MissionOutputs out;
   if (wp_ < wps_.size()) {
@@ -133,37 +236,10 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       break;
 
     case State::kDriving:
-      if (!fixFresh(in, p_.fix_timeout_s)) {
-        ++lost_events_;
-        resume_state_ = State::kDriving;
-        enter(State::kLost, in.utime);
-        break;
-      }
-      out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
-      if (arrived && wps_[wp_].headings.empty()) {
-        via_reached_ = true;
-        advanceToNextWork(in);
-      } else if (arrived) {
-        enter(State::kSettling, in.utime);
-      }
+      stepDriving(in, out);
       break;
-
     case State::kSettling:
-      // Stopped: wait for a fix taken after the robot came to rest, then correct the position.
-      if (seconds(in.utime - state_since_) >= p_.settle_s &&
-          fixSince(in, state_since_ + static_cast<int64_t>(p_.settle_s * 1e6))) {
-        out.cmd = ctrl_.driveTo(in.pose, wps_[wp_].x, wps_[wp_].y, &arrived);
-        if (arrived) {
-          enter(State::kTurning, in.utime);
-        } else {
-          enter(State::kDriving, in.utime);
-        }
-      } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
-        // Arrived on fresh fixes but none since stopping (at this heading the target may show
-        // the tracker a single fin): turn to the first capture heading, which may show two.
-        ++unfixed_stops_;
-        enter(State::kTurning, in.utime);
-      }
+      stepSettling(in, out);
       break;
 
     case State::kTurning:
@@ -172,23 +248,7 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       break;
 
     case State::kSettlingForCapture:
-      if (seconds(in.utime - state_since_) >= p_.settle_s &&
-          fixSince(in, state_since_ + static_cast<int64_t>(p_.settle_s * 1e6))) {
-        // The fix may have moved the estimate: check the heading once more before the image.
-        ctrl_.turnTo(in.pose, wps_[wp_].headings[heading_], &arrived);
-        if (!arrived) {
-          enter(State::kTurning, in.utime);
-          break;
-        }
-        out.request_capture = true;
-        enter(State::kCapturing, in.utime);
-      } else if (seconds(in.utime - state_since_) > p_.settle_s + p_.lost_wait_s) {
-        // Standing where the last fix was taken, only turned on the spot since: take the image
-        // at the filter's pose (its covariance says how good) rather than wait for ever.
-        ++unfixed_captures_;
-        out.request_capture = true;
-        enter(State::kCapturing, in.utime);
-      }
+      stepSettlingForCapture(in, out);
       break;
 
     case State::kCapturing:
@@ -200,48 +260,13 @@ MissionOutputs Mission::step(const MissionInputs& in) {
       break;
 
     case State::kLost:
-      if (fixFresh(in, p_.fix_timeout_s)) {
-        enter(resume_state_, in.utime);
-      } else if (seconds(in.utime - state_since_) > p_.lost_wait_s && in.last_fixed_pose) {
-        // Back up part of the way towards where the tracker last saw us; once there, turn on
-        // the spot: another heading shows the tracker other fins.
-        const common::Pose2 last = *in.last_fixed_pose;
-        const double dx = last.x - in.pose.x, dy = last.y - in.pose.y;
-        const double d = std::hypot(dx, dy);
-        if (d < 2 * ctrl_.params().position_tol || backups_in_a_row_ >= 2) {
-          backups_in_a_row_ = 0;
-          turn_target_ = in.pose.theta + p_.search_turn;
-          enter(State::kSearchTurn, in.utime);
-          break;
-        }
-        const double f = d > p_.backup_step_m ? p_.backup_step_m / d : 1.0;
-        backup_target_ = {in.pose.x + f * dx, in.pose.y + f * dy, in.pose.theta};
-        ++backups_in_a_row_;
-        enter(State::kBackingUp, in.utime);
-      }
+      stepLost(in);
       break;
-
-    case State::kBackingUp: {
-      if (fixFresh(in, p_.fix_timeout_s)) {
-        enter(resume_state_, in.utime);
-        break;
-      }
-      // Reverse rather than turn around: the last tracked pose is usually behind us.
-      const common::Pose2 flipped{in.pose.x, in.pose.y, in.pose.theta + common::kPi};
-      VelocityCommand c = ctrl_.driveTo(flipped, backup_target_.x, backup_target_.y, &arrived);
-      out.cmd = {-c.v, c.omega};
-      // Arrived, or blocked (something behind us): wait again, then turn on the spot.
-      if (arrived || seconds(in.utime - state_since_) > p_.lost_wait_s) enter(State::kLost, in.utime);
+    case State::kBackingUp:
+      stepBackingUp(in, out);
       break;
-    }
-
     case State::kSearchTurn:
-      if (fixFresh(in, p_.fix_timeout_s)) {
-        enter(resume_state_, in.utime);
-        break;
-      }
-      out.cmd = ctrl_.turnTo(in.pose, turn_target_, &arrived);
-      if (arrived) enter(State::kLost, in.utime);
+      stepSearchTurn(in, out);
       break;
 
     case State::kWaitingForPlan:

@@ -100,6 +100,13 @@ class Mission {
   bool hasWorkAfter(std::size_t index) const;
   bool fixFresh(const MissionInputs& in, double max_age_s) const;
   bool fixSince(const MissionInputs& in, int64_t since) const;
+  // One per state of step() with more than a few lines; each may change state and fill `out`.
+  void stepDriving(const MissionInputs& in, MissionOutputs& out);
+  void stepSettling(const MissionInputs& in, MissionOutputs& out);
+  void stepSettlingForCapture(const MissionInputs& in, MissionOutputs& out);
+  void stepLost(const MissionInputs& in);
+  void stepBackingUp(const MissionInputs& in, MissionOutputs& out);
+  void stepSearchTurn(const MissionInputs& in, MissionOutputs& out);
   void enter(State s, int64_t utime);
 
   std::vector<MissionWaypoint> wps_;
