@@ -13,7 +13,9 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -25,10 +27,10 @@
 #include "common/param_reader.h"
 #include "common/shutdown_signal.h"
 #include "occupancy/map_server_file.h"
-#include "sim/floor_plan_export.h"
-#include "sim/sensor_profile.h"
 #include "sim/chessboard_views.h"
+#include "sim/floor_plan_export.h"
 #include "sim/scene_variants.h"
+#include "sim/sensor_profile.h"
 #include "sim/simulation.h"
 #include "sim/top_down_map.h"
 #include "tether/camera_request_t.hpp"
@@ -43,6 +45,7 @@ namespace ch = tether::common::channels;
 using tether::common::Pose2;
 using tether::sim::RobotId;
 using tether::sim::Simulation;
+using tether::sim::Stream;
 
 namespace {
 
@@ -129,11 +132,8 @@ class Outbox {
   int64_t seq_ = 0;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "tether-sim: simulated laser, cameras and wheel bases of the base and explorer robots"};
+// Every option of the program, as parsed.
+struct Options {
   std::string world_name = "two_rooms", lcm_url, prefix, snapshot, encoding_name = "png";
   std::string profile_name = "realistic";
   bool free_clocks = false;
@@ -142,94 +142,95 @@ int main(int argc, char** argv) {
   double speed = 1.0, camera_rate = 0.0, duration = 0.0;
   uint64_t seed = 1;
   tether::sim::SimulationOptions opt;
-  app.add_option("--world", world_name, "world name (sim/worlds/NAME.yaml) or path to a world file")
-      ->capture_default_str();
-  app.add_option("--speed", speed, "simulation seconds per wall second; 0: as fast as possible")
-      ->check(CLI::Range(0.0, 1e6))
-      ->capture_default_str();
-  app.add_option("--seed", seed, "seed of every random stream (reported in STATUS)")
-      ->capture_default_str();
-  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm default)");
-  app.add_option("--prefix", prefix, "prefix of every channel name");
-  app.add_option("--snapshot", snapshot,
-                 "write DIR/map.png, DIR/explorer_camera.png, DIR/base_camera.png and exit");
   std::string floor_plan_dir;
   double floor_plan_resolution = 0.05;
-  app.add_option("--export-floor-plan", floor_plan_dir,
+  std::vector<std::string> sensors_off;
+};
+
+void addOptions(CLI::App& app, Options& o) {
+  app.add_option("--world", o.world_name,
+                 "world name (sim/worlds/NAME.yaml) or path to a world file")
+      ->capture_default_str();
+  app.add_option("--speed", o.speed, "simulation seconds per wall second; 0: as fast as possible")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of every random stream (reported in STATUS)")
+      ->capture_default_str();
+  app.add_option("--lcm-url", o.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm default)");
+  app.add_option("--prefix", o.prefix, "prefix of every channel name");
+  app.add_option("--snapshot", o.snapshot,
+                 "write DIR/map.png, DIR/explorer_camera.png, DIR/base_camera.png and exit");
+  app.add_option("--export-floor-plan", o.floor_plan_dir,
                  "write the world's free space as a map-server floor plan (DIR/WORLD.yaml and "
                  "DIR/WORLD.pgm: walls and boxes occupied, the reachable floor free) and exit");
-  app.add_option("--floor-plan-resolution", floor_plan_resolution,
+  app.add_option("--floor-plan-resolution", o.floor_plan_resolution,
                  "m per cell of --export-floor-plan")
       ->check(CLI::Range(0.005, 1.0))
       ->capture_default_str();
-  app.add_option("--scene", scene,
+  app.add_option("--scene", o.scene,
                  "scene of the world: mapped (as its file describes it), changed or another "
                  "variant the world declares (sim/worlds/README.md)")
       ->capture_default_str();
-  app.add_option("--chessboard-images", chessboard_dir,
+  app.add_option("--chessboard-images", o.chessboard_dir,
                  "write images of a calibration chessboard held in front of a camera into DIR "
                  "(for tether-calibrate-camera) and exit");
-  app.add_option("--chessboard-camera", chessboard_camera, "camera of --chessboard-images")
+  app.add_option("--chessboard-camera", o.chessboard_camera, "camera of --chessboard-images")
       ->check(CLI::IsMember({"explorer", "base"}))
       ->capture_default_str();
-  app.add_option("--chessboard-views", chessboard_views, "images of --chessboard-images")
+  app.add_option("--chessboard-views", o.chessboard_views, "images of --chessboard-images")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  app.add_option("--camera-rate", camera_rate,
+  app.add_option("--camera-rate", o.camera_rate,
                  "also stream EXPLORER_CAMERA at this rate (Hz of sim time; 0: only on request)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
-  app.add_option("--duration", duration,
+  app.add_option("--duration", o.duration,
                  "end after this many simulation seconds (0: run until signalled)")
       ->check(CLI::Range(0.0, 1e9));
-  app.add_option("--image-encoding", encoding_name,
+  app.add_option("--image-encoding", o.encoding_name,
                  "gray8, png or jpeg (a camera that compresses itself always sends its JPEG)")
       ->capture_default_str();
-  app.add_option("--physics-rate", opt.physics_rate_hz, "physics steps per simulation second")
+  app.add_option("--physics-rate", o.opt.physics_rate_hz, "physics steps per simulation second")
       ->check(CLI::Range(10.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--odom-rate", opt.odom_rate_hz,
+  app.add_option("--odom-rate", o.opt.odom_rate_hz,
                  "odometry and truth messages per simulation second")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
-  app.add_option("--profile", profile_name,
+  app.add_option("--profile", o.profile_name,
                  "sensor profile: realistic (error sources of real devices, drivers' latency, "
                  "robot clocks) or ideal (exact geometry, for tests)")
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
-  app.add_flag("--free-clocks", free_clocks,
+  app.add_flag("--free-clocks", o.free_clocks,
                "realistic: the robots' clocks are not synchronised (offset and drift of the "
                "world's timing.free_*)");
-  std::vector<std::string> sensors_off;
-  app.add_option("--sensor-off", sensors_off,
+  app.add_option("--sensor-off", o.sensors_off,
                  "switch these error sources off on top of the profile (comma separated: laser, "
                  "timing or a camera source, e.g. rocking; see tether-bench error_sources)")
       ->delimiter(',');
-  CLI11_PARSE(app, argc, argv);
-  opt.seed = seed;
-  opt.truth_rate_hz = opt.odom_rate_hz;
+}
 
-  int8_t encoding = 0;
-  std::unique_ptr<Simulation> sim;
-  try {
-    encoding = tether::common::encodingFromName(encoding_name);
-    tether::sim::World world = tether::sim::loadWorld(world_name);
-    tether::sim::applySensorProfile(world, tether::sim::sensorProfileFromName(profile_name));
-    tether::sim::switchOffErrorSources(world, sensors_off);
-    if (free_clocks) world.timing.synchronised = false;
-    tether::sim::applyScene(world, scene);
-    sim = std::make_unique<Simulation>(std::move(world), opt);
-  } catch (const std::exception& e) {
-    std::cerr << "tether-sim: " << e.what() << "\n";
-    return 2;
-  }
-  if (!snapshot.empty()) return writeSnapshot(*sim, snapshot);
-  if (!floor_plan_dir.empty()) {
+// The world with the profile, switches and scene the options ask for; throws on bad input.
+std::unique_ptr<Simulation> makeSimulation(const Options& o) {
+  tether::sim::World world = tether::sim::loadWorld(o.world_name);
+  tether::sim::applySensorProfile(world, tether::sim::sensorProfileFromName(o.profile_name));
+  tether::sim::switchOffErrorSources(world, o.sensors_off);
+  if (o.free_clocks) world.timing.synchronised = false;
+  tether::sim::applyScene(world, o.scene);
+  return std::make_unique<Simulation>(std::move(world), o.opt);
+}
+
+// --snapshot, --export-floor-plan, --chessboard-images: write files and exit with the code
+// returned; nothing when none is asked for.
+std::optional<int> writeFilesAndExit(Simulation& sim, const Options& o) {
+  if (!o.snapshot.empty()) return writeSnapshot(sim, o.snapshot);
+  if (!o.floor_plan_dir.empty()) {
     try {
-      const auto& w = sim->world();
+      const auto& w = sim.world();
       std::cout << "tether-sim: wrote "
                 << tether::occupancy::saveMapServerFile(
-                       tether::sim::worldFloorPlan(w, floor_plan_resolution), floor_plan_dir,
+                       tether::sim::worldFloorPlan(w, o.floor_plan_resolution), o.floor_plan_dir,
                        w.name)
                 << "\n";
       return 0;
@@ -238,202 +239,231 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (!chessboard_dir.empty()) {
+  if (!o.chessboard_dir.empty()) {
     try {
-      return writeChessboardImages(*sim, chessboard_dir, chessboard_camera, chessboard_views, seed);
+      return writeChessboardImages(sim, o.chessboard_dir, o.chessboard_camera, o.chessboard_views,
+                                   o.seed);
     } catch (const std::exception& e) {
       std::cerr << "tether-sim: " << e.what() << "\n";
       return 2;
     }
   }
+  return std::nullopt;
+}
 
-  tether::common::installShutdownHandlers();
-  std::unique_ptr<tether::common::LcmNode> node;
-  try {
-    node = std::make_unique<tether::common::LcmNode>(lcm_url, prefix);
-  } catch (const std::exception& e) {
-    std::cerr << "tether-sim: " << e.what() << "\n";
-    return 2;
-  }
-  using tether::sim::Stream;
-  tether::sim::DriverTiming timing(sim->world().timing, seed * 7919 + 5, sim->utime());
-  std::cerr << "tether-sim: world '" << sim->world().name << "' (" << sim->world().source
-            << "), scene " << sim->world().scene << ", seed " << seed << ", profile " << profile_name << ", speed " << speed << ", LCM "
-            << node->url() << ", prefix '" << prefix << "'\n";
-  if (sim->world().timing.enabled) {
-    std::cerr << "tether-sim: explorer clock " << 1e3 * timing.explorerClockOffset(sim->utime())
-              << " ms off the base's" << (sim->world().timing.synchronised ? " (synchronised)" : "")
-              << "\n";
+// The simulator on the bus: obeys commands and camera requests, publishes the sensors through
+// the drivers' timing, paces simulation time against the wall clock.
+class SimProcess {
+ public:
+  SimProcess(Simulation& sim, tether::common::LcmNode& node, const Options& o, int8_t encoding)
+      : sim_(sim),
+        node_(node),
+        o_(o),
+        encoding_(encoding),
+        timing_(sim.world().timing, o.seed * 7919 + 5, sim.utime()) {}
+
+  void printBanner() const {
+    std::cerr << "tether-sim: world '" << sim_.world().name << "' (" << sim_.world().source
+              << "), scene " << sim_.world().scene << ", seed " << o_.seed << ", profile "
+              << o_.profile_name << ", speed " << o_.speed << ", LCM " << node_.url()
+              << ", prefix '" << o_.prefix << "'\n";
+    if (sim_.world().timing.enabled) {
+      std::cerr << "tether-sim: explorer clock " << 1e3 * timing_.explorerClockOffset(sim_.utime())
+                << " ms off the base's"
+                << (sim_.world().timing.synchronised ? " (synchronised)" : "") << "\n";
+    }
   }
 
-  int64_t camera_rejected = 0;
-  std::deque<CameraJob> jobs;
-  auto on_cmd = [&](RobotId id) {
-    return [&sim, id](const tether::velocity_cmd_t& m, const std::string&) {
-      if (m.stop) {
-        sim->stop(id);
-        return;
-      }
-      sim->command(id, {m.v, m.omega});  // rejects and counts NaN and absurd speeds
-    };
-  };
-  node->subscribe<tether::velocity_cmd_t>(ch::kBaseCmd, on_cmd(RobotId::kBase),
-                                          tether::common::validateMessage<tether::velocity_cmd_t>);
-  node->subscribe<tether::velocity_cmd_t>(ch::kExplorerCmd, on_cmd(RobotId::kExplorer),
-                                          tether::common::validateMessage<tether::velocity_cmd_t>);
-  node->subscribe<tether::camera_request_t>(
-      ch::kCameraRequest,
-      [&](const tether::camera_request_t& m, const std::string&) {
-        RobotId cam;
-        if (m.camera == "base") {
-          cam = RobotId::kBase;
-        } else if (m.camera == "explorer") {
-          cam = RobotId::kExplorer;
-        } else {
-          ++camera_rejected;
+  void subscribe() {
+    auto on_cmd = [&](RobotId id) {
+      return [&sim = sim_, id](const tether::velocity_cmd_t& m, const std::string&) {
+        if (m.stop) {
+          sim.stop(id);
           return;
         }
-        if (m.action != tether::camera_request_t::CAPTURE) {
-          if (cam != RobotId::kBase) {  // the explorer camera has no pan head
-            ++camera_rejected;
-            return;
-          }
-          sim->setPan(m.pan);
-        }
-        if (m.action != tether::camera_request_t::SET_PAN) jobs.push_back({cam, m.request_id});
-      },
-      tether::common::validateMessage<tether::camera_request_t>);
+        sim.command(id, {m.v, m.omega});  // rejects and counts NaN and absurd speeds
+      };
+    };
+    node_.subscribe<tether::velocity_cmd_t>(
+        ch::kBaseCmd, on_cmd(RobotId::kBase),
+        tether::common::validateMessage<tether::velocity_cmd_t>);
+    node_.subscribe<tether::velocity_cmd_t>(
+        ch::kExplorerCmd, on_cmd(RobotId::kExplorer),
+        tether::common::validateMessage<tether::velocity_cmd_t>);
+    node_.subscribe<tether::camera_request_t>(
+        ch::kCameraRequest,
+        [this](const tether::camera_request_t& m, const std::string&) { onCameraRequest(m); },
+        tether::common::validateMessage<tether::camera_request_t>);
+  }
 
-  Outbox outbox;
-  int64_t published = 0;
-  auto publish_image = [&](RobotId cam, int64_t request_id) {
+  int run() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const int64_t sim0 = sim_.utime();
+    const int64_t camera_period =
+        o_.camera_rate > 0 ? static_cast<int64_t>(std::llround(1e6 / o_.camera_rate)) : 0;
+    int64_t next_camera = sim0 + camera_period;
+    int64_t next_status = sim0;
+    while (!tether::common::shutdownRequested()) {
+      if (o_.duration > 0 && sim_.time() >= o_.duration) break;
+      const tether::sim::StepEvents ev = sim_.step();
+      const int64_t now = sim_.utime();
+      if (ev.truth_due) publishTruth(now);
+      if (ev.odom_due) queueOdometry();
+      if (ev.laser_due) queueLaser(now);
+      if (camera_period > 0 && now >= next_camera) {
+        publishImage(RobotId::kExplorer, -1);
+        next_camera += camera_period;
+      }
+      while (!jobs_.empty()) {
+        publishImage(jobs_.front().camera, jobs_.front().request_id);
+        jobs_.pop_front();
+      }
+      published_ += outbox_.sendDue(now);
+      const double wall_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      if (now >= next_status) {
+        publishStatus(now, wall_s);
+        next_status += 1000000;
+      }
+      keepPace(wall0, now - sim0);
+    }
+    std::cerr << "tether-sim: stopped at sim time " << sim_.time() << " s after "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()
+              << " s wall\n";
+    return 0;
+  }
+
+ private:
+  void onCameraRequest(const tether::camera_request_t& m) {
+    RobotId cam;
+    if (m.camera == "base") {
+      cam = RobotId::kBase;
+    } else if (m.camera == "explorer") {
+      cam = RobotId::kExplorer;
+    } else {
+      ++camera_rejected_;
+      return;
+    }
+    if (m.action != tether::camera_request_t::CAPTURE) {
+      if (cam != RobotId::kBase) {  // the explorer camera has no pan head
+        ++camera_rejected_;
+        return;
+      }
+      sim_.setPan(m.pan);
+    }
+    if (m.action != tether::camera_request_t::SET_PAN) jobs_.push_back({cam, m.request_id});
+  }
+
+  void publishImage(RobotId cam, int64_t request_id) {
     const bool base = cam == RobotId::kBase;
     std::vector<uint8_t> jpeg;
-    const cv::Mat img = base ? sim->renderBaseCamera(&jpeg) : sim->renderExplorerCamera(&jpeg);
+    const cv::Mat img = base ? sim_.renderBaseCamera(&jpeg) : sim_.renderExplorerCamera(&jpeg);
     // A camera driver reports the nominal intrinsics; calibrations come from files.
-    const auto k = (base ? sim->world().base_camera : sim->world().explorer_camera).intrinsics();
-    const double pan = base ? sim->pan() : 0.0;
+    const auto k = (base ? sim_.world().base_camera : sim_.world().explorer_camera).intrinsics();
+    const double pan = base ? sim_.pan() : 0.0;
     const auto d =
-        timing.deliver(base ? Stream::kBaseCamera : Stream::kExplorerCamera, sim->utime());
+        timing_.deliver(base ? Stream::kBaseCamera : Stream::kExplorerCamera, sim_.utime());
     auto m = std::make_shared<tether::image_t>(
-        jpeg.empty()
-            ? tether::common::encodeImage(img, encoding, d.stamp, k, pan, request_id)
-            : tether::common::jpegImageMessage(jpeg, img.cols, img.rows, d.stamp, k, pan,
-                                               request_id));
-    outbox.add(d.publish_utime, [&node, m, base] {
-      node->publish(base ? ch::kBaseCamera : ch::kExplorerCamera, *m);
+        jpeg.empty() ? tether::common::encodeImage(img, encoding_, d.stamp, k, pan, request_id)
+                     : tether::common::jpegImageMessage(jpeg, img.cols, img.rows, d.stamp, k, pan,
+                                                        request_id));
+    outbox_.add(d.publish_utime, [&node = node_, m, base] {
+      node.publish(base ? ch::kBaseCamera : ch::kExplorerCamera, *m);
     });
-  };
+  }
 
-  const auto wall0 = std::chrono::steady_clock::now();
-  const int64_t sim0 = sim->utime();
-  const int64_t camera_period =
-      camera_rate > 0 ? static_cast<int64_t>(std::llround(1e6 / camera_rate)) : 0;
-  int64_t next_camera = sim0 + camera_period;
-  int64_t next_status = sim0;
-  while (!tether::common::shutdownRequested()) {
-    if (duration > 0 && sim->time() >= duration) break;
-    const tether::sim::StepEvents ev = sim->step();
-    const int64_t now = sim->utime();
-    if (ev.truth_due) {
-      tether::truth_t t;
-      t.utime = now;
-      t.num_robots = 2;
-      t.names = {"base", "explorer"};
-      t.poses = {tether::common::toLcm(sim->truePose(RobotId::kBase)),
-                 tether::common::toLcm(sim->truePose(RobotId::kExplorer))};
-      node->publish(ch::kTruth, t);
-      ++published;
+  // Truth is simulation time, published at once (no driver between).
+  void publishTruth(int64_t now) {
+    tether::truth_t t;
+    t.utime = now;
+    t.num_robots = 2;
+    t.names = {"base", "explorer"};
+    t.poses = {tether::common::toLcm(sim_.truePose(RobotId::kBase)),
+               tether::common::toLcm(sim_.truePose(RobotId::kExplorer))};
+    node_.publish(ch::kTruth, t);
+    ++published_;
+  }
+
+  void queueOdometry() {
+    for (RobotId id : {RobotId::kBase, RobotId::kExplorer}) {
+      const auto s = sim_.takeOdometry(id);
+      const bool base = id == RobotId::kBase;
+      const auto d =
+          timing_.deliver(base ? Stream::kBaseOdometry : Stream::kExplorerOdometry, s.utime);
+      tether::odometry_t m;
+      m.utime = d.stamp;
+      m.pose = tether::common::toLcm(s.pose);
+      m.d_left = s.d_left;
+      m.d_right = s.d_right;
+      m.v = s.v;
+      m.omega = s.omega;
+      m.distance = s.distance;
+      outbox_.add(d.publish_utime, [&node = node_, m, base] {
+        node.publish(base ? ch::kBaseOdom : ch::kExplorerOdom, m);
+      });
     }
-    if (ev.odom_due) {
-      for (RobotId id : {RobotId::kBase, RobotId::kExplorer}) {
-        const auto s = sim->takeOdometry(id);
-        const bool base = id == RobotId::kBase;
-        const auto d =
-            timing.deliver(base ? Stream::kBaseOdometry : Stream::kExplorerOdometry, s.utime);
-        tether::odometry_t m;
-        m.utime = d.stamp;
-        m.pose = tether::common::toLcm(s.pose);
-        m.d_left = s.d_left;
-        m.d_right = s.d_right;
-        m.v = s.v;
-        m.omega = s.omega;
-        m.distance = s.distance;
-        outbox.add(d.publish_utime, [&node, m, base] {
-          node->publish(base ? ch::kBaseOdom : ch::kExplorerOdom, m);
-        });
-      }
+  }
+
+  void queueLaser(int64_t now) {
+    // Stamped with beam 0's time; published once the last beam is in.
+    const auto d = timing_.deliver(Stream::kBaseLaser, sim_.laserScanStartUtime(), now);
+    auto m = std::make_shared<tether::laser_scan_t>();
+    m->utime = d.stamp;
+    m->angle_min = static_cast<float>(tether::sim::laserAngleMin(sim_.world().laser));
+    m->angle_increment = static_cast<float>(tether::sim::laserIncrement(sim_.world().laser));
+    m->range_min = static_cast<float>(sim_.world().laser.range_min);
+    m->range_max = static_cast<float>(sim_.world().laser.range_max);
+    m->ranges = sim_.laserScan();
+    m->num_ranges = static_cast<int32_t>(m->ranges.size());
+    outbox_.add(d.publish_utime, [&node = node_, m] { node.publish(ch::kBaseLaser, *m); });
+  }
+
+  void publishStatus(int64_t now, double wall_s) {
+    const auto& c = sim_.counters();
+    tether::status_t st;
+    st.utime = now;
+    st.process = "sim";
+    st.state = "running";
+    std::ostringstream detail;
+    detail << "world " << sim_.world().name << " scene " << sim_.world().scene << " seed "
+           << o_.seed << " speed " << o_.speed << " achieved "
+           << (wall_s > 0 ? sim_.time() / wall_s : 0.0) << " profile " << o_.profile_name;
+    st.detail = detail.str();
+    st.done = static_cast<int32_t>(sim_.time());
+    st.total = static_cast<int32_t>(o_.duration);
+    st.counter_names = {"commands_accepted",
+                        "commands_rejected",
+                        "bad_messages",
+                        "camera_requests_rejected",
+                        "command_timeouts",
+                        "collisions_base",
+                        "collisions_explorer",
+                        "hazard_crossings",
+                        "scans",
+                        "images",
+                        "messages"};
+    st.counter_values = {c.commands_accepted,
+                         c.commands_rejected,
+                         node_.badMessageCount(),
+                         camera_rejected_,
+                         c.command_timeouts,
+                         c.collisions[0],
+                         c.collisions[1],
+                         c.hazard_crossings,
+                         c.scans,
+                         c.images,
+                         published_};
+    st.num_counters = static_cast<int32_t>(st.counter_names.size());
+    node_.publish(ch::kStatus, st);
+  }
+
+  // Handle whatever arrived; when ahead of the wall clock, wait for messages until due.
+  void keepPace(std::chrono::steady_clock::time_point wall0, int64_t sim_elapsed_us) {
+    while (node_.lcm().handleTimeout(0) > 0) {
     }
-    if (ev.laser_due) {
-      // Stamped with beam 0's time; published once the last beam is in.
-      const auto d = timing.deliver(Stream::kBaseLaser, sim->laserScanStartUtime(), now);
-      auto m = std::make_shared<tether::laser_scan_t>();
-      m->utime = d.stamp;
-      m->angle_min = static_cast<float>(tether::sim::laserAngleMin(sim->world().laser));
-      m->angle_increment = static_cast<float>(tether::sim::laserIncrement(sim->world().laser));
-      m->range_min = static_cast<float>(sim->world().laser.range_min);
-      m->range_max = static_cast<float>(sim->world().laser.range_max);
-      m->ranges = sim->laserScan();
-      m->num_ranges = static_cast<int32_t>(m->ranges.size());
-      outbox.add(d.publish_utime, [&node, m] { node->publish(ch::kBaseLaser, *m); });
-    }
-    if (camera_period > 0 && now >= next_camera) {
-      publish_image(RobotId::kExplorer, -1);
-      next_camera += camera_period;
-    }
-    while (!jobs.empty()) {
-      publish_image(jobs.front().camera, jobs.front().request_id);
-      jobs.pop_front();
-    }
-    published += outbox.sendDue(now);
-    const double wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    if (now >= next_status) {
-      const auto& c = sim->counters();
-      tether::status_t st;
-      st.utime = now;
-      st.process = "sim";
-      st.state = "running";
-      std::ostringstream detail;
-      detail << "world " << sim->world().name << " scene " << sim->world().scene << " seed " << seed << " speed " << speed
-             << " achieved " << (wall_s > 0 ? sim->time() / wall_s : 0.0) << " profile "
-             << profile_name;
-      st.detail = detail.str();
-      st.done = static_cast<int32_t>(sim->time());
-      st.total = static_cast<int32_t>(duration);
-      st.counter_names = {"commands_accepted",
-                          "commands_rejected",
-                          "bad_messages",
-                          "camera_requests_rejected",
-                          "command_timeouts",
-                          "collisions_base",
-                          "collisions_explorer",
-                          "hazard_crossings",
-                          "scans",
-                          "images",
-                          "messages"};
-      st.counter_values = {c.commands_accepted,
-                           c.commands_rejected,
-                           node->badMessageCount(),
-                           camera_rejected,
-                           c.command_timeouts,
-                           c.collisions[0],
-                           c.collisions[1],
-                           c.hazard_crossings,
-                           c.scans,
-                           c.images,
-                           published};
-      st.num_counters = static_cast<int32_t>(st.counter_names.size());
-      node->publish(ch::kStatus, st);
-      next_status += 1000000;
-    }
-    // Handle whatever arrived; when ahead of the wall clock, wait for messages until due.
-    while (node->lcm().handleTimeout(0) > 0) {
-    }
-    if (speed > 0) {
-      const auto target =
-          wall0 +
-          std::chrono::microseconds(static_cast<int64_t>(static_cast<double>(now - sim0) / speed));
+    if (o_.speed > 0) {
+      const auto target = wall0 + std::chrono::microseconds(static_cast<int64_t>(
+                                      static_cast<double>(sim_elapsed_us) / o_.speed));
       while (!tether::common::shutdownRequested()) {
         const auto left = target - std::chrono::steady_clock::now();
         if (left <= std::chrono::microseconds(0)) break;
@@ -443,12 +473,54 @@ int main(int argc, char** argv) {
           std::this_thread::sleep_for(left);
           break;
         }
-        node->lcm().handleTimeout(std::min(ms, 100));
+        node_.lcm().handleTimeout(std::min(ms, 100));
       }
     }
   }
-  std::cerr << "tether-sim: stopped at sim time " << sim->time() << " s after "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()
-            << " s wall\n";
-  return 0;
+
+  Simulation& sim_;
+  tether::common::LcmNode& node_;
+  const Options& o_;
+  const int8_t encoding_;
+  tether::sim::DriverTiming timing_;
+  int64_t camera_rejected_ = 0;
+  std::deque<CameraJob> jobs_;
+  Outbox outbox_;
+  int64_t published_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tether-sim: simulated laser, cameras and wheel bases of the base and explorer robots"};
+  Options o;
+  addOptions(app, o);
+  CLI11_PARSE(app, argc, argv);
+  o.opt.seed = o.seed;
+  o.opt.truth_rate_hz = o.opt.odom_rate_hz;
+
+  int8_t encoding = 0;
+  std::unique_ptr<Simulation> sim;
+  try {
+    encoding = tether::common::encodingFromName(o.encoding_name);
+    sim = makeSimulation(o);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-sim: " << e.what() << "\n";
+    return 2;
+  }
+  if (const auto rc = writeFilesAndExit(*sim, o)) return *rc;
+
+  tether::common::installShutdownHandlers();
+  std::unique_ptr<tether::common::LcmNode> node;
+  try {
+    node = std::make_unique<tether::common::LcmNode>(o.lcm_url, o.prefix);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-sim: " << e.what() << "\n";
+    return 2;
+  }
+  SimProcess process(*sim, *node, o, encoding);
+  process.printBanner();
+  process.subscribe();
+  return process.run();
 }
