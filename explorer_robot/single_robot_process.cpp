@@ -69,7 +69,23 @@ void appendDurably(const std::string& path, const std::string& text, bool trunca
   if (n != static_cast<ssize_t>(text.size())) throw std::runtime_error("cannot write " + path);
 }
 
-void runSingleRobot(const SingleRobotOptions& o) {
+namespace {
+
+// --walk-area and --map usually name the same file: it is read once.
+class MapCache {
+ public:
+  const tether::landmarks::LandmarkMap& get(const std::string& file) {
+    if (!read_map_ || read_map_->first != file)
+      read_map_.emplace(file, tether::landmarks::loadMap(file));
+    return read_map_->second;
+  }
+
+ private:
+  std::optional<std::pair<std::string, tether::landmarks::LandmarkMap>> read_map_;
+};
+
+// --start with --start-sigma (position, heading) as the walk's first belief.
+tether::common::PoseWithCovariance startBelief(const SingleRobotOptions& o) {
   tether::common::PoseWithCovariance start;
   start.pose = o.start;
   const auto sig = tether::common::parseNumberList(o.start_sigma_text, 2, "--start-sigma");
@@ -78,6 +94,11 @@ void runSingleRobot(const SingleRobotOptions& o) {
                                 "': expected two positive values");
   }
   start.cov = Eigen::Vector3d(sig[0] * sig[0], sig[0] * sig[0], sig[1] * sig[1]).asDiagonal();
+  return start;
+}
+
+// --view-headings in radians.
+std::vector<double> viewHeadings(const SingleRobotOptions& o) {
   const std::size_t n_views = static_cast<std::size_t>(std::count(
                                   o.view_headings_text.begin(), o.view_headings_text.end(), ',')) +
                               1;
@@ -85,116 +106,136 @@ void runSingleRobot(const SingleRobotOptions& o) {
   for (double deg :
        tether::common::parseNumberList(o.view_headings_text, n_views, "--view-headings"))
     views.push_back(tether::common::deg2rad(deg));
+  return views;
+}
 
-  // The route keeps to the free floor of the floor plan.
+// The route keeps to the free floor of the floor plan; the start must be on it.
+tether::planner::FloorMap loadFloor(const SingleRobotOptions& o, const Pose2& start,
+                                    double clearance) {
   tether::planner::FloorMap floor;
   floor.name = o.floor_plan;
   floor.grid = std::make_shared<tether::planner::GridFloor>(
       tether::occupancy::loadMapServerFile(o.floor_plan));
-  tether::planner::RandomWalkParams wp;
-  if (!floor.isFree(start.pose.translation(), wp.clearance)) {
-    throw std::invalid_argument("--start (" + std::to_string(start.pose.x) + ", " +
-                                std::to_string(start.pose.y) + ") is not on the free floor of " +
-                                o.floor_plan + " (clearance " + std::to_string(wp.clearance) +
-                                " m)");
+  if (!floor.isFree(start.translation(), clearance)) {
+    throw std::invalid_argument("--start (" + std::to_string(start.x) + ", " +
+                                std::to_string(start.y) + ") is not on the free floor of " +
+                                o.floor_plan + " (clearance " + std::to_string(clearance) + " m)");
   }
-  // --walk-area and --map usually name the same file: it is read once.
-  std::optional<std::pair<std::string, tether::landmarks::LandmarkMap>> read_map;
-  auto readMap = [&read_map](const std::string& file) -> const tether::landmarks::LandmarkMap& {
-    if (!read_map || read_map->first != file)
-      read_map.emplace(file, tether::landmarks::loadMap(file));
-    return read_map->second;
+  return floor;
+}
+
+// With --walk-area: `area` is where the map was learned and the rule keeps the stops in it.
+// Without: no rule. The rule refers to `area`, which must outlive it.
+tether::planner::StepAllowed walkAreaRule(const SingleRobotOptions& o, MapCache& maps,
+                                          const Pose2& start,
+                                          std::optional<tether::landmarks::MapArea>& area) {
+  if (o.walk_area_file.empty()) return {};
+  try {
+    area.emplace(maps.get(o.walk_area_file));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--walk-area '" + o.walk_area_file + "': " + e.what());
+  }
+  std::cerr << "tether-explorer: stops kept where " << o.walk_area_file << " was learned ("
+            << area->positions().size() << " training positions, within " << area->spacing()
+            << " m of one)\n";
+  if (!area->contains(start.translation())) {
+    std::cerr << "tether-explorer: warning: the start is " << area->distance(start.translation())
+              << " m from the map's training positions; walking towards them\n";
+  }
+  // From outside the area only steps towards it, so that a start elsewhere still gets there.
+  return [&area](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    return area->contains(to) ||
+           (!area->contains(from) && area->distance(to) < area->distance(from));
   };
-  tether::planner::StepAllowed allowed;
-  std::optional<tether::landmarks::MapArea> area;
-  if (!o.walk_area_file.empty()) {
-    try {
-      area.emplace(readMap(o.walk_area_file));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("--walk-area '" + o.walk_area_file + "': " + e.what());
-    }
-    // From outside the area only steps towards it, so that a start elsewhere still gets there.
-    allowed = [&area](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
-      return area->contains(to) ||
-             (!area->contains(from) && area->distance(to) < area->distance(from));
-    };
-    std::cerr << "tether-explorer: stops kept where " << o.walk_area_file << " was learned ("
-              << area->positions().size() << " training positions, within " << area->spacing()
-              << " m of one)\n";
-    if (!area->contains(start.pose.translation())) {
-      std::cerr << "tether-explorer: warning: the start is "
-                << area->distance(start.pose.translation())
-                << " m from the map's training positions; walking towards them\n";
-    }
-  }
-  const std::vector<Pose2> goals =
-      tether::planner::randomWalk(floor, start.pose, o.walk_steps, wp, o.seed, allowed);
+}
 
-  LocalizationWalkParams params;
-  params.fix_timeout_s = o.fix_timeout_s;
-  params.max_views = o.max_views;
-  // A fix is applied at its image's time: the odometry buffer must reach back that far.
-  params.ekf.buffer_horizon_s = std::max(params.ekf.buffer_horizon_s, 2.0 * o.fix_timeout_s);
-  LocalizationWalk walk(goals, views, start, params);
-  if (!o.map_file.empty()) {
-    // The map guides where to look: the direction with the most landmarks from the estimate.
-    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(readMap(o.map_file));
-    walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
-    std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
-              << localizer->map().landmarkCount() << " landmarks)\n";
+// The walk on the bus: fed from odometry, images and fixes; publishes commands, image
+// requests, the pose and STATUS; one CSV line per stop.
+class WalkProcess {
+ public:
+  WalkProcess(const SingleRobotOptions& o, LocalizationWalk& walk, std::string csv)
+      : o_(o), walk_(walk), csv_(std::move(csv)), node_(o.lcm_url, o.prefix) {}
+
+  void subscribe() {
+    node_.subscribe<tether::odometry_t>(
+        ch::kExplorerOdom,
+        [this](const tether::odometry_t& m, const std::string&) {
+          if (m.utime <= latest_odom_utime_) return;
+          latest_odom_utime_ = m.utime;
+          now_ = std::max(now_, m.utime);
+          if (!walk_.addOdometry(m.utime, tether::common::fromLcm(m.pose))) ++odometry_rejected_;
+        },
+        tether::common::validateMessage<tether::odometry_t>);
+    node_.subscribe<tether::image_t>(
+        ch::kExplorerCamera,
+        [this](const tether::image_t& m, const std::string&) {
+          walk_.imageArrived(m.request_id, m.utime);
+        },
+        tether::common::validateMessage<tether::image_t>);
+    node_.subscribe<tether::visual_fix_t>(
+        ch::kVisualFix,
+        [this](const tether::visual_fix_t& m, const std::string&) {
+          walk_.visualFix(m.utime,
+                          {tether::common::fromLcm(m.pose), tether::common::covFromArray(m.cov)},
+                          m.accepted);
+        },
+        tether::common::validateMessage<tether::visual_fix_t>);
   }
 
-  std::filesystem::create_directories(o.out_dir);
-  const std::string csv = (std::filesystem::path(o.out_dir) / "localization_walk.csv").string();
-  appendDurably(csv, walkStopCsvHeader() + "\n", /*truncate=*/true);
+  // Steps the walk on each new message time until Ctrl-C.
+  void run() {
+    int64_t last_step = 0, last_pose_pub = 0, last_status_pub = 0;
+    while (!tether::common::shutdownRequested()) {
+      node_.handleAll(50);
+      if (now_ == 0 || now_ == last_step) continue;  // act on new message time only
+      last_step = now_;
+      const int64_t now = now_;
+      const WalkOutputs out = walk_.step(now);
 
-  tether::common::LcmNode node(o.lcm_url, o.prefix);
-  int64_t now = 0, latest_odom_utime = 0, odometry_rejected = 0;
-  node.subscribe<tether::odometry_t>(
-      ch::kExplorerOdom,
-      [&](const tether::odometry_t& m, const std::string&) {
-        if (m.utime <= latest_odom_utime) return;
-        latest_odom_utime = m.utime;
-        now = std::max(now, m.utime);
-        if (!walk.addOdometry(m.utime, tether::common::fromLcm(m.pose))) ++odometry_rejected;
-      },
-      tether::common::validateMessage<tether::odometry_t>);
-  node.subscribe<tether::image_t>(
-      ch::kExplorerCamera,
-      [&](const tether::image_t& m, const std::string&) {
-        walk.imageArrived(m.request_id, m.utime);
-      },
-      tether::common::validateMessage<tether::image_t>);
-  node.subscribe<tether::visual_fix_t>(
-      ch::kVisualFix,
-      [&](const tether::visual_fix_t& m, const std::string&) {
-        walk.visualFix(m.utime,
-                       {tether::common::fromLcm(m.pose), tether::common::covFromArray(m.cov)},
-                       m.accepted);
-      },
-      tether::common::validateMessage<tether::visual_fix_t>);
+      node_.publish(ch::kExplorerCmd, velocityMessage(now, out.cmd));
 
-  std::cerr << "tether-explorer: single-robot walk of " << goals.size() << " steps (seed " << o.seed
-            << ") from (" << start.pose.x << ", " << start.pose.y << ", " << start.pose.theta
-            << "), " << views.size() << " view heading(s), stops written to " << csv << "\n";
+      if (out.request_image) {
+        node_.publish(ch::kCameraRequest, imageRequestMessage(now, *out.request_image));
+      }
+      if (out.stop) {
+        const WalkStopRecord& r = *out.stop;
+        appendDurably(csv_, walkStopCsvLine(r) + "\n");
+        std::cerr << "tether-explorer: stop " << r.step << "/" << walk_.stepCount() << ": fix "
+                  << fixOutcomeName(r.outcome) << ", fused (" << r.fused.x << ", " << r.fused.y
+                  << "), odometry (" << r.odometry.x << ", " << r.odometry.y << ")\n";
+      }
+      // Every stop's fused pose goes out at once, besides the 10 Hz stream.
+      if (out.stop) publishPose(&*out.stop);
+      if (walk_.ekf().initialized() && now - last_pose_pub >= 100000) {
+        last_pose_pub = now;
+        publishPose(nullptr);
+      }
+      if (out.stop || now - last_status_pub >= 500000 || walk_.done()) {
+        last_status_pub = now;
+        publishStatus(now);
+      }
+    }
+  }
 
+ private:
   // The current estimate, or (for a stop) the stop's record: its fused pose at its own time.
-  auto publishPose = [&](const WalkStopRecord* stop) {
-    const auto& ekf = walk.ekf();
+  void publishPose(const WalkStopRecord* stop) {
+    const auto& ekf = walk_.ekf();
     tether::pose_estimate_t pe;
     pe.utime = stop ? stop->utime : ekf.utime();
     pe.pose = tether::common::toLcm(stop ? stop->fused : ekf.pose());
     tether::common::covToArray(stop ? stop->fused_cov : ekf.covariance(), pe.cov);
     pe.odometry_pose = tether::common::toLcm(stop ? stop->odometry : ekf.odometryOnly().pose);
     pe.sources = tether::pose_estimate_t::ODOMETRY |
-                 (walk.counters().fixes_used > 0 ? tether::pose_estimate_t::VISUAL : 0);
+                 (walk_.counters().fixes_used > 0 ? tether::pose_estimate_t::VISUAL : 0);
     const auto counts = ekf.counts();
     pe.updates_accepted = static_cast<int32_t>(counts.accepted);
     pe.updates_rejected = static_cast<int32_t>(counts.rejected);
-    node.publish(ch::kExplorerPose, pe);
-  };
-  auto publishStatus = [&](int64_t utime) {
-    const WalkCounters& c = walk.counters();
+    node_.publish(ch::kExplorerPose, pe);
+  }
+
+  void publishStatus(int64_t utime) {
+    const WalkCounters& c = walk_.counters();
     const std::map<std::string, int64_t> counters = {
         {"fixes_used", c.fixes_used},
         {"fixes_gated", c.fixes_gated},
@@ -207,45 +248,60 @@ void runSingleRobot(const SingleRobotOptions& o) {
         {"image_retries", c.image_retries},
         {"images_unmatched", c.images_unmatched},
         {"steps_blocked", c.steps_blocked},
-        {"odometry_rejected", odometry_rejected},
-        {"bad_messages", node.badMessageCount()}};
-    const std::string detail = "single-robot step=" + std::to_string(walk.stepsDone()) + "/" +
-                               std::to_string(walk.stepCount()) + " seed=" + std::to_string(o.seed);
-    node.publish(ch::kStatus, tether::common::makeStatus(
-                                  utime, "explorer", LocalizationWalk::stateName(walk.state()),
-                                  detail, walk.stepsDone(), walk.stepCount(), counters));
-  };
-
-  int64_t last_step = 0, last_pose_pub = 0, last_status_pub = 0;
-  while (!tether::common::shutdownRequested()) {
-    node.handleAll(50);
-    if (now == 0 || now == last_step) continue;  // act on new message time only
-    last_step = now;
-    const WalkOutputs out = walk.step(now);
-
-    node.publish(ch::kExplorerCmd, velocityMessage(now, out.cmd));
-
-    if (out.request_image) {
-      node.publish(ch::kCameraRequest, imageRequestMessage(now, *out.request_image));
-    }
-    if (out.stop) {
-      const WalkStopRecord& r = *out.stop;
-      appendDurably(csv, walkStopCsvLine(r) + "\n");
-      std::cerr << "tether-explorer: stop " << r.step << "/" << walk.stepCount() << ": fix "
-                << fixOutcomeName(r.outcome) << ", fused (" << r.fused.x << ", " << r.fused.y
-                << "), odometry (" << r.odometry.x << ", " << r.odometry.y << ")\n";
-    }
-    // Every stop's fused pose goes out at once, besides the 10 Hz stream.
-    if (out.stop) publishPose(&*out.stop);
-    if (walk.ekf().initialized() && now - last_pose_pub >= 100000) {
-      last_pose_pub = now;
-      publishPose(nullptr);
-    }
-    if (out.stop || now - last_status_pub >= 500000 || walk.done()) {
-      last_status_pub = now;
-      publishStatus(now);
-    }
+        {"odometry_rejected", odometry_rejected_},
+        {"bad_messages", node_.badMessageCount()}};
+    const std::string detail = "single-robot step=" + std::to_string(walk_.stepsDone()) + "/" +
+                               std::to_string(walk_.stepCount()) +
+                               " seed=" + std::to_string(o_.seed);
+    node_.publish(ch::kStatus, tether::common::makeStatus(
+                                   utime, "explorer", LocalizationWalk::stateName(walk_.state()),
+                                   detail, walk_.stepsDone(), walk_.stepCount(), counters));
   }
+
+  const SingleRobotOptions& o_;
+  LocalizationWalk& walk_;
+  const std::string csv_;
+  tether::common::LcmNode node_;
+  int64_t now_ = 0, latest_odom_utime_ = 0, odometry_rejected_ = 0;
+};
+
+}  // namespace
+
+void runSingleRobot(const SingleRobotOptions& o) {
+  const tether::common::PoseWithCovariance start = startBelief(o);
+  const std::vector<double> views = viewHeadings(o);
+  tether::planner::RandomWalkParams wp;
+  const tether::planner::FloorMap floor = loadFloor(o, start.pose, wp.clearance);
+  MapCache maps;
+  std::optional<tether::landmarks::MapArea> area;
+  const tether::planner::StepAllowed allowed = walkAreaRule(o, maps, start.pose, area);
+  const std::vector<Pose2> goals =
+      tether::planner::randomWalk(floor, start.pose, o.walk_steps, wp, o.seed, allowed);
+
+  LocalizationWalkParams params;
+  params.fix_timeout_s = o.fix_timeout_s;
+  params.max_views = o.max_views;
+  // A fix is applied at its image's time: the odometry buffer must reach back that far.
+  params.ekf.buffer_horizon_s = std::max(params.ekf.buffer_horizon_s, 2.0 * o.fix_timeout_s);
+  LocalizationWalk walk(goals, views, start, params);
+  if (!o.map_file.empty()) {
+    // The map guides where to look: the direction with the most landmarks from the estimate.
+    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(maps.get(o.map_file));
+    walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
+    std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
+              << localizer->map().landmarkCount() << " landmarks)\n";
+  }
+
+  std::filesystem::create_directories(o.out_dir);
+  const std::string csv = (std::filesystem::path(o.out_dir) / "localization_walk.csv").string();
+  appendDurably(csv, walkStopCsvHeader() + "\n", /*truncate=*/true);
+
+  WalkProcess process(o, walk, csv);
+  process.subscribe();
+  std::cerr << "tether-explorer: single-robot walk of " << goals.size() << " steps (seed " << o.seed
+            << ") from (" << start.pose.x << ", " << start.pose.y << ", " << start.pose.theta
+            << "), " << views.size() << " view heading(s), stops written to " << csv << "\n";
+  process.run();
 }
 
 }  // namespace tether::explorer_robot
