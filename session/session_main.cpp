@@ -128,58 +128,63 @@ nlohmann::json launcherFigures(const std::string& out_dir) {
   return kept;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "tether-session: run a simulated session end to end — a two-robot mapping session, or "
-      "with --single-robot a single-robot localization walk with a learned map"};
+// Every option of the program, as parsed.
+struct Options {
   std::string world_name = "tiny", tracker = "laser", out_dir, map_file;
   double spacing = 0.4, speed = 20.0, stall_s = 60.0, max_sim_s = 0.0;
   int headings = 1, walk_steps = 20;
   unsigned seed = 1;
   bool force = false, view = false, report_only = false, single_robot = false;
-  app.add_option("--world", world_name, "World name (sim/worlds/NAME.yaml) or path")
+  bool map_views = false;
+  int max_views = 4;
+  std::string localize_params;
+  bool roam = false;
+  std::string stations = "site", floor_plan;
+  std::string profile = "realistic";
+  std::string sensors_off;
+  bool free_clocks = false;
+  std::string faults_file;
+};
+
+// The world, the mode and each mode's own options; returns --single-robot for later exclusions.
+CLI::Option* addSessionOptions(CLI::App& app, Options& o) {
+  app.add_option("--world", o.world_name, "World name (sim/worlds/NAME.yaml) or path")
       ->capture_default_str();
   auto* o_spacing =
-      app.add_option("--spacing", spacing, "Mapping: seed-spreader lane and waypoint spacing, m")
+      app.add_option("--spacing", o.spacing, "Mapping: seed-spreader lane and waypoint spacing, m")
           ->check(CLI::Range(0.05, 5.0))
           ->capture_default_str();
   auto* o_headings =
-      app.add_option("--headings", headings, "Mapping: capture headings per waypoint: 1 or 4")
+      app.add_option("--headings", o.headings, "Mapping: capture headings per waypoint: 1 or 4")
           ->check(CLI::IsMember({1, 4}))
           ->capture_default_str();
   auto* o_tracker =
-      app.add_option("--tracker", tracker, "Mapping: robot tracker: laser, helix or both")
+      app.add_option("--tracker", o.tracker, "Mapping: robot tracker: laser, helix or both")
           ->check(CLI::IsMember({"laser", "helix", "both"}))
           ->capture_default_str();
   auto* f_single = app.add_flag(
-      "--single-robot", single_robot,
+      "--single-robot", o.single_robot,
       "Single-robot localization: the explorer alone drives a random walk, fusing odometry with "
       "the visual fixes tether-localize computes from its images with --map");
   auto* o_map =
-      app.add_option("--map", map_file, "Single-robot: the learned landmark map (tether-learn)");
-  auto* o_steps = app.add_option("--walk-steps", walk_steps, "Single-robot: random-walk steps")
+      app.add_option("--map", o.map_file, "Single-robot: the learned landmark map (tether-learn)");
+  auto* o_steps = app.add_option("--walk-steps", o.walk_steps, "Single-robot: random-walk steps")
                       ->check(CLI::Range(1, 10000))
                       ->capture_default_str();
-  bool map_views = false;
   auto* f_map_views = app.add_flag(
-      "--map-views", map_views,
+      "--map-views", o.map_views,
       "Single-robot: at each stop look in the direction where the map has the most landmarks "
       "from the robot's estimate, not in the mapped direction nearest the step's");
-  int max_views = 4;
   auto* o_max_views =
-      app.add_option("--max-views", max_views,
+      app.add_option("--max-views", o.max_views,
                      "Single-robot: viewing directions tried at one stop while the localizer "
                      "rejects the view (1: one view per stop, as the paper's walk)")
           ->check(CLI::Range(1, 16))
           ->capture_default_str();
-  std::string localize_params;
   auto* o_localize_params =
-      app.add_option("--localize-params", localize_params,
+      app.add_option("--localize-params", o.localize_params,
                      "Single-robot: YAML localizer parameters for tether-localize (its --params)");
-  bool roam = false;
-  auto* f_roam = app.add_flag("--roam", roam,
+  auto* f_roam = app.add_flag("--roam", o.roam,
                               "Single-robot: walk anywhere in the free space (default: every "
                               "step ends where the map was learned)");
   o_map->needs(f_single);
@@ -188,240 +193,338 @@ int main(int argc, char** argv) {
   f_map_views->needs(f_single);
   o_max_views->needs(f_single);
   o_localize_params->needs(f_single);
-  std::string stations = "site", floor_plan;
   auto* o_stations =
-      app.add_option("--stations", stations,
+      app.add_option("--stations", o.stations,
                      "Mapping: where the base's stations come from: site (the world's rooms, "
                      "written as OUT/site.yaml for tether-base --site) or auto (the base "
                      "chooses each next station at the frontier of its floor map)")
           ->check(CLI::IsMember({"site", "auto"}))
           ->capture_default_str();
-  app.add_option("--floor-plan", floor_plan,
+  app.add_option("--floor-plan", o.floor_plan,
                  "A map-server floor plan for the explorer (mapping: plan on it instead of the "
                  "base's FLOOR_MAP; single-robot: the walk's free floor), or 'world': the "
                  "world's own floor exported (default: mapping uses the base's laser, "
                  "single-robot the world's floor)");
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker)->excludes(o_stations);
-  app.add_option("--speed", speed, "Simulation time per wall time")
+  return f_single;
+}
+
+// The simulator, the session directory and the run's limits (added after the session options:
+// --help lists them in this order).
+void addRunOptions(CLI::App& app, Options& o, CLI::Option* f_single) {
+  app.add_option("--speed", o.speed, "Simulation time per wall time")
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
-  app.add_option("--seed", seed, "Random seed of the simulator (and of the single-robot walk)")
+  app.add_option("--seed", o.seed, "Random seed of the simulator (and of the single-robot walk)")
       ->capture_default_str();
-  std::string profile = "realistic";
-  app.add_option("--profile", profile,
+  app.add_option("--profile", o.profile,
                  "Sensor profile of the simulator: realistic (real devices' error sources, "
                  "drivers' latency, robot clocks) or ideal (exact geometry)")
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
-  std::string sensors_off;
-  app.add_option("--sensor-off", sensors_off,
+  app.add_option("--sensor-off", o.sensors_off,
                  "Switch these error sources off on top of the profile (comma separated, as "
                  "tether-sim --sensor-off)");
-  bool free_clocks = false;
-  app.add_flag("--free-clocks", free_clocks,
+  app.add_flag("--free-clocks", o.free_clocks,
                "realistic: the robots' clocks are left unsynchronised (tether-sim --free-clocks)");
-  app.add_option("--out", out_dir, "Session directory, e.g. runs/NAME")->required();
-  app.add_flag("--force", force, "Write into an existing session directory (its log is replaced)");
-  app.add_flag("--view", view, "Also start tether-view on the session");
-  app.add_flag("--report-only", report_only,
+  app.add_option("--out", o.out_dir, "Session directory, e.g. runs/NAME")->required();
+  app.add_flag("--force", o.force,
+               "Write into an existing session directory (its log is replaced)");
+  app.add_flag("--view", o.view, "Also start tether-view on the session");
+  app.add_flag("--report-only", o.report_only,
                "Only (re)write the report of the existing session in --out from its log (a "
                "directory with a localization_walk.csv is reported as a single-robot session)");
   app.add_option(
-         "--max-sim-s", max_sim_s,
+         "--max-sim-s", o.max_sim_s,
          "End the session after this much simulation time, keeping what it has (0: no limit)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--stall-timeout", stall_s,
+  app.add_option("--stall-timeout", o.stall_s,
                  "Wall seconds without explorer progress before giving up")
       ->capture_default_str();
-  std::string faults_file;
   auto* o_faults = app.add_option(
-      "--faults", faults_file,
+      "--faults", o.faults_file,
       "Mapping: a radio link between the robots and the simulator, with the faults of FILE.yaml "
       "(keys loss, burst_outage S@T, delay_ms, jitter_ms, duplicate, reorder, seed, channels; "
       "relay/README.md): the simulator runs on a bus of its own, tether-relay between");
   f_single->excludes(o_faults);
-  CLI11_PARSE(app, argc, argv);
+}
 
-  // Everything that can be wrong with the input is checked before anything starts.
+// What the checks before the start found and the session needs.
+struct Inputs {
   tether::sim::World world;
+  std::optional<tether::relay::FaultParams> faults;
+  int landmarks = 0;
+};
+
+// The world and the sensor switches; an exit code if they are wrong.
+std::optional<int> loadWorld(const Options& o, tether::sim::World& world) {
   try {
-    world = tether::sim::loadWorld(world_name);
+    world = tether::sim::loadWorld(o.world_name);
     tether::sim::World probe = world;
-    tether::sim::switchOffErrorSources(probe, splitList(sensors_off));
+    tether::sim::switchOffErrorSources(probe, splitList(o.sensors_off));
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 2;
   }
-  if (report_only) {
-    try {
-      const bool walk =
-          single_robot || fs::exists(fs::path(out_dir) / tether::session::kWalkStopsFile);
-      std::cerr << "tether-session: "
-                << writeReport(walk, out_dir, world, "report only", map_file, std::nullopt,
-                               launcherFigures(out_dir))
-                << "\n";
-      return 0;
-    } catch (const std::exception& e) {
-      std::cerr << "tether-session: " << e.what() << "\n";
-      return 1;
-    }
+  return std::nullopt;
+}
+
+int reportOnly(const Options& o, const tether::sim::World& world) {
+  try {
+    const bool walk =
+        o.single_robot || fs::exists(fs::path(o.out_dir) / tether::session::kWalkStopsFile);
+    std::cerr << "tether-session: "
+              << writeReport(walk, o.out_dir, world, "report only", o.map_file, std::nullopt,
+                             launcherFigures(o.out_dir))
+              << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tether-session: " << e.what() << "\n";
+    return 1;
   }
-  std::optional<tether::relay::FaultParams> faults;
-  if (!faults_file.empty()) {
+}
+
+// The faults file, the map and the session directory; an exit code if any is wrong.
+std::optional<int> checkInputs(const Options& o, Inputs& in) {
+  if (!o.faults_file.empty()) {
     try {
-      faults = tether::session::readSessionFaults(faults_file);
+      in.faults = tether::session::readSessionFaults(o.faults_file);
     } catch (const std::exception& e) {
       std::cerr << "tether-session: " << e.what() << "\n";
       return 2;
     }
   }
-  int landmarks = 0;
-  if (single_robot) {
+  if (o.single_robot) {
     try {
-      if (map_file.empty())
+      if (o.map_file.empty())
         throw std::runtime_error("--single-robot needs --map MAP (tether-learn)");
       // Read here so that a bad file stops the session before anything starts.
-      if (!localize_params.empty()) tether::landmarks::readLocalizerParams(localize_params);
-      landmarks = tether::session::loadMapForWorld(map_file, world).landmarkCount();
+      if (!o.localize_params.empty()) tether::landmarks::readLocalizerParams(o.localize_params);
+      in.landmarks = tether::session::loadMapForWorld(o.map_file, in.world).landmarkCount();
     } catch (const std::exception& e) {
       std::cerr << "tether-session: " << e.what() << "\n";
       return 2;
     }
   }
-  if (fs::exists(out_dir) && !force) {
-    std::cerr << "tether-session: output directory '" << out_dir
+  if (fs::exists(o.out_dir) && !o.force) {
+    std::cerr << "tether-session: output directory '" << o.out_dir
               << "' exists (use --force to write into it)\n";
     return 2;
   }
   std::error_code ec;
-  fs::create_directories(fs::path(out_dir) / "logs", ec);
-  if (ec || access(out_dir.c_str(), W_OK) != 0) {
-    std::cerr << "tether-session: cannot write to output directory '" << out_dir << "'\n";
+  fs::create_directories(fs::path(o.out_dir) / "logs", ec);
+  if (ec || access(o.out_dir.c_str(), W_OK) != 0) {
+    std::cerr << "tether-session: cannot write to output directory '" << o.out_dir << "'\n";
     return 2;
   }
-  const std::string bin = tether::session::programDir();
-  const std::string log_path = (fs::path(out_dir) / "session.lcmlog").string();
-  fs::remove(log_path, ec);
+  return std::nullopt;
+}
 
+// The launcher's settings for the mode; prints the first part of the banner line.
+LaunchOptions launchOptions(const Options& o, const Inputs& in, const std::string& log_path) {
   LaunchOptions lo;
-  lo.out_dir = out_dir;
+  lo.out_dir = o.out_dir;
   lo.url = tether::session::freshSessionUrl();
-  lo.stall_s = stall_s;
-  lo.max_sim_s = max_sim_s;
+  lo.stall_s = o.stall_s;
+  lo.max_sim_s = o.max_sim_s;
   lo.recorded_log = log_path;
-  if (single_robot) {
+  if (o.single_robot) {
     lo.unit = "steps";
     lo.shown_counters = {{"fixes used", "fixes_used"}, {"timed out", "fixes_timed_out"}};
     lo.done_reason = "walk done";
-    std::cerr << "tether-session: single-robot localization in world " << world.name << ", map "
-              << map_file << " (" << landmarks << " landmarks), " << walk_steps << " steps";
+    std::cerr << "tether-session: single-robot localization in world " << in.world.name << ", map "
+              << o.map_file << " (" << in.landmarks << " landmarks), " << o.walk_steps << " steps";
   } else {
     lo.shown_counters = {{"captures", "captures"}};
     lo.peer = "base";
-    std::cerr << "tether-session: world " << world.name << ", spacing " << spacing << " m, "
-              << headings << " heading(s), tracker " << tracker;
+    std::cerr << "tether-session: world " << in.world.name << ", spacing " << o.spacing << " m, "
+              << o.headings << " heading(s), tracker " << o.tracker;
   }
+  return lo;
+}
+
+void startLocalizer(SessionLauncher& launcher, const Options& o, const std::string& bin,
+                    const std::string& url) {
+  // Listening before the first image is taken.
+  std::vector<std::string> args{
+      bin + "/tether-localize", "--lcm", "--map", o.map_file, "--lcm-url", url};
+  if (!o.localize_params.empty()) {
+    args.push_back("--params");
+    args.push_back(o.localize_params);
+  }
+  auto& loc = launcher.start("tether-localize", args);
+  launcher.waitUntilLogged(loc, "listening on", 60.0);
+}
+
+void startSim(SessionLauncher& launcher, const Options& o, const std::string& bin,
+              const std::string& sim_url) {
+  std::vector<std::string> sim_args{bin + "/tether-sim",
+                                    "--world",
+                                    o.world_name,
+                                    "--speed",
+                                    std::to_string(o.speed),
+                                    "--seed",
+                                    std::to_string(o.seed),
+                                    "--profile",
+                                    o.profile,
+                                    "--lcm-url",
+                                    sim_url};
+  if (o.free_clocks) sim_args.push_back("--free-clocks");
+  if (!o.sensors_off.empty()) {
+    sim_args.push_back("--sensor-off");
+    sim_args.push_back(o.sensors_off);
+  }
+  launcher.start("tether-sim", sim_args);
+}
+
+void startWalkingExplorer(SessionLauncher& launcher, const Options& o, const Inputs& in,
+                          const std::string& bin, const std::string& url,
+                          const std::string& floor_plan) {
+  const double fix_timeout = std::clamp(kFixWallSeconds * o.speed, 10.0, 600.0);
+  std::vector<std::string> args{bin + "/tether-explorer",
+                                "--single-robot",
+                                "--start",
+                                startArg(in.world.explorer_start),
+                                "--floor-plan",
+                                floor_plan,
+                                "--walk-steps",
+                                std::to_string(o.walk_steps),
+                                "--seed",
+                                std::to_string(o.seed),
+                                "--fix-timeout",
+                                std::to_string(fix_timeout),
+                                "--max-views",
+                                std::to_string(o.max_views),
+                                "--out",
+                                o.out_dir,
+                                "--lcm-url",
+                                url};
+  if (!o.roam) {
+    args.push_back("--walk-area");
+    args.push_back(o.map_file);
+  }
+  if (o.map_views) {
+    args.push_back("--map");
+    args.push_back(o.map_file);
+  }
+  launcher.start("tether-explorer", args);
+}
+
+void startMappingRobots(SessionLauncher& launcher, const Options& o, const Inputs& in,
+                        const std::string& bin, const std::string& url,
+                        const std::string& floor_plan) {
+  std::vector<std::string> base{bin + "/tether-base", "--start", startArg(in.world.base_start),
+                                "--tracker", o.tracker, "--lcm-url", url,
+                                // configured for the scanner the profile simulates
+                                "--laser-model", o.profile == "ideal" ? "exact" : "accurange4000"};
+  if (o.stations == "site") {
+    base.push_back("--site");
+    base.push_back(writeSiteFile(in.world, o.out_dir));
+  }
+  launcher.start("tether-base", base);
+  std::vector<std::string> explorer{bin + "/tether-explorer",
+                                    "--start",
+                                    startArg(in.world.explorer_start),
+                                    "--spacing",
+                                    std::to_string(o.spacing),
+                                    "--headings",
+                                    std::to_string(o.headings),
+                                    "--out",
+                                    o.out_dir,
+                                    "--lcm-url",
+                                    url};
+  if (!floor_plan.empty()) {
+    explorer.push_back("--floor-plan");
+    explorer.push_back(floor_plan);
+  }
+  launcher.start("tether-explorer", explorer);
+}
+
+// Every process of the session, in the order they must listen; throws when one fails to start.
+void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& in,
+                    const std::string& url, const std::string& sim_url,
+                    const std::string& log_path) {
+  const std::string bin = tether::session::programDir();
+  // The logger gets the large receive buffer too: it records every image.
+  launcher.start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url),
+                                "--flush-interval=200", "-f", log_path});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
+  if (in.faults) {
+    auto& relay = launcher.start(
+        "tether-relay",
+        tether::session::relayCommand(bin + "/tether-relay", url, sim_url, *in.faults, o.speed));
+    launcher.waitUntilLogged(relay, " <-> ", 10.0);
+  }
+  if (o.single_robot) startLocalizer(launcher, o, bin, url);
+  startSim(launcher, o, bin, sim_url);
+  // What an operator tells the robots: start poses, stations, a floor plan if there is one.
+  std::string floor_plan = o.floor_plan;
+  if (o.single_robot && floor_plan.empty()) floor_plan = "world";
+  if (floor_plan == "world") {
+    // In a single-robot session the simulated base stands parked at its start.
+    const std::vector<tether::common::Pose2> parked =
+        o.single_robot ? std::vector<tether::common::Pose2>{in.world.base_start}
+                       : std::vector<tether::common::Pose2>{};
+    floor_plan = writeWorldFloorPlan(in.world, o.out_dir, parked);
+  }
+  if (o.single_robot) {
+    startWalkingExplorer(launcher, o, in, bin, url, floor_plan);
+  } else {
+    startMappingRobots(launcher, o, in, bin, url, floor_plan);
+  }
+  if (o.view) {
+    launcher.start("tether-view", {bin + "/tether-view", "--world", o.world_name, "--lcm-url", url,
+                                   "--record", (fs::path(o.out_dir) / "session.mp4").string()});
+  }
+}
+
+// After the processes stopped: the log completed, the report written; the exit code.
+int report(const SessionLauncher& launcher, const Options& o, const Inputs& in,
+           const tether::session::LaunchOutcome& end, const std::string& log_path) {
+  int rc = end.rc;
+  nlohmann::json extra = nlohmann::json::object();
+  if (in.faults) extra = radioLinkFigures(o.faults_file, *in.faults, o.out_dir);
+  if (!o.single_robot && fs::exists(log_path)) {
+    try {
+      extra.update(completeTheLog(log_path, o.out_dir));
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: could not complete the log: " << e.what() << "\n";
+      if (rc == 0) rc = 1;
+    }
+  }
+  try {
+    std::optional<tether::session::LiveProgress> live;
+    if (const auto p = launcher.explorerProgress())
+      live = tether::session::LiveProgress{p->done, p->total};
+    const std::string summary =
+        writeReport(o.single_robot, o.out_dir, in.world, end.stop_reason, o.map_file, live, extra);
+    std::cerr << "tether-session: report in " << o.out_dir << " (" << summary << ")\n";
+  } catch (const std::exception& e) {
+    std::cerr << "tether-session: could not write the report: " << e.what() << "\n";
+    if (rc == 0) rc = 1;
+  }
+  return rc;
+}
+
+int run(const Options& o, const Inputs& in) {
+  const std::string log_path = (fs::path(o.out_dir) / "session.lcmlog").string();
+  std::error_code ec;
+  fs::remove(log_path, ec);
+
+  const LaunchOptions lo = launchOptions(o, in, log_path);
   const std::string& url = lo.url;
   // With a radio link the simulator has a bus of its own (another free port).
   std::string sim_url = url;
-  while (faults && sim_url == url) sim_url = tether::session::freshSessionUrl();
-  std::cerr << ", profile " << profile << ", speed x" << speed << ", seed " << seed << "\n  LCM "
-            << url
-            << (faults ? " (robots), " + sim_url + " (simulator), radio link " + faults_file : "")
-            << "\n  session " << out_dir << "\n";
+  while (in.faults && sim_url == url) sim_url = tether::session::freshSessionUrl();
+  std::cerr << ", profile " << o.profile << ", speed x" << o.speed << ", seed " << o.seed
+            << "\n  LCM " << url
+            << (in.faults ? " (robots), " + sim_url + " (simulator), radio link " + o.faults_file
+                          : "")
+            << "\n  session " << o.out_dir << "\n";
 
   SessionLauncher launcher(lo);
   try {
-    // The logger gets the large receive buffer too: it records every image.
-    launcher.start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url),
-                                  "--flush-interval=200", "-f", log_path});
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
-    if (faults) {
-      auto& relay = launcher.start(
-          "tether-relay",
-          tether::session::relayCommand(bin + "/tether-relay", url, sim_url, *faults, speed));
-      launcher.waitUntilLogged(relay, " <-> ", 10.0);
-    }
-    const std::string seed_s = std::to_string(seed);
-    if (single_robot) {
-      // Listening before the first image is taken.
-      std::vector<std::string> args{
-          bin + "/tether-localize", "--lcm", "--map", map_file, "--lcm-url", url};
-      if (!localize_params.empty()) {
-        args.push_back("--params");
-        args.push_back(localize_params);
-      }
-      auto& loc = launcher.start("tether-localize", args);
-      launcher.waitUntilLogged(loc, "listening on", 60.0);
-    }
-    std::vector<std::string> sim_args{bin + "/tether-sim",
-                                      "--world",
-                                      world_name,
-                                      "--speed",
-                                      std::to_string(speed),
-                                      "--seed",
-                                      seed_s,
-                                      "--profile",
-                                      profile,
-                                      "--lcm-url",
-                                      sim_url};
-    if (free_clocks) sim_args.push_back("--free-clocks");
-    if (!sensors_off.empty()) {
-      sim_args.push_back("--sensor-off");
-      sim_args.push_back(sensors_off);
-    }
-    launcher.start("tether-sim", sim_args);
-    // What an operator tells the robots: start poses, stations, a floor plan if there is one.
-    if (single_robot && floor_plan.empty()) floor_plan = "world";
-    if (floor_plan == "world") {
-      // In a single-robot session the simulated base stands parked at its start.
-      const std::vector<tether::common::Pose2> parked =
-          single_robot ? std::vector<tether::common::Pose2>{world.base_start}
-                       : std::vector<tether::common::Pose2>{};
-      floor_plan = writeWorldFloorPlan(world, out_dir, parked);
-    }
-    if (single_robot) {
-      const double fix_timeout = std::clamp(kFixWallSeconds * speed, 10.0, 600.0);
-      std::vector<std::string> args{bin + "/tether-explorer", "--single-robot", "--start",
-                                    startArg(world.explorer_start), "--floor-plan", floor_plan,
-                                    "--walk-steps", std::to_string(walk_steps),
-                                    "--seed", seed_s, "--fix-timeout", std::to_string(fix_timeout),
-                                    "--max-views", std::to_string(max_views),
-                                    "--out", out_dir, "--lcm-url", url};
-      if (!roam) {
-        args.push_back("--walk-area");
-        args.push_back(map_file);
-      }
-      if (map_views) {
-        args.push_back("--map");
-        args.push_back(map_file);
-      }
-      launcher.start("tether-explorer", args);
-    } else {
-      std::vector<std::string> base{bin + "/tether-base", "--start", startArg(world.base_start),
-                                    "--tracker", tracker, "--lcm-url", url,
-                                    // configured for the scanner the profile simulates
-                                    "--laser-model",
-                                    profile == "ideal" ? "exact" : "accurange4000"};
-      if (stations == "site") {
-        base.push_back("--site");
-        base.push_back(writeSiteFile(world, out_dir));
-      }
-      launcher.start("tether-base", base);
-      std::vector<std::string> explorer{
-          bin + "/tether-explorer", "--start", startArg(world.explorer_start), "--spacing",
-          std::to_string(spacing), "--headings", std::to_string(headings), "--out", out_dir,
-          "--lcm-url", url};
-      if (!floor_plan.empty()) {
-        explorer.push_back("--floor-plan");
-        explorer.push_back(floor_plan);
-      }
-      launcher.start("tether-explorer", explorer);
-    }
-    if (view) {
-      launcher.start("tether-view", {bin + "/tether-view", "--world", world_name, "--lcm-url", url,
-                                     "--record", (fs::path(out_dir) / "session.mp4").string()});
-    }
+    startProcesses(launcher, o, in, url, sim_url, log_path);
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 1;
@@ -432,27 +535,24 @@ int main(int argc, char** argv) {
   const tether::session::LaunchOutcome end = launcher.run();
   std::cerr << "\ntether-session: " << end.stop_reason << "; stopping processes\n";
   launcher.stopAll(end.stop_reason == lo.done_reason);
+  return report(launcher, o, in, end, log_path);
+}
 
-  int rc = end.rc;
-  nlohmann::json extra = nlohmann::json::object();
-  if (faults) extra = radioLinkFigures(faults_file, *faults, out_dir);
-  if (!single_robot && fs::exists(log_path)) {
-    try {
-      extra.update(completeTheLog(log_path, out_dir));
-    } catch (const std::exception& e) {
-      std::cerr << "tether-session: could not complete the log: " << e.what() << "\n";
-      if (rc == 0) rc = 1;
-    }
-  }
-  try {
-    std::optional<tether::session::LiveProgress> live;
-    if (const auto p = launcher.explorerProgress()) live = tether::session::LiveProgress{p->done, p->total};
-    const std::string summary =
-        writeReport(single_robot, out_dir, world, end.stop_reason, map_file, live, extra);
-    std::cerr << "tether-session: report in " << out_dir << " (" << summary << ")\n";
-  } catch (const std::exception& e) {
-    std::cerr << "tether-session: could not write the report: " << e.what() << "\n";
-    if (rc == 0) rc = 1;
-  }
-  return rc;
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tether-session: run a simulated session end to end — a two-robot mapping session, or "
+      "with --single-robot a single-robot localization walk with a learned map"};
+  Options o;
+  CLI::Option* f_single = addSessionOptions(app, o);
+  addRunOptions(app, o, f_single);
+  CLI11_PARSE(app, argc, argv);
+
+  // Everything that can be wrong with the input is checked before anything starts.
+  Inputs in;
+  if (const auto rc = loadWorld(o, in.world)) return *rc;
+  if (o.report_only) return reportOnly(o, in.world);
+  if (const auto rc = checkInputs(o, in)) return *rc;
+  return run(o, in);
 }
