@@ -13,8 +13,7 @@
 
 namespace tether::testing {
 
-TinyMap learnTinyMap(const TinyMapOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
+landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
   const sim::World world = sim::loadWorld("tiny");
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
@@ -45,6 +44,12 @@ TinyMap learnTinyMap(const TinyMapOptions& o) {
       }
     }
   }
+  return set;
+}
+
+TinyMap learnTinyMap(const TinyMapOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const landmarks::TrainingSet set = renderTinyCaptures(o);
   TinyMap out;
   out.images = static_cast<int>(set.images.size());
   out.map = landmarks::learnMap(set, landmarks::groupByHeading(set.images), set.camera,

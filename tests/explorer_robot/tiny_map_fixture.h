@@ -7,6 +7,7 @@
 #include <string>
 
 #include "landmarks/map_learner.h"
+#include "landmarks/training_set.h"
 
 namespace tether::testing {
 
@@ -24,5 +25,8 @@ struct TinyMap {
 };
 
 TinyMap learnTinyMap(const TinyMapOptions& options = {});
+
+// The rendered captures learnTinyMap learns from (poses, heading ids and the camera set).
+landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& options = {});
 
 }  // namespace tether::testing
