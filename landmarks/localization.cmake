@@ -13,6 +13,9 @@ target_sources(tether_landmarks PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/same_place_views.cpp)
 
 if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp)
+  # --method features: the structure-based peer (features/, issue 28).
   tether_program(tether-localize SOURCES ${CMAKE_CURRENT_LIST_DIR}/localize_main.cpp
-    DEPS tether_landmarks tether_common tether_lcmtypes CLI11::CLI11 nlohmann_json::nlohmann_json)
+    ${TETHER_SOURCE_DIR}/features/localize_with_features.cpp
+    DEPS tether_landmarks tether_features tether_common tether_lcmtypes CLI11::CLI11
+      nlohmann_json::nlohmann_json)
 endif()

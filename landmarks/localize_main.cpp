@@ -23,6 +23,7 @@
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
+#include "features/localize_with_features.h"
 #include "landmarks/map_file.h"
 #include "landmarks/localizer_params_reader.h"
 #include "landmarks/map_localizer.h"
@@ -188,7 +189,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> images;
   std::optional<double> heading_hint;
   bool lcm_mode = false;
-  app.add_option("--map", map_file, "map file (format tether-landmark-map)")->required();
+  app.add_option("--map", map_file,
+                 "map file (format tether-landmark-map; with --method features, a "
+                 "tether-feature-map from tether-map-features)")
+      ->required();
+  std::string method = "landmarks";
+  app.add_option("--method", method,
+                 "landmarks (tether's learned landmark models) or features (the "
+                 "structure-based peer: local features matched to a triangulated map, pose by "
+                 "RANSAC; the same JSON keys where they mean the same)")
+      ->check(CLI::IsMember({"landmarks", "features"}))
+      ->capture_default_str();
+  features::FeatureLocalizeRun peer;
+  features::addFeatureOptions(app, &peer);
   app.add_option("images", images, "images to localize (any format OpenCV reads, as grey)");
   app.add_option("--prior", prior_text, "Gaussian prior mean x,y,theta (m, m, rad)");
   app.add_option("--prior-sigma", sigma_text, "prior standard deviations s_xy,s_theta (m, rad)");
@@ -238,6 +251,20 @@ int main(int argc, char** argv) {
                                            : "give at least one IMAGE, or --lcm");
     }
     if (single_views && !lcm_mode) throw std::invalid_argument("--single-views needs --lcm");
+    if (method == "features") {
+      if (!fuse_text.empty() || !prior_text.empty() || !start_text.empty() || with_sightings ||
+          !draw_dir.empty() || !params_file.empty() || !calibration_file.empty())
+        throw std::invalid_argument(
+            "--method features takes none of --fuse, --prior, --start, --sightings, --draw, "
+            "--params, --calibration");
+      peer.map_file = map_file;
+      peer.images = images;
+      peer.heading_hint = heading_hint;
+      peer.lcm = lcm_mode;
+      peer.url = url;
+      peer.prefix = prefix;
+      return features::runFeatureLocalize(peer);
+    }
     if (lcm_mode && (with_sightings || !draw_dir.empty()))
       throw std::invalid_argument("--sightings and --draw are for image files, not --lcm");
     if (!draw_dir.empty()) {
