@@ -22,6 +22,15 @@ nlohmann::json pick(const nlohmann::json& m, const char* key) {
   return m.contains(key) ? m[key] : nlohmann::json();
 }
 
+void peerFigures(const nlohmann::json& m, nlohmann::json* out) {
+  if (!m.contains("features_views")) return;  // the experiment ran without the peer
+  for (const char* k : {"features_mean_cm", "features_rejected", "features_views",
+                        "features_truth_mean_cm", "features_ms_per_image", "tether_ms_per_image",
+                        "features_map_build_s", "features_map_mb", "features_map_points",
+                        "landmarks_map_mb", "learning_s"})
+    (*out)[k] = pick(m, k);
+}
+
 nlohmann::json exp2Figures(const nlohmann::json& r, double wall_s) {
   const auto& m = r["metrics"];
   nlohmann::json e;
@@ -31,6 +40,7 @@ nlohmann::json exp2Figures(const nlohmann::json& r, double wall_s) {
         "one_view_by_direction", "one_view_by_facing_distance"}) {
     e[k] = pick(m, k);
   }
+  peerFigures(m, &e);
   e["truth_mean_cm"] = m["truth"]["mean_cm"];
   e["truth_four_view_mean_cm"] = m["truth"]["four_view_mean_cm"];
   e["landmarks"] = r["landmarks"];

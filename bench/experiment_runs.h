@@ -18,6 +18,10 @@ nlohmann::json runExperiment(const std::string& name, const std::filesystem::pat
 // m[key], or null when the results lack it.
 nlohmann::json pick(const nlohmann::json& m, const char* key);
 
+// The structure-based peer's figures (features_*, and tether's map size and learning time
+// beside them) from an experiment's metrics into *out; nothing when it ran without the peer.
+void peerFigures(const nlohmann::json& metrics, nlohmann::json* out);
+
 // Experiment 2's headline figures from its results.json (one view, four views, baselines).
 nlohmann::json exp2Figures(const nlohmann::json& results, double wall_s);
 

@@ -63,6 +63,7 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
                      {"truth_mean_cm", m["truth"]["mean_cm"]},
                      {"landmarks", r["landmarks"]},
                      {"wall_s", wall}};
+      peerFigures(m, &out["exp1"]);
       out["nn_retrieval"]["exp1_mean_cm"] = pick(m, "nn_retrieval_mean_cm");
       note("exp1", r);
     });

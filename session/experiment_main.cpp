@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
   app.add_flag("--save-views", save_views,
                "also write every test view to OUT/views/NNN_view_DEG.png (position, world "
                "heading): to see what a rejected estimate looked at");
+  bool no_peer = false;
+  app.add_flag("--no-peer", no_peer,
+               "exp1/exp2: do not build and run the structure-based peer (features/) beside "
+               "tether (OUT/features.tfm, the features_* keys)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
     o.spec.profile = tether::sim::sensorProfileFromName(profile);
     o.spec.sensors_off = sensors_off;
     o.spec.scene = scene;
+    o.spec.peer = !no_peer;
     if (positions > 0) o.spec.positions = positions;
     if (speed > 0) o.spec.session_speed = speed;
     o.out_dir = out;

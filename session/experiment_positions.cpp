@@ -75,6 +75,7 @@ std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, do
 
 std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
                                              const NearestImageRetrieval* retrieval,
+                                             const features::FeatureLocalizer* peer,
                                              ExperimentObserver& observer, const TestArea& area,
                                              const ExperimentSpec& spec,
                                              const TrialProgress& progress) {
@@ -115,6 +116,11 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     t.landmarks_at_truth = localizer.expectedInView(t.truth);
     t.facing_distance_m = facingDistance(observer.world(), t.truth);
     if (retrieval) t.retrieval = retrieval->query(image, t.nominal_heading);
+    if (peer) {
+      const auto t1 = std::chrono::steady_clock::now();
+      t.peer = peer->localize(image, t.nominal_heading);
+      t.seconds_peer = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
     if (spec.four_views) {
       std::vector<landmarks::LocalizationView> views{{image, 0.0}};
       std::vector<common::Pose2> truths{t.truth};
@@ -371,6 +377,15 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
         others.push_back(o);
       }
       j["other_views"] = others;
+    }
+    if (t.peer) {
+      j["features"] = {{"pose", poseJson(t.peer->pose)},
+                       {"accepted", t.peer->accepted},
+                       {"reason", t.peer->reason},
+                       {"matches", t.peer->matches},
+                       {"inliers", t.peer->inliers},
+                       {"rms_px", t.peer->rms_px},
+                       {"ms", 1000.0 * t.seconds_peer}};
     }
     if (t.retrieval.index >= 0) {
       j["nn_retrieval"] = {{"pose", poseJson(t.retrieval.pose)},

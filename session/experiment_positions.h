@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/pose2.h"
+#include "features/feature_localizer.h"
 #include "landmarks/map_localizer.h"
 #include "planner/floor_map.h"
 #include "session/experiment_consistency.h"
@@ -51,6 +52,9 @@ struct PositionTrial {
   RetrievalResult retrieval;    // baseline, view 0
   common::Pose2 odometry;       // baseline: dead reckoning over the tour of the positions
   double seconds_vision = 0.0;  // wall time of the one-view localization (diagnostic)
+  // The structure-based peer on view 0 (features/), when it ran; its wall time.
+  std::optional<features::FeatureFix> peer;
+  double seconds_peer = 0.0;
 };
 
 // Where test positions may be: the free space (rooms minus obstacles, `clearance` from
@@ -75,10 +79,11 @@ using TrialProgress = std::function<void(int done, int total)>;
 
 // Runs spec.positions trials (spec: evaluated_heading, four_views, heading_jitter_deg, seed);
 // with spec.views_dir set, every view is written there as NNN_view_DEG.png (DEG: world heading).
-// `retrieval` may be null (no baseline). The odometry baseline (experiment_odometry_tour.h)
+// `retrieval` and `peer` (the structure-based peer, view 0 only) may be null. The odometry baseline (experiment_odometry_tour.h)
 // starts at the first position's tracker estimate (its truth if the tracker missed it).
 std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
                                              const NearestImageRetrieval* retrieval,
+                                             const features::FeatureLocalizer* peer,
                                              ExperimentObserver& observer, const TestArea& area,
                                              const ExperimentSpec& spec,
                                              const TrialProgress& progress = {});

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 
 #include "common/angle.h"
 #include "landmarks/map_localizer.h"
 #include "planner/world_floor_map.h"
+#include "session/experiment_peer.h"
 #include "session/experiment_plots.h"
 #include "session/experiment_positions.h"
 #include "session/experiment_report.h"
@@ -156,8 +158,18 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     say("localizing at " + std::to_string(spec.positions) + " random positions");
     int last = -1;
     ExperimentObserver observer(env.world, spec.seed);
-    const auto trials =
-        runPositionTrials(localizer, &retrieval, observer, area, spec, [&](int d, int n) {
+    std::optional<PeerMap> peer;
+    std::optional<features::FeatureLocalizer> peer_localizer;
+    if (spec.peer) {
+      say("building the structure-based peer's feature map");
+      peer = buildPeerMap(env.training, env.training.camera, (out / "features.tfm").string());
+      say("  " + std::to_string(peer->map.points.size()) + " points in " +
+          std::to_string(peer->build_s) + " s, " + std::to_string(peer->map_mb) + " MB");
+      peer_localizer.emplace(peer->map);
+    }
+    const auto trials = runPositionTrials(
+        localizer, &retrieval, peer_localizer ? &*peer_localizer : nullptr, observer, area, spec,
+        [&](int d, int n) {
           const int pct = 100 * d / n;
           if (pct / 10 != last / 10 || d == n) {
             say("  " + std::to_string(d) + "/" + std::to_string(n) + " positions");
@@ -200,6 +212,15 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     r["median_ms_per_image"] = ctx.median_ms_per_image;
     o.markdown = positionsMarkdown(spec, ctx, summary, sweep,
                                    localizer.params().min_log_likelihood_ratio);
+    if (peer) {
+      std::error_code ec;
+      const auto bytes = fs::file_size(map_file, ec);
+      const nlohmann::json pm =
+          peerMetrics(trials, *peer, ec ? 0.0 : bytes / 1e6, env.seconds_learning);
+      o.markdown += peerMarkdown(o.metrics, pm);
+      o.metrics.update(pm);
+      r["metrics"] = o.metrics;
+    }
   }
   r["warnings"] = ctx.warnings;
   writeText(out / "results.md", o.markdown);

@@ -57,6 +57,8 @@ struct ExperimentSpec {
   landmarks::LocalizerParams localizer;
   std::string localizer_params_file;
   bool quick = false;
+  // Also build the structure-based peer's map (features/) and localize view 0 with it.
+  bool peer = true;
   std::vector<PaperFigure> paper;
   int paper_positions = 0;  // how many positions the paper evaluated (0: not a position test)
 };

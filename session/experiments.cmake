@@ -12,6 +12,7 @@ if(TARGET tether_session_lib AND TARGET tether_landmarks AND TARGET tether_track
       ${CMAKE_CURRENT_LIST_DIR}/experiment_retrieval.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_odometry_tour.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_positions.cpp
+      ${CMAKE_CURRENT_LIST_DIR}/experiment_peer.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_facing_distance.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_threshold_sweep.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_walk.cpp
@@ -19,7 +20,7 @@ if(TARGET tether_session_lib AND TARGET tether_landmarks AND TARGET tether_track
       ${CMAKE_CURRENT_LIST_DIR}/experiment_plots.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_report.cpp
       ${CMAKE_CURRENT_LIST_DIR}/experiment_runner.cpp
-    DEPS tether_session_lib tether_landmarks tether_tracker tether_planner_world tether_planner
+    DEPS tether_session_lib tether_landmarks tether_features tether_tracker tether_planner_world tether_planner
          tether_fusion tether_sim tether_common nlohmann_json::nlohmann_json ${OpenCV_LIBS})
   tether_program(tether-experiment SOURCES ${CMAKE_CURRENT_LIST_DIR}/experiment_main.cpp
     DEPS tether_experiments CLI11::CLI11)
