@@ -53,8 +53,8 @@ int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
           accepted += r.accepted;
         } catch (const std::exception& e) {
           ++failed;  // one bad image never stops the process
-          std::cerr << "tether-localize: " << channel << " utime " << msg.utime << ": "
-                    << e.what() << "\n";
+          std::cerr << "tether-localize: " << channel << " utime " << msg.utime << ": " << e.what()
+                    << "\n";
         }
       });
   std::cerr << "tether-localize (features): " << node.url() << ", listening on "
@@ -66,8 +66,8 @@ int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
       return 1;
     }
   }
-  std::cerr << "tether-localize: " << images << " images, " << accepted << " accepted, "
-            << failed << " failed, " << node.badMessageCount() << " bad messages\n";
+  std::cerr << "tether-localize: " << images << " images, " << accepted << " accepted, " << failed
+            << " failed, " << node.badMessageCount() << " bad messages\n";
   return 0;
 }
 
@@ -94,9 +94,8 @@ int runFeatureLocalize(FeatureLocalizeRun run) {
   for (const std::string& file : run.images) {
     nlohmann::json j;
     j["image"] = file;
-    const cv::Mat gray = std::filesystem::is_regular_file(file)
-                             ? cv::imread(file, cv::IMREAD_GRAYSCALE)
-                             : cv::Mat();
+    const cv::Mat gray =
+        std::filesystem::is_regular_file(file) ? cv::imread(file, cv::IMREAD_GRAYSCALE) : cv::Mat();
     try {
       if (gray.empty())
         throw std::invalid_argument("no such file, or not an image format OpenCV reads");

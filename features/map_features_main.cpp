@@ -3,11 +3,10 @@
 // A program of its own beside tether-learn, not a subcommand of it: the two maps are different
 // methods with their own parameters, and either can be built without the other.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "common/angle.h"
 #include "features/feature_map_builder.h"
@@ -43,8 +42,9 @@ int main(int argc, char** argv) {
   features::BuildParams p;
   std::string detector = "sift";
   double hfov_deg = 60.0, turn_deg = 35.0, min_angle_deg = 1.5;
-  app.add_option("input", input, "session directory (captures/index.csv) or image folder "
-                                 "(poses.csv), as tether-learn reads them")
+  app.add_option("input", input,
+                 "session directory (captures/index.csv) or image folder "
+                 "(poses.csv), as tether-learn reads them")
       ->required();
   app.add_option("--out", out, "the map file to write")->required();
   app.add_option("--detector", detector, "sift or orb")->capture_default_str();
@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
     const double load_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     features::BuildStats st;
-    const features::FeatureMap map =
-        features::buildFeatureMap(set, camera, p, &st, [](const std::string& stage, size_t d, size_t n) {
+    const features::FeatureMap map = features::buildFeatureMap(
+        set, camera, p, &st, [](const std::string& stage, size_t d, size_t n) {
           std::cerr << "\r  " << stage << " " << d << "/" << n << "        " << std::flush;
           if (d == n) std::cerr << "\n";
         });
@@ -101,14 +101,19 @@ int main(int argc, char** argv) {
     std::cerr << "tether-map-features: " << st.points << " points from " << st.images
               << " captures in " << map.build_seconds << " s (+" << load_s << " s loading), "
               << bytes / 1e6 << " MB -> " << out << "\n";
-    nlohmann::json j = {{"images", st.images},       {"keypoints", st.keypoints},
-                        {"pairs", st.pairs},         {"matches", st.matches},
-                        {"tracks", st.tracks},       {"points", st.points},
-                        {"seconds", map.build_seconds}, {"seconds_loading", load_s},
+    nlohmann::json j = {{"images", st.images},
+                        {"keypoints", st.keypoints},
+                        {"pairs", st.pairs},
+                        {"matches", st.matches},
+                        {"tracks", st.tracks},
+                        {"points", st.points},
+                        {"seconds", map.build_seconds},
+                        {"seconds_loading", load_s},
                         {"seconds_detect", st.seconds_detect},
                         {"seconds_match", st.seconds_match},
                         {"seconds_triangulate", st.seconds_triangulate},
-                        {"map_bytes", bytes},        {"detector", detector}};
+                        {"map_bytes", bytes},
+                        {"detector", detector}};
     std::cout << j.dump() << std::endl;
     return 0;
   } catch (const std::exception& e) {

@@ -50,7 +50,9 @@ nlohmann::json peerMetrics(const std::vector<PositionTrial>& trials, const PeerM
     return nlohmann::json(v[v.size() / 2]);
   };
   const ErrorStats vt = errorStats(vt_e, vt_r), vg = errorStats(vg_e, vg_r);
-  auto mean = [](const ErrorStats& e) { return e.n ? nlohmann::json(e.mean_cm) : nlohmann::json(); };
+  auto mean = [](const ErrorStats& e) {
+    return e.n ? nlohmann::json(e.mean_cm) : nlohmann::json();
+  };
   return {{"features_views", views},
           {"features_rejected", rejected},
           {"features_mean_cm", mean(vt)},
@@ -80,8 +82,9 @@ std::string peerMarkdown(const nlohmann::json& m, const nlohmann::json& p) {
       "| method | rejected | mean vs tracker | mean vs truth | ms per image (median) | map "
       "built in | map size |\n|---|---|---|---|---|---|---|\n";
   s += "| tether (landmarks) | " + num(m.value("rejected", nlohmann::json()), "%.0f") + " of " +
-       num(p["features_views"], "%.0f") + " | " + num(m.value("mean_cm", nlohmann::json()), "%.2f") +
-       " cm | " + num(truth.value("mean_cm", nlohmann::json()), "%.2f") + " cm | " +
+       num(p["features_views"], "%.0f") + " | " +
+       num(m.value("mean_cm", nlohmann::json()), "%.2f") + " cm | " +
+       num(truth.value("mean_cm", nlohmann::json()), "%.2f") + " cm | " +
        num(p["tether_ms_per_image"], "%.1f") + " | " + num(p["learning_s"], "%.1f") + " s | " +
        num(p["landmarks_map_mb"], "%.2f") + " MB |\n";
   s += "| peer (features) | " + num(p["features_rejected"], "%.0f") + " of " +

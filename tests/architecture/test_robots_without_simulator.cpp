@@ -34,7 +34,8 @@ int simSymbols(const std::string& program) {
 }  // namespace
 
 TEST_CASE("the robot programs link nothing of the simulator", "[architecture]") {
-  for (const char* p : {"tether-base", "tether-explorer", "tether-localize", "tether-learn"}) {
+  for (const char* p : {"tether-base", "tether-explorer", "tether-localize", "tether-learn",
+                        "tether-map-features"}) {
     INFO(p);
     CHECK(simSymbols(p) == 0);
   }
@@ -45,7 +46,7 @@ TEST_CASE("the robots' sources and libraries include nothing of the simulator", 
   const fs::path root = TETHER_SOURCE_DIR;
   int files = 0;
   for (const char* folder : {"common", "occupancy", "tracker", "planner", "fusion", "landmarks",
-                             "base_robot", "explorer_robot"}) {
+                             "features", "base_robot", "explorer_robot"}) {
     for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
       const std::string ext = e.path().extension().string();
       if (ext != ".h" && ext != ".cpp") continue;

@@ -6,5 +6,7 @@ if(TARGET tether_planner_world AND TARGET tether_sim)
   # The peer on rendered captures of the tiny world (the tiny-map fixture's views).
   tether_test(test_feature_localization
     SOURCES test_feature_localization.cpp ../explorer_robot/tiny_map_fixture.cpp
-    DEPS tether_features tether_landmarks tether_planner_world tether_sim tether_occupancy)
+    DEPS tether_features tether_landmarks tether_planner_world tether_sim tether_occupancy
+      nlohmann_json::nlohmann_json)
+  add_dependencies(test_feature_localization tether-map-features tether-localize)
 endif()

@@ -1,8 +1,17 @@
 // The structure-based peer end to end on rendered captures of the tiny world: a map built from
 // the tiny-map fixture's captures (known poses, as the tether gives them), then views rendered
 // at random free poses, each localized alone.
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <sstream>
 
 #include "common/angle.h"
 #include "features/feature_localizer.h"
@@ -48,12 +57,30 @@ Views tinyViews(int n, uint64_t seed) {
   return v;
 }
 
+// The fixture's captures at 20 cm, rendered once for the test cases of this file.
+const landmarks::TrainingSet& tinyCaptures() {
+  static const landmarks::TrainingSet set = [] {
+    testing::TinyMapOptions o;
+    o.spacing_m = 0.2;
+    return testing::renderTinyCaptures(o);
+  }();
+  return set;
+}
+
+// Runs a command, returns its stdout; *code its exit status.
+std::string run(const std::string& cmd, int* code) {
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  char buf[4096];
+  while (pipe && std::fgets(buf, sizeof buf, pipe.get())) out += buf;
+  *code = pclose(pipe.release());
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("the peer localizes views of the tiny world within 5 cm", "[features]") {
-  testing::TinyMapOptions o;
-  o.spacing_m = 0.2;
-  const landmarks::TrainingSet set = testing::renderTinyCaptures(o);
+  const landmarks::TrainingSet& set = tinyCaptures();
   features::BuildParams bp;
   features::BuildStats stats;
   const features::FeatureMap map = features::buildFeatureMap(set, set.camera, bp, &stats);
@@ -95,4 +122,66 @@ TEST_CASE("the peer localizes views of the tiny world within 5 cm", "[features]"
   CHECK(fix.accepted);
   CHECK(common::poseError(fix.pose, views.truth[0]).head<2>().norm() < 0.05);
   CHECK_THROWS_AS(loc.localize(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+}
+
+TEST_CASE("tether-map-features and tether-localize --method features on an image folder",
+          "[features]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "tether_test_feature_programs";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "images");
+  const landmarks::TrainingSet& set = tinyCaptures();
+  {
+    std::ofstream poses(dir / "images" / "poses.csv");
+    poses << "file,x,y,theta,heading_id\n";
+    for (size_t k = 0; k < set.images.size(); ++k) {
+      const std::string name = "img_" + std::to_string(k) + ".png";
+      REQUIRE(cv::imwrite((dir / "images" / name).string(), set.images[k].image));
+      const auto& p = set.images[k].pose;
+      poses << name << "," << p.x << "," << p.y << "," << p.theta << "," << set.images[k].heading_id
+            << "\n";
+    }
+  }
+  const Views views = tinyViews(2, 23);
+  for (int k = 0; k < 2; ++k)
+    REQUIRE(cv::imwrite((dir / ("view" + std::to_string(k) + ".png")).string(), views.images[k]));
+  const std::string bin = std::string(TETHER_BINARY_DIR) + "/bin/";
+  int code = 0;
+  const std::string stats = run(bin + "tether-map-features '" + (dir / "images").string() +
+                                    "' --out '" + (dir / "m.tfm").string() + "' 2>/dev/null",
+                                &code);
+  REQUIRE(code == 0);
+  const auto js = nlohmann::json::parse(stats);
+  CHECK(js["points"].get<int>() > 500);
+  CHECK(js["map_bytes"].get<long>() == static_cast<long>(fs::file_size(dir / "m.tfm")));
+
+  const std::string out = run(
+      bin + "tether-localize --method features --map '" + (dir / "m.tfm").string() +
+          "' --heading-hint " + std::to_string(views.truth[0].theta) + " '" +
+          (dir / "view0.png").string() + "' '" + (dir / "missing.png").string() + "' 2>/dev/null",
+      &code);
+  CHECK(WEXITSTATUS(code) == 2);  // one image could not be read
+  std::istringstream lines(out);
+  std::string line;
+  REQUIRE(std::getline(lines, line));
+  const auto j = nlohmann::json::parse(line);
+  CHECK(j["method"] == "features");
+  CHECK(j["solver"] == "planar");
+  CHECK(j["accepted"] == true);
+  CHECK(j["covariance"].size() == 9);
+  CHECK(j["inliers"].get<int>() >= 12);
+  CHECK(std::hypot(j["pose"]["x"].get<double>() - views.truth[0].x,
+                   j["pose"]["y"].get<double>() - views.truth[0].y) < 0.05);
+  REQUIRE(std::getline(lines, line));
+  CHECK_THAT(nlohmann::json::parse(line)["error"].get<std::string>(),
+             Catch::Contains("missing.png"));
+  // A landmark map is not a feature map: the error names the file.
+  run(bin + "tether-localize --method features --map '" + (dir / "images" / "poses.csv").string() +
+          "' x.png 2>'" + (dir / "err.txt").string() + "'",
+      &code);
+  CHECK(WEXITSTATUS(code) == 1);
+  std::ifstream err(dir / "err.txt");
+  const std::string msg((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  CHECK_THAT(msg, Catch::Contains("poses.csv") && Catch::Contains("not a tether-feature-map"));
+  fs::remove_all(dir);
 }
