@@ -24,10 +24,10 @@ nlohmann::json pick(const nlohmann::json& m, const char* key) {
 
 void peerFigures(const nlohmann::json& m, nlohmann::json* out) {
   if (!m.contains("features_views")) return;  // the experiment ran without the peer
-  for (const char* k : {"features_mean_cm", "features_rejected", "features_views",
-                        "features_truth_mean_cm", "features_ms_per_image", "tether_ms_per_image",
-                        "features_map_build_s", "features_map_mb", "features_map_points",
-                        "landmarks_map_mb", "learning_s"})
+  for (const char* k :
+       {"features_mean_cm", "features_rejected", "features_views", "features_truth_mean_cm",
+        "features_ms_per_image", "tether_ms_per_image", "features_map_build_s", "features_map_mb",
+        "features_map_points", "landmarks_map_mb", "learning_s"})
     (*out)[k] = pick(m, k);
 }
 

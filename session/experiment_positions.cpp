@@ -379,12 +379,9 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
       j["other_views"] = others;
     }
     if (t.peer) {
-      j["features"] = {{"pose", poseJson(t.peer->pose)},
-                       {"accepted", t.peer->accepted},
-                       {"reason", t.peer->reason},
-                       {"matches", t.peer->matches},
-                       {"inliers", t.peer->inliers},
-                       {"rms_px", t.peer->rms_px},
+      j["features"] = {{"pose", poseJson(t.peer->pose)}, {"accepted", t.peer->accepted},
+                       {"reason", t.peer->reason},       {"matches", t.peer->matches},
+                       {"inliers", t.peer->inliers},     {"rms_px", t.peer->rms_px},
                        {"ms", 1000.0 * t.seconds_peer}};
     }
     if (t.retrieval.index >= 0) {

@@ -79,8 +79,9 @@ using TrialProgress = std::function<void(int done, int total)>;
 
 // Runs spec.positions trials (spec: evaluated_heading, four_views, heading_jitter_deg, seed);
 // with spec.views_dir set, every view is written there as NNN_view_DEG.png (DEG: world heading).
-// `retrieval` and `peer` (the structure-based peer, view 0 only) may be null. The odometry baseline (experiment_odometry_tour.h)
-// starts at the first position's tracker estimate (its truth if the tracker missed it).
+// `retrieval` and `peer` (the structure-based peer, view 0 only) may be null. The odometry baseline
+// (experiment_odometry_tour.h) starts at the first position's tracker estimate (its truth if the
+// tracker missed it).
 std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
                                              const NearestImageRetrieval* retrieval,
                                              const features::FeatureLocalizer* peer,

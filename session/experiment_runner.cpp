@@ -16,8 +16,8 @@
 #include "session/experiment_plots.h"
 #include "session/experiment_positions.h"
 #include "session/experiment_report.h"
-#include "session/experiment_threshold_sweep.h"
 #include "session/experiment_retrieval.h"
+#include "session/experiment_threshold_sweep.h"
 #include "session/experiment_walk.h"
 
 namespace tether::session {
