@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <random>
 
+#include "bench/localization_peer.h"
 #include "bench/suite_registry.h"
 #include "calibration/chessboard_calibration.h"
 #include "common/angle.h"
@@ -288,6 +289,14 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
       {"mean_cm_reduction", m1 > 0 && m4 > 0 ? m1 - m4 : 0.0},
       {"rejected_reduction",
        out["single_view"]["rejected"].get<int>() - out["four_view"]["rejected"].get<int>()}};
+
+  // The structure-based peer on the same training images and north views (features/).
+  std::vector<PeerTestView> north;
+  for (const Test& t : tests) north.push_back({t.truth, t.views[0]});
+  out["features"] = peerLocalization(set, cam, north, threadMs);
+  out["features_ms_per_image"] = out["features"]["ms_per_image"];
+  out["features_map_build_s"] = out["features"]["map_build_s"];
+  out["features_map_mb"] = out["features"]["map_mb"];
 
   Eigen::setNbThreads(eigen_threads);
   cv::setNumThreads(cv_threads);
