@@ -5,12 +5,22 @@
 
 namespace tether::features {
 
-std::string solverName(Solver s) { return s == Solver::kPlanar ? "planar" : "p3p"; }
+std::string solverName(Solver s) {
+  switch (s) {
+    case Solver::kPlanar:
+      return "planar";
+    case Solver::kPlanarAttitude:
+      return "planar_attitude";
+    case Solver::kP3p:
+      break;
+  }
+  return "p3p";
+}
 
 Solver parseSolver(const std::string& name) {
-  if (name == "planar") return Solver::kPlanar;
-  if (name == "p3p") return Solver::kP3p;
-  throw std::invalid_argument("solver '" + name + "': expected planar or p3p");
+  for (Solver s : {Solver::kPlanar, Solver::kPlanarAttitude, Solver::kP3p})
+    if (name == solverName(s)) return s;
+  throw std::invalid_argument("solver '" + name + "': expected planar, planar_attitude or p3p");
 }
 
 struct FeatureLocalizer::Index {
@@ -70,7 +80,8 @@ FeatureFix FeatureLocalizer::localize(const cv::Mat& gray, std::optional<double>
   rp.seed = params_.seed;
   rp.heading_hint = hint;
   rp.heading_window_rad = params_.heading_window_rad;
-  const PoseSolution s = params_.solver == Solver::kPlanar
+  rp.estimate_attitude = params_.solver == Solver::kPlanarAttitude;
+  const PoseSolution s = params_.solver != Solver::kP3p
                              ? solvePlanarRansac(cs, map_.mount, map_.camera, rp)
                              : solveP3pRansac(cs, map_.mount, map_.camera, rp);
   if (!s.ok) {

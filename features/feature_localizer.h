@@ -13,9 +13,12 @@
 
 namespace tether::features {
 
-enum class Solver { kPlanar, kP3p };
+// planar: (x, y, theta), the camera's attitude fixed by its mount; planar_attitude: the same
+// hypotheses, refined with the camera's pitch and roll free (a rocking robot); p3p: 6 DoF.
+enum class Solver { kPlanar, kPlanarAttitude, kP3p };
 std::string solverName(Solver s);
-Solver parseSolver(const std::string& name);  // "planar" | "p3p"; throws naming the value
+// "planar" | "planar_attitude" | "p3p"; throws naming the value otherwise.
+Solver parseSolver(const std::string& name);
 
 struct FeatureLocalizerParams {
   Solver solver = Solver::kPlanar;

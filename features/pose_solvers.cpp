@@ -58,34 +58,48 @@ double reprojectionError(const common::Pose2& pose, const Correspondence& c,
 
 namespace {
 
-// J^T J of the pixel residuals over (x, y, theta) (central differences: three parameters),
-// the gradient J^T r and the sum of squared residuals.
-Eigen::Matrix3d planarInformation(const common::Pose2& pose, const std::vector<Correspondence>& cs,
-                                  const std::vector<int>& use, const CameraMount& mount,
-                                  const landmarks::CameraInfo& camera, Eigen::Vector3d* g,
-                                  double* sse) {
-  auto residual = [&](const common::Pose2& q, const Correspondence& c, Eigen::Vector2d* r) {
-    const auto uv = projectCamera(cameraPose(q, mount).toCamera(c.point), camera);
+// (x, y, theta, pitch, roll): the robot's planar pose and the camera's attitude beyond its mount
+// (a robot rocking on its floor), pitch up, roll about the optical axis.
+using Params = Eigen::Matrix<double, 5, 1>;
+
+CameraPose cameraWithAttitude(const Params& v, const CameraMount& mount) {
+  CameraMount m = mount;
+  m.tilt_rad += v[3];
+  CameraPose c = cameraPose(common::Pose2(v[0], v[1], v[2]), m);
+  const double cr = std::cos(v[4]), sr = std::sin(v[4]);
+  Eigen::Matrix3d roll;
+  roll << cr, -sr, 0.0, sr, cr, 0.0, 0.0, 0.0, 1.0;
+  c.R = roll * c.R;
+  c.t = roll * c.t;
+  return c;
+}
+
+// J^T J of the pixel residuals over the first n of the parameters (central differences), the
+// gradient J^T r and the sum of squared residuals.
+Eigen::MatrixXd information(const Params& v, int n, const std::vector<Correspondence>& cs,
+                            const std::vector<int>& use, const CameraMount& mount,
+                            const landmarks::CameraInfo& camera, Eigen::VectorXd* g, double* sse) {
+  auto residual = [&](const Params& q, const Correspondence& c, Eigen::Vector2d* r) {
+    const auto uv = projectCamera(cameraWithAttitude(q, mount).toCamera(c.point), camera);
     if (!uv) return false;
     *r = *uv - c.uv;
     return true;
   };
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  g->setZero();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  *g = Eigen::VectorXd::Zero(n);
   *sse = 0.0;
-  const double h[3] = {1e-5, 1e-5, 1e-6};
+  const double h[5] = {1e-5, 1e-5, 1e-6, 1e-6, 1e-6};
   for (int k : use) {
     Eigen::Vector2d r0;
-    if (!residual(pose, cs[k], &r0)) continue;
-    Eigen::Matrix<double, 2, 3> J;
+    if (!residual(v, cs[k], &r0)) continue;
+    Eigen::MatrixXd J(2, n);
     bool ok = true;
-    for (int d = 0; d < 3 && ok; ++d) {
-      Eigen::Vector3d a = pose.vector(), b = pose.vector();
+    for (int d = 0; d < n && ok; ++d) {
+      Params a = v, b = v;
       a[d] += h[d];
       b[d] -= h[d];
       Eigen::Vector2d ra = Eigen::Vector2d::Zero(), rb = Eigen::Vector2d::Zero();
-      ok = residual(common::Pose2::fromVector(a), cs[k], &ra) &&
-           residual(common::Pose2::fromVector(b), cs[k], &rb);
+      ok = residual(a, cs[k], &ra) && residual(b, cs[k], &rb);
       J.col(d) = (ra - rb) / (2 * h[d]);
     }
     if (!ok) continue;
@@ -96,39 +110,68 @@ Eigen::Matrix3d planarInformation(const common::Pose2& pose, const std::vector<C
   return H;
 }
 
+// Gauss-Newton over the first n parameters from `v`; the covariance of (x, y, theta) with the
+// attitude marginalized (n = 5), and the rms.
+Params refine(Params v, int n, const std::vector<Correspondence>& cs, const std::vector<int>& use,
+              const CameraMount& mount, const landmarks::CameraInfo& camera,
+              Eigen::Matrix3d* covariance, double* rms_px) {
+  Eigen::VectorXd g;
+  double sse = 0.0;
+  for (int it = 0; it < 10; ++it) {
+    const Eigen::MatrixXd H = information(v, n, cs, use, mount, camera, &g, &sse);
+    // A little damping keeps a step from a poor start (two noisy points) bounded.
+    const Eigen::MatrixXd A = H + Eigen::MatrixXd(1e-6 * H.diagonal().asDiagonal()) +
+                              1e-9 * Eigen::MatrixXd::Identity(n, n);
+    const Eigen::VectorXd step = A.ldlt().solve(-g);
+    if (!step.allFinite()) break;
+    Params next = v;
+    next.head(n) += step;
+    next[2] = common::wrapAngle(next[2]);
+    double sse_next = 0.0;
+    Eigen::VectorXd g_next;
+    information(next, n, cs, use, mount, camera, &g_next, &sse_next);
+    if (sse_next > sse) break;
+    v = next;
+    if (step.head<2>().norm() < 1e-6 && step.tail(n - 2).cwiseAbs().maxCoeff() < 1e-7) break;
+  }
+  const Eigen::MatrixXd H = information(v, n, cs, use, mount, camera, &g, &sse);
+  const double rms = use.empty() ? 0.0 : std::sqrt(sse / use.size());
+  if (rms_px) *rms_px = rms;
+  if (covariance) {
+    const double sigma = std::max(0.5, rms);
+    const Eigen::MatrixXd C =
+        (H / (sigma * sigma) + 1e-12 * Eigen::MatrixXd::Identity(n, n)).inverse();
+    *covariance = C.topLeftCorner<3, 3>();
+  }
+  return v;
+}
+
+Params paramsOf(const common::Pose2& p) {
+  Params v = Params::Zero();
+  v.head<3>() = p.vector();
+  return v;
+}
+
+std::vector<int> inliersOf(const Params& v, const std::vector<Correspondence>& cs,
+                           const CameraMount& mount, const landmarks::CameraInfo& camera,
+                           double px) {
+  const CameraPose cam = cameraWithAttitude(v, mount);
+  std::vector<int> in;
+  for (size_t k = 0; k < cs.size(); ++k) {
+    const auto uv = projectCamera(cam.toCamera(cs[k].point), camera);
+    if (uv && (*uv - cs[k].uv).norm() <= px) in.push_back(static_cast<int>(k));
+  }
+  return in;
+}
+
 }  // namespace
 
 common::Pose2 refinePlanar(const common::Pose2& start, const std::vector<Correspondence>& cs,
                            const std::vector<int>& use, const CameraMount& mount,
                            const landmarks::CameraInfo& camera, Eigen::Matrix3d* covariance,
                            double* rms_px) {
-  common::Pose2 pose = start;
-  Eigen::Vector3d g;
-  double sse = 0.0;
-  for (int it = 0; it < 10; ++it) {
-    const Eigen::Matrix3d H = planarInformation(pose, cs, use, mount, camera, &g, &sse);
-    // A little damping keeps a step from a poor start (two noisy points) bounded.
-    const Eigen::Vector3d step =
-        (H + 1e-6 * H.diagonal().asDiagonal().toDenseMatrix() + 1e-9 * Eigen::Matrix3d::Identity())
-            .ldlt()
-            .solve(-g);
-    if (!step.allFinite()) break;
-    common::Pose2 next = common::Pose2::fromVector(pose.vector() + step);
-    double sse_next = 0.0;
-    Eigen::Vector3d g_next;
-    planarInformation(next, cs, use, mount, camera, &g_next, &sse_next);
-    if (sse_next > sse) break;
-    pose = next;
-    if (step.head<2>().norm() < 1e-6 && std::abs(step.z()) < 1e-7) break;
-  }
-  const Eigen::Matrix3d H = planarInformation(pose, cs, use, mount, camera, &g, &sse);
-  const double rms = use.empty() ? 0.0 : std::sqrt(sse / use.size());
-  if (rms_px) *rms_px = rms;
-  if (covariance) {
-    const double sigma = std::max(0.5, rms);
-    *covariance = (H / (sigma * sigma) + 1e-12 * Eigen::Matrix3d::Identity()).inverse();
-  }
-  return pose;
+  const Params v = refine(paramsOf(start), 3, cs, use, mount, camera, covariance, rms_px);
+  return common::Pose2(v[0], v[1], v[2]);
 }
 
 PoseSolution solvePlanarRansac(const std::vector<Correspondence>& cs, const CameraMount& mount,
@@ -165,15 +208,28 @@ PoseSolution solvePlanarRansac(const std::vector<Correspondence>& cs, const Came
     if (cost < best_cost) best_cost = cost, best = hyp;
   }
   if (!std::isfinite(best_cost)) return out;
-  // Refine on the inliers, twice: the hypothesis' ranges are rough.
+  // Refine on the inliers, twice: the hypothesis' ranges are rough. With the attitude estimated
+  // the first round takes twice the inlier distance (the hypothesis assumed the mount's).
+  const int n = p.estimate_attitude ? 5 : 3;
+  Params v = paramsOf(best);
   for (int round = 0; round < 2; ++round) {
-    const auto in = inliersOf(best, cs, mount, camera, p.inlier_px, nullptr);
-    if (in.size() < 3) return out;
-    best = refinePlanar(best, cs, in, mount, camera, nullptr, nullptr);
+    const double px = p.estimate_attitude && round == 0 ? 2.0 * p.inlier_px : p.inlier_px;
+    const auto in = inliersOf(v, cs, mount, camera, px);
+    if (static_cast<int>(in.size()) < n) return out;
+    v = refine(v, n, cs, in, mount, camera, nullptr, nullptr);
   }
-  out.inliers = inliersOf(best, cs, mount, camera, p.inlier_px, nullptr);
-  out.pose = refinePlanar(best, cs, out.inliers, mount, camera, &out.covariance, &out.rms_px);
-  out.ok = out.inliers.size() >= 3 && withinHint(out.pose, p);
+  out.inliers = inliersOf(v, cs, mount, camera, p.inlier_px);
+  if (static_cast<int>(out.inliers.size()) < n) return out;
+  v = refine(v, n, cs, out.inliers, mount, camera, &out.covariance, &out.rms_px);
+  out.pose = common::Pose2(v[0], v[1], v[2]);
+  if (p.estimate_attitude) {
+    PlanarReading a;
+    a.pose = out.pose;
+    a.tilt_error_rad = v[3];
+    a.roll_rad = v[4];
+    out.six_dof = a;
+  }
+  out.ok = withinHint(out.pose, p);
   return out;
 }
 
@@ -216,15 +272,17 @@ PoseSolution solveP3pRansac(const std::vector<Correspondence>& cs, const CameraM
   out.rms_px = std::sqrt(sse / out.inliers.size());
   out.six_dof = planarFromCamera(cam, mount);
   out.pose = out.six_dof->pose;
-  double rms_planar = 0.0;
-  // The covariance of the planar reading: from the planar residuals at that pose, unmoved.
-  Eigen::Vector3d g;
-  double sse_planar = 0.0;
-  const Eigen::Matrix3d H =
-      planarInformation(out.pose, cs, out.inliers, mount, camera, &g, &sse_planar);
-  rms_planar = std::sqrt(sse_planar / out.inliers.size());
-  const double sigma = std::max(0.5, rms_planar);
-  out.covariance = (H / (sigma * sigma) + 1e-12 * Eigen::Matrix3d::Identity()).inverse();
+  // The covariance of the planar reading: from the 6-DoF attitude's residuals, its planar part.
+  Params v = paramsOf(out.pose);
+  v[3] = out.six_dof->tilt_error_rad;
+  v[4] = out.six_dof->roll_rad;
+  Eigen::VectorXd g;
+  double sse_at = 0.0;
+  const Eigen::MatrixXd H = information(v, 5, cs, out.inliers, mount, camera, &g, &sse_at);
+  const double sigma = std::max(0.5, out.rms_px);
+  out.covariance =
+      Eigen::MatrixXd((H / (sigma * sigma) + 1e-12 * Eigen::MatrixXd::Identity(5, 5)).inverse())
+          .topLeftCorner<3, 3>();
   out.ok = withinHint(out.pose, p);
   return out;
 }

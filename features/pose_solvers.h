@@ -31,6 +31,9 @@ struct RansacParams {
   // Planar hypotheses farther than this from the hint's heading are discarded (rad).
   std::optional<double> heading_hint;
   double heading_window_rad = 0.35;  // 20°
+  // Planar: also estimate the camera's pitch and roll beyond its mount (a robot rocking on an
+  // uneven floor) in the refinement, marginalized out of the covariance.
+  bool estimate_attitude = false;
 };
 
 struct PoseSolution {
@@ -39,7 +42,8 @@ struct PoseSolution {
   std::vector<int> inliers;                                  // indices into the correspondences
   double rms_px = 0.0;                                       // of the inliers at `pose`
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // of (x, y, theta)
-  std::optional<PlanarReading> six_dof;  // p3p: the 6-DoF result read onto the plane
+  // p3p: the 6-DoF result read onto the plane; planar with estimate_attitude: the attitude.
+  std::optional<PlanarReading> six_dof;
 };
 
 // Pixel error of a correspondence under a planar robot pose; infinity when behind the camera.

@@ -94,3 +94,44 @@ TEST_CASE("refinement is exact on exact correspondences", "[features]") {
   CHECK(common::poseError(p, truth).norm() < 1e-5);
   CHECK(rms < 1e-3);
 }
+
+TEST_CASE("the planar solver with the attitude free recovers a rocking camera's pose",
+          "[features]") {
+  const features::CameraMount mount{0.35, 0.0};
+  // The camera pitched 1.2° down and rolled 0.8° beyond its mount (a robot rocking).
+  const features::CameraMount rocked{0.35, common::deg2rad(-1.2)};
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    const common::Pose2 truth(0.5 * seed, 1.0, 0.5 * seed);
+    auto cam = features::cameraPose(truth, rocked);
+    const double r = common::deg2rad(0.8);
+    Eigen::Matrix3d roll;
+    roll << std::cos(r), -std::sin(r), 0, std::sin(r), std::cos(r), 0, 0, 0, 1;
+    cam.R = roll * cam.R;
+    cam.t = roll * cam.t;
+    // Correspondences as seen by the rocked camera (the generator's points, reprojected).
+    auto cs = synthetic(truth, mount, 80, 0.3, 0.3, 20 + seed);
+    std::vector<features::Correspondence> seen;
+    for (const auto& c : cs) {
+      const auto level =
+          features::projectCamera(features::cameraPose(truth, mount).toCamera(c.point), camera());
+      const auto uv = features::projectCamera(cam.toCamera(c.point), camera());
+      if (!uv || !level) continue;
+      // Keep the generator's noise or its wrong match, moved as the rocking moves the point.
+      seen.push_back({c.point, c.uv + (*uv - *level)});
+    }
+    features::RansacParams p;
+    p.seed = seed;
+    p.estimate_attitude = true;
+    const auto s = features::solvePlanarRansac(seen, mount, camera(), p);
+    REQUIRE(s.ok);
+    REQUIRE(s.six_dof);
+    CHECK(common::poseError(s.pose, truth).head<2>().norm() < 0.02);
+    CHECK(common::rad2deg(s.six_dof->tilt_error_rad) == Approx(-1.2).margin(0.15));
+    CHECK(std::abs(common::rad2deg(s.six_dof->roll_rad)) == Approx(0.8).margin(0.15));
+    CHECK(s.rms_px < 1.0);
+    // With the attitude fixed at the mount's, the same views leave pixels of error.
+    p.estimate_attitude = false;
+    const auto fixed = features::solvePlanarRansac(seen, mount, camera(), p);
+    CHECK((!fixed.ok || fixed.rms_px > s.rms_px + 0.3));
+  }
+}
