@@ -102,6 +102,12 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   CHECK(s["mean_views_fused"].get<double>() == Approx(1.0));
   CHECK(o.metrics.contains("mean_cm"));
   CHECK(o.metrics.contains("four_view_mean_cm"));
+  // The structure-based peer ran beside tether on the same views, with its map saved.
+  CHECK(o.metrics["features_views"] == 8);
+  CHECK(o.metrics["features_rejected"].get<int>() <= 3);
+  CHECK(o.metrics["features_truth_mean_cm"].get<double>() < 5.0);
+  CHECK(o.metrics["features_map_mb"].get<double>() > 0.0);
+  CHECK(fs::exists(out / "features.tfm"));
   // The map has landmarks at every test position's true pose; an accepted estimate had them.
   // Nor is any of them featureless: tiny's walls are textured everywhere.
   int featureless_rejected = 0;
