@@ -226,7 +226,7 @@ PoseSolution solvePlanarRansac(const std::vector<Correspondence>& cs, const Came
     PlanarReading a;
     a.pose = out.pose;
     a.tilt_error_rad = v[3];
-    a.roll_rad = v[4];
+    a.roll_rad = -v[4];  // planarFromCamera's sign: the camera's right side up
     out.six_dof = a;
   }
   out.ok = withinHint(out.pose, p);
@@ -275,7 +275,7 @@ PoseSolution solveP3pRansac(const std::vector<Correspondence>& cs, const CameraM
   // The covariance of the planar reading: from the 6-DoF attitude's residuals, its planar part.
   Params v = paramsOf(out.pose);
   v[3] = out.six_dof->tilt_error_rad;
-  v[4] = out.six_dof->roll_rad;
+  v[4] = -out.six_dof->roll_rad;  // cameraWithAttitude turns the other way
   Eigen::VectorXd g;
   double sse_at = 0.0;
   const Eigen::MatrixXd H = information(v, 5, cs, out.inliers, mount, camera, &g, &sse_at);

@@ -127,7 +127,10 @@ TEST_CASE("the planar solver with the attitude free recovers a rocking camera's 
     REQUIRE(s.six_dof);
     CHECK(common::poseError(s.pose, truth).head<2>().norm() < 0.02);
     CHECK(common::rad2deg(s.six_dof->tilt_error_rad) == Approx(-1.2).margin(0.15));
-    CHECK(std::abs(common::rad2deg(s.six_dof->roll_rad)) == Approx(0.8).margin(0.15));
+    // The roll as planarFromCamera reads it from the same camera.
+    const double read = features::planarFromCamera(cam, mount).roll_rad;
+    CHECK(s.six_dof->roll_rad == Approx(read).margin(common::deg2rad(0.15)));
+    CHECK(std::abs(common::rad2deg(read)) == Approx(0.8).margin(0.01));
     CHECK(s.rms_px < 1.0);
     // With the attitude fixed at the mount's, the same views leave pixels of error.
     p.estimate_attitude = false;
