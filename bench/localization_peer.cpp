@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "common/camera_calibration.h"
 #include "features/feature_localizer.h"
 #include "features/feature_map_builder.h"
 #include "features/feature_map_file.h"
@@ -28,11 +29,17 @@ nlohmann::json peerLocalization(const landmarks::TrainingSet& set,
   std::filesystem::remove(file);
   const size_t points = map.points.size();
   const features::FeatureLocalizer loc(std::move(map));
+  // Training images undistorted with a calibration: the views are too (timed, as tether's are).
+  common::Undistorter undistort;
+  if (set.calibration)
+    undistort =
+        common::Undistorter(*set.calibration, common::undistortedIntrinsics(*set.calibration));
   double cpu = 0.0, sum = 0.0, worst = 0.0;
   int accepted = 0;
   for (const PeerTestView& v : views) {
     const double c0 = thread_ms();
-    const features::FeatureFix fix = loc.localize(v.image);  // no hint, as tether's single view
+    const cv::Mat image = undistort.empty() ? v.image : undistort(v.image);
+    const features::FeatureFix fix = loc.localize(image);  // no hint, as tether's single view
     cpu += thread_ms() - c0;
     if (!fix.accepted) continue;
     ++accepted;
