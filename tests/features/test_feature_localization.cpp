@@ -1,0 +1,187 @@
+// The structure-based peer end to end on rendered captures of the tiny world: a map built from
+// the tiny-map fixture's captures (known poses, as the tether gives them), then views rendered
+// at random free poses, each localized alone.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <sstream>
+
+#include "common/angle.h"
+#include "features/feature_localizer.h"
+#include "features/feature_map_builder.h"
+#include "planner/world_floor_map.h"
+#include "sim/camera_renderer.h"
+#include "sim/world.h"
+#include "tests/explorer_robot/tiny_map_fixture.h"
+
+using namespace tether;
+
+namespace {
+
+struct Views {
+  std::vector<common::Pose2> truth;
+  std::vector<cv::Mat> images;
+};
+
+// Views at free poses of the mapped area, looking along one of the four headings (±5°).
+Views tinyViews(int n, uint64_t seed) {
+  const sim::World world = sim::loadWorld("tiny");
+  planner::FloorMap floor = planner::floorMapFromWorld(world);
+  floor.keep_out = {{world.base_start.translation(), world.base.radius}};
+  sim::RobotBody base;
+  base.pose = world.base_start;
+  base.radius = world.base.radius;
+  base.height = world.base.body_height;
+  std::mt19937_64 rng(seed);
+  const auto [lo, hi] = floor.bounds();
+  std::uniform_real_distribution<double> ux(lo.x() + 0.3, hi.x() - 0.3),
+      uy(lo.y() + 0.3, hi.y() - 0.3), turn(-common::deg2rad(5), common::deg2rad(5));
+  std::uniform_int_distribution<int> heading(0, 3);
+  sim::RenderEffects fx;
+  fx.noise_sigma = 2.0;
+  Views v;
+  while (static_cast<int>(v.truth.size()) < n) {
+    const Eigen::Vector2d p(ux(rng), uy(rng));
+    if (!floor.isFree(p, 0.3)) continue;
+    const common::Pose2 pose(p.x(), p.y(), heading(rng) * common::kPi / 2 + turn(rng));
+    v.truth.push_back(pose);
+    v.images.push_back(sim::renderCamera(world, pose, world.explorer_camera, {base}, fx, &rng));
+  }
+  return v;
+}
+
+// The fixture's captures at 20 cm, rendered once for the test cases of this file.
+const landmarks::TrainingSet& tinyCaptures() {
+  static const landmarks::TrainingSet set = [] {
+    testing::TinyMapOptions o;
+    o.spacing_m = 0.2;
+    return testing::renderTinyCaptures(o);
+  }();
+  return set;
+}
+
+// Runs a command, returns its stdout; *code its exit status.
+std::string run(const std::string& cmd, int* code) {
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  char buf[4096];
+  while (pipe && std::fgets(buf, sizeof buf, pipe.get())) out += buf;
+  *code = pclose(pipe.release());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the peer localizes views of the tiny world within 5 cm", "[features]") {
+  const landmarks::TrainingSet& set = tinyCaptures();
+  features::BuildParams bp;
+  features::BuildStats stats;
+  const features::FeatureMap map = features::buildFeatureMap(set, set.camera, bp, &stats);
+  INFO(stats.images << " images, " << stats.keypoints << " keypoints, " << stats.pairs << " pairs, "
+                    << stats.matches << " matches, " << stats.tracks << " tracks, " << stats.points
+                    << " points");
+  REQUIRE(map.points.size() > 500);
+  // The mapped points lie in the room (2.5 m x 2 m, walls 2.5 m high), none far outside.
+  int outside = 0;
+  for (const auto& p : map.points) {
+    const auto& x = p.position;
+    outside +=
+        x.x() < -0.1 || x.x() > 2.6 || x.y() < -0.1 || x.y() > 2.1 || x.z() < -0.5 || x.z() > 2.3;
+  }
+  CHECK(outside < static_cast<int>(map.points.size()) / 50);
+
+  const Views views = tinyViews(16, 11);
+  for (const auto solver : {features::Solver::kPlanar, features::Solver::kP3p}) {
+    features::FeatureLocalizerParams lp;
+    lp.solver = solver;
+    const features::FeatureLocalizer loc(map, lp);
+    int accepted = 0, within = 0;
+    for (size_t k = 0; k < views.truth.size(); ++k) {
+      const auto fix = loc.localize(views.images[k], views.truth[k].theta);
+      if (!fix.accepted) continue;
+      ++accepted;
+      const double err = common::poseError(fix.pose, views.truth[k]).head<2>().norm();
+      INFO(features::solverName(solver)
+           << " view " << k << ": " << fix.inliers << " inliers, " << 100 * err << " cm");
+      CHECK(err < 0.05);
+      within += err < 0.05;
+    }
+    INFO(features::solverName(solver) << ": " << accepted << " of 16 accepted");
+    CHECK(accepted >= 13);
+  }
+  // Without a hint too, and a view of another world's size is refused.
+  const features::FeatureLocalizer loc(map);
+  const auto fix = loc.localize(views.images[0]);
+  CHECK(fix.accepted);
+  CHECK(common::poseError(fix.pose, views.truth[0]).head<2>().norm() < 0.05);
+  CHECK_THROWS_AS(loc.localize(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+}
+
+TEST_CASE("tether-map-features and tether-localize --method features on an image folder",
+          "[features]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "tether_test_feature_programs";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "images");
+  const landmarks::TrainingSet& set = tinyCaptures();
+  {
+    std::ofstream poses(dir / "images" / "poses.csv");
+    poses << "file,x,y,theta,heading_id\n";
+    for (size_t k = 0; k < set.images.size(); ++k) {
+      const std::string name = "img_" + std::to_string(k) + ".png";
+      REQUIRE(cv::imwrite((dir / "images" / name).string(), set.images[k].image));
+      const auto& p = set.images[k].pose;
+      poses << name << "," << p.x << "," << p.y << "," << p.theta << "," << set.images[k].heading_id
+            << "\n";
+    }
+  }
+  const Views views = tinyViews(2, 23);
+  for (int k = 0; k < 2; ++k)
+    REQUIRE(cv::imwrite((dir / ("view" + std::to_string(k) + ".png")).string(), views.images[k]));
+  const std::string bin = std::string(TETHER_BINARY_DIR) + "/bin/";
+  int code = 0;
+  const std::string stats = run(bin + "tether-map-features '" + (dir / "images").string() +
+                                    "' --out '" + (dir / "m.tfm").string() + "' 2>/dev/null",
+                                &code);
+  REQUIRE(code == 0);
+  const auto js = nlohmann::json::parse(stats);
+  CHECK(js["points"].get<int>() > 500);
+  CHECK(js["map_bytes"].get<long>() == static_cast<long>(fs::file_size(dir / "m.tfm")));
+
+  const std::string out = run(
+      bin + "tether-localize --method features --map '" + (dir / "m.tfm").string() +
+          "' --heading-hint " + std::to_string(views.truth[0].theta) + " '" +
+          (dir / "view0.png").string() + "' '" + (dir / "missing.png").string() + "' 2>/dev/null",
+      &code);
+  CHECK(WEXITSTATUS(code) == 2);  // one image could not be read
+  std::istringstream lines(out);
+  std::string line;
+  REQUIRE(std::getline(lines, line));
+  const auto j = nlohmann::json::parse(line);
+  CHECK(j["method"] == "features");
+  CHECK(j["solver"] == "planar");
+  CHECK(j["accepted"] == true);
+  CHECK(j["covariance"].size() == 9);
+  CHECK(j["inliers"].get<int>() >= 12);
+  CHECK(std::hypot(j["pose"]["x"].get<double>() - views.truth[0].x,
+                   j["pose"]["y"].get<double>() - views.truth[0].y) < 0.05);
+  REQUIRE(std::getline(lines, line));
+  CHECK_THAT(nlohmann::json::parse(line)["error"].get<std::string>(),
+             Catch::Contains("missing.png"));
+  // A landmark map is not a feature map: the error names the file.
+  run(bin + "tether-localize --method features --map '" + (dir / "images" / "poses.csv").string() +
+          "' x.png 2>'" + (dir / "err.txt").string() + "'",
+      &code);
+  CHECK(WEXITSTATUS(code) == 1);
+  std::ifstream err(dir / "err.txt");
+  const std::string msg((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  CHECK_THAT(msg, Catch::Contains("poses.csv") && Catch::Contains("not a tether-feature-map"));
+  fs::remove_all(dir);
+}
