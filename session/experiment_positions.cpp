@@ -118,7 +118,8 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     if (retrieval) t.retrieval = retrieval->query(image, t.nominal_heading);
     if (peer) {
       const auto t1 = std::chrono::steady_clock::now();
-      t.peer = peer->localize(image, t.nominal_heading);
+      // Through the lens the map was learned with, as tether's own localizer sees the view.
+      t.peer = peer->localize(localizer.undistorted(image), t.nominal_heading);
       t.seconds_peer = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     if (spec.four_views) {

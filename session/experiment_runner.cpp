@@ -166,7 +166,10 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
     std::optional<features::FeatureLocalizer> peer_localizer;
     if (spec.peer) {
       say("building the structure-based peer's feature map");
-      peer = buildPeerMap(env.training, env.training.camera, (out / "features.tfm").string());
+      // From the images tether learned from: undistorted with the map's calibration, if any.
+      landmarks::TrainingSet peer_set = env.training;
+      if (env.map.calibration) landmarks::undistortTrainingSet(peer_set, *env.map.calibration);
+      peer = buildPeerMap(peer_set, peer_set.camera, (out / "features.tfm").string());
       say("  " + std::to_string(peer->map.points.size()) + " points in " +
           std::to_string(peer->build_s) + " s, " + std::to_string(peer->map_mb) + " MB");
       peer_localizer.emplace(peer->map);

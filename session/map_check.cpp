@@ -23,7 +23,14 @@ landmarks::LandmarkMap loadMapForWorld(const std::string& map_file, const sim::W
     throw std::runtime_error(std::string("cannot load the map: ") + e.what());
   }
   const sim::CameraModel& cam = world.explorer_camera;
-  const landmarks::CameraInfo& mc = map.camera;
+  // A map learned from undistorted images holds the undistorted pinhole; the camera it was
+  // learned from is its calibration's.
+  landmarks::CameraInfo mc = map.camera;
+  if (map.calibration) {
+    mc.width = map.calibration->width;
+    mc.height = map.calibration->height;
+    mc.fx = map.calibration->intrinsics.fx;
+  }
   std::ostringstream why;
   if (mc.width != cam.width || mc.height != cam.height) {
     why << "its camera is " << mc.width << "x" << mc.height << " px, the explorer camera of world '"

@@ -32,7 +32,8 @@ if(TARGET tether-session AND TARGET tether-explorer AND TARGET tether-localize)
   tether_test(test_session_single_robot SERIAL
     SOURCES test_session_single_robot.cpp session_runs.cpp
             ${CMAKE_CURRENT_SOURCE_DIR}/../explorer_robot/tiny_map_fixture.cpp
-    DEPS tether_landmarks tether_planner_world tether_sim nlohmann_json::nlohmann_json)
+    DEPS tether_landmarks tether_planner_world tether_sim tether_session_lib
+         nlohmann_json::nlohmann_json)
   add_dependencies(test_session_single_robot tether-session tether-sim tether-explorer
                    tether-localize)
 endif()

@@ -12,6 +12,8 @@
 
 #include "landmarks/camera_info.h"
 #include "landmarks/map_file.h"
+#include "session/map_check.h"
+#include "sim/world.h"
 #include "tests/explorer_robot/tiny_map_fixture.h"
 #include "tests/session/session_runs.h"
 
@@ -210,4 +212,31 @@ TEST_CASE("a single-robot session refuses a missing or unfit map and mapping opt
     CHECK(run(args) != 0);
     CHECK_FALSE(fs::exists(out));
   }
+}
+
+TEST_CASE("a map learned from undistorted images fits the camera of its calibration",
+          "[session][single_robot]") {
+  const fs::path dir = fs::path(freshDir("tether_session_calibrated_map"));
+  fs::create_directories(dir);
+  tether::landmarks::LandmarkMap map = tether::landmarks::loadMap(tinyMapFile());
+  const tether::sim::World world = tether::sim::loadWorld("tiny");
+  const double fx = map.camera.fx;
+  // Undistortion with every pixel valid shortens the focal length of the map's pinhole; the
+  // camera it was learned from is the calibration's.
+  tether::common::CameraCalibration cal;
+  cal.width = map.camera.width;
+  cal.height = map.camera.height;
+  cal.intrinsics = {0.996 * fx, 0.996 * fx, map.camera.cx + 10, map.camera.cy - 2};
+  cal.distortion = {-0.27, 0.02, 0.001, 0.0, 0.16};
+  map.calibration = cal;
+  map.camera.fx = map.camera.fy = 0.94 * fx;
+  const std::string ok = (dir / "calibrated.tlm").string();
+  tether::landmarks::saveMap(map, ok);
+  CHECK(tether::session::loadMapForWorld(ok, world).landmarkCount() == map.landmarkCount());
+  // A calibration of another lens does not fit.
+  map.calibration->intrinsics.fx = map.calibration->intrinsics.fy = 0.9 * fx;
+  const std::string bad = (dir / "other_lens.tlm").string();
+  tether::landmarks::saveMap(map, bad);
+  CHECK_THROWS_WITH(tether::session::loadMapForWorld(bad, world),
+                    Catch::Contains("does not fit") && Catch::Contains("focal length"));
 }
