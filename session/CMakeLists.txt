@@ -8,7 +8,7 @@ if(TARGET tether_sim)
          nlohmann_json::nlohmann_json
          ${OpenCV_LIBS})
   tether_program(tether-session SOURCES session_main.cpp
-    DEPS tether_session_lib tether_planner tether_occupancy CLI11::CLI11)
+    DEPS tether_session_lib tether_planner tether_occupancy tether_tracker CLI11::CLI11)
   if(TARGET tether-relay)
     add_dependencies(tether-session tether-relay)  # started by --faults
   endif()

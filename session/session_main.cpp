@@ -31,6 +31,7 @@
 #include "sim/floor_plan_export.h"
 #include "sim/sensor_profile.h"
 #include "sim/world.h"
+#include "tracker/helix_calibration.h"
 
 namespace fs = std::filesystem;
 using tether::session::LaunchOptions;
@@ -416,7 +417,12 @@ void startMappingRobots(SessionLauncher& launcher, const Options& o, const Input
   std::vector<std::string> base{bin + "/tether-base", "--start", startArg(in.world.base_start),
                                 "--tracker", o.tracker, "--lcm-url", url,
                                 // configured for the scanner the profile simulates
-                                "--laser-model", o.profile == "ideal" ? "exact" : "accurange4000"};
+                                "--laser-model", o.profile == "ideal" ? "exact" : "accurange4000",
+                                // and the helix table of the camera the profile simulates
+                                "--helix-calibration",
+                                o.profile == "ideal"
+                                    ? tether::tracker::HelixCalibration::defaultPath()
+                                    : tether::tracker::HelixCalibration::realisticPath()};
   if (o.stations == "site") {
     base.push_back("--site");
     base.push_back(writeSiteFile(in.world, o.out_dir));
