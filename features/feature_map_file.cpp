@@ -7,6 +7,8 @@
 #include <iterator>
 #include <sstream>
 
+#include "common/binary_codec.h"
+
 #include "landmarks/map_file.h"
 
 namespace tether::features {
@@ -17,95 +19,13 @@ constexpr uint32_t kByteOrderMark = 0x01020304u;
 const size_t kHeaderSize = kMagic.size() + 4 + 4 + 8;
 constexpr uint32_t kMaxPoints = 1u << 24;
 
-class Writer {
- public:
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) buf.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void i32(int32_t v) { u32(static_cast<uint32_t>(v)); }
-  void u64(uint64_t v) {
-    for (int i = 0; i < 8; ++i) buf.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void f64(double v) {
-    uint64_t u;
-    std::memcpy(&u, &v, 8);
-    u64(u);
-  }
-  void bytes(const uint8_t* p, size_t n) { buf.insert(buf.end(), p, p + n); }
-  std::vector<uint8_t> buf;
-};
+using Writer = common::BinaryWriter;
 
-class Reader {
+// Every read checked against what is left; errors name the feature map file.
+class Reader : public common::BinaryReader<FeatureMapFileError> {
  public:
   Reader(const std::vector<uint8_t>& b, size_t begin, size_t end, const std::string& name)
-      : b_(b), pos_(begin), end_(end), name_(name) {}
-  std::string where;  // "point 12"
-
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    std::ostringstream s;
-    s << "feature map file '" << name_ << "': " << (where.empty() ? "" : where + ": ") << "field '"
-      << field << "' " << what << " (at byte " << pos_ << ")";
-    throw FeatureMapFileError(s.str());
-  }
-  void need(size_t n, const std::string& field) {
-    if (end_ - pos_ < n)
-      fail(field, "is cut off: needs " + std::to_string(n) + " bytes, " +
-                      std::to_string(end_ - pos_) + " left — the file is truncated");
-  }
-  uint32_t u32(const std::string& field) {
-    need(4, field);
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b_[pos_ + i]) << (8 * i);
-    pos_ += 4;
-    return v;
-  }
-  int32_t range(const std::string& field, int32_t lo, int32_t hi) {
-    const int32_t v = static_cast<int32_t>(u32(field));
-    if (v < lo || v > hi) {
-      pos_ -= 4;
-      fail(field, "= " + std::to_string(v) + ", expected " + std::to_string(lo) + ".." +
-                      std::to_string(hi));
-    }
-    return v;
-  }
-  uint64_t u64(const std::string& field) {
-    need(8, field);
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b_[pos_ + i]) << (8 * i);
-    pos_ += 8;
-    return v;
-  }
-  double f64(const std::string& field) {
-    const uint64_t u = u64(field);
-    double v;
-    std::memcpy(&v, &u, 8);
-    if (!std::isfinite(v)) {
-      pos_ -= 8;
-      fail(field, "is not a finite number (" + std::to_string(v) + ")");
-    }
-    return v;
-  }
-  double atLeast(const std::string& field, double lo, bool strict) {
-    const double v = f64(field);
-    if (strict ? !(v > lo) : !(v >= lo)) {
-      pos_ -= 8;
-      fail(field,
-           "= " + std::to_string(v) + ", expected " + (strict ? "> " : ">= ") + std::to_string(lo));
-    }
-    return v;
-  }
-  void raw(uint8_t* out, size_t n, const std::string& field) {
-    need(n, field);
-    std::memcpy(out, b_.data() + pos_, n);
-    pos_ += n;
-  }
-  size_t pos() const { return pos_; }
-  size_t left() const { return end_ - pos_; }
-
- private:
-  const std::vector<uint8_t>& b_;
-  size_t pos_, end_;
-  std::string name_;
+      : BinaryReader(b, begin, end, "feature map file '" + name + "'") {}
 };
 
 bool finitePoint(const MapPoint& p) {
