@@ -1,14 +1,11 @@
 // An image's attitude (common shift and roll of its features) from landmark residuals, the
 // posterior's attitude nuisance, and the localizer's on views taken with the camera tilted or
 // rolled.
-#include <catch2/catch.hpp>
-
 #include <Eigen/Core>
-
+#include <catch2/catch.hpp>
 #include <cmath>
-#include <random>
-
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "common/angle.h"
 #include "landmarks/image_attitude.h"
@@ -50,6 +47,41 @@ TEST_CASE("an image's shift and roll are recovered from its residuals despite wr
   CHECK(none.shift_px.norm() == 0.0);
 }
 
+namespace {
+
+// Eight north views of the lab map at random poses, each moved by the affine `warp` (the
+// camera's attitude), localized by a localizer without the nuisance and one with it.
+struct WarpedViews {
+  int both_accepted = 0, accepted_without = 0, accepted_with = 0;
+  double error_without = 0.0, error_with = 0.0;  // m, summed over the views both accepted
+};
+
+WarpedViews localizeWarped(const MapLocalizer& without, const MapLocalizer& with, uint64_t seed,
+                           const cv::Mat& warp) {
+  const auto& f = tether::testing::labMap();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(f.x_min + 0.1, f.x_max - 0.1),
+      uy(f.y_min + 0.1, f.y_max - 0.1);
+  WarpedViews w;
+  for (int k = 0; k < 8; ++k) {
+    const Pose2 truth(ux(rng), uy(rng), f.theta);
+    cv::Mat image = tether::testing::renderAt(f.world, truth, &rng), warped;
+    cv::warpAffine(image, warped, warp, image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    LocalizeOptions o;
+    o.heading_hint = f.theta;
+    const auto a = without.localize(warped, o), b = with.localize(warped, o);
+    w.accepted_without += a.accepted;
+    w.accepted_with += b.accepted;
+    if (!a.accepted || !b.accepted) continue;
+    w.error_without += std::hypot(a.pose.x - truth.x, a.pose.y - truth.y);
+    w.error_with += std::hypot(b.pose.x - truth.x, b.pose.y - truth.y);
+    ++w.both_accepted;
+  }
+  return w;
+}
+
+}  // namespace
+
 TEST_CASE("a view with the camera tilted is placed better with the tilt nuisance",
           "[localizer][attitude]") {
   const auto& f = tether::testing::labMap();
@@ -57,30 +89,15 @@ TEST_CASE("a view with the camera tilted is placed better with the tilt nuisance
   level_params.tilt_sigma_deg = 0.0;
   tilt_params.tilt_sigma_deg = 1.0;
   const MapLocalizer level(f.map, level_params), tilt(f.map, tilt_params);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ux(f.x_min + 0.1, f.x_max - 0.1),
-      uy(f.y_min + 0.1, f.y_max - 0.1);
   // A camera pitched down by about 0.8 degrees moves the whole image up by f tan(0.8 deg).
   const double shift = f.camera.fy * std::tan(tether::common::deg2rad(0.8));
-  double level_err = 0.0, tilt_err = 0.0;
-  int n = 0;
-  for (int k = 0; k < 8; ++k) {
-    const Pose2 truth(ux(rng), uy(rng), f.theta);
-    cv::Mat image = tether::testing::renderAt(f.world, truth, &rng), tilted;
-    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 0, 0, 1, -shift);
-    cv::warpAffine(image, tilted, m, image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    LocalizeOptions o;
-    o.heading_hint = f.theta;
-    const auto a = level.localize(tilted, o), b = tilt.localize(tilted, o);
-    if (!a.accepted || !b.accepted) continue;
-    level_err += std::hypot(a.pose.x - truth.x, a.pose.y - truth.y);
-    tilt_err += std::hypot(b.pose.x - truth.x, b.pose.y - truth.y);
-    ++n;
-  }
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 0, 0, 1, -shift);
+  const WarpedViews w = localizeWarped(level, tilt, 11, m);
+  const int n = w.both_accepted;
   REQUIRE(n >= 5);
-  INFO("mean error level " << level_err / n << " m, with tilt " << tilt_err / n << " m");
-  CHECK(tilt_err < 0.7 * level_err);
-  CHECK(tilt_err / n < 0.03);
+  INFO("mean error level " << w.error_without / n << " m, with tilt " << w.error_with / n << " m");
+  CHECK(w.error_with < 0.7 * w.error_without);
+  CHECK(w.error_with / n < 0.03);
 }
 
 TEST_CASE("the posterior recovers a view's tilt and roll from its matches",
@@ -123,31 +140,15 @@ TEST_CASE("a view with the camera rolled is placed better with the roll nuisance
   upright_params.roll_sigma_deg = 0.0;
   roll_params.roll_sigma_deg = 1.0;
   const MapLocalizer upright(f.map, upright_params), roll(f.map, roll_params);
-  std::mt19937_64 rng(12);
-  std::uniform_real_distribution<double> ux(f.x_min + 0.1, f.x_max - 0.1),
-      uy(f.y_min + 0.1, f.y_max - 0.1);
-  double upright_err = 0.0, roll_err = 0.0;
-  int n = 0, upright_accepted = 0, roll_accepted = 0;
-  for (int k = 0; k < 8; ++k) {
-    const Pose2 truth(ux(rng), uy(rng), f.theta);
-    cv::Mat image = tether::testing::renderAt(f.world, truth, &rng), rolled;
-    // The camera rolled by 1.2 degrees turns the image about its principal point.
-    const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(f.camera.cx, f.camera.cy), 1.2, 1.0);
-    cv::warpAffine(image, rolled, m, image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    LocalizeOptions o;
-    o.heading_hint = f.theta;
-    const auto a = upright.localize(rolled, o), b = roll.localize(rolled, o);
-    upright_accepted += a.accepted;
-    roll_accepted += b.accepted;
-    if (!a.accepted || !b.accepted) continue;
-    upright_err += std::hypot(a.pose.x - truth.x, a.pose.y - truth.y);
-    roll_err += std::hypot(b.pose.x - truth.x, b.pose.y - truth.y);
-    ++n;
-  }
-  INFO("accepted upright " << upright_accepted << ", with roll " << roll_accepted);
-  CHECK(roll_accepted >= upright_accepted);
+  // The camera rolled by 1.2 degrees turns the image about its principal point.
+  const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(f.camera.cx, f.camera.cy), 1.2, 1.0);
+  const WarpedViews w = localizeWarped(upright, roll, 12, m);
+  INFO("accepted upright " << w.accepted_without << ", with roll " << w.accepted_with);
+  CHECK(w.accepted_with >= w.accepted_without);
+  const int n = w.both_accepted;
   REQUIRE(n >= 5);
-  INFO("mean error upright " << upright_err / n << " m, with roll " << roll_err / n << " m");
-  CHECK(roll_err < 0.8 * upright_err);
-  CHECK(roll_err / n < 0.03);
+  INFO("mean error upright " << w.error_without / n << " m, with roll " << w.error_with / n
+                             << " m");
+  CHECK(w.error_with < 0.8 * w.error_without);
+  CHECK(w.error_with / n < 0.03);
 }
