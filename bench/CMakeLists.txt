@@ -2,9 +2,7 @@
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 set(bench_libs)
 foreach(lib sim calibration tracker planner planner_world fusion landmarks features datasets viewer session_lib explorer_lib base_lib)
-  if(TARGET tether_${lib})
-    list(APPEND bench_libs tether_${lib})
-  endif()
+  list(APPEND bench_libs tether_${lib})
 endforeach()
 tether_program(tether-bench SOURCES ${bench_sources}
   DEPS tether_common CLI11::CLI11 nlohmann_json::nlohmann_json ${bench_libs})

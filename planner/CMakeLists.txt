@@ -5,8 +5,6 @@ tether_library(planner
   SOURCES floor_map.cpp grid_floor.cpp router.cpp coverage_plan.cpp station_choice.cpp
           site_file.cpp random_poses.cpp plan_json.cpp
   DEPS tether_common tether_occupancy nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-if(TARGET tether_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../sim/top_down_map.h)
-  tether_library(planner_world SOURCES world_floor_map.cpp DEPS tether_planner tether_sim)
-  tether_program(tether-plan SOURCES plan_main.cpp
-    DEPS tether_planner_world CLI11::CLI11 ${OpenCV_LIBS})
-endif()
+tether_library(planner_world SOURCES world_floor_map.cpp DEPS tether_planner tether_sim)
+tether_program(tether-plan SOURCES plan_main.cpp
+  DEPS tether_planner_world CLI11::CLI11 ${OpenCV_LIBS})

@@ -15,12 +15,8 @@ endif()
 set(sim_sources world.cpp texture.cpp laser_model.cpp laser_params.cpp realistic_laser.cpp
                 diff_drive.cpp odometry_model.cpp sensor_profile.cpp sensor_timing.cpp
                 floor_plan_export.cpp camera_errors.cpp camera_optics.cpp camera_image.cpp
-                floor_rocking.cpp scene_variants.cpp chessboard_views.cpp)
-foreach(optional camera_renderer.cpp top_down_map.cpp simulation.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${optional})
-    list(APPEND sim_sources ${optional})
-  endif()
-endforeach()
+                floor_rocking.cpp scene_variants.cpp chessboard_views.cpp camera_renderer.cpp
+                top_down_map.cpp simulation.cpp)
 
 tether_library(sim SOURCES ${sim_sources}
   DEPS tether_common tether_occupancy Eigen3::Eigen ${OpenCV_LIBS})
@@ -29,7 +25,5 @@ target_compile_definitions(tether_sim PRIVATE
   TETHER_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
   TETHER_TEXTURE_DIR_DEFAULT="${TETHER_OPENCV_SAMPLES_DIR}")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tether_sim_main.cpp)
-  tether_program(tether-sim SOURCES tether_sim_main.cpp
-    DEPS tether_sim tether_common CLI11::CLI11)
-endif()
+tether_program(tether-sim SOURCES tether_sim_main.cpp
+  DEPS tether_sim tether_common CLI11::CLI11)

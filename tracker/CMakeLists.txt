@@ -12,7 +12,5 @@ target_compile_definitions(tether_tracker PRIVATE ${PCL_DEFINITIONS}
 
 # tether-calibrate-helix: builds the helix tracker's look-up table from simulated base-camera
 # images at known distances (tracker/README.md).
-if(TARGET tether_sim)
-  tether_program(tether-calibrate-helix SOURCES calibrate_helix_main.cpp
-    DEPS tether_tracker tether_sim tether_common CLI11::CLI11)
-endif()
+tether_program(tether-calibrate-helix SOURCES calibrate_helix_main.cpp
+  DEPS tether_tracker tether_sim tether_common CLI11::CLI11)

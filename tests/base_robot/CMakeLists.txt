@@ -1,12 +1,8 @@
-if(TARGET tether_base_lib AND TARGET tether_sim)
-  tether_test(test_base_robot
-    SOURCES test_base_tracker_node.cpp test_helix_base_fallback.cpp
-    DEPS tether_base_lib tether_tracker tether_sim)
-endif()
-if(TARGET tether-base AND TARGET tether-sim)
-  tether_test(test_tether_base_process
-    SOURCES test_tether_base_process.cpp
-    DEPS tether_sim tether_planner tether_common
-    LABELS process)
-  add_dependencies(test_tether_base_process tether-base tether-sim)
-endif()
+tether_test(test_base_robot
+  SOURCES test_base_tracker_node.cpp test_helix_base_fallback.cpp
+  DEPS tether_base_lib tether_tracker tether_sim)
+tether_test(test_tether_base_process
+  SOURCES test_tether_base_process.cpp
+  DEPS tether_sim tether_planner tether_common
+  LABELS process)
+add_dependencies(test_tether_base_process tether-base tether-sim)

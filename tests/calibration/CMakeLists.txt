@@ -1,7 +1,5 @@
 tether_test(test_calibration SOURCES test_calibration.cpp
   DEPS tether_calibration tether_sim tether_common)
-if(TARGET tether-sim AND TARGET tether-calibrate-camera)
-  tether_test(test_calibrate_camera_process SOURCES test_calibrate_camera_process.cpp
-    DEPS tether_common)
-  add_dependencies(test_calibrate_camera_process tether-sim tether-calibrate-camera)
-endif()
+tether_test(test_calibrate_camera_process LABELS process SOURCES test_calibrate_camera_process.cpp
+  DEPS tether_common)
+add_dependencies(test_calibrate_camera_process tether-sim tether-calibrate-camera)

@@ -6,4 +6,4 @@ tether_test(test_landmarks
   DEPS tether_landmarks tether_sim tether_lcmtypes)
 
 # Single-image localization tests (landmarks/localization.cmake is their library side).
-include(${CMAKE_CURRENT_SOURCE_DIR}/localization.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/localization.cmake)
