@@ -11,6 +11,11 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 # Warnings apply to project code only; third-party headers are included as SYSTEM.
 set(TETHER_WARNINGS -Wall -Wextra)
+# CI builds with warnings as errors (.ci/run); a user's newer compiler may warn where ours did not.
+option(TETHER_WERROR "Treat compiler warnings as errors" OFF)
+if(TETHER_WERROR)
+  list(APPEND TETHER_WARNINGS -Werror)
+endif()
 
 find_package(LCM REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -41,7 +46,7 @@ include(Catch)
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
 add_subdirectory(occupancy)
-foreach(module sim calibration tracker planner fusion landmarks features datasets relay base_robot explorer_robot session viewer bench)
+foreach(module sim calibration tracker planner fusion landmarks localization learning features datasets relay base_robot explorer_robot session experiments viewer bench)
   add_subdirectory(${module})
 endforeach()
 add_subdirectory(tests)

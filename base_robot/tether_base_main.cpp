@@ -18,6 +18,7 @@
 #include "common/channels.h"
 #include "common/image_codec.h"
 #include "common/lcm_convert.h"
+#include "common/lcm_log_reader.h"
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
 #include "common/number_list.h"
@@ -324,8 +325,7 @@ class BaseProcess {
 // Every event of the log in file order, so that the result does not depend on timing.
 int replayLog(BaseProcess& proc, const Options& o) {
   try {
-    lcm::LogFile in(o.log_in, "r");
-    if (!in.good()) throw std::runtime_error("cannot open LCM log '" + o.log_in + "'");
+    common::LcmLogReader in(o.log_in);
     if (!o.log_out.empty()) {
       auto out = std::make_unique<lcm::LogFile>(o.log_out, "w");
       if (!out->good()) throw std::runtime_error("cannot write LCM log '" + o.log_out + "'");
@@ -333,16 +333,11 @@ int replayLog(BaseProcess& proc, const Options& o) {
     }
     int64_t bad = 0;
     auto decode = [&](const lcm::LogEvent* ev, auto& m) {
-      bool ok = false;
-      try {  // a corrupt event can make the generated decoder throw
-        ok = m.decode(ev->data, 0, ev->datalen) == ev->datalen;
-      } catch (const std::exception&) {
-        ok = false;
-      }
+      const bool ok = common::decodeEvent(*ev, m);
       if (!ok) ++bad;
       return ok;
     };
-    while (const lcm::LogEvent* ev = in.readNextEvent()) {
+    while (const lcm::LogEvent* ev = in.next()) {
       if (ev->channel.rfind(o.prefix, 0) != 0) continue;
       const std::string name = ev->channel.substr(o.prefix.size());
       if (name == ch::kBaseLaser) {

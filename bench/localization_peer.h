@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/pose2.h"
-#include "landmarks/training_set.h"
+#include "learning/training_set.h"
 
 namespace tether::bench {
 

@@ -69,7 +69,7 @@ std::string fmt(double v, int digits) {
   return o.str();
 }
 
-// The comparison as a Markdown table (for sim/laser_realism.md).
+// The comparison as a Markdown table (docs/RESULTS.md renders it).
 std::string markdownTable(const nlohmann::json& out, const BenchOptions& opt) {
   std::ostringstream md;
   md << "| statistic | real (CARMEN, " << out["real"]["scans"].get<int64_t>() << " scans) | sim ("

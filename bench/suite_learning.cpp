@@ -7,9 +7,9 @@
 
 #include "bench/suite_registry.h"
 #include "common/angle.h"
-#include "landmarks/learning_report.h"
+#include "learning/learning_report.h"
 #include "landmarks/map_file.h"
-#include "landmarks/map_learner.h"
+#include "learning/map_learner.h"
 #include "sim/camera_renderer.h"
 #include "sim/world.h"
 

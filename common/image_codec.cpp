@@ -132,4 +132,13 @@ int8_t encodingFromName(const std::string& name) {
   throw std::invalid_argument("unknown image encoding '" + name + "' (expected gray8, png or jpeg)");
 }
 
+CameraIntrinsics intrinsicsOf(const tether::image_t& msg) {
+  CameraIntrinsics k;
+  k.fx = msg.fx;
+  k.fy = msg.fy;
+  k.cx = msg.cx;
+  k.cy = msg.cy;
+  return k;
+}
+
 }  // namespace tether::common

@@ -29,6 +29,9 @@ tether::image_t jpegImageMessage(const std::vector<uint8_t>& jpeg, int width, in
                                  int64_t utime, const CameraIntrinsics& k = {}, double pan = 0.0,
                                  int64_t request_id = -1);
 
+// The pinhole intrinsics a message carries (all 0 when the driver gives none).
+CameraIntrinsics intrinsicsOf(const tether::image_t& msg);
+
 // Decodes to an 8-bit single-channel image. Throws ImageCodecError when the payload is
 // truncated, not of the stated encoding, or of another size than width x height.
 cv::Mat decodeImage(const tether::image_t& msg);

@@ -9,7 +9,7 @@ tether_library(explorer_mapping SOURCES mapping_node.cpp
 tether_library(explorer_walk SOURCES localization_walk.cpp DEPS tether_common tether_fusion)
 # Where to look at a stop, from the learned map.
 tether_library(explorer_view SOURCES map_view_chooser.cpp
-  DEPS tether_explorer_walk tether_landmarks)
+  DEPS tether_explorer_walk tether_localization)
 tether_program(tether-explorer
   SOURCES explorer_main.cpp mapping_process.cpp single_robot_process.cpp
   DEPS tether_explorer_mapping tether_explorer_walk tether_explorer_view tether_occupancy

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "explorer_robot/localization_walk.h"
-#include "landmarks/map_localizer.h"
+#include "localization/map_localizer.h"
 
 namespace tether::explorer_robot {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Where the camera is for a robot pose, and how a world point projects into it. The same
-// convention as the landmark code (landmarks/landmark_tracker.cpp, heading_warp.h): the
+// convention as the landmark code (learning/landmark_tracker.cpp, heading_warp.h): the
 // camera sits on the robot's rotation axis, its optical axis along the heading, u to the
 // right, v down; world z is up. The mount adds the optical centre's height and an upward tilt,
 // both fixed on the robot: that is what lets a planar solver need only 2 correspondences.

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "features/feature_map.h"
-#include "landmarks/training_set.h"
+#include "learning/training_set.h"
 
 namespace tether::features {
 

@@ -16,8 +16,8 @@
 #include "common/camera_calibration.h"
 #include "landmarks/attention.h"
 #include "landmarks/camera_info.h"
-#include "landmarks/landmark_tracker.h"
 #include "landmarks/rbf_model.h"
+#include "landmarks/tracking_params.h"
 
 namespace tether::landmarks {
 

@@ -11,6 +11,7 @@
 #include "common/channels.h"
 #include "common/image_codec.h"
 #include "common/lcm_convert.h"
+#include "common/lcm_log_reader.h"
 #include "explorer_robot/capture_store.h"
 #include "tether/capture_t.hpp"
 
@@ -29,10 +30,9 @@ struct LoggedCaptures {
 };
 
 LoggedCaptures readLoggedCaptures(const std::string& log_path, const std::string& channel) {
-  lcm::LogFile log(log_path, "r");
-  if (!log.good()) throw std::runtime_error("cannot open LCM log " + log_path);
+  common::LcmLogReader log(log_path);
   LoggedCaptures out;
-  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+  while (const lcm::LogEvent* ev = log.next()) {
     out.last_timestamp = std::max(out.last_timestamp, ev->timestamp);
     if (ev->channel != channel) continue;
     tether::capture_t m;

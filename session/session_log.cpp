@@ -8,6 +8,7 @@
 #include "common/angle.h"
 #include "common/channels.h"
 #include "common/lcm_convert.h"
+#include "common/lcm_log_reader.h"
 #include "tether/truth_t.hpp"
 
 namespace tether::session {
@@ -15,16 +16,15 @@ namespace tether::session {
 namespace {
 template <typename Msg>
 bool decode(const lcm::LogEvent* ev, Msg& m) {
-  return m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+  return common::decodeEvent(*ev, m);
 }
 }  // namespace
 
 SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
   namespace ch = common::channels;
-  lcm::LogFile log(path, "r");
-  if (!log.good()) throw std::runtime_error("cannot open LCM log " + path);
+  common::LcmLogReader log(path);
   SessionLog s;
-  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+  while (const lcm::LogEvent* ev = log.next()) {
     ++s.events_by_channel[ev->channel];
     if (ev->channel.rfind(prefix, 0) != 0) continue;
     const std::string name = ev->channel.substr(prefix.size());

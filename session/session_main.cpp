@@ -18,7 +18,7 @@
 
 #include "common/angle.h"
 #include "common/lcm_node.h"
-#include "landmarks/localizer_params_reader.h"
+#include "localization/localizer_params_reader.h"
 #include "occupancy/map_server_file.h"
 #include "planner/site_file.h"
 #include "session/capture_log_repair.h"

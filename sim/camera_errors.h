@@ -1,8 +1,8 @@
 #pragma once
 // What makes a simulated camera imperfect: every error source of one camera, its world-file
-// keys (under `explorer_camera:` / `base_camera:`, sim/worlds/README.md) and the sensor
+// keys (under `explorer_camera:` / `base_camera:`, docs/WORLD_FORMAT.md) and the sensor
 // profiles' magnitudes. All zero is the exact pinhole of camera_model.h (profile `ideal`).
-// The magnitudes of `realistic` and where each comes from: sim/worlds/README.md.
+// The magnitudes of `realistic` and where each comes from: docs/WORLD_FORMAT.md.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -93,7 +93,7 @@ void turnOff(CameraErrors& errors, CameraErrorSource source);
 // The error keys of one camera mapping (the caller reads the geometry keys and finishes).
 void readCameraErrors(common::ParamReader& r, CameraErrors& errors);
 
-// The `realistic` magnitudes for a camera of this resolution (sources: sim/worlds/README.md).
+// The `realistic` magnitudes for a camera of this resolution (sources: docs/WORLD_FORMAT.md).
 CameraErrors realisticCameraErrors(int width, int height);
 // Sets both cameras' error sources for the profile, except those the world file configured:
 // ideal turns them off, realistic sets realisticCameraErrors.

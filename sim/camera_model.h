@@ -23,12 +23,7 @@ struct CameraModel {
 
   // What the camera's datasheet says (and the image messages carry).
   common::CameraIntrinsics intrinsics() const {
-    common::CameraIntrinsics k;
-    k.fx = 0.5 * width / std::tan(0.5 * hfov);
-    k.fy = k.fx;
-    k.cx = 0.5 * (width - 1);
-    k.cy = 0.5 * (height - 1);
-    return k;
+    return common::CameraIntrinsics::centred(width, height, hfov);
   }
   // The device's own pinhole part (lens distortion apart): the principal point offset applied.
   common::CameraIntrinsics trueIntrinsics() const {

@@ -69,7 +69,7 @@ std::vector<std::string> laserErrorSourceNames();
 // Switches the named source off; throws std::invalid_argument naming it if unknown.
 void switchOffLaserErrorSource(LaserErrorParams& e, const std::string& source);
 
-// Reads a world's `laser:` mapping (keys in sim/worlds/README.md), errors naming key and value.
+// Reads a world's `laser:` mapping (keys in docs/WORLD_FORMAT.md), errors naming key and value.
 void readLaserParams(common::ParamReader& r, LaserParams& l);
 
 }  // namespace tether::sim

@@ -26,6 +26,7 @@
 #include "common/message_validation.h"
 #include "common/param_reader.h"
 #include "common/shutdown_signal.h"
+#include "common/status_message.h"
 #include "occupancy/map_server_file.h"
 #include "sim/chessboard_views.h"
 #include "sim/floor_plan_export.h"
@@ -420,41 +421,26 @@ class SimProcess {
 
   void publishStatus(int64_t now, double wall_s) {
     const auto& c = sim_.counters();
-    tether::status_t st;
-    st.utime = now;
-    st.process = "sim";
-    st.state = "running";
     std::ostringstream detail;
     detail << "world " << sim_.world().name << " scene " << sim_.world().scene << " seed "
            << o_.seed << " speed " << o_.speed << " achieved "
            << (wall_s > 0 ? sim_.time() / wall_s : 0.0) << " profile " << o_.profile_name;
-    st.detail = detail.str();
-    st.done = static_cast<int32_t>(sim_.time());
-    st.total = static_cast<int32_t>(o_.duration);
-    st.counter_names = {"commands_accepted",
-                        "commands_rejected",
-                        "bad_messages",
-                        "camera_requests_rejected",
-                        "command_timeouts",
-                        "collisions_base",
-                        "collisions_explorer",
-                        "hazard_crossings",
-                        "scans",
-                        "images",
-                        "messages"};
-    st.counter_values = {c.commands_accepted,
-                         c.commands_rejected,
-                         node_.badMessageCount(),
-                         camera_rejected_,
-                         c.command_timeouts,
-                         c.collisions[0],
-                         c.collisions[1],
-                         c.hazard_crossings,
-                         c.scans,
-                         c.images,
-                         published_};
-    st.num_counters = static_cast<int32_t>(st.counter_names.size());
-    node_.publish(ch::kStatus, st);
+    const std::map<std::string, int64_t> counters = {
+        {"commands_accepted", c.commands_accepted},
+        {"commands_rejected", c.commands_rejected},
+        {"bad_messages", node_.badMessageCount()},
+        {"camera_requests_rejected", camera_rejected_},
+        {"command_timeouts", c.command_timeouts},
+        {"collisions_base", c.collisions[0]},
+        {"collisions_explorer", c.collisions[1]},
+        {"hazard_crossings", c.hazard_crossings},
+        {"scans", c.scans},
+        {"images", c.images},
+        {"messages", published_}};
+    node_.publish(ch::kStatus,
+                  tether::common::makeStatus(now, "sim", "running", detail.str(),
+                                             static_cast<int>(sim_.time()),
+                                             static_cast<int>(o_.duration), counters));
   }
 
   // Handle whatever arrived; when ahead of the wall clock, wait for messages until due.

@@ -6,5 +6,5 @@ tether_library(viewer
   DEPS tether_sim tether_common tether_lcmtypes Eigen3::Eigen ${OpenCV_LIBS})
 target_include_directories(tether_viewer SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-tether_program(tether-view SOURCES view_main.cpp log_reader.cpp
+tether_program(tether-view SOURCES view_main.cpp
   DEPS tether_viewer tether_common CLI11::CLI11)

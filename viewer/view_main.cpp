@@ -32,7 +32,7 @@
 #include "tether/truth_t.hpp"
 #include "tether/visual_fix_t.hpp"
 #include "viewer/frame_outputs.h"
-#include "viewer/log_reader.h"
+#include "common/lcm_log_reader.h"
 #include "viewer/viewer.h"
 
 namespace {
@@ -153,7 +153,7 @@ int64_t replayLog(Viewer& viewer, const Options& o, Outputs& out, int64_t durati
   int64_t events = 0;
   viewer.facts().source = "log " + std::filesystem::path(o.log_path).filename().string() +
                           (o.speed > 0 ? " x" + std::to_string(o.speed).substr(0, 4) : "");
-  tether::viewer::LogReader log(o.log_path);
+  tether::common::LcmLogReader log(o.log_path);
   int64_t damaged = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   int64_t msg0 = -1;

@@ -1,5 +1,5 @@
 # hall: an open area of 15 m x 15 m (the 225 m² a 12 m laser tracker covers, paper 1.4.3),
-# with four pillars and some furniture. Format: sim/worlds/README.md.
+# with four pillars and some furniture. Format: docs/WORLD_FORMAT.md.
 name: hall
 appearance: {ceiling_height: 3.5}
 walls:

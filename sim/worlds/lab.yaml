@@ -1,5 +1,5 @@
 # lab: one large room of 6 m x 5 m with desks and cabinets (paper Experiment 2).
-# Format: sim/worlds/README.md.
+# Format: docs/WORLD_FORMAT.md.
 name: lab
 walls:
   - {a: [0, 0], b: [2, 0], height: 2.5, intensity: 0.768,

@@ -1,7 +1,7 @@
 # open_lab: a 9.2 m x 8.2 m lab whose open floor of 6 m x 5 m is mapped, 1.6 m clear of every
 # wall, with cabinets and desks in the corners and one low table on it (paper
 # Experiment 2: "a single large room", "to map a larger open area"). `lab` is the same area
-# mapped wall to wall. Format: sim/worlds/README.md.
+# mapped wall to wall. Format: docs/WORLD_FORMAT.md.
 name: open_lab
 walls:
   - {a: [0, 0], b: [2.3, 0], height: 2.5, texture: building.jpg, texture_scale: 2}

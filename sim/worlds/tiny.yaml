@@ -1,4 +1,4 @@
-# tiny: a small 2.5 m x 2 m room for fast tests. Format: sim/worlds/README.md.
+# tiny: a small 2.5 m x 2 m room for fast tests. Format: docs/WORLD_FORMAT.md.
 name: tiny
 walls:
   - {a: [0, 0], b: [2.5, 0], height: 2.5, texture: building.jpg, texture_scale: 1.2}

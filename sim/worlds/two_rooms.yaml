@@ -1,7 +1,7 @@
 # two_rooms: a lab split into two 4 m x 4 m rooms by room dividers with an open doorway,
 # and a cable on the floor of the second room (paper Experiment 1, Fig. 1.7). The base maps
 # room 1 from its centre, then moves to the doorway threshold to map room 2.
-# Format: sim/worlds/README.md.
+# Format: docs/WORLD_FORMAT.md.
 name: two_rooms
 walls:
   - {a: [0, 0], b: [2, 0], height: 2.5, intensity: 0.777,

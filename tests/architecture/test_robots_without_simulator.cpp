@@ -8,10 +8,26 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// The text of every .h and .cpp under root/folder, by path.
+std::vector<std::pair<fs::path, std::string>> sources(const char* folder) {
+  std::vector<std::pair<fs::path, std::string>> out;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(TETHER_SOURCE_DIR) / folder)) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".h" && ext != ".cpp") continue;
+    std::ifstream in(e.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out.emplace_back(e.path(), ss.str());
+  }
+  return out;
+}
 
 // The demangled symbols of a program that lie in namespace tether::sim.
 int simSymbols(const std::string& program) {
@@ -46,7 +62,8 @@ TEST_CASE("the robots' sources and libraries include nothing of the simulator", 
   const fs::path root = TETHER_SOURCE_DIR;
   int files = 0;
   for (const char* folder : {"common", "occupancy", "tracker", "planner", "fusion", "landmarks",
-                             "features", "base_robot", "explorer_robot"}) {
+                             "learning", "localization", "features", "base_robot",
+                             "explorer_robot"}) {
     for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
       const std::string ext = e.path().extension().string();
       if (ext != ".h" && ext != ".cpp") continue;
@@ -65,4 +82,19 @@ TEST_CASE("the robots' sources and libraries include nothing of the simulator", 
     }
   }
   CHECK(files > 100);
+}
+
+TEST_CASE("the map model knows nothing of learning or localization, localization nothing of learning",
+          "[architecture]") {
+  const std::vector<std::pair<const char*, std::vector<const char*>>> rules = {
+      {"landmarks", {"#include \"learning/", "#include \"localization/"}},
+      {"localization", {"#include \"learning/"}}};
+  for (const auto& [folder, forbidden] : rules) {
+    const auto files = sources(folder);
+    CHECK(files.size() > 10);
+    for (const auto& [path, text] : files) {
+      INFO(path.string());
+      for (const char* f : forbidden) CHECK(text.find(f) == std::string::npos);
+    }
+  }
 }

@@ -5,6 +5,6 @@ tether_test(test_localization_walk SOURCES test_localization_walk.cpp DEPS tethe
 # Three processes on one bus: runs alone.
 tether_test(test_single_robot_process SERIAL LABELS slow
   SOURCES test_single_robot_process.cpp tiny_map_fixture.cpp
-  DEPS tether_session_lib tether_explorer_view tether_landmarks tether_planner_world tether_sim
+  DEPS tether_session_lib tether_explorer_view tether_learning tether_planner_world tether_sim
     tether_occupancy tether_lcmtypes)
 add_dependencies(test_single_robot_process tether-explorer tether-localize tether-sim)

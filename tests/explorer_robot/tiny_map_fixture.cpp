@@ -6,7 +6,7 @@
 
 #include "common/angle.h"
 #include "landmarks/camera_info.h"
-#include "landmarks/training_set.h"
+#include "learning/training_set.h"
 #include "planner/world_floor_map.h"
 #include "sim/camera_renderer.h"
 #include "sim/world.h"

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "landmarks/map_learner.h"
-#include "landmarks/training_set.h"
+#include "learning/map_learner.h"
+#include "learning/training_set.h"
 
 namespace tether::testing {
 

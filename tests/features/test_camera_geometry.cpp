@@ -2,7 +2,7 @@
 
 #include "common/angle.h"
 #include "features/camera_geometry.h"
-#include "landmarks/landmark_tracker.h"
+#include "learning/landmark_tracker.h"
 
 using namespace tether;
 using features::CameraMount;

@@ -12,14 +12,7 @@ using tether::common::Pose2;
 
 TEST_CASE("turning the camera moves pixels as the pinhole projection does", "[heading_warp]") {
   tether::sim::CameraModel model;  // 320x240, 60 deg
-  const auto k = model.intrinsics();
-  CameraInfo cam;
-  cam.width = model.width;
-  cam.height = model.height;
-  cam.fx = k.fx;
-  cam.fy = k.fy;
-  cam.cx = k.cx;
-  cam.cy = k.cy;
+  const CameraInfo cam = CameraInfo::of(model.width, model.height, model.intrinsics());
   const Pose2 pose(1.0, 2.0, 0.3);
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(4.0, 2.5, 1.2), Eigen::Vector3d(3.5, 3.4, 0.1),
                                   Eigen::Vector3d(5.0, 1.0, 0.8)}) {

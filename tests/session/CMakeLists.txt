@@ -10,8 +10,8 @@ add_dependencies(test_three_hosts tether-session tether-sim tether-base tether-e
 add_dependencies(test_replay tether-base)
 # The log-completeness repair, read back with tether-learn's own readers.
 tether_test(test_capture_log_repair
-  SOURCES test_capture_log_repair.cpp ${TETHER_SOURCE_DIR}/landmarks/capture_log_reader.cpp
-  DEPS tether_session_lib tether_landmarks)
+  SOURCES test_capture_log_repair.cpp ${TETHER_SOURCE_DIR}/learning/capture_log_reader.cpp
+  DEPS tether_session_lib tether_learning tether_localization)
 # Sessions over a lossy radio link (tether-relay between the robots and the simulator).
 tether_test(test_session_faults SERIAL SOURCES test_session_faults.cpp session_runs.cpp
   DEPS tether_session_lib tether_lcmtypes nlohmann_json::nlohmann_json)
@@ -23,9 +23,7 @@ tether_test(test_session_localization_summary SOURCES test_session_localization_
 tether_test(test_session_single_robot SERIAL LABELS slow
   SOURCES test_session_single_robot.cpp session_runs.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/../explorer_robot/tiny_map_fixture.cpp
-  DEPS tether_landmarks tether_planner_world tether_sim tether_session_lib
+  DEPS tether_learning tether_localization tether_planner_world tether_sim tether_session_lib
        nlohmann_json::nlohmann_json)
 add_dependencies(test_session_single_robot tether-session tether-sim tether-explorer
                  tether-localize)
-
-include(${CMAKE_CURRENT_SOURCE_DIR}/experiments.cmake)

@@ -1,0 +1,74 @@
+#pragma once
+// The random walk of paper §1.6.2.1 (Fig. 1.12b): the explorer starts at a random position of
+// the mapped area, takes `steps` random steps through free space (planner::randomWalk), and
+// after each step turns to the nearest viewing direction of the map and takes an image. Three
+// estimates are followed: odometry alone (set to the tracker's estimate at the start, as in the
+// paper), vision alone (one image per step localized with the map) and vision + odometry (the
+// pose EKF predicting with odometry and updated with each accepted visual fix). The robots are
+// simulated by sim::Simulation (diff-drive bodies, odometry errors, the base's laser); the
+// explorer drives on its odometry, as a robot that has no other estimate while it moves.
+
+#include <Eigen/Core>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/pose2.h"
+#include "common/tracker_relation.h"
+#include "localization/map_localizer.h"
+#include "experiments/experiment_observer.h"
+#include "experiments/experiment_positions.h"
+#include "experiments/experiment_retrieval.h"
+#include "experiments/experiment_spec.h"
+
+namespace tether::session {
+
+struct WalkStop {
+  int64_t utime = 0;
+  common::Pose2 truth;
+  double nominal_heading = 0.0;  // map heading turned to (by odometry)
+  std::optional<common::PoseWithCovariance> tracker;
+  common::Pose2 odometry;  // odometry only, world frame
+  landmarks::LocalizationResult vision;
+  // Beyond the paper: where `vision` is rejected, the robot looks again in the map's other
+  // directions (as tether-explorer --max-views 4), the views fused; `vision` itself if accepted.
+  landmarks::LocalizationResult look_again;
+  int look_again_views = 1;
+  RetrievalResult retrieval;  // nearest-neighbour baseline on the same image
+  common::Pose2 fused;        // EKF after this stop's visual fix
+  Eigen::Matrix3d fused_cov = Eigen::Matrix3d::Zero();
+  bool fix_used = false;  // the EKF accepted the visual fix
+  bool reached = true;    // the step's goal was reached (not blocked)
+};
+
+struct WalkResult {
+  common::Pose2 start;                 // true start pose
+  std::vector<common::Pose2> planned;  // the random steps (goals)
+  std::vector<WalkStop> stops;         // stop 0 = the start, then one per step
+  std::string warning;                 // e.g. a blocked step
+};
+
+struct WalkEnd {  // errors at the last stop, cm (NaN when the reference or estimate is missing)
+  double odometry_vs_tracker = 0, vision_vs_tracker = 0, fused_vs_tracker = 0;
+  double odometry_vs_truth = 0, vision_vs_truth = 0, fused_vs_truth = 0;
+  double retrieval_vs_tracker = 0, retrieval_vs_truth = 0;
+  double tracker_vs_truth = 0;
+  double look_again_vs_tracker = 0, look_again_vs_truth = 0;
+  bool vision_accepted = false, look_again_accepted = false;
+  int look_again_views = 0;
+};
+
+// Runs the walk (spec: walk_steps, clearance, seed). Throws std::runtime_error if the start is
+// not seen by the tracker (the odometry needs it to start from). `retrieval` may be null.
+WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
+                         const NearestImageRetrieval* retrieval, const sim::World& world,
+                         const TestArea& area, const ExperimentSpec& spec,
+                         const std::function<void(int, int)>& progress = {});
+
+WalkEnd walkEnd(const WalkResult& walk);
+nlohmann::json toJson(const WalkEnd& e);
+nlohmann::json walkJson(const WalkResult& walk);
+
+}  // namespace tether::session

@@ -1,0 +1,118 @@
+// Localizer parameters from YAML (localization/localizer_params_reader.h): what a file sets is
+// used, the rest keeps its default, and a bad file is an error naming the file, key and value.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "common/param_reader.h"
+#include "localization/localizer_params_reader.h"
+#include "tests/localization/test_localization_fixture.h"
+
+namespace fs = std::filesystem;
+using namespace tether::landmarks;
+using tether::common::Pose2;
+
+namespace {
+
+std::string writeYaml(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "tether_localizer_params";
+  fs::create_directories(dir);
+  const std::string file = (dir / name).string();
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string errorOf(const std::string& file) {
+  try {
+    readLocalizerParams(file);
+  } catch (const tether::common::ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("localizer parameters: a file overrides what it sets", "[localizer][params]") {
+  const std::string file = writeYaml("some.yaml",
+                                     "min_log_likelihood_ratio: 15\n"
+                                     "twin_min_votes: 0\n"
+                                     "guided_matching: false\n"
+                                     "matcher: {min_correlation: 0.8}\n"
+                                     "featureless_fraction: 0.05\n"
+                                     "ridge_steps: 1\n");
+  const LocalizerParams d;
+  const LocalizerParams p = readLocalizerParams(file);
+  CHECK(p.min_log_likelihood_ratio == 15.0);
+  CHECK(p.twin_min_votes == 0);
+  CHECK_FALSE(p.guided_matching);
+  CHECK(p.matcher.min_correlation == 0.8);
+  CHECK(p.featureless_fraction == 0.05);
+  CHECK(p.ridge_steps == 1);
+  // Everything else: the defaults given.
+  CHECK(p.min_found_fraction == d.min_found_fraction);
+  CHECK(p.ambiguity_margin == d.ambiguity_margin);
+  CHECK(p.matcher.min_margin == d.matcher.min_margin);
+  LocalizerParams other;
+  other.min_found_fraction = 0.5;
+  CHECK(readLocalizerParams(file, other).min_found_fraction == 0.5);
+  // An empty file: the defaults.
+  CHECK(readLocalizerParams(writeYaml("empty.yaml", "")).starts == d.starts);
+}
+
+TEST_CASE("localizer parameters: a bad file names the file, the key and the value",
+          "[localizer][params]") {
+  struct Case {
+    const char* file;
+    const char* yaml;
+    std::vector<std::string> said;  // besides the file's name
+  };
+  const std::vector<Case> cases{
+      {"typo.yaml", "min_log_likelihood: 15\n", {"min_log_likelihood"}},
+      {"nested.yaml", "matcher: {min_corelation: 0.8}\n", {"matcher.min_corelation"}},
+      {"range.yaml", "min_found_fraction: 1.5\n", {"min_found_fraction", "1.5"}},
+      {"texture.yaml", "featureless_fraction: -0.1\n", {"featureless_fraction", "-0.1"}},
+      {"ridge.yaml", "ridge_step_m: 0\n", {"ridge_step_m", "0"}},
+      // Two fields together: the false detection rate must stay under the detection rate.
+      {"pair.yaml", "guided_false_detection: 0.96\n", {"guided_false_detection"}},
+      {"type.yaml", "starts: many\n", {"starts", "many"}}};
+  for (const Case& c : cases) {
+    const std::string file = writeYaml(c.file, c.yaml);
+    const std::string e = errorOf(file);
+    INFO(c.yaml << " -> " << e);
+    CHECK(e.find(file) != std::string::npos);
+    for (const auto& word : c.said) CHECK(e.find(word) != std::string::npos);
+  }
+
+  CHECK_THROWS(readLocalizerParams(
+      (fs::temp_directory_path() / "tether_localizer_params" / "none.yaml").string()));
+}
+
+TEST_CASE("localizer parameters from a file change what the localizer accepts",
+          "[localizer][params]") {
+  const auto& f = tether::testing::labMap();
+  std::mt19937_64 rng(3);
+  const Pose2 truth(2.0, 2.0, f.theta);
+  const cv::Mat image = tether::testing::renderAt(f.world, truth, &rng);
+  const LocalizationResult by_default = f.localizer->localize(image);
+  INFO("default: ratio " << by_default.log_likelihood_ratio << ", " << by_default.reason);
+  REQUIRE(by_default.accepted);
+  REQUIRE(by_default.passes_except_ratio);
+
+  // A threshold above this view's ratio rejects it, for that reason alone, at the same pose.
+  const double above = by_default.log_likelihood_ratio + 1.0;
+  const MapLocalizer strict(
+      f.map, readLocalizerParams(writeYaml("strict.yaml", "min_log_likelihood_ratio: " +
+                                                              std::to_string(above) + "\n")));
+  const LocalizationResult r = strict.localize(image);
+  INFO("strict: " << r.reason);
+  CHECK_FALSE(r.accepted);
+  CHECK(r.passes_except_ratio);
+  CHECK(r.reason.find("log-likelihood ratio") != std::string::npos);
+  CHECK(std::abs(r.pose.x - by_default.pose.x) < 1e-6);
+  CHECK(std::abs(r.pose.y - by_default.pose.y) < 1e-6);
+}
