@@ -2,7 +2,7 @@
 find_package(OpenMP)
 tether_library(landmarks
   SOURCES attention.cpp heading_warp.cpp landmark_tracker.cpp rbf_model.cpp landmark_map.cpp
-          map_file.cpp training_set.cpp map_learner.cpp learn_params_reader.cpp
+          map_file.cpp training_set.cpp map_learner.cpp landmark_fitting.cpp learn_params_reader.cpp
           feature_distinctiveness.cpp map_area.cpp image_attitude.cpp
           learning_report.cpp
   DEPS tether_common Eigen3::Eigen ${OpenCV_LIBS} tether_nlopt nlohmann_json::nlohmann_json)

@@ -276,12 +276,11 @@ bool bestMatch(const cv::Mat& image, int x0, int y0, int x1, int y1, const cv::M
   return true;
 }
 
-}  // namespace
-
-Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
-                   const std::vector<std::vector<int>>& neighbours, int bootstrap,
-                   const Eigen::Vector2d& start_uv, const TrackingParams& p,
-                   const TrackingGeometry* geometry) {
+// Throws unless the inputs of trackFeature agree with each other.
+void checkTrackingInput(const std::vector<cv::Mat>& images,
+                        const std::vector<Eigen::Vector2d>& poses,
+                        const std::vector<std::vector<int>>& neighbours, int bootstrap,
+                        const TrackingGeometry* geometry) {
   const int n = static_cast<int>(images.size());
   if (static_cast<int>(poses.size()) != n || static_cast<int>(neighbours.size()) != n) {
     throw std::invalid_argument("trackFeature: images, poses and neighbours differ in number");
@@ -289,145 +288,223 @@ Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::
   if (geometry && (static_cast<int>(geometry->headings.size()) != n ||
                    !geometry->camera.valid() || !(geometry->min_depth_m > 0.0) ||
                    !(geometry->band_px >= 0.0))) {
-    throw std::invalid_argument("trackFeature: geometry needs one heading per image, a valid "
-                                "camera, min_depth_m > 0 and band_px >= 0");
+    throw std::invalid_argument(
+        "trackFeature: geometry needs one heading per image, a valid "
+        "camera, min_depth_m > 0 and band_px >= 0");
   }
   if (bootstrap < 0 || bootstrap >= n) throw std::invalid_argument("trackFeature: bad bootstrap");
-  const int h = p.patch_half;
-  const cv::Size size = images[bootstrap].size();
+}
 
-  enum State : char { kUnseen, kMatched, kFailed };
-  std::vector<State> state(n, kUnseen);
-  std::vector<TrackObservation> obs(n);
-  Track track;
-  track.bootstrap = bootstrap;
-  obs[bootstrap] = {bootstrap, start_uv, 1.0};
-  state[bootstrap] = kMatched;
-  track.observations.push_back(obs[bootstrap]);
+// The best match of one image so far.
+struct MatchResult {
+  double correlation = -2.0;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  double scale = 1.0;  // the template's
+};
 
-  // Frontier ordered by pose distance to the neighbour that proposed it (ties: nearer the
-  // bootstrap first), so the track grows through its nearest neighbours.
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> frontier;
-  const size_t k_grow = static_cast<size_t>(p.neighbours);
-  auto propose = [&](int from) {
-    for (size_t m = 0; m < std::min(k_grow, neighbours[from].size()); ++m) {
-      const int j = neighbours[from][m];
-      if (state[j] != kUnseen) continue;
-      const double key = (poses[j] - poses[from]).norm() + 1e-3 * (poses[j] - poses[bootstrap]).norm();
-      frontier.push({key, j});
+// The part of an epipolar ray searched, in inverse depth [w_lo, w_hi] (empty when w_hi <
+// w_lo), cut into pieces over which the depth ratio (hence the template's scale) changes by at
+// most kScaleStep when templates are rescaled.
+struct InverseDepthPieces {
+  double w_lo = 0.0, w_hi = 0.0;
+  int pieces = 1;
+};
+
+InverseDepthPieces searchedPieces(const EpipolarRay& ray, double min_depth_m, bool rescale) {
+  InverseDepthPieces r;
+  r.w_hi = ray.maxInverseDepth(min_depth_m);
+  if (!rescale) return r;
+  // 1 / scale is linear in w: keep the part where the scale is within kMaxScale.
+  const double al = ray.alpha(), be = ray.beta();
+  if (std::abs(be) > 1e-12) {
+    const double w_a = (al - 1.0 / kMaxScale) / be, w_b = (al - kMaxScale) / be;
+    r.w_lo = std::max(r.w_lo, std::min(w_a, w_b));
+    r.w_hi = std::min(r.w_hi, std::max(w_a, w_b));
+  } else if (!(al > 1.0 / kMaxScale && al < kMaxScale)) {
+    r.w_hi = -1.0;
+  }
+  if (r.w_hi >= r.w_lo) {
+    const double change = std::abs(std::log(ray.scale(r.w_hi) / ray.scale(r.w_lo)));
+    r.pieces = std::max(1, static_cast<int>(std::ceil(change / std::log(kScaleStep))));
+  }
+  return r;
+}
+
+// Searches `image` in the band around the epipolar segment of `nearest` (matched in `from`),
+// piece by piece, each with the template scaled by its depth ratio when `rescale`.
+void searchEpipolarBand(const cv::Mat& image, const cv::Mat& from, const TrackObservation& nearest,
+                        const EpipolarRay& ray, const TrackingGeometry& geometry, bool rescale,
+                        int h, MatchResult* best) {
+  const InverseDepthPieces r = searchedPieces(ray, geometry.min_depth_m, rescale);
+  for (int k = 0; k < r.pieces && r.w_hi >= r.w_lo; ++k) {
+    const double wa = r.w_lo + (r.w_hi - r.w_lo) * k / r.pieces,
+                 wb = r.w_lo + (r.w_hi - r.w_lo) * (k + 1) / r.pieces;
+    Eigen::Vector2d seg_a, seg_b;
+    if (!ray.at(wa, &seg_a)) continue;
+    if (!ray.at(wb, &seg_b)) seg_b = seg_a;
+    const double sc = rescale ? std::sqrt(ray.scale(wa) * ray.scale(wb)) : 1.0;
+    const cv::Mat templ = scaledPatch(from, nearest.uv, h, sc);
+    const double m = geometry.band_px + h + 1;
+    const auto inBand = [&](const Eigen::Vector2d& q) {
+      return segmentDistance(q, seg_a, seg_b) <= geometry.band_px;
+    };
+    if (bestMatch(image, static_cast<int>(std::floor(std::min(seg_a.x(), seg_b.x()) - m)),
+                  static_cast<int>(std::floor(std::min(seg_a.y(), seg_b.y()) - m)),
+                  static_cast<int>(std::ceil(std::max(seg_a.x(), seg_b.x()) + m)) + 1,
+                  static_cast<int>(std::ceil(std::max(seg_a.y(), seg_b.y()) + m)) + 1, templ,
+                  inBand, &best->correlation, &best->uv))
+      best->scale = sc;
+  }
+}
+
+// Searches `image` for `templ` within `radius` px of the prediction.
+void searchAroundPrediction(const cv::Mat& image, const cv::Mat& templ, const Eigen::Vector2d& pred,
+                            int radius, int h, MatchResult* best) {
+  const int cx = static_cast<int>(std::lround(pred.x())),
+            cy = static_cast<int>(std::lround(pred.y()));
+  bestMatch(
+      image, cx - h - radius, cy - h - radius, cx + h + radius + 1, cy + h + radius + 1, templ,
+      [](const Eigen::Vector2d&) { return true; }, &best->correlation, &best->uv);
+}
+
+// Grows one track over the pose-space neighbour graph, nearest first (see trackFeature).
+class TrackGrower {
+ public:
+  TrackGrower(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
+              const std::vector<std::vector<int>>& neighbours, int bootstrap,
+              const TrackingParams& p, const TrackingGeometry* geometry)
+      : images_(images),
+        poses_(poses),
+        neighbours_(neighbours),
+        bootstrap_(bootstrap),
+        p_(p),
+        geometry_(geometry),
+        rescale_(geometry && geometry->scale_templates),
+        size_(images[bootstrap].size()),
+        state_(images.size(), kUnseen),
+        obs_(images.size()) {
+    track_.bootstrap = bootstrap;
+  }
+
+  Track grow(const Eigen::Vector2d& start_uv) {
+    accept({bootstrap_, start_uv, 1.0});
+    while (!frontier_.empty()) {
+      const int j = frontier_.top().second;
+      frontier_.pop();
+      if (state_[j] != kUnseen) continue;
+      const std::optional<TrackObservation> o = match(j);
+      if (o) accept(*o);
     }
-  };
-  propose(bootstrap);
+    return std::move(track_);
+  }
 
-  // The feature's scale changes with its depth (a step towards a wall 0.9 m ahead enlarges it
-  // by 1.7 at 40 cm spacing): with the geometry, templates are resampled by the depth ratio.
-  const bool rescale = geometry && geometry->scale_templates;
-  RayIntersection rays;
-  if (rescale)
-    rays.add(start_uv, poses[bootstrap], geometry->headings[bootstrap], geometry->camera);
-  std::vector<TrackObservation*> matched;
-  while (!frontier.empty()) {
-    const int j = frontier.top().second;
-    frontier.pop();
-    if (state[j] != kUnseen) continue;
-    matched.clear();
-    for (int k : neighbours[j])
-      if (state[k] == kMatched) matched.push_back(&obs[k]);
-    if (matched.empty()) continue;  // cannot happen: it was proposed by a match
+ private:
+  enum State : char { kUnseen, kMatched, kFailed };
+
+  void accept(const TrackObservation& o) {
+    obs_[o.image] = o;
+    state_[o.image] = kMatched;
+    track_.observations.push_back(o);
+    // The feature's scale changes with its depth (a step towards a wall 0.9 m ahead enlarges
+    // it by 1.7 at 40 cm spacing): with the geometry, templates are resampled by the depth
+    // ratio.
+    if (rescale_) rays_.add(o.uv, poses_[o.image], geometry_->headings[o.image], geometry_->camera);
+    propose(o.image);
+  }
+
+  // The frontier is ordered by pose distance to the neighbour that proposed it (ties: nearer
+  // the bootstrap first), so the track grows through its nearest neighbours.
+  void propose(int from) {
+    const size_t k_grow = static_cast<size_t>(p_.neighbours);
+    for (size_t m = 0; m < std::min(k_grow, neighbours_[from].size()); ++m) {
+      const int j = neighbours_[from][m];
+      if (state_[j] != kUnseen) continue;
+      const double key =
+          (poses_[j] - poses_[from]).norm() + 1e-3 * (poses_[j] - poses_[bootstrap_]).norm();
+      frontier_.push({key, j});
+    }
+  }
+
+  // The match of image j from its matched neighbours; none when it is not found (j is then
+  // not tried again).
+  std::optional<TrackObservation> match(int j) {
+    std::vector<TrackObservation*> matched;
+    for (int k : neighbours_[j])
+      if (state_[k] == kMatched) matched.push_back(&obs_[k]);
+    if (matched.empty()) return std::nullopt;  // cannot happen: it was proposed by a match
     bool determined = false;
-    const Eigen::Vector2d pred = predictUv(poses, matched, j, &determined);
-    const int radius = determined ? p.search_radius : p.wide_search_radius;
+    const Eigen::Vector2d pred = predictUv(poses_, matched, j, &determined);
+    const int radius = determined ? p_.search_radius : p_.wide_search_radius;
     // The template: the patch at the nearest matched neighbour's match.
     const TrackObservation* nearest = matched[0];
     for (const auto* o : matched)
-      if ((poses[o->image] - poses[j]).squaredNorm() <
-          (poses[nearest->image] - poses[j]).squaredNorm())
+      if ((poses_[o->image] - poses_[j]).squaredNorm() <
+          (poses_[nearest->image] - poses_[j]).squaredNorm())
         nearest = o;
-    state[j] = kFailed;
-    if (images[j].size() != size) continue;
-    const cv::Mat& from = images[nearest->image];
-    double best = -2.0;
-    Eigen::Vector2d found;
-    double used_scale = 1.0;
+    state_[j] = kFailed;
+    if (images_[j].size() != size_) return std::nullopt;
+    const cv::Mat& from = images_[nearest->image];
+    const int h = p_.patch_half;
+    MatchResult best;
     // While the local fit is underdetermined: the band around the epipolar segment from the
     // template's image (unless the whole ray is behind the new camera).
     std::optional<EpipolarRay> epipolar;
-    Eigen::Vector2d far_end;
-    if (!determined && geometry) {
-      epipolar.emplace(nearest->uv, poses[nearest->image], geometry->headings[nearest->image],
-                       poses[j], geometry->headings[j], geometry->camera);
+    if (!determined && geometry_) {
+      epipolar.emplace(nearest->uv, poses_[nearest->image], geometry_->headings[nearest->image],
+                       poses_[j], geometry_->headings[j], geometry_->camera);
+      Eigen::Vector2d far_end;
       if (!epipolar->at(0.0, &far_end)) epipolar.reset();
     }
     if (epipolar) {
-      // In pieces over which the depth ratio (hence the template's scale) changes by at most
-      // kScaleStep.
-      const EpipolarRay& ray = *epipolar;
-      double w_lo = 0.0, w_hi = ray.maxInverseDepth(geometry->min_depth_m);
-      int pieces = 1;
-      if (rescale) {
-        // 1 / scale is linear in w: keep the part where the scale is within kMaxScale.
-        const double al = ray.alpha(), be = ray.beta();
-        if (std::abs(be) > 1e-12) {
-          const double w_a = (al - 1.0 / kMaxScale) / be, w_b = (al - kMaxScale) / be;
-          w_lo = std::max(w_lo, std::min(w_a, w_b));
-          w_hi = std::min(w_hi, std::max(w_a, w_b));
-        } else if (!(al > 1.0 / kMaxScale && al < kMaxScale)) {
-          w_hi = -1.0;
-        }
-        if (w_hi >= w_lo) {
-          const double change = std::abs(std::log(ray.scale(w_hi) / ray.scale(w_lo)));
-          pieces = std::max(1, static_cast<int>(std::ceil(change / std::log(kScaleStep))));
-        }
-      }
-      for (int k = 0; k < pieces && w_hi >= w_lo; ++k) {
-        const double wa = w_lo + (w_hi - w_lo) * k / pieces,
-                     wb = w_lo + (w_hi - w_lo) * (k + 1) / pieces;
-        Eigen::Vector2d seg_a, seg_b;
-        if (!ray.at(wa, &seg_a)) continue;
-        if (!ray.at(wb, &seg_b)) seg_b = seg_a;
-        const double sc = rescale ? std::sqrt(ray.scale(wa) * ray.scale(wb)) : 1.0;
-        const cv::Mat templ = scaledPatch(from, nearest->uv, h, sc);
-        const double m = geometry->band_px + h + 1;
-        const auto inBand = [&](const Eigen::Vector2d& q) {
-          return segmentDistance(q, seg_a, seg_b) <= geometry->band_px;
-        };
-        if (bestMatch(images[j],
-                      static_cast<int>(std::floor(std::min(seg_a.x(), seg_b.x()) - m)),
-                      static_cast<int>(std::floor(std::min(seg_a.y(), seg_b.y()) - m)),
-                      static_cast<int>(std::ceil(std::max(seg_a.x(), seg_b.x()) + m)) + 1,
-                      static_cast<int>(std::ceil(std::max(seg_a.y(), seg_b.y()) + m)) + 1,
-                      templ, inBand, &best, &found))
-          used_scale = sc;
-      }
+      searchEpipolarBand(images_[j], from, *nearest, *epipolar, *geometry_, rescale_, h, &best);
     } else {
-      if (pred.x() < h || pred.y() < h || pred.x() > size.width - 1 - h ||
-          pred.y() > size.height - 1 - h) {
-        continue;  // the landmark leaves the field of view
+      if (pred.x() < h || pred.y() < h || pred.x() > size_.width - 1 - h ||
+          pred.y() > size_.height - 1 - h) {
+        return std::nullopt;  // the landmark leaves the field of view
       }
-      // The depth ratio from the point the matched rays intersect in (none without baseline).
-      Eigen::Vector3d P;
-      if (rescale && rays.point(&P)) {
-        const double dn =
-            depthAlongAxis(P, poses[nearest->image], geometry->headings[nearest->image]);
-        const double dj = depthAlongAxis(P, poses[j], geometry->headings[j]);
-        if (dn > 0.0 && dj > 0.0) used_scale = std::clamp(dn / dj, 1.0 / kMaxScale, kMaxScale);
-      }
-      const cv::Mat templ = scaledPatch(from, nearest->uv, h, used_scale);
-      const int cx = static_cast<int>(std::lround(pred.x())),
-                cy = static_cast<int>(std::lround(pred.y()));
-      bestMatch(images[j], cx - h - radius, cy - h - radius, cx + h + radius + 1,
-                cy + h + radius + 1, templ, [](const Eigen::Vector2d&) { return true; }, &best,
-                &found);
+      if (rescale_) best.scale = depthRatio(*nearest, j);
+      searchAroundPrediction(images_[j], scaledPatch(from, nearest->uv, h, best.scale), pred,
+                             radius, h, &best);
     }
-    if (!(best >= p.min_correlation)) continue;
-    obs[j] = {j, found, best, used_scale};
-    state[j] = kMatched;
-    track.observations.push_back(obs[j]);
-    if (rescale) rays.add(found, poses[j], geometry->headings[j], geometry->camera);
-    propose(j);
+    if (!(best.correlation >= p_.min_correlation)) return std::nullopt;
+    return TrackObservation{j, best.uv, best.correlation, best.scale};
   }
-  return track;
+
+  // The template's scale for image j: the depth ratio of the point the matched rays intersect
+  // in (1 without baseline).
+  double depthRatio(const TrackObservation& nearest, int j) const {
+    Eigen::Vector3d P;
+    if (!rays_.point(&P)) return 1.0;
+    const double dn = depthAlongAxis(P, poses_[nearest.image], geometry_->headings[nearest.image]);
+    const double dj = depthAlongAxis(P, poses_[j], geometry_->headings[j]);
+    if (dn > 0.0 && dj > 0.0) return std::clamp(dn / dj, 1.0 / kMaxScale, kMaxScale);
+    return 1.0;
+  }
+
+  const std::vector<cv::Mat>& images_;
+  const std::vector<Eigen::Vector2d>& poses_;
+  const std::vector<std::vector<int>>& neighbours_;
+  const int bootstrap_;
+  const TrackingParams& p_;
+  const TrackingGeometry* geometry_;
+  const bool rescale_;
+  const cv::Size size_;
+  std::vector<State> state_;
+  std::vector<TrackObservation> obs_;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> frontier_;
+  RayIntersection rays_;
+  Track track_;
+};
+
+}  // namespace
+
+Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
+                   const std::vector<std::vector<int>>& neighbours, int bootstrap,
+                   const Eigen::Vector2d& start_uv, const TrackingParams& p,
+                   const TrackingGeometry* geometry) {
+  checkTrackingInput(images, poses, neighbours, bootstrap, geometry);
+  return TrackGrower(images, poses, neighbours, bootstrap, p, geometry).grow(start_uv);
 }
 
 }  // namespace tether::landmarks

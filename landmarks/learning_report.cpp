@@ -194,6 +194,209 @@ std::vector<std::string> blindSpotWarnings(const LearnResult& result, const Trai
   return out;
 }
 
+namespace {
+
+// The landmark the report shows: most observations among the kept ones, else the longest track.
+struct ShownLandmark {
+  int heading = -1;  // index into result.stats (-1: none)
+  int id = -1;
+  bool kept = false;
+};
+
+ShownLandmark chooseShownLandmark(const LearnResult& result) {
+  ShownLandmark s;
+  int best = -1;
+  for (size_t h = 0; h < result.stats.size(); ++h) {
+    for (const auto& d : result.stats[h].landmarks) {
+      const bool better = (d.kept && !s.kept) || (d.kept == s.kept && d.track_length > best);
+      if (better) {
+        s.heading = static_cast<int>(h);
+        s.id = d.id;
+        best = d.track_length;
+        s.kept = d.kept;
+      }
+    }
+  }
+  return s;
+}
+
+// Where each group's unseen images were taken, into the summary's headings.
+void addUnseenPositions(const LearnResult& result, const TrainingSet& set, nlohmann::json* j) {
+  for (size_t h = 0; h < result.stats.size(); ++h) {
+    nlohmann::json at = nlohmann::json::array();
+    for (int i : result.stats[h].unseen_images)
+      at.push_back({set.images[i].pose.x, set.images[i].pose.y});
+    (*j)["headings"][h]["images_unseen_at"] = at;
+  }
+}
+
+// Histograms of the per-observation LOO errors of kept landmarks, and of all tracked ones:
+// their data file, and their plot into gnuplot script `g`. Returns the picture's path.
+std::string plotErrorHistograms(const LearnResult& result, const std::string& dir,
+                                const std::string& term, std::ostream& g) {
+  std::vector<double> kept_err, all_rms;
+  for (const auto& st : result.stats)
+    for (const auto& d : st.landmarks) {
+      if (d.kept) kept_err.insert(kept_err.end(), d.cv_errors.begin(), d.cv_errors.end());
+      if (d.used > 0) all_rms.push_back(d.cv_rms_px);
+    }
+  const std::string hist_dat = (fs::path(dir) / "cv_errors.dat").string();
+  {
+    std::ofstream o(hist_dat);
+    o << "# LOO error |e_i| (px) of every observation of the kept landmarks\n";
+    for (double e : kept_err) o << e << "\n";
+    o << "\n\n# sqrt(trace C) (px) of every modelled landmark\n";
+    for (double e : all_rms) o << e << "\n";
+  }
+  double top = 1.0;
+  if (!kept_err.empty()) {
+    std::vector<double> s = kept_err;
+    std::sort(s.begin(), s.end());
+    top = std::max(1.0, s[std::min(s.size() - 1, static_cast<size_t>(0.99 * s.size()))]);
+  }
+  const double bin = top / 30.0;
+  const std::string hist_png = (fs::path(dir) / "cv_histogram.png").string();
+  g << "set terminal " << term << " size 900,450\n";
+  g << "set output " << gq(hist_png) << "\n";
+  g << "set multiplot layout 1,2 title 'Leave-one-out cross-validation errors'\n";
+  g << "bin=" << bin << "\nset boxwidth bin\nset style fill solid 0.6\n";
+  g << "set xlabel 'LOO error |e_i| (px)'\nset ylabel 'observations'\nset xrange [0:" << top
+    << "]\n";
+  if (!kept_err.empty()) {
+    g << "plot " << gq(hist_dat)
+      << " index 0 using (bin*(floor($1/bin)+0.5)):(1.0) smooth frequency with boxes"
+         " title 'kept landmarks'\n";
+  } else {
+    g << "set label 'no kept landmark' at graph 0.3,0.5\nplot 2 notitle\n";
+  }
+  g << "set xlabel 'sqrt(trace C) per landmark (px)'\nset ylabel 'landmarks'\nset autoscale x\n";
+  const double bin2 = std::max(
+      0.1, (all_rms.empty() ? 1.0 : *std::max_element(all_rms.begin(), all_rms.end())) / 25.0);
+  g << "bin2=" << bin2 << "\nset boxwidth bin2\n";
+  if (!all_rms.empty()) {
+    g << "plot " << gq(hist_dat)
+      << " index 1 using (bin2*(floor($1/bin2)+0.5)):(1.0) smooth frequency with boxes"
+         " title 'modelled landmarks'\n";
+  } else {
+    g << "plot 2 notitle\n";
+  }
+  g << "unset multiplot\n";
+  return hist_png;
+}
+
+// The landmark model `lm` of group `hm`: predicted u and v over the pose space with the
+// observations on top; its data files, and its plot into `g`. Returns the picture's path.
+std::string plotLandmarkModel(const HeadingMap& hm, const LandmarkModel& lm, const std::string& dir,
+                              const std::string& term, std::ostream& g) {
+  const std::string grid = (fs::path(dir) / "model_grid.dat").string();
+  const std::string obs = (fs::path(dir) / "model_obs.dat").string();
+  {
+    std::ofstream o(grid);
+    o << "# x y u v (model at the reference heading)\n";
+    const int N = 60;
+    const PoseBounds& b = hm.bounds;
+    for (int iy = 0; iy < N; ++iy) {
+      for (int ix = 0; ix < N; ++ix) {
+        const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
+        const double y = b.y_min + (b.y_max - b.y_min) * iy / (N - 1);
+        const Eigen::Vector2d uv = lm.predict(x, y);
+        o << x << " " << y << " " << uv.x() << " " << uv.y() << "\n";
+      }
+      o << "\n";
+    }
+    std::ofstream ob(obs);
+    ob << "# x y of the observations used\n";
+    for (int r = 0; r < lm.rbf.size(); ++r)
+      ob << lm.rbf.centres()(r, 0) << " " << lm.rbf.centres()(r, 1) << "\n";
+  }
+  const std::string model_png = (fs::path(dir) / "model.png").string();
+  g << "set terminal " << term << " size 1100,500\nset output " << gq(model_png) << "\n";
+  g << "set multiplot layout 1,2 title 'Landmark " << lm.id << " (heading " << hm.heading_id
+    << "): model f(x, y), sigma " << lm.rbf.sigma() << " m, lambda " << lm.rbf.lambda()
+    << ", C rms " << lm.cvRmsPx() << " px'\n";
+  g << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nunset key\n"
+       "set autoscale\nset palette rgb 33,13,10\n";
+  g << "set title 'u (px)'\nplot " << gq(grid) << " using 1:2:3 with image, " << gq(obs)
+    << " using 1:2 with points pt 7 ps 0.4 lc rgb 'black'\n";
+  g << "set title 'v (px)'\nplot " << gq(grid) << " using 1:2:4 with image, " << gq(obs)
+    << " using 1:2 with points pt 7 ps 0.4 lc rgb 'black'\n";
+  g << "unset multiplot\n";
+  return model_png;
+}
+
+// Where the map can localize: per heading group with landmarks, the landmarks the localizer
+// expects in view over the group's training area (MapLocalizer::expectedInView); its data
+// file, and its plot into `g`. Returns the picture's path (empty: no group has landmarks).
+std::string plotCoverage(const LandmarkMap& map, const std::string& dir, const std::string& term,
+                         std::ostream& g) {
+  std::vector<const HeadingMap*> groups;
+  for (const auto& hm : map.headings)
+    if (!hm.landmarks.empty()) groups.push_back(&hm);
+  if (groups.empty()) return "";
+  const MapLocalizer localizer(map);
+  const std::string cov = (fs::path(dir) / "coverage.dat").string();
+  {
+    std::ofstream o(cov);
+    o << "# per heading group (one index each): x y landmarks expected in view\n";
+    const int N = 40;
+    for (const HeadingMap* hm : groups) {
+      const PoseBounds& b = hm->bounds;
+      for (int iy = 0; iy < N; ++iy) {
+        for (int ix = 0; ix < N; ++ix) {
+          const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
+          const double y = b.y_min + (b.y_max - b.y_min) * iy / (N - 1);
+          o << x << " " << y << " "
+            << localizer.expectedInView(common::Pose2(x, y, hm->reference_theta)) << "\n";
+        }
+        o << "\n";
+      }
+      o << "\n";
+    }
+  }
+  const std::string cov_png = (fs::path(dir) / "coverage.png").string();
+  g << "set terminal " << term << " size " << 450 * groups.size() << ",470\nset output "
+    << gq(cov_png) << "\n";
+  g << "set multiplot layout 1," << groups.size()
+    << " title 'Map coverage: landmarks expected in view (under 5: a view is rejected)'\n";
+  g << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nunset key\nset autoscale\n"
+       "set cbrange [0:30]\nset palette defined (0 'red', 5 'yellow', 30 'green')\n";
+  for (size_t k = 0; k < groups.size(); ++k) {
+    g << "set title 'heading " << groups[k]->heading_id << " ("
+      << static_cast<int>(std::lround(common::rad2deg(groups[k]->reference_theta)))
+      << " deg): " << groups[k]->landmarks.size() << " landmarks'\n";
+    g << "plot " << gq(cov) << " index " << k << " using 1:2:3 with image\n";
+  }
+  g << "unset multiplot\n";
+  return cov_png;
+}
+
+// The gnuplot pictures of the report: histograms, the shown landmark's model, coverage.
+void plotReport(const LearnResult& result, const ShownLandmark& shown, const std::string& dir,
+                ReportFiles* files) {
+  const std::string term = gnuplotPngTerminal();
+  if (term.empty()) {
+    files->warnings.push_back("gnuplot not found: no histogram or model plots");
+    return;
+  }
+  const std::string gp = (fs::path(dir) / "plots.gp").string();
+  std::ofstream g(gp);
+  files->images.push_back(plotErrorHistograms(result, dir, term, g));
+  if (shown.heading >= 0 && shown.kept) {
+    const HeadingMap& hm = result.map.headings[shown.heading];
+    const LandmarkModel* lm = nullptr;
+    for (const auto& l : hm.landmarks)
+      if (l.id == shown.id) lm = &l;
+    if (lm) files->images.push_back(plotLandmarkModel(hm, *lm, dir, term, g));
+  }
+  const std::string coverage = plotCoverage(result.map, dir, term, g);
+  if (!coverage.empty()) files->images.push_back(coverage);
+  g.close();
+  const int rc = std::system(("gnuplot " + gq(gp) + " > /dev/null 2>&1").c_str());
+  if (rc != 0) files->warnings.push_back("gnuplot failed on " + gp);
+}
+
+}  // namespace
+
 ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& set,
                                 const std::string& dir, const std::string& map_file,
                                 const nlohmann::json& provenance) {
@@ -202,181 +405,16 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
   nlohmann::json j = learningSummary(result);
   j["map_file"] = map_file;
   files.warnings = blindSpotWarnings(result, set);
-  for (size_t h = 0; h < result.stats.size(); ++h) {
-    nlohmann::json at = nlohmann::json::array();
-    for (int i : result.stats[h].unseen_images)
-      at.push_back({set.images[i].pose.x, set.images[i].pose.y});
-    j["headings"][h]["images_unseen_at"] = at;
-  }
-
-  // The landmark shown: most observations among the kept ones, else the longest track.
-  int sh = -1, sid = -1, best = -1;
-  bool best_kept = false;
-  for (size_t h = 0; h < result.stats.size(); ++h) {
-    for (const auto& d : result.stats[h].landmarks) {
-      const bool better = (d.kept && !best_kept) ||
-                          (d.kept == best_kept && d.track_length > best);
-      if (better) {
-        sh = static_cast<int>(h);
-        sid = d.id;
-        best = d.track_length;
-        best_kept = d.kept;
-      }
-    }
-  }
-  const int patch_half = result.map.tracking.patch_half;
-  if (sh >= 0) {
-    const HeadingStats& st = result.stats[sh];
+  addUnseenPositions(result, set, &j);
+  const ShownLandmark shown = chooseShownLandmark(result);
+  if (shown.heading >= 0) {
+    const HeadingStats& st = result.stats[shown.heading];
     const std::string mosaic = (fs::path(dir) / "mosaic.png").string();
-    cv::imwrite(mosaic, trackMosaic(st, sid, set, patch_half));
+    cv::imwrite(mosaic, trackMosaic(st, shown.id, set, result.map.tracking.patch_half));
     files.images.push_back(mosaic);
-    j["shown_landmark"] = {{"heading_id", st.heading_id}, {"id", sid}, {"kept", best_kept}};
+    j["shown_landmark"] = {{"heading_id", st.heading_id}, {"id", shown.id}, {"kept", shown.kept}};
   }
-
-  const std::string term = gnuplotPngTerminal();
-  if (term.empty()) {
-    files.warnings.push_back("gnuplot not found: no histogram or model plots");
-  } else {
-    // Histogram of the per-observation LOO errors of kept landmarks, and of all tracked ones.
-    std::vector<double> kept_err, all_rms;
-    for (const auto& st : result.stats)
-      for (const auto& d : st.landmarks) {
-        if (d.kept) kept_err.insert(kept_err.end(), d.cv_errors.begin(), d.cv_errors.end());
-        if (d.used > 0) all_rms.push_back(d.cv_rms_px);
-      }
-    const std::string hist_dat = (fs::path(dir) / "cv_errors.dat").string();
-    {
-      std::ofstream o(hist_dat);
-      o << "# LOO error |e_i| (px) of every observation of the kept landmarks\n";
-      for (double e : kept_err) o << e << "\n";
-      o << "\n\n# sqrt(trace C) (px) of every modelled landmark\n";
-      for (double e : all_rms) o << e << "\n";
-    }
-    double top = 1.0;
-    if (!kept_err.empty()) {
-      std::vector<double> s = kept_err;
-      std::sort(s.begin(), s.end());
-      top = std::max(1.0, s[std::min(s.size() - 1, static_cast<size_t>(0.99 * s.size()))]);
-    }
-    const double bin = top / 30.0;
-    const std::string hist_png = (fs::path(dir) / "cv_histogram.png").string();
-    const std::string gp = (fs::path(dir) / "plots.gp").string();
-    std::ofstream g(gp);
-    g << "set terminal " << term << " size 900,450\n";
-    g << "set output " << gq(hist_png) << "\n";
-    g << "set multiplot layout 1,2 title 'Leave-one-out cross-validation errors'\n";
-    g << "bin=" << bin << "\nset boxwidth bin\nset style fill solid 0.6\n";
-    g << "set xlabel 'LOO error |e_i| (px)'\nset ylabel 'observations'\nset xrange [0:" << top
-      << "]\n";
-    if (!kept_err.empty()) {
-      g << "plot " << gq(hist_dat)
-        << " index 0 using (bin*(floor($1/bin)+0.5)):(1.0) smooth frequency with boxes"
-           " title 'kept landmarks'\n";
-    } else {
-      g << "set label 'no kept landmark' at graph 0.3,0.5\nplot 2 notitle\n";
-    }
-    g << "set xlabel 'sqrt(trace C) per landmark (px)'\nset ylabel 'landmarks'\nset autoscale x\n";
-    const double bin2 = std::max(0.1, (all_rms.empty() ? 1.0 : *std::max_element(all_rms.begin(), all_rms.end())) / 25.0);
-    g << "bin2=" << bin2 << "\nset boxwidth bin2\n";
-    if (!all_rms.empty()) {
-      g << "plot " << gq(hist_dat)
-        << " index 1 using (bin2*(floor($1/bin2)+0.5)):(1.0) smooth frequency with boxes"
-           " title 'modelled landmarks'\n";
-    } else {
-      g << "plot 2 notitle\n";
-    }
-    g << "unset multiplot\n";
-    files.images.push_back(hist_png);
-
-    // The shown landmark's model: predicted u and v over the pose space, observations on top.
-    if (sh >= 0 && best_kept) {
-      const HeadingMap& hm = result.map.headings[sh];
-      const LandmarkModel* lm = nullptr;
-      for (const auto& l : hm.landmarks)
-        if (l.id == sid) lm = &l;
-      if (lm) {
-        const std::string grid = (fs::path(dir) / "model_grid.dat").string();
-        const std::string obs = (fs::path(dir) / "model_obs.dat").string();
-        {
-          std::ofstream o(grid);
-          o << "# x y u v (model at the reference heading)\n";
-          const int N = 60;
-          const PoseBounds& b = hm.bounds;
-          for (int iy = 0; iy < N; ++iy) {
-            for (int ix = 0; ix < N; ++ix) {
-              const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
-              const double y = b.y_min + (b.y_max - b.y_min) * iy / (N - 1);
-              const Eigen::Vector2d uv = lm->predict(x, y);
-              o << x << " " << y << " " << uv.x() << " " << uv.y() << "\n";
-            }
-            o << "\n";
-          }
-          std::ofstream ob(obs);
-          ob << "# x y of the observations used\n";
-          for (int r = 0; r < lm->rbf.size(); ++r)
-            ob << lm->rbf.centres()(r, 0) << " " << lm->rbf.centres()(r, 1) << "\n";
-        }
-        const std::string model_png = (fs::path(dir) / "model.png").string();
-        g << "set terminal " << term << " size 1100,500\nset output " << gq(model_png) << "\n";
-        g << "set multiplot layout 1,2 title 'Landmark " << sid << " (heading "
-          << hm.heading_id << "): model f(x, y), sigma " << lm->rbf.sigma() << " m, lambda "
-          << lm->rbf.lambda() << ", C rms " << lm->cvRmsPx() << " px'\n";
-        g << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nunset key\n"
-             "set autoscale\nset palette rgb 33,13,10\n";
-        g << "set title 'u (px)'\nplot " << gq(grid) << " using 1:2:3 with image, " << gq(obs)
-          << " using 1:2 with points pt 7 ps 0.4 lc rgb 'black'\n";
-        g << "set title 'v (px)'\nplot " << gq(grid) << " using 1:2:4 with image, " << gq(obs)
-          << " using 1:2 with points pt 7 ps 0.4 lc rgb 'black'\n";
-        g << "unset multiplot\n";
-        files.images.push_back(model_png);
-      }
-    }
-    // Where the map can localize: per heading group, the landmarks the localizer expects in
-    // view over the group's training area (MapLocalizer::expectedInView), training poses on top.
-    std::vector<const HeadingMap*> groups;
-    for (const auto& hm : result.map.headings)
-      if (!hm.landmarks.empty()) groups.push_back(&hm);
-    if (!groups.empty()) {
-      const MapLocalizer localizer(result.map);
-      const std::string cov = (fs::path(dir) / "coverage.dat").string();
-      {
-        std::ofstream o(cov);
-        o << "# per heading group (one index each): x y landmarks expected in view\n";
-        const int N = 40;
-        for (const HeadingMap* hm : groups) {
-          const PoseBounds& b = hm->bounds;
-          for (int iy = 0; iy < N; ++iy) {
-            for (int ix = 0; ix < N; ++ix) {
-              const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
-              const double y = b.y_min + (b.y_max - b.y_min) * iy / (N - 1);
-              o << x << " " << y << " "
-                << localizer.expectedInView(common::Pose2(x, y, hm->reference_theta)) << "\n";
-            }
-            o << "\n";
-          }
-          o << "\n";
-        }
-      }
-      const std::string cov_png = (fs::path(dir) / "coverage.png").string();
-      g << "set terminal " << term << " size " << 450 * groups.size() << ",470\nset output "
-        << gq(cov_png) << "\n";
-      g << "set multiplot layout 1," << groups.size()
-        << " title 'Map coverage: landmarks expected in view (under 5: a view is rejected)'\n";
-      g << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nunset key\nset autoscale\n"
-           "set cbrange [0:30]\nset palette defined (0 'red', 5 'yellow', 30 'green')\n";
-      for (size_t k = 0; k < groups.size(); ++k) {
-        g << "set title 'heading " << groups[k]->heading_id << " ("
-          << static_cast<int>(std::lround(common::rad2deg(groups[k]->reference_theta)))
-          << " deg): " << groups[k]->landmarks.size() << " landmarks'\n";
-        g << "plot " << gq(cov) << " index " << k << " using 1:2:3 with image\n";
-      }
-      g << "unset multiplot\n";
-      files.images.push_back(cov_png);
-    }
-    g.close();
-    const int rc = std::system(("gnuplot " + gq(gp) + " > /dev/null 2>&1").c_str());
-    if (rc != 0) files.warnings.push_back("gnuplot failed on " + gp);
-  }
+  plotReport(result, shown, dir, &files);
   j["images"] = files.images;
   j["warnings"] = files.warnings;
   j.update(provenance);

@@ -1,7 +1,5 @@
 #include "landmarks/map_learner.h"
 
-#include "landmarks/image_attitude.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,11 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include <Eigen/SVD>
-
-#include "common/angle.h"
 #include "landmarks/feature_distinctiveness.h"
-#include "landmarks/heading_warp.h"
+#include "landmarks/landmark_fitting.h"
 #include "landmarks/map_area.h"
 
 namespace tether::landmarks {
@@ -52,12 +47,6 @@ class ProgressSink {
   std::mutex mu_;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 // True if b repeats a: within duplicate_px in most of the images both matched.
 bool sameLandmark(const Track& a, const Track& b, int n_images, double px) {
   std::vector<const TrackObservation*> at(n_images, nullptr);
@@ -71,228 +60,16 @@ bool sameLandmark(const Track& a, const Track& b, int n_images, double px) {
   return common > 0 && close * 2 > common;
 }
 
-struct ModelInput {
-  Eigen::MatrixXd X, Z;     // poses and (derotated) image positions
-  std::vector<int> obs;     // indices into the track's observations
+// The group's images and the (x, y) they were taken at, in member order.
+struct GroupImages {
+  std::vector<cv::Mat> images;
+  std::vector<Eigen::Vector2d> poses;
 };
 
-// The track's observations as model input: derotated to the group's heading when `derotate`,
-// and levelled by their image's attitude when `attitudes` is given (indexed by group image).
-ModelInput modelInput(const Track& t, const std::vector<int>& members, const TrainingSet& set,
-                      const CameraInfo& camera, double reference_theta, bool derotate,
-                      const std::vector<ImageAttitude>* attitudes = nullptr) {
-  const Eigen::Vector2d centre(camera.cx, camera.cy);
-  ModelInput in;
-  std::vector<Eigen::Vector2d> z;
-  for (size_t k = 0; k < t.observations.size(); ++k) {
-    const TrackObservation& o = t.observations[k];
-    const common::Pose2& pose = set.images[members[o.image]].pose;
-    Eigen::Vector2d uv = o.uv;
-    if (derotate) {
-      try {
-        uv = warpPixelByTurn(uv, common::angleDiff(reference_theta, pose.theta), camera);
-      } catch (const std::domain_error&) {
-        continue;  // a heading far off the group's: the observation is not usable
-      }
-    }
-    if (attitudes) uv = (*attitudes)[o.image].level(uv, centre);
-    in.obs.push_back(static_cast<int>(k));
-    z.push_back(uv);
-  }
-  const Eigen::Index n = static_cast<Eigen::Index>(in.obs.size());
-  in.X.resize(n, 2);
-  in.Z.resize(n, 2);
-  for (Eigen::Index r = 0; r < n; ++r) {
-    const common::Pose2& pose = set.images[members[t.observations[in.obs[r]].image]].pose;
-    in.X.row(r) << pose.x, pose.y;
-    in.Z.row(r) = z[r].transpose();
-  }
-  return in;
-}
-
-ModelInput subset(const ModelInput& in, const std::vector<char>& keep) {
-  ModelInput out;
-  for (size_t r = 0; r < in.obs.size(); ++r)
-    if (keep[r]) out.obs.push_back(static_cast<int>(r));
-  const Eigen::Index n = static_cast<Eigen::Index>(out.obs.size());
-  out.X.resize(n, 2);
-  out.Z.resize(n, 2);
-  for (Eigen::Index r = 0; r < n; ++r) {
-    out.X.row(r) = in.X.row(out.obs[r]);
-    out.Z.row(r) = in.Z.row(out.obs[r]);
-    out.obs[r] = in.obs[out.obs[r]];
-  }
-  return out;
-}
-
-// Fits one landmark; fills the diagnostics; returns false if the landmark is dropped.
-bool buildModel(const Track& t, int id, const std::vector<int>& members, const TrainingSet& set,
-                const CameraInfo& camera, const HeadingGroup& g, const LearnParams& p,
-                const std::vector<ImageAttitude>& attitudes, double spacing, LandmarkModel* model,
-                LandmarkDiagnostics* diag) {
-  diag->id = id;
-  diag->track_length = static_cast<int>(t.observations.size());
-  ModelInput in = modelInput(t, members, set, camera, g.reference_theta, p.derotate,
-                             attitudes.empty() ? nullptr : &attitudes);
-  auto tooFew = [&](int n) {
-    if (n >= std::max(p.min_observations, 4)) return false;
-    diag->reason = "too few observations (" + std::to_string(n) + ")";
-    return true;
-  };
-  if (tooFew(static_cast<int>(in.obs.size()))) return false;
-  HyperSearchParams hp = p.hyper;
-  hp.seed = p.seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(id + 1 + 1000 * g.heading_id));
-  HyperSearchResult hr;
-  Eigen::MatrixXd E;
-  try {
-    hr = selectHyperParameters(in.X, in.Z, hp);
-    E = looResiduals(in.X, in.Z, hr.sigma, hr.lambda);
-    if (p.outlier_sigmas > 0.0) {
-      std::vector<double> norms(E.rows());
-      for (Eigen::Index r = 0; r < E.rows(); ++r) norms[r] = E.row(r).norm();
-      const double thr = std::max(p.outlier_sigmas * 1.4826 * median(norms), p.outlier_min_px);
-      std::vector<char> keep(norms.size());
-      int out = 0;
-      for (size_t r = 0; r < norms.size(); ++r) {
-        keep[r] = norms[r] <= thr;
-        out += !keep[r];
-      }
-      if (out > 0) {
-        diag->outliers = out;
-        in = subset(in, keep);
-        if (tooFew(static_cast<int>(in.obs.size()))) return false;
-        hr = selectHyperParameters(in.X, in.Z, hp);
-        E = looResiduals(in.X, in.Z, hr.sigma, hr.lambda);
-      }
-    }
-  } catch (const std::exception& e) {
-    diag->reason = std::string("model fit failed: ") + e.what();
-    return false;
-  }
-  const Eigen::Index n = in.X.rows();
-  diag->used = static_cast<int>(n);
-  diag->sigma = hr.sigma;
-  diag->lambda = hr.lambda;
-  const Eigen::Matrix2d C = E.transpose() * E / static_cast<double>(n);
-  diag->cv_rms_px = std::sqrt(C.trace());
-  diag->cv_errors.resize(n);
-  for (Eigen::Index r = 0; r < n; ++r) diag->cv_errors[r] = E.row(r).norm();
-  try {
-    model->rbf = RbfModel::fit(in.X, in.Z, hr.sigma, hr.lambda);
-  } catch (const std::exception& e) {
-    diag->reason = std::string("final fit failed: ") + e.what();
-    return false;
-  }
-  // The LOO error in pose units: how far the pose must move, along the direction the landmark
-  // moves fastest in the image, to explain it (|e_i| / largest singular value of df/dx).
-  double pose2 = 0.0;
-  for (Eigen::Index r = 0; r < n; ++r) {
-    Eigen::MatrixXd J;
-    model->rbf.predict(in.X.row(r).transpose(), &J);
-    const double gain = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues()(0);  // px/m
-    const double e = E.row(r).norm() / std::max(gain, 1e-6);
-    pose2 += e * e;
-  }
-  diag->cv_pose_rms_m = std::sqrt(pose2 / static_cast<double>(n));
-  if (!(diag->cv_rms_px <= p.max_cv_rms_px)) {
-    diag->reason = "cross-validation error too large (" + std::to_string(diag->cv_rms_px) + " px)";
-    return false;
-  }
-  if (!(diag->cv_pose_rms_m <= p.max_cv_pose_m)) {
-    diag->reason = "cross-validation error too large in pose units (" +
-                   std::to_string(diag->cv_pose_rms_m) + " m)";
-    return false;
-  }
-  model->id = id;
-  model->observation_count = static_cast<int>(n);
-  model->prototype_uv = t.observations.front().uv;
-  model->reference_theta = g.reference_theta;
-  model->camera = camera;
-  model->cv_covariance = C;
-  // Templates spread over the pose space: farthest-point sampling from the first used match.
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  int next = 0;
-  for (int k = 0; k < std::min<int>(p.max_templates, static_cast<int>(n)); ++k) {
-    if (k > 0 && !(dist[next] > p.template_spacing * spacing)) break;  // all covered
-    const TrackObservation& o = t.observations[in.obs[next]];
-    const TrainingImage& im = set.images[members[o.image]];
-    LandmarkTemplate tp;
-    tp.x = im.pose.x;
-    tp.y = im.pose.y;
-    tp.theta = im.pose.theta;
-    tp.uv = o.uv;
-    tp.patch = extractPatch(im.image, o.uv, p.tracking.patch_half);
-    model->templates.push_back(std::move(tp));
-    for (Eigen::Index r = 0; r < n; ++r)
-      dist[r] = std::min(dist[r], (in.X.row(r) - in.X.row(next)).norm());
-    next = static_cast<int>(std::max_element(dist.begin(), dist.end()) - dist.begin());
-    if (!(dist[next] > 0.0)) break;
-  }
-  diag->kept = true;
-  return true;
-}
-
-// Every image's attitude from the residuals of all its tracked landmarks against models fitted
-// with fixed, smooth hyper-parameters (leave-one-out, so an image's own rocking does not enter
-// its prediction); twice, the second round on levelled observations (image_attitude.h).
-std::vector<ImageAttitude> estimateAttitudes(const std::vector<Track>& tracks,
-                                             const std::vector<int>& members,
-                                             const TrainingSet& set, const CameraInfo& camera,
-                                             const HeadingGroup& g, const LearnParams& p,
-                                             double spacing) {
-  const int n = static_cast<int>(members.size());
-  std::vector<ImageAttitude> att(n);
-  const Eigen::Vector2d centre(camera.cx, camera.cy);
-  for (int round = 0; round < 2; ++round) {
-    std::vector<std::vector<Eigen::Vector2d>> uv(n), res(n);
-    for (const Track& t : tracks) {
-      if (static_cast<int>(t.observations.size()) < std::max(p.min_observations, 8)) continue;
-      const ModelInput in =
-          modelInput(t, members, set, camera, g.reference_theta, p.derotate, &att);
-      Eigen::MatrixXd E;
-      try {
-        E = looResiduals(in.X, in.Z, p.attitude_sigma_spacings * spacing, p.attitude_lambda);
-      } catch (const std::exception&) {
-        continue;
-      }
-      for (Eigen::Index r = 0; r < E.rows(); ++r) {
-        const int image = t.observations[in.obs[r]].image;
-        uv[image].push_back(in.Z.row(r).transpose());
-        res[image].push_back(E.row(r).transpose());
-      }
-    }
-    for (int i = 0; i < n; ++i) {
-      const ImageAttitude d = fitImageAttitude(uv[i], res[i], centre, p.attitude_min_support);
-      att[i].shift_px += d.shift_px;
-      att[i].roll_rad += d.roll_rad;
-      att[i].support = d.support;
-    }
-  }
-  return att;
-}
-
-// The attitudes to take out of the group's images (empty: a level camera, nothing to take
-// out); the median shift and the images levelled go into the stats.
-std::vector<ImageAttitude> levelling(const std::vector<Track>& tracks,
-                                     const std::vector<int>& members, const TrainingSet& set,
-                                     const CameraInfo& camera, const HeadingGroup& g,
-                                     const LearnParams& p, double spacing, HeadingStats* st) {
-  std::vector<ImageAttitude> attitudes =
-      estimateAttitudes(tracks, members, set, camera, g, p, spacing);
-  std::vector<double> shift;
-  for (const auto& a : attitudes) {
-    if (a.support > 0) shift.push_back(a.shift_px.norm());
-  }
-  st->median_attitude_shift_px = median(shift);
-  // Images that do not rock beyond the models' noise are left as they are.
-  if (st->median_attitude_shift_px < p.attitude_min_median_px) return {};
-  st->images_levelled = static_cast<int>(shift.size());
-  return attitudes;
-}
-
-void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
-                const LearnParams& p, const LearnProgress& progress, HeadingMap* hm,
-                HeadingStats* st) {
+// The group's images; fills what the map and the stats say of the group itself (its heading,
+// its images and the bounds of their poses).
+GroupImages describeGroup(const TrainingSet& set, const HeadingGroup& g, HeadingMap* hm,
+                          HeadingStats* st) {
   const int n = static_cast<int>(g.members.size());
   st->heading_id = g.heading_id;
   st->images = n;
@@ -301,129 +78,175 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   hm->heading_id = g.heading_id;
   hm->reference_theta = g.reference_theta;
   hm->training_images = n;
-  std::vector<cv::Mat> images(n);
-  std::vector<Eigen::Vector2d> poses(n);
+  GroupImages gi;
+  gi.images.resize(n);
+  gi.poses.resize(n);
   hm->bounds = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                 std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (int i = 0; i < n; ++i) {
     const TrainingImage& im = set.images[g.members[i]];
-    images[i] = im.image;
-    poses[i] = im.pose.translation();
+    gi.images[i] = im.image;
+    gi.poses[i] = im.pose.translation();
     hm->bounds.x_min = std::min(hm->bounds.x_min, im.pose.x);
     hm->bounds.x_max = std::max(hm->bounds.x_max, im.pose.x);
     hm->bounds.y_min = std::min(hm->bounds.y_min, im.pose.y);
     hm->bounds.y_max = std::max(hm->bounds.y_max, im.pose.y);
   }
-  const std::string tag = "heading " + std::to_string(g.heading_id) + ": ";
+  return gi;
+}
 
-  // 1. Attention on every image (the bootstrap images' candidates become the prototypes).
-  auto t0 = std::chrono::steady_clock::now();
+// Attention on every image (the bootstrap images' candidates become the prototypes).
+std::vector<std::vector<Candidate>> detectAllCandidates(const std::vector<cv::Mat>& images,
+                                                        const LearnParams& p,
+                                                        const LearnProgress& progress,
+                                                        const std::string& stage,
+                                                        HeadingStats* st) {
+  const int n = static_cast<int>(images.size());
   std::vector<std::vector<Candidate>> candidates(n);
   long long total_candidates = 0;
-  {
-    ProgressSink sink(progress, tag + "attention", n);
+  ProgressSink sink(progress, stage, n);
 #pragma omp parallel for schedule(dynamic, 4) reduction(+ : total_candidates)
-    for (int i = 0; i < n; ++i) {
-      candidates[i] = detectCandidates(images[i], p.attention);
-      total_candidates += static_cast<long long>(candidates[i].size());
-      sink.tick();
-    }
+  for (int i = 0; i < n; ++i) {
+    candidates[i] = detectCandidates(images[i], p.attention);
+    total_candidates += static_cast<long long>(candidates[i].size());
+    sink.tick();
   }
   st->candidates_per_image = n > 0 ? static_cast<double>(total_candidates) / n : 0.0;
-  st->seconds_attention = secondsSince(t0);
+  return candidates;
+}
 
-  // 2. Tracking over the pose space, from bootstrap images chosen where landmarks are missing.
-  t0 = std::chrono::steady_clock::now();
-  const auto neighbours = poseNeighbours(poses, p.tracking);
+// The camera geometry for epipolar search and template scaling (none without intrinsics or
+// when epipolar search is off).
+std::optional<TrackingGeometry> trackingGeometry(const TrainingSet& set, const HeadingGroup& g,
+                                                 const CameraInfo& camera, const LearnParams& p) {
   std::optional<TrackingGeometry> geometry;
   if (camera.valid() && p.epipolar_search) {
     geometry.emplace();
     geometry->camera = camera;
     geometry->scale_templates = p.scale_templates;
-    for (int i = 0; i < n; ++i) geometry->headings.push_back(set.images[g.members[i]].pose.theta);
+    for (int member : g.members) geometry->headings.push_back(set.images[member].pose.theta);
   }
+  return geometry;
+}
+
+// The candidates of bootstrap image `boot` worth tracking: not followed by an earlier track
+// yet, and distinctive in the image (not a period of a repeated texture), strongest first.
+std::vector<Candidate> bootstrapPrototypes(const std::vector<Candidate>& cands,
+                                           const cv::Mat& image, int boot,
+                                           const std::vector<Track>& tracks, const LearnParams& p,
+                                           HeadingStats* st) {
+  // Where earlier tracks already follow a feature in this image.
+  std::vector<Eigen::Vector2d> followed;
+  for (const Track& t : tracks)
+    for (const TrackObservation& o : t.observations)
+      if (o.image == boot) followed.push_back(o.uv);
+  std::vector<char> fresh_cand(cands.size(), 0);
+  for (size_t k = 0; k < cands.size(); ++k) {
+    bool taken = false;
+    for (const auto& f : followed)
+      taken = taken || (f - cands[k].uv).norm() < p.attention.min_separation_px;
+    fresh_cand[k] = !taken;
+  }
+  std::vector<double> similarity(cands.size(), -1.0);
+  if (p.max_self_similarity < 1.0) {
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
+      if (fresh_cand[k])
+        similarity[k] =
+            selfSimilarity(image, cands[k].uv, p.tracking.patch_half, 2 * p.tracking.patch_half);
+    }
+  }
+  std::vector<Candidate> protos;
+  for (size_t k = 0; k < cands.size(); ++k) {
+    if (static_cast<int>(protos.size()) >= p.tracking.max_prototypes) break;
+    if (!fresh_cand[k]) continue;
+    if (similarity[k] > p.max_self_similarity) {
+      ++st->repetitive;
+      continue;
+    }
+    protos.push_back(cands[k]);
+  }
+  return protos;
+}
+
+// The next bootstrap: of the images seen by fewer than min_coverage landmarks, the one farthest
+// from the earlier bootstraps (so that a place where nothing can be tracked, e.g. right in
+// front of a wall, does not draw every later bootstrap to it); -1 when every image is covered.
+int nextBootstrap(const std::vector<Eigen::Vector2d>& poses, const std::vector<char>& used,
+                  const std::vector<int>& coverage, int min_coverage) {
+  const int n = static_cast<int>(poses.size());
+  int boot = -1;
+  double best_far = -1.0;
+  for (int i = 0; i < n; ++i) {
+    if (used[i] || coverage[i] >= min_coverage) continue;
+    double far = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < n; ++b)
+      if (used[b]) far = std::min(far, (poses[i] - poses[b]).norm());
+    if (far > best_far) {
+      boot = i;
+      best_far = far;
+    }
+  }
+  return boot;
+}
+
+// How well the tracks cover the group's images, into the stats.
+void recordCoverage(const std::vector<int>& coverage, const std::vector<int>& members,
+                    int min_coverage, HeadingStats* st) {
+  const int n = static_cast<int>(coverage.size());
+  st->min_coverage = n > 0 ? *std::min_element(coverage.begin(), coverage.end()) : 0;
+  st->images_covered = static_cast<int>(
+      std::count_if(coverage.begin(), coverage.end(), [&](int c) { return c >= min_coverage; }));
+  for (int i = 0; i < n; ++i)
+    if (coverage[i] == 0) st->unseen_images.push_back(members[i]);
+}
+
+// Tracking over the pose space, from bootstrap images chosen where landmarks are missing.
+std::vector<Track> trackFromBootstraps(const GroupImages& gi,
+                                       const std::vector<std::vector<Candidate>>& candidates,
+                                       const std::optional<TrackingGeometry>& geometry,
+                                       const HeadingGroup& g, const LearnParams& p,
+                                       const LearnProgress& progress, const std::string& stage,
+                                       HeadingStats* st) {
+  const int n = static_cast<int>(gi.images.size());
+  const auto neighbours = poseNeighbours(gi.poses, p.tracking);
   std::vector<Track> tracks;
   std::vector<int> coverage(n, 0);  // tracks of min_observations or more that see each image
   std::vector<char> used(n, 0);
-  int boot = bootstrapIndex(poses);
+  int boot = bootstrapIndex(gi.poses);
   st->bootstrap = g.members[boot];
-  {
-    ProgressSink sink(progress, tag + "tracking", static_cast<size_t>(p.max_bootstraps));
-    for (int round = 0; round < p.max_bootstraps && boot >= 0; ++round) {
-      used[boot] = 1;
-      st->bootstraps.push_back(g.members[boot]);
-      st->candidates_bootstrap += static_cast<int>(candidates[boot].size());
-      // Where earlier tracks already follow a feature in this image.
-      std::vector<Eigen::Vector2d> followed;
-      for (const Track& t : tracks)
-        for (const TrackObservation& o : t.observations)
-          if (o.image == boot) followed.push_back(o.uv);
-      // Not followed yet, and distinctive in the image (not a period of a repeated texture).
-      const std::vector<Candidate>& cands = candidates[boot];
-      std::vector<char> fresh_cand(cands.size(), 0);
-      for (size_t k = 0; k < cands.size(); ++k) {
-        bool taken = false;
-        for (const auto& f : followed)
-          taken = taken || (f - cands[k].uv).norm() < p.attention.min_separation_px;
-        fresh_cand[k] = !taken;
-      }
-      std::vector<double> similarity(cands.size(), -1.0);
-      if (p.max_self_similarity < 1.0) {
-#pragma omp parallel for schedule(dynamic, 4)
-        for (int k = 0; k < static_cast<int>(cands.size()); ++k) {
-          if (fresh_cand[k])
-            similarity[k] = selfSimilarity(images[boot], cands[k].uv, p.tracking.patch_half,
-                                           2 * p.tracking.patch_half);
-        }
-      }
-      std::vector<Candidate> protos;
-      for (size_t k = 0; k < cands.size(); ++k) {
-        if (static_cast<int>(protos.size()) >= p.tracking.max_prototypes) break;
-        if (!fresh_cand[k]) continue;
-        if (similarity[k] > p.max_self_similarity) {
-          ++st->repetitive;
-          continue;
-        }
-        protos.push_back(cands[k]);
-      }
-      std::vector<Track> fresh(protos.size());
+  ProgressSink sink(progress, stage, static_cast<size_t>(p.max_bootstraps));
+  for (int round = 0; round < p.max_bootstraps && boot >= 0; ++round) {
+    used[boot] = 1;
+    st->bootstraps.push_back(g.members[boot]);
+    st->candidates_bootstrap += static_cast<int>(candidates[boot].size());
+    const std::vector<Candidate> protos =
+        bootstrapPrototypes(candidates[boot], gi.images[boot], boot, tracks, p, st);
+    std::vector<Track> fresh(protos.size());
 #pragma omp parallel for schedule(dynamic, 1)
-      for (int k = 0; k < static_cast<int>(protos.size()); ++k) {
-        fresh[k] = trackFeature(images, poses, neighbours, boot, protos[k].uv, p.tracking,
-                                geometry ? &*geometry : nullptr);
-        fresh[k].prototype = k;
-      }
-      st->prototypes += static_cast<int>(protos.size());
-      for (Track& t : fresh) {
-        if (static_cast<int>(t.observations.size()) >= p.min_observations)
-          for (const TrackObservation& o : t.observations) ++coverage[o.image];
-        tracks.push_back(std::move(t));
-      }
-      sink.tick();
-      // The next bootstrap: of the images seen by fewer than min_coverage landmarks, the one
-      // farthest from the earlier bootstraps (so that a place where nothing can be tracked,
-      // e.g. right in front of a wall, does not draw every later bootstrap to it).
-      boot = -1;
-      double best_far = -1.0;
-      for (int i = 0; i < n; ++i) {
-        if (used[i] || coverage[i] >= p.min_coverage) continue;
-        double far = std::numeric_limits<double>::infinity();
-        for (int b = 0; b < n; ++b)
-          if (used[b]) far = std::min(far, (poses[i] - poses[b]).norm());
-        if (far > best_far) {
-          boot = i;
-          best_far = far;
-        }
-      }
+    for (int k = 0; k < static_cast<int>(protos.size()); ++k) {
+      fresh[k] = trackFeature(gi.images, gi.poses, neighbours, boot, protos[k].uv, p.tracking,
+                              geometry ? &*geometry : nullptr);
+      fresh[k].prototype = k;
     }
-    sink.finish();
+    st->prototypes += static_cast<int>(protos.size());
+    for (Track& t : fresh) {
+      if (static_cast<int>(t.observations.size()) >= p.min_observations)
+        for (const TrackObservation& o : t.observations) ++coverage[o.image];
+      tracks.push_back(std::move(t));
+    }
+    sink.tick();
+    boot = nextBootstrap(gi.poses, used, coverage, p.min_coverage);
   }
-  st->min_coverage = n > 0 ? *std::min_element(coverage.begin(), coverage.end()) : 0;
-  st->images_covered = static_cast<int>(
-      std::count_if(coverage.begin(), coverage.end(), [&](int c) { return c >= p.min_coverage; }));
-  for (int i = 0; i < n; ++i)
-    if (coverage[i] == 0) st->unseen_images.push_back(g.members[i]);
-  // Two prototypes can lock onto one feature: keep the longer track.
+  sink.finish();
+  recordCoverage(coverage, g.members, p.min_coverage, st);
+  return tracks;
+}
+
+// Two prototypes can lock onto one feature: of tracks that repeat each other the longer one
+// goes into st->tracks.
+void keepDistinctTracks(std::vector<Track> tracks, int n_images, const LearnParams& p,
+                        HeadingStats* st) {
   std::vector<int> order(tracks.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
@@ -432,7 +255,7 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   for (int k : order) {
     bool dup = false;
     for (const Track& t : st->tracks) {
-      if (sameLandmark(t, tracks[k], n, p.duplicate_px)) {
+      if (sameLandmark(t, tracks[k], n_images, p.duplicate_px)) {
         dup = true;
         break;
       }
@@ -445,32 +268,37 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   }
   for (const Track& t : st->tracks)
     st->tracked += static_cast<int>(t.observations.size()) >= p.min_observations;
-  st->seconds_tracking = secondsSince(t0);
+}
 
-  // 3. Models and selection.
-  t0 = std::chrono::steady_clock::now();
-  const double spacing = medianSpacing(poses);
+// One model per track of st->tracks (in parallel) into `models`; ok[k] says whether model k
+// passed, st->landmarks[k] why not.
+std::vector<char> fitModels(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
+                            const LearnParams& p, const std::vector<ImageAttitude>& attitudes,
+                            double spacing, const LearnProgress& progress, const std::string& stage,
+                            std::vector<LandmarkModel>* models, HeadingStats* st) {
   const int nt = static_cast<int>(st->tracks.size());
-  const std::vector<ImageAttitude> attitudes =
-      p.level_images ? levelling(st->tracks, g.members, set, camera, g, p, spacing, st)
-                     : std::vector<ImageAttitude>();
-  std::vector<LandmarkModel> models(nt);
+  models->assign(nt, {});
   std::vector<char> ok(nt, 0);
   st->landmarks.assign(nt, {});
-  {
-    ProgressSink sink(progress, tag + "models", nt);
+  ProgressSink sink(progress, stage, nt);
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int k = 0; k < nt; ++k) {
-      ok[k] = buildModel(st->tracks[k], k, g.members, set, camera, g, p, attitudes, spacing,
-                         &models[k], &st->landmarks[k]);
-      sink.tick();
-    }
+  for (int k = 0; k < nt; ++k) {
+    ok[k] = fitLandmarkModel(st->tracks[k], k, g.members, set, camera, g, p, attitudes, spacing,
+                             &(*models)[k], &st->landmarks[k]);
+    sink.tick();
   }
-  // One feature tracked from two bootstrap images can drift apart by more than duplicate_px
-  // (template chaining); as two landmarks it would count twice: the better model stays.
+  return ok;
+}
+
+// One feature tracked from two bootstrap images can drift apart by more than duplicate_px
+// (template chaining); as two landmarks it would count twice: the better model stays, the
+// other is marked in ok and st->landmarks.
+void dropDuplicateModels(int n_images, const LearnParams& p, std::vector<char>* ok,
+                         HeadingStats* st) {
+  const int nt = static_cast<int>(ok->size());
   std::vector<int> by_cv;
   for (int k = 0; k < nt; ++k)
-    if (ok[k]) by_cv.push_back(k);
+    if ((*ok)[k]) by_cv.push_back(k);
   std::stable_sort(by_cv.begin(), by_cv.end(), [&](int a, int b) {
     return st->landmarks[a].cv_rms_px < st->landmarks[b].cv_rms_px;
   });
@@ -478,7 +306,7 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   for (int k : by_cv) {
     int same = -1;
     for (int u : unique) {
-      if (sameLandmark(st->tracks[u], st->tracks[k], n, p.duplicate_model_px)) {
+      if (sameLandmark(st->tracks[u], st->tracks[k], n_images, p.duplicate_model_px)) {
         same = u;
         break;
       }
@@ -487,12 +315,40 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
       unique.push_back(k);
       continue;
     }
-    ok[k] = 0;
+    (*ok)[k] = 0;
     st->landmarks[k].kept = false;
     st->landmarks[k].reason = "duplicate of landmark " + std::to_string(same);
     ++st->duplicates;
   }
-  for (int k = 0; k < nt; ++k) {
+}
+
+void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
+                const LearnParams& p, const LearnProgress& progress, HeadingMap* hm,
+                HeadingStats* st) {
+  const GroupImages gi = describeGroup(set, g, hm, st);
+  const int n = static_cast<int>(gi.images.size());
+  const std::string tag = "heading " + std::to_string(g.heading_id) + ": ";
+
+  auto t0 = std::chrono::steady_clock::now();
+  const auto candidates = detectAllCandidates(gi.images, p, progress, tag + "attention", st);
+  st->seconds_attention = secondsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  std::vector<Track> tracks = trackFromBootstraps(
+      gi, candidates, trackingGeometry(set, g, camera, p), g, p, progress, tag + "tracking", st);
+  keepDistinctTracks(std::move(tracks), n, p, st);
+  st->seconds_tracking = secondsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const double spacing = medianSpacing(gi.poses);
+  const std::vector<ImageAttitude> attitudes =
+      p.level_images ? levelGroupImages(st->tracks, g.members, set, camera, g, p, spacing, st)
+                     : std::vector<ImageAttitude>();
+  std::vector<LandmarkModel> models;
+  std::vector<char> ok =
+      fitModels(set, g, camera, p, attitudes, spacing, progress, tag + "models", &models, st);
+  dropDuplicateModels(n, p, &ok, st);
+  for (size_t k = 0; k < ok.size(); ++k) {
     if (ok[k]) hm->landmarks.push_back(std::move(models[k]));
   }
   st->kept = static_cast<int>(hm->landmarks.size());

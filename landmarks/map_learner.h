@@ -96,7 +96,7 @@ struct LandmarkDiagnostics {
   int used = 0;          // observations in the model
   double sigma = 0.0, lambda = 0.0;
   double cv_rms_px = 0.0;          // sqrt(trace C)
-  double cv_pose_rms_m = 0.0;      // the LOO errors in pose units (map_learner.cpp)
+  double cv_pose_rms_m = 0.0;      // the LOO errors in pose units (landmark_fitting.cpp)
   std::vector<double> cv_errors;   // |e_i| of every used observation, px
   bool kept = false;
   std::string reason;              // why dropped
