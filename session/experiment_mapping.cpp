@@ -90,82 +90,77 @@ std::optional<common::CameraCalibration> calibrateExplorerCamera(
   return common::loadCalibration(file.string());
 }
 
-MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& options,
-                             const MappingLog& log) {
-  auto say = [&](const std::string& s) {
-    if (log) log(s);
-  };
-  MappedEnvironment env;
-  const fs::path dir(options.session_dir);
-  const std::string bin = options.bin_dir.empty() ? executableDir() : options.bin_dir;
-  if (!options.reuse_session) {
-    std::ostringstream cmd;
-    cmd << common::shellQuote(bin + "/tether-session") << " --world "
-        << common::shellQuote(spec.world) << " --spacing " << spec.spacing << " --headings "
-        << spec.headings << " --speed " << spec.session_speed << " --seed " << spec.seed
-        << " --profile " << sim::sensorProfileName(spec.profile) << sensorsOffArg(spec)
-        << " --stall-timeout "
-        << options.stall_timeout_s << " --out " << common::shellQuote(dir.string()) << " 1>&2";
-    say("mapping session: " + cmd.str());
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = std::system(cmd.str().c_str());
-    env.seconds_session = secondsSince(t0);
-    if (status != 0) {
-      const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      env.warnings.push_back("the mapping session exited with status " + std::to_string(rc));
-    }
-  }
-  env.session_summary = readJson(dir / "summary.json");
-  if (!env.session_summary.is_null()) {
-    const auto& s = env.session_summary;
-    const std::string why = s.value("stopped_because", std::string());
-    if (!why.empty() && why != "plan done") {
-      std::ostringstream w;
-      w << "the mapping session stopped early (" << why << ")";
-      if (s.contains("waypoints")) {
-        w << " after " << s["waypoints"].value("done", 0) << " of "
-          << s["waypoints"].value("total", 0) << " waypoints";
-      }
-      w << ": the map covers only what was captured";
-      env.warnings.push_back(w.str());
-    }
-  }
-  // The world the session mapped: its file when the summary names one that exists (a world
-  // given by path), else its name among the shipped worlds.
-  std::string world_name = spec.world;
-  if (env.session_summary.is_object()) {
-    const std::string file = env.session_summary.value("world_file", std::string());
-    world_name = !file.empty() && fs::exists(file) ? file
-                                                   : env.session_summary.value("world", spec.world);
-  }
-  env.world = sim::loadWorld(world_name);
-  sim::applySensorProfile(env.world, spec.profile);  // the test views' and the walk's sensors
-  sim::switchOffErrorSources(env.world, spec.sensors_off);
-  sim::applyScene(env.world, spec.scene);  // the mapping session saw the mapped scene
+namespace {
 
+// Records the mapping session with tether-session into options.session_dir.
+void runMappingSession(const ExperimentSpec& spec, const MappingOptions& options,
+                       const std::string& bin, const MappingLog& say, MappedEnvironment* env) {
+  std::ostringstream cmd;
+  cmd << common::shellQuote(bin + "/tether-session") << " --world "
+      << common::shellQuote(spec.world) << " --spacing " << spec.spacing << " --headings "
+      << spec.headings << " --speed " << spec.session_speed << " --seed " << spec.seed
+      << " --profile " << sim::sensorProfileName(spec.profile) << sensorsOffArg(spec)
+      << " --stall-timeout " << options.stall_timeout_s << " --out "
+      << common::shellQuote(options.session_dir) << " 1>&2";
+  say("mapping session: " + cmd.str());
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = std::system(cmd.str().c_str());
+  env->seconds_session = secondsSince(t0);
+  if (status != 0) {
+    const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    env->warnings.push_back("the mapping session exited with status " + std::to_string(rc));
+  }
+}
+
+// A warning when the session's summary says it stopped before its plan was done.
+void warnIfStoppedEarly(MappedEnvironment* env) {
+  if (env->session_summary.is_null()) return;
+  const auto& s = env->session_summary;
+  const std::string why = s.value("stopped_because", std::string());
+  if (why.empty() || why == "plan done") return;
+  std::ostringstream w;
+  w << "the mapping session stopped early (" << why << ")";
+  if (s.contains("waypoints")) {
+    w << " after " << s["waypoints"].value("done", 0) << " of " << s["waypoints"].value("total", 0)
+      << " waypoints";
+  }
+  w << ": the map covers only what was captured";
+  env->warnings.push_back(w.str());
+}
+
+// The world the session mapped: its file when the summary names one that exists (a world
+// given by path), else its name among the shipped worlds.
+std::string mappedWorldName(const ExperimentSpec& spec, const nlohmann::json& summary) {
+  if (!summary.is_object()) return spec.world;
+  const std::string file = summary.value("world_file", std::string());
+  return !file.empty() && fs::exists(file) ? file : summary.value("world", spec.world);
+}
+
+// The session's captures as the training set (with the simulated camera when the captures do
+// not give intrinsics) and their positions.
+void loadTraining(const fs::path& dir, const MappingLog& say, MappedEnvironment* env) {
   if (!fs::exists(dir / "captures" / "index.csv")) {
     throw std::runtime_error("the mapping session '" + dir.string() + "' has no captures");
   }
   say("loading the training images of " + dir.string());
-  env.training = landmarks::loadSessionDir(dir.string());
-  if (env.training.images.empty()) {
+  env->training = landmarks::loadSessionDir(dir.string());
+  if (env->training.images.empty()) {
     throw std::runtime_error("the mapping session '" + dir.string() + "' has no captures");
   }
-  if (!env.training.camera.valid()) env.training.camera = cameraOf(env.world.explorer_camera);
-  if (regroupSingleHeading(env.training)) {
+  if (!env->training.camera.valid()) env->training.camera = cameraOf(env->world.explorer_camera);
+  if (regroupSingleHeading(env->training)) {
     say("single-heading session: captures grouped by the nearest world heading");
   }
-  for (const auto& im : env.training.images)
-    env.training_positions.push_back(im.pose.translation());
+  for (const auto& im : env->training.images)
+    env->training_positions.push_back(im.pose.translation());
+}
 
-  if (options.reuse_map) {
-    say("loading the map " + options.map_file);
-    env.map = landmarks::loadMap(options.map_file);
-    return env;
-  }
+// The heading groups with enough images to learn.
+std::vector<landmarks::HeadingGroup> groupsToLearn(const landmarks::TrainingSet& training,
+                                                   int min_group_images, const MappingLog& say) {
   std::vector<landmarks::HeadingGroup> groups;
-  for (auto& g : landmarks::groupByHeading(env.training.images, 4)) {
-    if (static_cast<int>(g.members.size()) >= options.min_group_images) {
+  for (auto& g : landmarks::groupByHeading(training.images, 4)) {
+    if (static_cast<int>(g.members.size()) >= min_group_images) {
       groups.push_back(std::move(g));
     } else {
       say("heading group " + std::to_string(g.heading_id) + " has only " +
@@ -173,23 +168,32 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
     }
   }
   if (groups.empty()) throw std::runtime_error("no heading group has enough training images");
-  // The map is learned from undistorted images, as tether-learn --calibration learns them; the
-  // training set keeps the camera's own images for the retrieval baseline.
-  landmarks::TrainingSet learned_set = env.training;
+  return groups;
+}
+
+// Learns the map from the training set as tether-learn --calibration does (undistorted
+// images), writes it and its learning report to options.map_file.
+void learnAndSaveMap(const ExperimentSpec& spec, const MappingOptions& options,
+                     const std::string& world_name, const std::string& bin, const MappingLog& say,
+                     MappedEnvironment* env) {
+  const std::vector<landmarks::HeadingGroup> groups =
+      groupsToLearn(env->training, options.min_group_images, say);
+  // The training set keeps the camera's own images for the retrieval baseline.
+  landmarks::TrainingSet learned_set = env->training;
   const fs::path map_file(options.map_file);
-  const auto calibration = calibrateExplorerCamera(spec, env.world, world_name, bin,
+  const auto calibration = calibrateExplorerCamera(spec, env->world, world_name, bin,
                                                    map_file.parent_path() / "calibration", say);
   if (calibration) {
     landmarks::undistortTrainingSet(learned_set, *calibration);
-    env.calibration_file = (map_file.parent_path() / "calibration" / "camera.yaml").string();
-    say("training images undistorted with " + env.calibration_file);
+    env->calibration_file = (map_file.parent_path() / "calibration" / "camera.yaml").string();
+    say("training images undistorted with " + env->calibration_file);
   }
   landmarks::LearnParams params;
   if (!options.learn_params_file.empty()) {
     params = landmarks::readLearnParams(options.learn_params_file);
   }
   params.seed = spec.seed;
-  say("learning the map from " + std::to_string(env.training.images.size()) + " images in " +
+  say("learning the map from " + std::to_string(env->training.images.size()) + " images in " +
       std::to_string(groups.size()) + " heading group(s)");
   const auto t0 = std::chrono::steady_clock::now();
   std::string last_stage;
@@ -201,7 +205,7 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
           last_stage = stage;
         }
       });
-  env.seconds_learning = secondsSince(t0);
+  env->seconds_learning = secondsSince(t0);
   if (res.map.landmarkCount() == 0) throw std::runtime_error("learning kept no landmark");
   if (!map_file.parent_path().empty()) fs::create_directories(map_file.parent_path());
   landmarks::saveMap(res.map, map_file.string());
@@ -209,11 +213,38 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   const auto files =
       landmarks::writeLearningReport(res, learned_set, report.string(), map_file.string());
   for (const auto& w : files.warnings) say("learning report: " + w);
-  env.learning = landmarks::learningSummary(res);
-  env.map = res.map;
-  say("map: " + std::to_string(env.map.landmarkCount()) + " landmarks in " +
-      std::to_string(env.map.headings.size()) + " heading group(s), learned in " +
-      std::to_string(env.seconds_learning) + " s -> " + map_file.string());
+  env->learning = landmarks::learningSummary(res);
+  env->map = res.map;
+  say("map: " + std::to_string(env->map.landmarkCount()) + " landmarks in " +
+      std::to_string(env->map.headings.size()) + " heading group(s), learned in " +
+      std::to_string(env->seconds_learning) + " s -> " + map_file.string());
+}
+
+}  // namespace
+
+MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& options,
+                             const MappingLog& log) {
+  const MappingLog say = [&](const std::string& s) {
+    if (log) log(s);
+  };
+  MappedEnvironment env;
+  const fs::path dir(options.session_dir);
+  const std::string bin = options.bin_dir.empty() ? executableDir() : options.bin_dir;
+  if (!options.reuse_session) runMappingSession(spec, options, bin, say, &env);
+  env.session_summary = readJson(dir / "summary.json");
+  warnIfStoppedEarly(&env);
+  const std::string world_name = mappedWorldName(spec, env.session_summary);
+  env.world = sim::loadWorld(world_name);
+  sim::applySensorProfile(env.world, spec.profile);  // the test views' and the walk's sensors
+  sim::switchOffErrorSources(env.world, spec.sensors_off);
+  sim::applyScene(env.world, spec.scene);  // the mapping session saw the mapped scene
+  loadTraining(dir, say, &env);
+  if (options.reuse_map) {
+    say("loading the map " + options.map_file);
+    env.map = landmarks::loadMap(options.map_file);
+    return env;
+  }
+  learnAndSaveMap(spec, options, world_name, bin, say, &env);
   return env;
 }
 

@@ -167,130 +167,142 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
   return trials;
 }
 
-PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
-  PositionSummary s;
-  s.positions = static_cast<int>(trials.size());
-  std::vector<common::Pose2> vt_e, vt_r, vg_e, vg_r, all_e, all_r, ft_e, ft_r, fg_e, fg_r, rt_e,
-      rt_r, rg_e, rg_r, tt_e, tt_r, ot_e, ot_r, og_e, og_r;
-  for (const auto& t : trials) {
-    const bool tracked = t.tracker.explorer.has_value();
-    if (!tracked) ++s.no_tracker;
-    og_e.push_back(t.odometry);
-    og_r.push_back(t.truth);
-    if (tracked) {
-      tt_e.push_back(t.tracker.explorer->pose);
-      tt_r.push_back(t.truth);
-      ot_e.push_back(t.odometry);
-      ot_r.push_back(t.tracker.explorer->pose);
-    }
-    all_e.push_back(t.vision.pose);
-    all_r.push_back(t.truth);
-    if (t.vision.accepted) {
-      vg_e.push_back(t.vision.pose);
-      vg_r.push_back(t.truth);
-      if (tracked) {
-        vt_e.push_back(t.vision.pose);
-        vt_r.push_back(t.tracker.explorer->pose);
-      }
-    }
-    s.rejections.count(t.vision, t.landmarks_at_truth);
-    if (t.four_view) {
-      s.mean_views_fused += static_cast<double>(t.views_fused) / trials.size();
-      if (t.four_view->accepted) {
-        fg_e.push_back(t.four_view->pose);
-        fg_r.push_back(t.truth);
-        if (tracked) {
-          ft_e.push_back(t.four_view->pose);
-          ft_r.push_back(t.tracker.explorer->pose);
-        }
-      } else {
-        ++s.four_view_rejected;
-      }
-    }
-    if (t.retrieval.index >= 0) {
-      rg_e.push_back(t.retrieval.pose);
-      rg_r.push_back(t.truth);
-      if (tracked) {
-        rt_e.push_back(t.retrieval.pose);
-        rt_r.push_back(t.tracker.explorer->pose);
-      }
-    }
+namespace {
+
+// Estimates beside the poses they are compared with, for errorStats.
+struct PosePairs {
+  std::vector<common::Pose2> estimates, references;
+  void add(const common::Pose2& estimate, const common::Pose2& reference) {
+    estimates.push_back(estimate);
+    references.push_back(reference);
   }
-  // Each viewing direction alone (view 0's first), keyed by its nominal heading in degrees.
-  struct Direction {
-    long key = 0;  // degrees
-    double heading = 0.0;
-    int views = 0;
-    Rejections rejections;
-    std::vector<common::Pose2> t_e, t_r, g_e, g_r;
-  };
-  std::vector<Direction> dirs;
-  auto add = [&](double heading, const common::Pose2& truth,
-                 const landmarks::LocalizationResult& r, int at_truth, const PositionTrial& t) {
-    const long key = std::lround(common::rad2deg(common::wrapAngle(heading)));
-    auto d = std::find_if(dirs.begin(), dirs.end(), [&](const Direction& q) { return q.key == key; });
-    if (d == dirs.end()) {
-      dirs.push_back({});
-      d = dirs.end() - 1;
-      d->key = key;
-      d->heading = common::wrapAngle(heading);
-    }
-    ++d->views;
-    d->rejections.count(r, at_truth);
-    if (!r.accepted) return;
-    d->g_e.push_back(r.pose);
-    d->g_r.push_back(truth);
-    if (t.tracker.explorer) {
-      d->t_e.push_back(r.pose);
-      // The tracker measured view 0's pose; the robot turned by the nominal offset since.
-      d->t_r.push_back(common::Pose2(t.tracker.explorer->pose.x, t.tracker.explorer->pose.y,
-                                     t.tracker.explorer->pose.theta +
-                                         common::angleDiff(heading, t.nominal_heading)));
-    }
-  };
+  ErrorStats stats() const { return errorStats(estimates, references); }
+};
+
+// One viewing direction alone (view 0's first), keyed by its nominal heading in degrees.
+struct DirectionTally {
+  long key = 0;  // degrees
+  double heading = 0.0;
+  int views = 0;
+  Rejections rejections;
+  PosePairs vs_tracker, vs_truth;
+};
+
+// Counts one view of a trial into the tally of its direction (`heading`, nominal).
+void tallyView(double heading, const common::Pose2& truth, const landmarks::LocalizationResult& r,
+               int at_truth, const PositionTrial& t, std::vector<DirectionTally>* dirs) {
+  const long key = std::lround(common::rad2deg(common::wrapAngle(heading)));
+  auto d = std::find_if(dirs->begin(), dirs->end(),
+                        [&](const DirectionTally& q) { return q.key == key; });
+  if (d == dirs->end()) {
+    dirs->push_back({});
+    d = dirs->end() - 1;
+    d->key = key;
+    d->heading = common::wrapAngle(heading);
+  }
+  ++d->views;
+  d->rejections.count(r, at_truth);
+  if (!r.accepted) return;
+  d->vs_truth.add(r.pose, truth);
+  if (t.tracker.explorer) {
+    // The tracker measured view 0's pose; the robot turned by the nominal offset since.
+    const common::Pose2& tracked = t.tracker.explorer->pose;
+    d->vs_tracker.add(r.pose,
+                      common::Pose2(tracked.x, tracked.y,
+                                    tracked.theta + common::angleDiff(heading, t.nominal_heading)));
+  }
+}
+
+// The single views of the trials that looked in several directions, by direction.
+std::vector<DirectionSummary> summarizeDirections(const std::vector<PositionTrial>& trials) {
+  std::vector<DirectionTally> dirs;
   for (const auto& t : trials) {
     if (t.other_views.empty()) continue;
-    add(t.nominal_heading, t.truth, t.vision, t.landmarks_at_truth, t);
+    tallyView(t.nominal_heading, t.truth, t.vision, t.landmarks_at_truth, t, &dirs);
     for (const auto& v : t.other_views)
-      add(t.nominal_heading + v.offset, v.truth, v.result, v.landmarks_at_truth, t);
+      tallyView(t.nominal_heading + v.offset, v.truth, v.result, v.landmarks_at_truth, t, &dirs);
   }
+  std::vector<DirectionSummary> out;
   for (const auto& d : dirs) {
     DirectionSummary ds;
     ds.heading = d.heading;
     ds.views = d.views;
     ds.rejections = d.rejections;
-    ds.vs_tracker = errorStats(d.t_e, d.t_r);
-    ds.vs_truth = errorStats(d.g_e, d.g_r);
-    s.by_direction.push_back(ds);
+    ds.vs_tracker = d.vs_tracker.stats();
+    ds.vs_truth = d.vs_truth.stats();
+    out.push_back(ds);
   }
-  {
-    std::vector<common::Pose2> e, r;
-    std::vector<Eigen::Matrix3d> raw, floored;
-    auto take = [&](const landmarks::LocalizationResult& v, const common::Pose2& truth) {
-      if (!v.accepted) return;
-      e.push_back(v.pose);
-      r.push_back(truth);
-      raw.push_back(v.covariance);
-      floored.push_back(fusion::visualFixObservation(v.pose, v.covariance).cov);
-    };
-    for (const auto& t : trials) {
-      take(t.vision, t.truth);
-      for (const auto& v : t.other_views) take(v.result, v.truth);
+  return out;
+}
+
+// NEES of every accepted single view against the truth: with the localizer's own covariance
+// and with the floored one the filter takes.
+void summarizeConsistency(const std::vector<PositionTrial>& trials, PositionSummary* s) {
+  std::vector<common::Pose2> e, r;
+  std::vector<Eigen::Matrix3d> raw, floored;
+  auto take = [&](const landmarks::LocalizationResult& v, const common::Pose2& truth) {
+    if (!v.accepted) return;
+    e.push_back(v.pose);
+    r.push_back(truth);
+    raw.push_back(v.covariance);
+    floored.push_back(fusion::visualFixObservation(v.pose, v.covariance).cov);
+  };
+  for (const auto& t : trials) {
+    take(t.vision, t.truth);
+    for (const auto& v : t.other_views) take(v.result, v.truth);
+  }
+  s->one_view_nees = consistencyStats(e, raw, r);
+  s->one_view_fix_nees = consistencyStats(e, floored, r);
+}
+
+}  // namespace
+
+PositionSummary summarizeTrials(const std::vector<PositionTrial>& trials) {
+  PositionSummary s;
+  s.positions = static_cast<int>(trials.size());
+  PosePairs vision_tracker, vision_truth, all_truth, four_tracker, four_truth, retrieval_tracker,
+      retrieval_truth, tracker_truth, odometry_tracker, odometry_truth;
+  for (const auto& t : trials) {
+    const bool tracked = t.tracker.explorer.has_value();
+    if (!tracked) ++s.no_tracker;
+    odometry_truth.add(t.odometry, t.truth);
+    if (tracked) {
+      tracker_truth.add(t.tracker.explorer->pose, t.truth);
+      odometry_tracker.add(t.odometry, t.tracker.explorer->pose);
     }
-    s.one_view_nees = consistencyStats(e, raw, r);
-    s.one_view_fix_nees = consistencyStats(e, floored, r);
+    all_truth.add(t.vision.pose, t.truth);
+    if (t.vision.accepted) {
+      vision_truth.add(t.vision.pose, t.truth);
+      if (tracked) vision_tracker.add(t.vision.pose, t.tracker.explorer->pose);
+    }
+    s.rejections.count(t.vision, t.landmarks_at_truth);
+    if (t.four_view) {
+      s.mean_views_fused += static_cast<double>(t.views_fused) / trials.size();
+      if (t.four_view->accepted) {
+        four_truth.add(t.four_view->pose, t.truth);
+        if (tracked) four_tracker.add(t.four_view->pose, t.tracker.explorer->pose);
+      } else {
+        ++s.four_view_rejected;
+      }
+    }
+    if (t.retrieval.index >= 0) {
+      retrieval_truth.add(t.retrieval.pose, t.truth);
+      if (tracked) retrieval_tracker.add(t.retrieval.pose, t.tracker.explorer->pose);
+    }
   }
+  s.by_direction = summarizeDirections(trials);
+  summarizeConsistency(trials, &s);
   s.by_facing_distance = byFacingDistance(trials, facingDistanceEdges());
-  s.vision_vs_tracker = errorStats(vt_e, vt_r);
-  s.vision_vs_truth = errorStats(vg_e, vg_r);
-  s.all_vs_truth = errorStats(all_e, all_r);
-  s.four_view_vs_tracker = errorStats(ft_e, ft_r);
-  s.four_view_vs_truth = errorStats(fg_e, fg_r);
-  s.retrieval_vs_tracker = errorStats(rt_e, rt_r);
-  s.retrieval_vs_truth = errorStats(rg_e, rg_r);
-  s.tracker_vs_truth = errorStats(tt_e, tt_r);
-  s.odometry_vs_tracker = errorStats(ot_e, ot_r);
-  s.odometry_vs_truth = errorStats(og_e, og_r);
+  s.vision_vs_tracker = vision_tracker.stats();
+  s.vision_vs_truth = vision_truth.stats();
+  s.all_vs_truth = all_truth.stats();
+  s.four_view_vs_tracker = four_tracker.stats();
+  s.four_view_vs_truth = four_truth.stats();
+  s.retrieval_vs_tracker = retrieval_tracker.stats();
+  s.retrieval_vs_truth = retrieval_truth.stats();
+  s.tracker_vs_truth = tracker_truth.stats();
+  s.odometry_vs_tracker = odometry_tracker.stats();
+  s.odometry_vs_truth = odometry_truth.stats();
   return s;
 }
 

@@ -27,14 +27,8 @@ common::PoseWithCovariance visualFix(const landmarks::LocalizationResult& r) {
   return fusion::visualFixObservation(r.pose, r.covariance);
 }
 
-}  // namespace
-
-WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
-                         const NearestImageRetrieval* retrieval, const sim::World& world,
-                         const TestArea& area, const ExperimentSpec& spec,
-                         const std::function<void(int, int)>& progress) {
-  if (!area.floor) throw std::invalid_argument("runRandomWalk: no floor map");
-  const auto& map = localizer.map();
+// The map's viewing directions a walk can look in: those with 5 landmarks or more.
+std::vector<double> walkHeadings(const landmarks::LandmarkMap& map) {
   std::vector<double> headings;
   for (const auto& h : map.headings) {
     if (h.landmarks.size() >= 5) headings.push_back(h.reference_theta);
@@ -43,28 +37,28 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
     throw std::runtime_error(
         "runRandomWalk: no viewing direction of the map has 5 landmarks or more (" +
         std::to_string(map.landmarkCount()) + " landmarks)");
-  auto nearestHeading = [&](double theta) {
-    double best = headings.front();
-    for (double h : headings) {
-      if (std::abs(common::angleDiff(h, theta)) < std::abs(common::angleDiff(best, theta)))
-        best = h;
-    }
-    return best;
-  };
+  return headings;
+}
 
-  WalkResult walk;
-  const Eigen::Vector2d p0 = randomTestPositions(area, 1, spec.clearance, spec.seed + 1000).front();
-  const double h0 = spec.evaluated_heading ? *spec.evaluated_heading : headings.front();
-  walk.start = common::Pose2(p0.x(), p0.y(), h0);
-  // A walk "through the mapped environment": the first seed whose steps all stay in the area.
+double nearestHeading(const std::vector<double>& headings, double theta) {
+  double best = headings.front();
+  for (double h : headings) {
+    if (std::abs(common::angleDiff(h, theta)) < std::abs(common::angleDiff(best, theta))) best = h;
+  }
+  return best;
+}
+
+// A walk "through the mapped environment" from walk->start: the first seed whose steps all stay
+// in the area (else the last one tried, with a warning).
+void planWalk(const TestArea& area, const ExperimentSpec& spec, WalkResult* walk) {
   planner::RandomWalkParams wp;
   wp.clearance = spec.clearance;
   for (uint32_t k = 0; k < 100; ++k) {
-    walk.planned = planner::randomWalk(*area.floor, walk.start, spec.walk_steps, wp,
-                                       spec.seed + 2000 + 31 * k);
+    walk->planned = planner::randomWalk(*area.floor, walk->start, spec.walk_steps, wp,
+                                        spec.seed + 2000 + 31 * k);
     bool ok = true;
-    Eigen::Vector2d from = walk.start.translation();
-    for (const auto& p : walk.planned) {
+    Eigen::Vector2d from = walk->start.translation();
+    for (const auto& p : walk->planned) {
       ok = ok && area.contains(p.translation());
       // The base's body blocks the way too (randomWalk knows only walls and obstacles).
       for (const auto& st : area.stations) {
@@ -74,52 +68,82 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
       from = p.translation();
     }
     if (ok) break;
-    if (k == 99) walk.warning = "no walk found that stays in the mapped area; using the last one";
+    if (k == 99) walk->warning = "no walk found that stays in the mapped area; using the last one";
   }
+}
 
-  ExperimentObserver observer(world, spec.seed + 3000);
-  std::mt19937_64 rng(spec.seed + 5000);
-  std::normal_distribution<double> turn_error(0.0, common::deg2rad(0.3));
-  const int station = observer.stationFor(p0);
+// The world the walk runs in: the explorer at the walk's start, the base at its station.
+sim::World walkWorld(const sim::World& world, const common::Pose2& start,
+                     const common::Pose2& base) {
   sim::World w = world;
-  w.explorer_start = walk.start;
-  w.base_start = observer.stationPose(station);
+  w.explorer_start = start;
+  w.base_start = base;
+  return w;
+}
+
+sim::SimulationOptions walkSimulationOptions(const ExperimentSpec& spec) {
   sim::SimulationOptions so;
   so.seed = spec.seed + 4000;
-  sim::Simulation simu(w, so);
-  const auto kExp = sim::RobotId::kExplorer;
+  return so;
+}
 
-  fusion::PoseEkf ekf;
-  common::Pose2 odom = simu.odometry(kExp).pose;  // latest odometry sample
-  common::Pose2 anchor;                           // world <- odometry frame, set at the start fix
-  auto controlPose = [&] { return anchor.compose(odom); };
-  auto advance = [&](const common::VelocityCommand& c) {
-    simu.command(kExp, {c.v, c.omega});
-    const sim::StepEvents ev = simu.step();
-    if (ev.odom_due) {
-      const sim::OdometrySample s = simu.takeOdometry(kExp);
-      odom = s.pose;
-      if (ekf.initialized()) ekf.addOdometry(s.utime, s.pose);
-    }
-  };
-  auto settle = [&](double seconds) {
-    const int n = static_cast<int>(seconds * so.physics_rate_hz);
+// The walking robot: the simulated explorer driven by the waypoint controller on its filtered
+// pose, the base tracking it from one station, and the pose filter fed by odometry and
+// accepted visual fixes.
+class WalkRobot {
+ public:
+  WalkRobot(const landmarks::MapLocalizer& localizer, const NearestImageRetrieval* retrieval,
+            const sim::World& world, const ExperimentSpec& spec, const common::Pose2& start,
+            const std::vector<double>& headings)
+      : localizer_(localizer),
+        retrieval_(retrieval),
+        headings_(headings),
+        observer_(world, spec.seed + 3000),
+        rng_(spec.seed + 5000),
+        turn_error_(0.0, common::deg2rad(0.3)),
+        station_(observer_.stationFor(start.translation())),
+        so_(walkSimulationOptions(spec)),
+        simu_(walkWorld(world, start, observer_.stationPose(station_)), so_) {
+    odom_ = simu_.odometry(kExp).pose;
+  }
+
+  void settle(double seconds) {
+    const int n = static_cast<int>(seconds * so_.physics_rate_hz);
     for (int i = 0; i < n; ++i) advance({});
-  };
+  }
 
-  auto measure = [&](double nominal) {
+  // Drives to (x, y); false if it did not get there within a minute (blocked?).
+  bool driveTo(double x, double y) {
+    bool arrived = false;
+    for (int i = 0; !arrived; ++i) {
+      if (i > 60 * so_.physics_rate_hz) return false;
+      advance(controller_.driveTo(controlPose(), x, y, &arrived));
+    }
+    return true;
+  }
+
+  void turnTo(double theta) {
+    bool arrived = false;
+    for (int i = 0; !arrived && i < 30 * so_.physics_rate_hz; ++i) {
+      advance(controller_.turnTo(controlPose(), theta, &arrived));
+    }
+  }
+
+  // One stop: the tracker's fix, one view localized (looking again in the other directions
+  // when it is rejected) and the retrieval baseline; the filter is not updated yet.
+  WalkStop measure(double nominal) {
     WalkStop s;
     s.nominal_heading = nominal;
     std::vector<std::vector<float>> scans;
-    for (int k = 0; k < 3; ++k) scans.push_back(simu.laserScan());
-    s.tracker = observer.trackerFromScans(scans, station, controlPose().translation()).explorer;
-    const cv::Mat image = simu.renderExplorerCamera();
-    s.utime = simu.utime();
-    s.truth = simu.truePose(kExp);
+    for (int k = 0; k < 3; ++k) scans.push_back(simu_.laserScan());
+    s.tracker = observer_.trackerFromScans(scans, station_, controlPose().translation()).explorer;
+    const cv::Mat image = simu_.renderExplorerCamera();
+    s.utime = simu_.utime();
+    s.truth = simu_.truePose(kExp);
     landmarks::LocalizeOptions o;
     o.heading_hint = nominal;
-    s.vision = localizer.localize(image, o);
-    if (retrieval) s.retrieval = retrieval->query(image, nominal);
+    s.vision = localizer_.localize(image, o);
+    if (retrieval_) s.retrieval = retrieval_->query(image, nominal);
     s.look_again = s.vision;
     // Looking again: turned on the spot by 90, 180, 270 degrees (turns measured by odometry,
     // small errors), rendered without moving the walk's robot so that the walk stays the
@@ -127,61 +151,102 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
     std::vector<landmarks::LocalizationView> views{{image, 0.0}};
     for (int k = 1; k < 4 && !s.look_again.accepted; ++k) {
       const double off = k * common::kPi / 2;
-      if (std::abs(common::angleDiff(nearestHeading(nominal + off), nominal + off)) >
+      if (std::abs(common::angleDiff(nearestHeading(headings_, nominal + off), nominal + off)) >
           common::deg2rad(20.0))
         continue;  // a direction the map has not learned
-      const common::Pose2 turned(s.truth.x, s.truth.y, s.truth.theta + off + turn_error(rng));
-      views.push_back({observer.image(turned, station), off});
-      s.look_again = localizer.localizeViews(views, o);
+      const common::Pose2 turned(s.truth.x, s.truth.y, s.truth.theta + off + turn_error_(rng_));
+      views.push_back({observer_.image(turned, station_), off});
+      s.look_again = localizer_.localizeViews(views, o);
       s.look_again_views = static_cast<int>(views.size());
     }
     return s;
-  };
+  }
 
-  settle(0.5);
-  WalkStop first = measure(h0);
+  // Paper: "Initially the odometry estimate is set to the value of the robot tracker
+  // estimate". `first` must have a tracker fix.
+  void startFilter(const WalkStop& first) {
+    anchor_ = first.tracker->pose.compose(odom_.inverse());
+    Eigen::Matrix3d cov0 = first.tracker->cov;
+    cov0(0, 0) += 1e-6;
+    cov0(1, 1) += 1e-6;
+    cov0(2, 2) += 1e-6;
+    ekf_.initialize(first.utime, first.tracker->pose, cov0, odom_);
+  }
+
+  // The stop's accepted visual fix into the filter; the filtered and odometry-only poses.
+  void finish(WalkStop& s) {
+    if (s.vision.accepted) s.fix_used = ekf_.updatePose(s.utime, visualFix(s.vision)).accepted();
+    s.fused = ekf_.pose();
+    s.fused_cov = ekf_.covariance();
+    s.odometry = ekf_.odometryOnly().pose;
+  }
+
+ private:
+  static constexpr sim::RobotId kExp = sim::RobotId::kExplorer;
+
+  common::Pose2 controlPose() const { return anchor_.compose(odom_); }
+
+  void advance(const common::VelocityCommand& c) {
+    simu_.command(kExp, {c.v, c.omega});
+    const sim::StepEvents ev = simu_.step();
+    if (ev.odom_due) {
+      const sim::OdometrySample s = simu_.takeOdometry(kExp);
+      odom_ = s.pose;
+      if (ekf_.initialized()) ekf_.addOdometry(s.utime, s.pose);
+    }
+  }
+
+  const landmarks::MapLocalizer& localizer_;
+  const NearestImageRetrieval* retrieval_;
+  const std::vector<double>& headings_;
+  ExperimentObserver observer_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> turn_error_;
+  const int station_;
+  const sim::SimulationOptions so_;
+  sim::Simulation simu_;
+  fusion::PoseEkf ekf_;
+  common::Pose2 odom_;    // latest odometry sample
+  common::Pose2 anchor_;  // world <- odometry frame, set at the start fix
+  const common::WaypointController controller_;
+};
+
+}  // namespace
+
+WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
+                         const NearestImageRetrieval* retrieval, const sim::World& world,
+                         const TestArea& area, const ExperimentSpec& spec,
+                         const std::function<void(int, int)>& progress) {
+  if (!area.floor) throw std::invalid_argument("runRandomWalk: no floor map");
+  const std::vector<double> headings = walkHeadings(localizer.map());
+  WalkResult walk;
+  const Eigen::Vector2d p0 = randomTestPositions(area, 1, spec.clearance, spec.seed + 1000).front();
+  const double h0 = spec.evaluated_heading ? *spec.evaluated_heading : headings.front();
+  walk.start = common::Pose2(p0.x(), p0.y(), h0);
+  planWalk(area, spec, &walk);
+
+  WalkRobot robot(localizer, retrieval, world, spec, walk.start, headings);
+  robot.settle(0.5);
+  WalkStop first = robot.measure(h0);
   if (!first.tracker) {
     throw std::runtime_error("runRandomWalk: the tracker does not see the start position (" +
                              std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ")");
   }
-  // Paper: "Initially the odometry estimate is set to the value of the robot tracker estimate".
-  anchor = first.tracker->pose.compose(odom.inverse());
-  Eigen::Matrix3d cov0 = first.tracker->cov;
-  cov0(0, 0) += 1e-6;
-  cov0(1, 1) += 1e-6;
-  cov0(2, 2) += 1e-6;
-  ekf.initialize(first.utime, first.tracker->pose, cov0, odom);
-  auto finish = [&](WalkStop& s) {
-    if (s.vision.accepted) s.fix_used = ekf.updatePose(s.utime, visualFix(s.vision)).accepted();
-    s.fused = ekf.pose();
-    s.fused_cov = ekf.covariance();
-    s.odometry = ekf.odometryOnly().pose;
-  };
-  finish(first);
+  robot.startFilter(first);
+  robot.finish(first);
   walk.stops.push_back(first);
-
-  const common::WaypointController controller;
   for (size_t k = 0; k < walk.planned.size(); ++k) {
     const auto& goal = walk.planned[k];
-    bool arrived = false, reached = true;
-    for (int i = 0; !arrived; ++i) {
-      if (i > 60 * so.physics_rate_hz) {
-        reached = false;
-        walk.warning = "step " + std::to_string(k + 1) + " did not reach its goal (blocked?)";
-        break;
-      }
-      advance(controller.driveTo(controlPose(), goal.x, goal.y, &arrived));
-    }
+    const bool reached = robot.driveTo(goal.x, goal.y);
+    if (!reached)
+      walk.warning = "step " + std::to_string(k + 1) + " did not reach its goal (blocked?)";
     // The step's own heading (a step may be a turn on the spot) decides the view.
-    const double nominal = nearestHeading(goal.theta);
-    arrived = false;
-    for (int i = 0; !arrived && i < 30 * so.physics_rate_hz; ++i) {
-      advance(controller.turnTo(controlPose(), nominal, &arrived));
-    }
-    settle(0.5);
-    WalkStop s = measure(nominal);
+    const double nominal = nearestHeading(headings, goal.theta);
+    robot.turnTo(nominal);
+    robot.settle(0.5);
+    WalkStop s = robot.measure(nominal);
     s.reached = reached;
-    finish(s);
+    robot.finish(s);
     walk.stops.push_back(s);
     if (progress) progress(static_cast<int>(k + 1), static_cast<int>(walk.planned.size()));
   }
