@@ -53,6 +53,17 @@ struct Tally {
     worst_pos = std::max(worst_pos, ep);
     worst_head = std::max(worst_head, eh);
   }
+  void merge(const Tally& t) {
+    scans += t.scans;
+    detected += t.detected;
+    false_detections += t.false_detections;
+    se_pos += t.se_pos;
+    se_head += t.se_head;
+    worst_pos = std::max(worst_pos, t.worst_pos);
+    worst_head = std::max(worst_head, t.worst_head);
+    seconds += t.seconds;
+    for (const auto& [k, v] : t.missed_by_reason) missed_by_reason[k] += v;
+  }
   nlohmann::json json() const {
     nlohmann::json j;
     j["scans"] = scans;
@@ -113,132 +124,150 @@ nlohmann::json movingTarget(const BenchOptions& opt, std::mt19937_64& rng) {
   return j;
 }
 
+// 1. Open-floor sweep of range and relative heading: the suite's top-level figures.
+nlohmann::json openFloorSweep(const BenchOptions& opt, const tracker::LaserTargetTracker& tracker,
+                              std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  sim::World open;  // no walls: only the target
+  sim::applySensorProfile(open, opt.profile);
+  const sim::LaserParams lp = open.laser;
+  const double step_h = opt.quick ? 10.0 : 2.0;
+  const double step_r = opt.quick ? 1.0 : 0.25;
+  Tally all;
+  nlohmann::json per_range = nlohmann::json::array();
+  for (double rho = 1.0; rho <= 11.75 + 1e-9; rho += step_r) {
+    Tally t;
+    for (double h = 0; h < 360.0 - 1e-9; h += step_h) {
+      const double bearing = common::kPi * (2 * u01(rng) - 1);
+      const Pose2 truth(rho * std::cos(bearing), rho * std::sin(bearing),
+                        common::deg2rad(h) + bearing);
+      // Heading relative to the line of sight is what matters; it sweeps all values.
+      const auto scan = toScan(sim::simulateLaserScan(open, Pose2(), {truth}, lp, &rng), lp);
+      const auto t0 = Clock::now();
+      const auto r = tracker.detect(scan);
+      t.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      t.add(r, truth);
+    }
+    all.merge(t);
+    if (std::fmod(rho + 1e-9, 1.0) < 1e-6 || rho > 11.7) {
+      nlohmann::json j = t.json();
+      j["range_m"] = rho;
+      per_range.push_back(j);
+    }
+    std::cerr << "laser_tracker: sweep rho " << rho << " detected " << t.detected << "/" << t.scans
+              << "\n";
+  }
+  nlohmann::json out = all.json();
+  out["sweep_ranges_m"] = {1.0, 11.75};
+  out["sweep_heading_step_deg"] = step_h;
+  out["sweep_range_step_m"] = step_r;
+  out["per_range"] = per_range;
+  out["scans_per_s_whole_scan_open"] = out["scans_per_s"];
+  return out;
+}
+
+// What the clutter part found.
+struct ClutterTally {
+  Tally whole, gated;
+  int empty_scans = 0, empty_false = 0;
+  double empty_seconds = 0;
+  int placed = 0;
+};
+
+// The target at random free poses in line of sight of the base: whole-scan and gated search,
+// and the same view without the target (anything found is false).
+void clutterWithTarget(const sim::World& world, int n, const tracker::LaserTargetTracker& tracker,
+                       std::mt19937_64& rng, ClutterTally* c) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const sim::LaserParams lp = world.laser;
+  const Pose2 base = world.base_start;
+  const auto [lo, hi] = world.bounds();
+  int attempts = 0;
+  while (c->placed < n && attempts < 100 * n) {
+    ++attempts;
+    const Eigen::Vector2d p(lo.x() + (hi.x() - lo.x()) * u01(rng),
+                            lo.y() + (hi.y() - lo.y()) * u01(rng));
+    const double d = (p - base.translation()).norm();
+    if (d < 1.0 || d > 11.75 || world.roomAt(p) < 0 || world.clearance(p) < 0.35 ||
+        world.insideBox(p) || !world.lineOfSight(base.translation(), p)) {
+      continue;
+    }
+    ++c->placed;
+    const Pose2 truth_w(p.x(), p.y(), common::kPi * (2 * u01(rng) - 1));
+    const Pose2 truth = base.between(truth_w);  // in the laser (base) frame
+    const auto scan = toScan(sim::simulateLaserScan(world, base, {truth_w}, lp, &rng), lp);
+    auto t0 = Clock::now();
+    const auto r = tracker.detect(scan);
+    c->whole.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    c->whole.add(r, truth);
+    // Gated as when tracking: predicted 10-20 cm off.
+    tracker::LaserPrediction pred;
+    const double a = 2 * common::kPi * u01(rng);
+    pred.position =
+        truth.translation() + (0.1 + 0.1 * u01(rng)) * Eigen::Vector2d(std::cos(a), std::sin(a));
+    pred.gate_radius = 0.5;
+    t0 = Clock::now();
+    const auto rg = tracker.detect(scan, pred);
+    c->gated.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    c->gated.add(rg, truth);
+    const auto es = toScan(sim::simulateLaserScan(world, base, {}, lp, &rng), lp);
+    t0 = Clock::now();
+    const bool found = static_cast<bool>(tracker.detect(es));
+    c->empty_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    ++c->empty_scans;
+    c->empty_false += found ? 1 : 0;
+  }
+}
+
+// Scans without the target from random base poses (other views of the clutter).
+void clutterWithoutTarget(const sim::World& world, int n,
+                          const tracker::LaserTargetTracker& tracker, std::mt19937_64& rng,
+                          ClutterTally* c) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const sim::LaserParams lp = world.laser;
+  const auto [lo, hi] = world.bounds();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d p(lo.x() + (hi.x() - lo.x()) * u01(rng),
+                            lo.y() + (hi.y() - lo.y()) * u01(rng));
+    if (world.roomAt(p) < 0 || world.clearance(p) < 0.3 || world.insideBox(p)) continue;
+    const Pose2 b(p.x(), p.y(), common::kPi * (2 * u01(rng) - 1));
+    const auto es = toScan(sim::simulateLaserScan(world, b, {}, lp, &rng), lp);
+    ++c->empty_scans;
+    c->empty_false += tracker.detect(es) ? 1 : 0;
+  }
+}
+
+// 2. Clutter: a furnished world, whole-scan and gated, and scans without the target; into
+// out["clutter"], and the suite's false detections and tracking speed.
+void clutter(const BenchOptions& opt, const tracker::LaserTargetTracker& tracker,
+             std::mt19937_64& rng, nlohmann::json* out) {
+  const std::string name = opt.world.empty() ? "hall" : opt.world;
+  const sim::World world = loadBenchWorld(name, opt);
+  ClutterTally t;
+  clutterWithTarget(world, opt.quick ? 100 : 1500, tracker, rng, &t);
+  clutterWithoutTarget(world, opt.quick ? 50 : 500, tracker, rng, &t);
+  nlohmann::json c;
+  c["world"] = name;
+  c["whole_scan"] = t.whole.json();
+  c["gated"] = t.gated.json();
+  c["no_target_scans"] = t.empty_scans;
+  c["no_target_false_detections"] = t.empty_false;
+  c["no_target_scans_per_s"] = t.empty_seconds > 0 ? (t.placed / t.empty_seconds) : 0.0;
+  (*out)["clutter"] = c;
+  (*out)["false_detections"] = (*out)["false_detections"].get<int>() + t.whole.false_detections +
+                               t.gated.false_detections + t.empty_false;
+  (*out)["scans_per_s"] = t.gated.seconds > 0 ? t.gated.scans / t.gated.seconds : 0.0;
+  (*out)["scans_per_s_whole_scan"] = t.whole.seconds > 0 ? t.whole.scans / t.whole.seconds : 0.0;
+  (*out)["scans_per_s_note"] =
+      "scans_per_s: tracking mode (gated by a prediction, as tether-base runs); "
+      "scans_per_s_whole_scan: no prediction, whole 4096-beam scan in the furnished world";
+}
+
 nlohmann::json runLaserTracker(const BenchOptions& opt) {
   const tracker::LaserTargetTracker tracker(laserTrackerParams(opt));
   std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  nlohmann::json out;
-
-  // 1. Open-floor sweep of range and relative heading.
-  {
-    sim::World open;  // no walls: only the target
-    sim::applySensorProfile(open, opt.profile);
-    const sim::LaserParams lp = open.laser;
-    const double step_h = opt.quick ? 10.0 : 2.0;
-    const double step_r = opt.quick ? 1.0 : 0.25;
-    Tally all;
-    nlohmann::json per_range = nlohmann::json::array();
-    for (double rho = 1.0; rho <= 11.75 + 1e-9; rho += step_r) {
-      Tally t;
-      for (double h = 0; h < 360.0 - 1e-9; h += step_h) {
-        const double bearing = common::kPi * (2 * u01(rng) - 1);
-        const Pose2 truth(rho * std::cos(bearing), rho * std::sin(bearing),
-                          common::deg2rad(h) + bearing);
-        // Heading relative to the line of sight is what matters; it sweeps all values.
-        const auto scan = toScan(sim::simulateLaserScan(open, Pose2(), {truth}, lp, &rng), lp);
-        const auto t0 = Clock::now();
-        const auto r = tracker.detect(scan);
-        t.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-        t.add(r, truth);
-      }
-      all.scans += t.scans;
-      all.detected += t.detected;
-      all.false_detections += t.false_detections;
-      all.se_pos += t.se_pos;
-      all.se_head += t.se_head;
-      all.worst_pos = std::max(all.worst_pos, t.worst_pos);
-      all.worst_head = std::max(all.worst_head, t.worst_head);
-      all.seconds += t.seconds;
-      for (const auto& [k, v] : t.missed_by_reason) all.missed_by_reason[k] += v;
-      if (std::fmod(rho + 1e-9, 1.0) < 1e-6 || rho > 11.7) {
-        nlohmann::json j = t.json();
-        j["range_m"] = rho;
-        per_range.push_back(j);
-      }
-      std::cerr << "laser_tracker: sweep rho " << rho << " detected " << t.detected << "/"
-                << t.scans << "\n";
-    }
-    out = all.json();
-    out["sweep_ranges_m"] = {1.0, 11.75};
-    out["sweep_heading_step_deg"] = step_h;
-    out["sweep_range_step_m"] = step_r;
-    out["per_range"] = per_range;
-    out["scans_per_s_whole_scan_open"] = out["scans_per_s"];
-  }
-
-  // 2. Clutter: a furnished world, whole-scan and gated, and scans without the target.
-  {
-    const std::string name = opt.world.empty() ? "hall" : opt.world;
-    const sim::World world = loadBenchWorld(name, opt);
-    const sim::LaserParams lp = world.laser;
-    const Pose2 base = world.base_start;
-    const auto [lo, hi] = world.bounds();
-    const int n = opt.quick ? 100 : 1500;
-    Tally whole, gated;
-    int empty_scans = 0, empty_false = 0;
-    double empty_seconds = 0;
-    int placed = 0, attempts = 0;
-    while (placed < n && attempts < 100 * n) {
-      ++attempts;
-      const Eigen::Vector2d p(lo.x() + (hi.x() - lo.x()) * u01(rng),
-                              lo.y() + (hi.y() - lo.y()) * u01(rng));
-      const double d = (p - base.translation()).norm();
-      if (d < 1.0 || d > 11.75 || world.roomAt(p) < 0 || world.clearance(p) < 0.35 ||
-          world.insideBox(p) || !world.lineOfSight(base.translation(), p)) {
-        continue;
-      }
-      ++placed;
-      const Pose2 truth_w(p.x(), p.y(), common::kPi * (2 * u01(rng) - 1));
-      const Pose2 truth = base.between(truth_w);  // in the laser (base) frame
-      const auto scan = toScan(sim::simulateLaserScan(world, base, {truth_w}, lp, &rng), lp);
-      auto t0 = Clock::now();
-      const auto r = tracker.detect(scan);
-      whole.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-      whole.add(r, truth);
-      // Gated as when tracking: predicted 10-20 cm off.
-      tracker::LaserPrediction pred;
-      const double a = 2 * common::kPi * u01(rng);
-      pred.position = truth.translation() + (0.1 + 0.1 * u01(rng)) *
-                                                Eigen::Vector2d(std::cos(a), std::sin(a));
-      pred.gate_radius = 0.5;
-      t0 = Clock::now();
-      const auto rg = tracker.detect(scan, pred);
-      gated.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-      gated.add(rg, truth);
-      // The same view without the target: anything found is false.
-      const auto es = toScan(sim::simulateLaserScan(world, base, {}, lp, &rng), lp);
-      t0 = Clock::now();
-      const bool found = static_cast<bool>(tracker.detect(es));
-      empty_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-      ++empty_scans;
-      empty_false += found ? 1 : 0;
-    }
-    // Scans without target from random base poses too (different clutter views).
-    for (int k = 0; k < (opt.quick ? 50 : 500); ++k) {
-      const Eigen::Vector2d p(lo.x() + (hi.x() - lo.x()) * u01(rng),
-                              lo.y() + (hi.y() - lo.y()) * u01(rng));
-      if (world.roomAt(p) < 0 || world.clearance(p) < 0.3 || world.insideBox(p)) continue;
-      const Pose2 b(p.x(), p.y(), common::kPi * (2 * u01(rng) - 1));
-      const auto es = toScan(sim::simulateLaserScan(world, b, {}, lp, &rng), lp);
-      ++empty_scans;
-      empty_false += tracker.detect(es) ? 1 : 0;
-    }
-    nlohmann::json c;
-    c["world"] = name;
-    c["whole_scan"] = whole.json();
-    c["gated"] = gated.json();
-    c["no_target_scans"] = empty_scans;
-    c["no_target_false_detections"] = empty_false;
-    c["no_target_scans_per_s"] = empty_seconds > 0 ? (placed / empty_seconds) : 0.0;
-    out["clutter"] = c;
-    out["false_detections"] = out["false_detections"].get<int>() + whole.false_detections +
-                              gated.false_detections + empty_false;
-    out["scans_per_s"] = gated.seconds > 0 ? gated.scans / gated.seconds : 0.0;
-    out["scans_per_s_whole_scan"] = whole.seconds > 0 ? whole.scans / whole.seconds : 0.0;
-    out["scans_per_s_note"] =
-        "scans_per_s: tracking mode (gated by a prediction, as tether-base runs); "
-        "scans_per_s_whole_scan: no prediction, whole 4096-beam scan in the furnished world";
-  }
+  nlohmann::json out = openFloorSweep(opt, tracker, rng);
+  clutter(opt, tracker, rng, &out);
   out["moving"] = movingTarget(opt, rng);
   // The targets for the realistic profile (the paper's figures).
   out["targets_realistic"] = {{"position_rms_cm", 0.5},

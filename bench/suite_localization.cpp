@@ -120,92 +120,73 @@ common::CameraCalibration calibrateExplorerCamera(const sim::World& world, unsig
   return rep.calibration;
 }
 
-nlohmann::json runLocalization(const BenchOptions& opt) {
-  sim::World world = loadBenchWorld(opt.world.empty() ? "lab" : opt.world, opt);
-  bool calibrate = false;
-  nlohmann::json camera_report = setUpCamera(opt, &world, &calibrate);
-  landmarks::CameraInfo cam = cameraInfo(world.explorer_camera);
-  std::mt19937_64 rng(opt.seed);
-  const double x0 = opt.quick ? 1.5 : 1.0, x1 = opt.quick ? 3.5 : 4.0;
-  const double y0 = x0, y1 = x1, spacing = 0.25, clearance = 0.35;
-  auto free = [&](double x, double y) {
+// The square the map is learned over and tested in, and the training grid's spacing.
+struct BenchArea {
+  double x0 = 1.0, x1 = 4.0, y0 = 1.0, y1 = 4.0;
+  double spacing = 0.25, clearance = 0.35;  // m
+  bool free(const sim::World& world, double x, double y) const {
     const Eigen::Vector2d p(x, y);
     return world.clearance(p) >= clearance && !world.insideBox(p);
-  };
+  }
+};
+
+// Training images on the area's grid, four headings (each with a small error), free poses only.
+landmarks::TrainingSet renderTrainingGrid(const sim::World& world, const BenchArea& a,
+                                          const landmarks::CameraInfo& cam, std::mt19937_64* rng) {
   landmarks::TrainingSet set;
   set.camera = cam;
   std::uniform_real_distribution<double> jitter(-common::deg2rad(0.5), common::deg2rad(0.5));
-  const int n = static_cast<int>(std::lround((x1 - x0) / spacing)) + 1;
+  const int n = static_cast<int>(std::lround((a.x1 - a.x0) / a.spacing)) + 1;
   for (int h = 0; h < 4; ++h)
     for (int iy = 0; iy < n; ++iy)
       for (int ix = 0; ix < n; ++ix) {
-        const double x = x0 + spacing * ix, y = y0 + spacing * iy;
-        if (!free(x, y)) continue;
+        const double x = a.x0 + a.spacing * ix, y = a.y0 + a.spacing * iy;
+        if (!a.free(world, x, y)) continue;
         landmarks::TrainingImage ti;
-        ti.pose = common::Pose2(x, y, h * common::kPi / 2 + jitter(rng));
-        ti.image = render(world, ti.pose, &rng);
+        ti.pose = common::Pose2(x, y, h * common::kPi / 2 + jitter(*rng));
+        ti.image = render(world, ti.pose, rng);
         ti.heading_id = h;
         set.images.push_back(ti);
       }
-  if (calibrate) {
-    landmarks::undistortTrainingSet(set, calibrateExplorerCamera(world, opt.seed, &camera_report));
-    cam = set.camera;
-  }
-  landmarks::LearnParams lp;
-  lp.seed = opt.seed;
+  return set;
+}
 
-  std::cerr << "localization: learning a map from " << set.images.size() << " images\n";
-  const auto t_learn = std::chrono::steady_clock::now();
-  const landmarks::LandmarkMap full =
-      landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, lp).map;
-  const double learn_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_learn).count();
+// One test position: four images (headings 0, 90, 180, 270 deg from north + a small error).
+struct TestPosition {
+  common::Pose2 truth;         // of view 0 (heading 90 deg, north)
+  std::vector<cv::Mat> views;  // north, west, south, east
+};
 
-  // Test positions: 4 images each (headings 0, 90, 180, 270 deg + a small error).
-  const int positions = opt.quick ? 8 : 30;
-  std::uniform_real_distribution<double> ux(x0 + 0.1, x1 - 0.1), uy(y0 + 0.1, y1 - 0.1),
+std::vector<TestPosition> renderTestPositions(const sim::World& world, const BenchArea& a,
+                                              int positions, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> ux(a.x0 + 0.1, a.x1 - 0.1), uy(a.y0 + 0.1, a.y1 - 0.1),
       ut(-0.04, 0.04);
-  struct Test {
-    common::Pose2 truth;  // of view 0 (heading 90 deg, north)
-    std::vector<cv::Mat> views;  // north, west, south, east
-  };
-  std::vector<Test> tests;
+  std::vector<TestPosition> tests;
   for (int k = 0; k < positions; ++k) {
-    Test t;
-    double x = ux(rng), y = uy(rng);
-    while (!free(x, y)) x = ux(rng), y = uy(rng);
-    const double th = common::kPi / 2 + ut(rng);
+    TestPosition t;
+    double x = ux(*rng), y = uy(*rng);
+    while (!a.free(world, x, y)) x = ux(*rng), y = uy(*rng);
+    const double th = common::kPi / 2 + ut(*rng);
     t.truth = common::Pose2(x, y, th);
-    for (int v = 0; v < 4; ++v) t.views.push_back(render(world, common::Pose2(x, y, th + v * common::kPi / 2), &rng));
+    for (int v = 0; v < 4; ++v)
+      t.views.push_back(render(world, common::Pose2(x, y, th + v * common::kPi / 2), rng));
     tests.push_back(t);
   }
+  return tests;
+}
 
-  const int eigen_threads = Eigen::nbThreads();
-  const int cv_threads = cv::getNumThreads();
-  Eigen::setNbThreads(1);
-  cv::setNumThreads(1);
-
-  nlohmann::json out;
-  out["seed"] = opt.seed;
-  out["world"] = world.name;
-  out["camera"] = camera_report;
-  out["map"] = {{"landmarks", full.landmarkCount()}, {"training_images", set.images.size()},
-                {"learn_seconds", learn_s}};
-  nlohmann::json per_heading = nlohmann::json::array();
-  for (const auto& h : full.headings) per_heading.push_back(h.landmarks.size());
-  out["map"]["landmarks_per_heading"] = per_heading;
-
-  // Cost against the number of landmarks (no heading hint: every group is searched). Each image
-  // is localized `reps` times and its fastest run counts (CPU time of this thread): the cost of
-  // the computation, not of whatever else the machine ran meanwhile; wall_ms_per_image is the
-  // mean over every run.
-  const int reps = opt.quick ? 1 : 3;
+// Cost against the number of landmarks (no heading hint: every group is searched), into `out`.
+// Each image is localized `reps` times and its fastest run counts (CPU time of this thread):
+// the cost of the computation, not of whatever else the machine ran meanwhile;
+// wall_ms_per_image is the mean over every run.
+void timeByLandmarkCount(const landmarks::LandmarkMap& full, const std::vector<TestPosition>& tests,
+                         int reps, nlohmann::json* out) {
   nlohmann::json by = nlohmann::json::object();
   double ms200 = 0.0, wall200 = 0.0, hinted200 = 0.0;
   for (int count : {25, 50, 100, 200}) {
     const landmarks::MapLocalizer loc(subsetMap(full, count));
     double cpu = 0.0, wall = 0.0, hinted = 0.0;
-    for (const Test& t : tests) {
+    for (const TestPosition& t : tests) {
       double fastest = std::numeric_limits<double>::infinity(), fastest_hinted = fastest;
       for (int r = 0; r < reps; ++r) {
         const double c0 = threadMs();
@@ -233,57 +214,103 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
     std::cerr << "localization: " << count << " landmarks: " << cpu / tests.size() << " ms ("
               << hinted / tests.size() << " ms with a heading hint)\n";
   }
-  out["timing_repetitions"] = reps;
-  out["ms_by_landmarks"] = by;
-  out["ms_per_image"] = ms200;
-  out["wall_ms_per_image"] = wall200;
-  out["ms_per_image_heading_hint"] = hinted200;
-  out["landmarks_replicated_above"] = full.landmarkCount();
+  (*out)["timing_repetitions"] = reps;
+  (*out)["ms_by_landmarks"] = by;
+  (*out)["ms_per_image"] = ms200;
+  (*out)["wall_ms_per_image"] = wall200;
+  (*out)["ms_per_image_heading_hint"] = hinted200;
+  (*out)["landmarks_replicated_above"] = full.landmarkCount();
+}
 
-  // Accuracy with the whole map: one heading (north, no hint), and the four views fused.
-  const landmarks::MapLocalizer loc(full);
-  auto summarize = [&](bool four) {
-    double sum = 0.0, sx = 0.0, sy = 0.0, mx = 0.0, mn = 1e9, cpu = 0.0;
-    int accepted = 0, rejected = 0;
-    for (const Test& t : tests) {
-      const double c0 = threadMs();
-      landmarks::LocalizationResult r;
-      if (four) {
-        std::vector<landmarks::LocalizationView> v;
-        for (int k = 0; k < 4; ++k) v.push_back({t.views[k], k * common::kPi / 2});
-        r = loc.localizeViews(v);
-      } else {
-        r = loc.localize(t.views[0]);
-      }
-      cpu += threadMs() - c0;
-      if (!r.accepted) {
-        std::cerr << "localization: " << (four ? "four-view" : "single") << " rejected: " << r.reason
-                  << " (matched " << r.landmarks_matched << ", inliers " << r.inliers << ")\n";
-        ++rejected;
-        continue;
-      }
-      ++accepted;
-      const double ex = std::abs(r.pose.x - t.truth.x), ey = std::abs(r.pose.y - t.truth.y);
-      const double e = std::hypot(ex, ey);
-      sum += e;
-      sx += ex;
-      sy += ey;
-      mx = std::max(mx, e);
-      mn = std::min(mn, e);
+// Accuracy with the whole map: the north view alone (no hint), or the four views fused.
+nlohmann::json accuracy(const landmarks::MapLocalizer& loc, const std::vector<TestPosition>& tests,
+                        bool four) {
+  double sum = 0.0, sx = 0.0, sy = 0.0, mx = 0.0, mn = 1e9, cpu = 0.0;
+  int accepted = 0, rejected = 0;
+  for (const TestPosition& t : tests) {
+    const double c0 = threadMs();
+    landmarks::LocalizationResult r;
+    if (four) {
+      std::vector<landmarks::LocalizationView> v;
+      for (int k = 0; k < 4; ++k) v.push_back({t.views[k], k * common::kPi / 2});
+      r = loc.localizeViews(v);
+    } else {
+      r = loc.localize(t.views[0]);
     }
-    nlohmann::json j;
-    j["images"] = tests.size();
-    j["rejected"] = rejected;
-    j["mean_cm"] = accepted ? 100 * sum / accepted : -1.0;
-    j["mean_x_cm"] = accepted ? 100 * sx / accepted : -1.0;
-    j["mean_y_cm"] = accepted ? 100 * sy / accepted : -1.0;
-    j["max_cm"] = accepted ? 100 * mx : -1.0;
-    j["min_cm"] = accepted ? 100 * mn : -1.0;
-    j["ms_per_fix"] = cpu / tests.size();
-    return j;
-  };
-  out["single_view"] = summarize(false);
-  out["four_view"] = summarize(true);
+    cpu += threadMs() - c0;
+    if (!r.accepted) {
+      std::cerr << "localization: " << (four ? "four-view" : "single") << " rejected: " << r.reason
+                << " (matched " << r.landmarks_matched << ", inliers " << r.inliers << ")\n";
+      ++rejected;
+      continue;
+    }
+    ++accepted;
+    const double ex = std::abs(r.pose.x - t.truth.x), ey = std::abs(r.pose.y - t.truth.y);
+    const double e = std::hypot(ex, ey);
+    sum += e;
+    sx += ex;
+    sy += ey;
+    mx = std::max(mx, e);
+    mn = std::min(mn, e);
+  }
+  nlohmann::json j;
+  j["images"] = tests.size();
+  j["rejected"] = rejected;
+  j["mean_cm"] = accepted ? 100 * sum / accepted : -1.0;
+  j["mean_x_cm"] = accepted ? 100 * sx / accepted : -1.0;
+  j["mean_y_cm"] = accepted ? 100 * sy / accepted : -1.0;
+  j["max_cm"] = accepted ? 100 * mx : -1.0;
+  j["min_cm"] = accepted ? 100 * mn : -1.0;
+  j["ms_per_fix"] = cpu / tests.size();
+  return j;
+}
+
+nlohmann::json runLocalization(const BenchOptions& opt) {
+  sim::World world = loadBenchWorld(opt.world.empty() ? "lab" : opt.world, opt);
+  bool calibrate = false;
+  nlohmann::json camera_report = setUpCamera(opt, &world, &calibrate);
+  landmarks::CameraInfo cam = cameraInfo(world.explorer_camera);
+  std::mt19937_64 rng(opt.seed);
+  BenchArea area;
+  area.x0 = area.y0 = opt.quick ? 1.5 : 1.0;
+  area.x1 = area.y1 = opt.quick ? 3.5 : 4.0;
+  landmarks::TrainingSet set = renderTrainingGrid(world, area, cam, &rng);
+  if (calibrate) {
+    landmarks::undistortTrainingSet(set, calibrateExplorerCamera(world, opt.seed, &camera_report));
+    cam = set.camera;
+  }
+  landmarks::LearnParams lp;
+  lp.seed = opt.seed;
+
+  std::cerr << "localization: learning a map from " << set.images.size() << " images\n";
+  const auto t_learn = std::chrono::steady_clock::now();
+  const landmarks::LandmarkMap full =
+      landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, lp).map;
+  const double learn_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_learn).count();
+  const std::vector<TestPosition> tests =
+      renderTestPositions(world, area, opt.quick ? 8 : 30, &rng);
+
+  const int eigen_threads = Eigen::nbThreads();
+  const int cv_threads = cv::getNumThreads();
+  Eigen::setNbThreads(1);
+  cv::setNumThreads(1);
+
+  nlohmann::json out;
+  out["seed"] = opt.seed;
+  out["world"] = world.name;
+  out["camera"] = camera_report;
+  out["map"] = {{"landmarks", full.landmarkCount()},
+                {"training_images", set.images.size()},
+                {"learn_seconds", learn_s}};
+  nlohmann::json per_heading = nlohmann::json::array();
+  for (const auto& h : full.headings) per_heading.push_back(h.landmarks.size());
+  out["map"]["landmarks_per_heading"] = per_heading;
+  timeByLandmarkCount(full, tests, opt.quick ? 1 : 3, &out);
+
+  const landmarks::MapLocalizer loc(full);
+  out["single_view"] = accuracy(loc, tests, false);
+  out["four_view"] = accuracy(loc, tests, true);
   const double m1 = out["single_view"]["mean_cm"], m4 = out["four_view"]["mean_cm"];
   out["four_view_gain"] = {
       {"mean_cm_reduction", m1 > 0 && m4 > 0 ? m1 - m4 : 0.0},
@@ -292,7 +319,7 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
 
   // The structure-based peer on the same training images and north views (features/).
   std::vector<PeerTestView> north;
-  for (const Test& t : tests) north.push_back({t.truth, t.views[0]});
+  for (const TestPosition& t : tests) north.push_back({t.truth, t.views[0]});
   out["features"] = peerLocalization(set, cam, north, threadMs);
   out["features_ms_per_image"] = out["features"]["ms_per_image"];
   out["features_map_build_s"] = out["features"]["map_build_s"];
