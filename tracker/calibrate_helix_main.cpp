@@ -261,6 +261,112 @@ void validate(const Setup& s, const tr::HelixTrackerParams& params, int validati
   std::cerr << "tether-calibrate-helix: validation detected " << ok << "/" << all << "\n";
 }
 
+// The command line.
+struct Options {
+  std::string world_name = "hall", out, params_file;
+  std::string profile = "realistic", camera_calibration;
+  std::vector<std::string> sensors_off;
+  double min_d = 1.0, max_d = 8.0, step_ratio = 1.04, spread_deg = 12.0;
+  double mount_min = 1.5, mount_max = 4.0;
+  double floor_tilt_deg = 1.0, noise = 2.0;
+  int per_distance = 24, validation = 24, mount_views = 120;
+  bool assume_level = false;
+  unsigned seed = 1;
+};
+
+void addOptions(CLI::App& app, Options* o) {
+  app.add_option("--world", o->world_name, "world name or YAML path (camera model, background)")
+      ->capture_default_str();
+  app.add_option("--profile", o->profile, "sensor profile of the simulated base camera")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
+  app.add_option("--sensor-off", o->sensors_off,
+                 "switch these error sources off on top of the profile (comma separated)")
+      ->delimiter(',');
+  app.add_option("--camera-calibration", o->camera_calibration,
+                 "the base camera's lens calibration (tether-calibrate-camera); none: an ideal "
+                 "pinhole with the nominal intrinsics");
+  app.add_flag("--assume-level", o->assume_level,
+               "take the mount as level (no rotation estimated or applied; for the ideal profile)");
+  app.add_option("--floor-tilt", o->floor_tilt_deg,
+                 "deg, RMS slope of the floors the base will stand on (uneven floors: about 1 deg),"
+                 " beyond the one it is calibrated on; 0 with --assume-level")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--out", o->out,
+                 "calibration to write (default: the shipped one of the profile, "
+                 "tracker/helix_calibration_realistic.yaml or tracker/helix_calibration.yaml)");
+  app.add_option("--params", o->params_file, "helix tracker parameters (YAML mapping)");
+  app.add_option("--min", o->min_d, "nearest distance, m")->capture_default_str();
+  app.add_option("--max", o->max_d, "farthest distance, m")->capture_default_str();
+  app.add_option("--step-ratio", o->step_ratio, "ratio between consecutive distances")
+      ->capture_default_str()
+      ->check(CLI::Range(1.001, 2.0));
+  app.add_option("--per-distance", o->per_distance, "images averaged per table entry")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--validation", o->validation, "validation images per interval")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--mount-views", o->mount_views, "images for the mount's calibration")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 100000));
+  app.add_option("--mount-min", o->mount_min, "nearest distance of those images, m")
+      ->capture_default_str();
+  app.add_option("--mount-max", o->mount_max, "farthest distance of those images, m")
+      ->capture_default_str();
+  app.add_option("--bearing-spread", o->spread_deg,
+                 "explorer within ± this of the optical axis, deg")
+      ->capture_default_str();
+  app.add_option("--noise", o->noise, "per-pixel sensor noise, grey levels")->capture_default_str();
+  app.add_option("--seed", o->seed, "random seed")->capture_default_str();
+}
+
+void checkDistances(const Options& o) {
+  if (!(o.min_d > 0.3) || !(o.max_d > o.min_d)) {
+    throw std::invalid_argument("--min must be > 0.3 m and --max above it, got " +
+                                std::to_string(o.min_d) + ", " + std::to_string(o.max_d));
+  }
+  if (!(o.mount_min > 0.5) || !(o.mount_max > o.mount_min)) {
+    throw std::invalid_argument("--mount-min must be > 0.5 m and --mount-max above it, got " +
+                                std::to_string(o.mount_min) + ", " + std::to_string(o.mount_max));
+  }
+}
+
+tr::HelixTrackerParams readTrackerParams(const std::string& file) {
+  tr::HelixTrackerParams params;
+  if (!file.empty()) {
+    auto r = tether::common::ParamReader::fromFile(file);
+    params.read(r);
+    r.finish();
+  }
+  return params;
+}
+
+// The world with its profile, the base's pose and the camera (nominal intrinsics, lens).
+Setup makeSetup(const Options& o) {
+  Setup s;
+  s.noise = o.noise;
+  s.world = sim::loadWorld(o.world_name);
+  sim::applySensorProfile(s.world, sim::sensorProfileFromName(o.profile));
+  sim::switchOffErrorSources(s.world, o.sensors_off);
+  s.bearing_spread = tether::common::deg2rad(o.spread_deg);
+  s.floor_tilt = o.assume_level ? 0.0 : tether::common::deg2rad(o.floor_tilt_deg);
+  s.base = clearBase(s.world, o.max_d, s.bearing_spread);
+  const auto& cam = s.world.base_camera;
+  s.k = cam.intrinsics();
+  if (!o.camera_calibration.empty()) {
+    s.lens = tether::common::loadCalibration(o.camera_calibration);
+    if (s.lens->width != cam.width || s.lens->height != cam.height) {
+      throw std::invalid_argument(o.camera_calibration + ": calibration for " +
+                                  std::to_string(s.lens->width) + "x" +
+                                  std::to_string(s.lens->height) + ", the base camera is " +
+                                  std::to_string(cam.width) + "x" + std::to_string(cam.height));
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -268,118 +374,39 @@ int main(int argc, char** argv) {
       "tether-calibrate-helix: calibrates the mounted base camera (yaw, pitch, roll, height) and "
       "builds the helix tracker's distance look-up table from simulated base-camera images of "
       "the explorer at known places"};
-  std::string world_name = "hall", out, params_file;
-  std::string profile = "realistic", camera_calibration;
-  std::vector<std::string> sensors_off;
-  double min_d = 1.0, max_d = 8.0, step_ratio = 1.04, spread_deg = 12.0;
-  double mount_min = 1.5, mount_max = 4.0;
-  int per_distance = 24, validation = 24, mount_views = 120;
-  bool assume_level = false;
-  unsigned seed = 1;
-  Setup s;
-  app.add_option("--world", world_name, "world name or YAML path (camera model, background)")
-      ->capture_default_str();
-  app.add_option("--profile", profile, "sensor profile of the simulated base camera")
-      ->check(CLI::IsMember({"ideal", "realistic"}))
-      ->capture_default_str();
-  app.add_option("--sensor-off", sensors_off,
-                 "switch these error sources off on top of the profile (comma separated)")
-      ->delimiter(',');
-  app.add_option("--camera-calibration", camera_calibration,
-                 "the base camera's lens calibration (tether-calibrate-camera); none: an ideal "
-                 "pinhole with the nominal intrinsics");
-  app.add_flag("--assume-level", assume_level,
-               "take the mount as level (no rotation estimated or applied; for the ideal profile)");
-  double floor_tilt_deg = 1.0;
-  app.add_option("--floor-tilt", floor_tilt_deg,
-                 "deg, RMS slope of the floors the base will stand on (uneven floors: about 1 deg),"
-                 " beyond the one it is calibrated on; 0 with --assume-level")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
-  app.add_option("--out", out,
-                 "calibration to write (default: the shipped one of the profile, "
-                 "tracker/helix_calibration_realistic.yaml or tracker/helix_calibration.yaml)");
-  app.add_option("--params", params_file, "helix tracker parameters (YAML mapping)");
-  app.add_option("--min", min_d, "nearest distance, m")->capture_default_str();
-  app.add_option("--max", max_d, "farthest distance, m")->capture_default_str();
-  app.add_option("--step-ratio", step_ratio, "ratio between consecutive distances")
-      ->capture_default_str()
-      ->check(CLI::Range(1.001, 2.0));
-  app.add_option("--per-distance", per_distance, "images averaged per table entry")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 10000));
-  app.add_option("--validation", validation, "validation images per interval")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 10000));
-  app.add_option("--mount-views", mount_views, "images for the mount's calibration")
-      ->capture_default_str()
-      ->check(CLI::Range(8, 100000));
-  app.add_option("--mount-min", mount_min, "nearest distance of those images, m")
-      ->capture_default_str();
-  app.add_option("--mount-max", mount_max, "farthest distance of those images, m")
-      ->capture_default_str();
-  app.add_option("--bearing-spread", spread_deg, "explorer within ± this of the optical axis, deg")
-      ->capture_default_str();
-  app.add_option("--noise", s.noise, "per-pixel sensor noise, grey levels")->capture_default_str();
-  app.add_option("--seed", seed, "random seed")->capture_default_str();
+  Options o;
+  addOptions(app, &o);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (!(min_d > 0.3) || !(max_d > min_d)) {
-      throw std::invalid_argument("--min must be > 0.3 m and --max above it, got " +
-                                  std::to_string(min_d) + ", " + std::to_string(max_d));
-    }
-    if (!(mount_min > 0.5) || !(mount_max > mount_min)) {
-      throw std::invalid_argument("--mount-min must be > 0.5 m and --mount-max above it, got " +
-                                  std::to_string(mount_min) + ", " + std::to_string(mount_max));
-    }
-    tr::HelixTrackerParams params;
-    if (!params_file.empty()) {
-      auto r = tether::common::ParamReader::fromFile(params_file);
-      params.read(r);
-      r.finish();
-    }
-    if (out.empty()) {
-      out = profile == "ideal" ? tr::HelixCalibration::defaultPath()
-                               : tr::HelixCalibration::realisticPath();
-    }
-    s.world = sim::loadWorld(world_name);
-    sim::applySensorProfile(s.world, sim::sensorProfileFromName(profile));
-    sim::switchOffErrorSources(s.world, sensors_off);
-    s.bearing_spread = tether::common::deg2rad(spread_deg);
-    s.floor_tilt = assume_level ? 0.0 : tether::common::deg2rad(floor_tilt_deg);
-    s.base = clearBase(s.world, max_d, s.bearing_spread);
+    checkDistances(o);
+    const tr::HelixTrackerParams params = readTrackerParams(o.params_file);
+    const std::string out = !o.out.empty()         ? o.out
+                            : o.profile == "ideal" ? tr::HelixCalibration::defaultPath()
+                                                   : tr::HelixCalibration::realisticPath();
+    const Setup s = makeSetup(o);
     const auto& cam = s.world.base_camera;
-    s.k = cam.intrinsics();
-    if (!camera_calibration.empty()) {
-      s.lens = tether::common::loadCalibration(camera_calibration);
-      if (s.lens->width != cam.width || s.lens->height != cam.height) {
-        throw std::invalid_argument(camera_calibration + ": calibration for " +
-                                    std::to_string(s.lens->width) + "x" +
-                                    std::to_string(s.lens->height) + ", the base camera is " +
-                                    std::to_string(cam.width) + "x" + std::to_string(cam.height));
-      }
-    }
-    std::mt19937_64 rng(seed);
-    std::cerr << "tether-calibrate-helix: world " << s.world.name << " (" << profile << "), camera "
-              << cam.width << "x" << cam.height << " at " << cam.height_m << " m, base at "
-              << s.base.x << " " << s.base.y << " " << s.base.theta << ", lens "
-              << (s.lens ? camera_calibration : "nominal pinhole") << ", seed " << seed << "\n";
+    std::mt19937_64 rng(o.seed);
+    std::cerr << "tether-calibrate-helix: world " << s.world.name << " (" << o.profile
+              << "), camera " << cam.width << "x" << cam.height << " at " << cam.height_m
+              << " m, base at " << s.base.x << " " << s.base.y << " " << s.base.theta << ", lens "
+              << (s.lens ? o.camera_calibration : "nominal pinhole") << ", seed " << o.seed << "\n";
 
     const tr::HelixTracker raw(params);
     tr::HelixMount mount;
-    if (!assume_level) {
-      mount = calibrateMount(s, raw, mount_views, mount_min, mount_max, rng).mount;
+    if (!o.assume_level) {
+      mount = calibrateMount(s, raw, o.mount_views, o.mount_min, o.mount_max, rng).mount;
     }
     const tr::HelixLevelling level(s.lens, mount, s.k, cam.width, cam.height);
     std::vector<double> grid;
-    for (double d = min_d; d <= max_d * (1 + 1e-9); d *= step_ratio) grid.push_back(d);
+    for (double d = o.min_d; d <= o.max_d * (1 + 1e-9); d *= o.step_ratio) grid.push_back(d);
     // A camera that is not level on its mount rocks with its robot too: its rows scatter.
-    tr::HelixCalibration cal = buildTable(s, raw, level, grid, per_distance, !assume_level, rng);
+    tr::HelixCalibration cal =
+        buildTable(s, raw, level, grid, o.per_distance, !o.assume_level, rng);
     cal.lens = s.lens;
-    if (cal.lens && cal.lens->source.empty()) cal.lens->source = camera_calibration;
+    if (cal.lens && cal.lens->source.empty()) cal.lens->source = o.camera_calibration;
     cal.mount = mount;
-    validate(s, params, validation, rng, &cal);
+    validate(s, params, o.validation, rng, &cal);
     cal.save(out);
     std::cerr << "tether-calibrate-helix: wrote " << out << "\n";
   } catch (const std::exception& e) {

@@ -88,6 +88,9 @@ HelixTracker::HelixTracker(const HelixTrackerParams& p, std::optional<HelixCalib
   double sum = 0;
   for (double z : edge_z_) sum += z;
   edge_mean_ = sum / edge_z_.size();
+  for (double z : edge_z_) edge_szz_ += (z - edge_mean_) * (z - edge_mean_);
+  for (const auto& s : p_.target.stripes)
+    thinnest_stripe_ = std::min(thinnest_stripe_, s[1] - s[0]);
   if (cal_) {
     cal_->validate("HelixTracker calibration");
     levelling_ =
@@ -151,76 +154,78 @@ void HelixTracker::columnRuns(const Planes& pl, int u, int j_begin, std::vector<
   runs->push_back(cur);
 }
 
-std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
-                                                              const CameraIntrinsics& k,
-                                                              int j_begin) const {
-  const int W = pl.img.rows;
+std::optional<HelixTracker::ColumnFit> HelixTracker::signatureAt(const std::vector<Run>& runs,
+                                                                 int i, int u,
+                                                                 std::vector<double>& v) const {
   const int n_stripes = static_cast<int>(p_.target.stripes.size());
   const int n_edges = static_cast<int>(edge_z_.size());
-  double szz = 0;
-  for (double z : edge_z_) szz += (z - edge_mean_) * (z - edge_mean_);
-  double thinnest = 1e9;
-  for (const auto& st : p_.target.stripes) thinnest = std::min(thinnest, st[1] - st[0]);
+  if (runs[i].label != kDark) return std::nullopt;
+  bool ok = true;
+  int e = 0;
+  for (int q = 0; q < n_stripes && ok; ++q) {
+    const Run& d = runs[i + 2 * q];
+    if (d.label != kDark) {
+      ok = false;
+      break;
+    }
+    if (q > 0 && runs[i + 2 * q - 1].label != kLight) ok = false;
+    v[e++] = d.top;
+    if (q + 1 < n_stripes) v[e++] = d.bottom;
+  }
+  if (!ok) return std::nullopt;
+  double vm = 0;
+  for (int q = 0; q < n_edges && ok; ++q) {
+    if (std::isnan(v[q])) ok = false;
+    vm += v[q];
+  }
+  if (!ok) return std::nullopt;
+  vm /= n_edges;
+  double szv = 0;
+  for (int q = 0; q < n_edges; ++q) szv += (edge_z_[q] - edge_mean_) * (v[q] - vm);
+  const double s = -szv / edge_szz_;
+  if (!(s * thinnest_stripe_ >= p_.min_stripe_px)) return std::nullopt;
+  const double p = vm + s * edge_mean_;
+  double ss = 0, worst = 0;
+  for (int q = 0; q < n_edges; ++q) {
+    const double r = v[q] - (p - s * edge_z_[q]);
+    ss += r * r;
+    worst = std::max(worst, std::abs(r));
+  }
+  if (worst > p_.max_edge_residual) return std::nullopt;
+  // The bottom stripe may merge with what is below it, but must not be thinner (within a
+  // pixel's quantisation).
+  const Run& last = runs[i + 2 * (n_stripes - 1)];
+  if (!std::isnan(last.bottom) && last.bottom - last.top < 0.6 * thinnest_stripe_ * s - 0.6) {
+    return std::nullopt;
+  }
+  ColumnFit f;
+  f.u = u;
+  f.p = p;
+  f.s = s;
+  f.vmean = vm;
+  f.rms = std::sqrt(ss / n_edges);
+  return f;
+}
 
-  // Step 1: signature matches per column.
+std::vector<HelixTracker::ColumnFit> HelixTracker::columnFits(const Planes& pl, int j_begin) const {
+  const int W = pl.img.rows;
+  const int n_stripes = static_cast<int>(p_.target.stripes.size());
   std::vector<ColumnFit> fits;
   std::vector<Run> runs;
-  std::vector<double> v(n_edges);
+  std::vector<double> v(edge_z_.size());
   for (int u = 0; u < W; ++u) {
     columnRuns(pl, u, j_begin, &runs);
     const int nr = static_cast<int>(runs.size());
     // Runs alternate dark / light between the first and last stripe: dark at i, i+2, ...
     for (int i = 0; i + 2 * (n_stripes - 1) < nr; ++i) {
-      if (runs[i].label != kDark) continue;
-      bool ok = true;
-      int e = 0;
-      for (int q = 0; q < n_stripes && ok; ++q) {
-        const Run& d = runs[i + 2 * q];
-        if (d.label != kDark) {
-          ok = false;
-          break;
-        }
-        if (q > 0 && runs[i + 2 * q - 1].label != kLight) ok = false;
-        v[e++] = d.top;
-        if (q + 1 < n_stripes) v[e++] = d.bottom;
-      }
-      if (!ok) continue;
-      double vm = 0;
-      for (int q = 0; q < n_edges && ok; ++q) {
-        if (std::isnan(v[q])) ok = false;
-        vm += v[q];
-      }
-      if (!ok) continue;
-      vm /= n_edges;
-      double szv = 0;
-      for (int q = 0; q < n_edges; ++q) szv += (edge_z_[q] - edge_mean_) * (v[q] - vm);
-      const double s = -szv / szz;
-      if (!(s * thinnest >= p_.min_stripe_px)) continue;
-      const double p = vm + s * edge_mean_;
-      double ss = 0, worst = 0;
-      for (int q = 0; q < n_edges; ++q) {
-        const double r = v[q] - (p - s * edge_z_[q]);
-        ss += r * r;
-        worst = std::max(worst, std::abs(r));
-      }
-      if (worst > p_.max_edge_residual) continue;
-      // The bottom stripe may merge with what is below it, but must not be thinner (within
-      // a pixel's quantisation).
-      const Run& last = runs[i + 2 * (n_stripes - 1)];
-      if (!std::isnan(last.bottom) && last.bottom - last.top < 0.6 * thinnest * s - 0.6) {
-        continue;
-      }
-      ColumnFit f;
-      f.u = u;
-      f.p = p;
-      f.s = s;
-      f.vmean = vm;
-      f.rms = std::sqrt(ss / n_edges);
-      fits.push_back(f);
+      if (const auto f = signatureAt(runs, i, u, v)) fits.push_back(*f);
     }
   }
+  return fits;
+}
 
-  // Step 2: chain adjacent columns with consistent rows and scale (fits are in ascending u).
+std::vector<HelixTracker::Pattern> HelixTracker::chainColumns(
+    const std::vector<ColumnFit>& fits) const {
   std::vector<Pattern> pats;
   for (const ColumnFit& f : fits) {
     Pattern* best = nullptr;
@@ -239,41 +244,50 @@ std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
       pats.back().fits.push_back(f);
     }
   }
-  for (auto& pt : pats) {
-    HelixPatternMeasurement& m = pt.m;
-    m.columns = static_cast<int>(pt.fits.size());
-    m.u_left = pt.fits.front().u - 0.5;
-    m.u_right = pt.fits.back().u + 0.5;
-    m.width_px = static_cast<int>(std::lround(m.u_right - m.u_left));
-    const double psi_l = std::atan2(k.cx - m.u_left, k.fx);
-    const double psi_r = std::atan2(k.cx - m.u_right, k.fx);
-    m.bearing = 0.5 * (psi_l + psi_r);
-    const double uc = 0.5 * (m.u_left + m.u_right);
-    const double half = 0.5 * p_.central_fraction * (m.u_right - m.u_left);
-    double row = 0, span = 0, rms = 0, su = 0, suu = 0, suv = 0, sv = 0;
-    int n = 0;
-    for (const auto& f : pt.fits) {
-      rms += f.rms * f.rms;
-      su += f.u - uc;
-      suu += (f.u - uc) * (f.u - uc);
-      sv += f.vmean;
-      suv += (f.u - uc) * f.vmean;
-      if (std::abs(f.u - uc) > std::max(half, 0.6)) continue;
-      const double c = std::cos(std::atan2(k.cx - f.u, k.fx));
-      row += (f.vmean - k.cy) * c;
-      span += f.s * edgeSpan() * c;
-      ++n;
-    }
-    m.fit_rms = std::sqrt(rms / pt.fits.size());
-    const double nf = static_cast<double>(pt.fits.size());
-    const double var_u = suu - su * su / nf;
-    m.row_slope = var_u > 0 ? (suv - su * sv / nf) / var_u : 0.0;
-    if (n > 0) {
-      m.row_px = row / n;
-      m.span_px = span / n;
-      pt.scale = m.span_px / edgeSpan();
-    }
+  return pats;
+}
+
+void HelixTracker::measurePattern(const CameraIntrinsics& k, Pattern* pt) const {
+  HelixPatternMeasurement& m = pt->m;
+  m.columns = static_cast<int>(pt->fits.size());
+  m.u_left = pt->fits.front().u - 0.5;
+  m.u_right = pt->fits.back().u + 0.5;
+  m.width_px = static_cast<int>(std::lround(m.u_right - m.u_left));
+  const double psi_l = std::atan2(k.cx - m.u_left, k.fx);
+  const double psi_r = std::atan2(k.cx - m.u_right, k.fx);
+  m.bearing = 0.5 * (psi_l + psi_r);
+  const double uc = 0.5 * (m.u_left + m.u_right);
+  const double half = 0.5 * p_.central_fraction * (m.u_right - m.u_left);
+  double row = 0, span = 0, rms = 0, su = 0, suu = 0, suv = 0, sv = 0;
+  int n = 0;
+  for (const auto& f : pt->fits) {
+    rms += f.rms * f.rms;
+    su += f.u - uc;
+    suu += (f.u - uc) * (f.u - uc);
+    sv += f.vmean;
+    suv += (f.u - uc) * f.vmean;
+    if (std::abs(f.u - uc) > std::max(half, 0.6)) continue;
+    const double c = std::cos(std::atan2(k.cx - f.u, k.fx));
+    row += (f.vmean - k.cy) * c;
+    span += f.s * edgeSpan() * c;
+    ++n;
   }
+  m.fit_rms = std::sqrt(rms / pt->fits.size());
+  const double nf = static_cast<double>(pt->fits.size());
+  const double var_u = suu - su * su / nf;
+  m.row_slope = var_u > 0 ? (suv - su * sv / nf) / var_u : 0.0;
+  if (n > 0) {
+    m.row_px = row / n;
+    m.span_px = span / n;
+    pt->scale = m.span_px / edgeSpan();
+  }
+}
+
+std::vector<HelixTracker::Pattern> HelixTracker::findPatterns(const Planes& pl,
+                                                              const CameraIntrinsics& k,
+                                                              int j_begin) const {
+  std::vector<Pattern> pats = chainColumns(columnFits(pl, j_begin));
+  for (auto& pt : pats) measurePattern(k, &pt);
   return pats;
 }
 
@@ -431,10 +445,8 @@ std::optional<HelixTracker::Range> HelixTracker::fusedDistance(const Pattern& pt
     if (std::abs(f.u - uc) <= std::max(0.5 * p_.central_fraction * pt.m.width_px, 0.6)) ++central;
   }
   const double n = std::max(central, 1);
-  double szz = 0;
-  for (double z : edge_z_) szz += (z - edge_mean_) * (z - edge_mean_);
   const double q2 = kQuantSigma * kQuantSigma;
-  const double var_span_px = q2 * edgeSpan() * edgeSpan() / (szz * n);
+  const double var_span_px = q2 * edgeSpan() * edgeSpan() / (edge_szz_ * n);
   const double tilt_px = k.fy * std::tan(cal.tilt_sigma);
   const double var_row_px = q2 / (edge_z_.size() * n) + tilt_px * tilt_px;
   // The row against the level camera's row for the span: within noise and tilt, and the

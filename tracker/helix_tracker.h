@@ -144,6 +144,16 @@ class HelixTracker {
   // camera is above them).
   std::vector<Pattern> findPatterns(const Planes& pl, const CameraIntrinsics& k,
                                     int j_begin) const;
+  // Step 1: the matches of the stripe signature in every column (ascending u).
+  std::vector<ColumnFit> columnFits(const Planes& pl, int j_begin) const;
+  // Column u's match of the signature starting at run i (v: scratch, one entry per edge), or
+  // none when the runs there do not form the stripes.
+  std::optional<ColumnFit> signatureAt(const std::vector<Run>& runs, int i, int u,
+                                       std::vector<double>& v) const;
+  // Step 2: adjacent columns chained into patterns when their rows and scale agree.
+  std::vector<Pattern> chainColumns(const std::vector<ColumnFit>& fits) const;
+  // The pattern's bounds, bearing, row, span and fit figures from its columns.
+  void measurePattern(const CameraIntrinsics& k, Pattern* pt) const;
   // Step 3: ρ from span and row, its sigma from pixel noise and tilt, and whether the row is
   // where a camera within its tilt would see the span's pattern; nullopt when the span is
   // outside the table.
@@ -164,6 +174,8 @@ class HelixTracker {
   HelixLevelling levelling_;
   std::vector<double> edge_z_;
   double edge_mean_ = 0.0;
+  double edge_szz_ = 0.0;         // sum of (z - edge_mean_)^2 over the edges
+  double thinnest_stripe_ = 1e9;  // m
 };
 
 }  // namespace tether::tracker

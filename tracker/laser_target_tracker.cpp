@@ -410,65 +410,42 @@ double LaserTargetTracker::robustCost(const LaserScan& scan, const Pose2& pose,
   return cost;
 }
 
-TrackerResult LaserTargetTracker::detect(const LaserScan& input,
-                                         const std::optional<LaserPrediction>& prediction) const {
-  LaserScan local;
-  if (!input.prepared()) {
-    local = input;
-    local.prepare();
-  }
-  const LaserScan& scan = input.prepared() ? input : local;
-  TrackerResult res;
-  const int n = scan.size();
-  // Beams to examine, in scan order (around the seam for a full circle).
+std::vector<int> LaserTargetTracker::beamOrder(
+    const LaserScan& scan, const std::optional<LaserPrediction>& prediction) const {
   std::vector<int> order;
   if (prediction) {
     const Eigen::Vector2d q = prediction->position;
     const double reach = prediction->gate_radius + p_.target.fin_length + 0.05;
     const double rho = q.norm();
     const double half = rho > reach ? std::asin(reach / rho) : kPi;
-    order = windowBeams(scan, std::atan2(q.y(), q.x()), half);
-  } else {
-    order.reserve(n);
-    int start = 0;
-    if (scan.fullCircle()) {
-      // Start at a missing return or a range jump so no cluster is cut at the seam.
-      double best = -1.0;
-      for (int i = 0; i < n; ++i) {
-        const int j = (i + n - 1) % n;
-        if (!scan.valid(i) || !scan.valid(j)) {
-          start = i;
-          break;
-        }
-        const double d = std::abs(scan.ranges[i] - scan.ranges[j]);
-        if (d > best) {
-          best = d;
-          start = i;
-        }
+    return windowBeams(scan, std::atan2(q.y(), q.x()), half);
+  }
+  const int n = scan.size();
+  order.reserve(n);
+  int start = 0;
+  if (scan.fullCircle()) {
+    // Start at a missing return or a range jump so no cluster is cut at the seam.
+    double best = -1.0;
+    for (int i = 0; i < n; ++i) {
+      const int j = (i + n - 1) % n;
+      if (!scan.valid(i) || !scan.valid(j)) {
+        start = i;
+        break;
+      }
+      const double d = std::abs(scan.ranges[i] - scan.ranges[j]);
+      if (d > best) {
+        best = d;
+        start = i;
       }
     }
-    for (int k = 0; k < n; ++k) order.push_back((start + k) % n);
   }
-  bool any = false;
-  for (int i : order) {
-    if (scan.valid(i)) {
-      any = true;
-      break;
-    }
-  }
-  if (!any) {
-    res.reason = "no_points";
-    return res;
-  }
-  const std::vector<ScanSegment> segs = segmenter_.segments(scan, order);
-  std::vector<Pose2> hyps = hypotheses(segs, prediction);
-  res.hypotheses = static_cast<int>(hyps.size());
-  if (hyps.empty()) {
-    res.reason = "no_fin_pair";
-    return res;
-  }
-  if (static_cast<int>(hyps.size()) > p_.max_hypotheses) hyps.resize(p_.max_hypotheses);
+  for (int k = 0; k < n; ++k) order.push_back((start + k) % n);
+  return order;
+}
 
+std::vector<LaserFitCheck> LaserTargetTracker::acceptedFits(
+    const LaserScan& scan, const std::vector<Pose2>& hyps,
+    const std::optional<LaserPrediction>& prediction, std::string* reason) const {
   std::vector<LaserFitCheck> accepted;
   std::vector<LaserFitCheck> rejected;
   rejected.reserve(hyps.size());
@@ -497,8 +474,8 @@ TrackerResult LaserTargetTracker::detect(const LaserScan& input,
     for (const auto& c : rejected) {
       if (!best_rejected || c.support > best_rejected->support) best_rejected = &c;
     }
-    res.reason = best_rejected ? best_rejected->reject : "no_fin_pair";
-    return res;
+    *reason = best_rejected ? best_rejected->reject : "no_fin_pair";
+    return accepted;
   }
   // Far away, with a fin seen nearly edge-on, the same points can sometimes be fitted with the
   // fins relabelled (the target turned by about 120°). Try every relabelling of each accepted
@@ -519,26 +496,29 @@ TrackerResult LaserTargetTracker::detect(const LaserScan& input,
   std::sort(accepted.begin(), accepted.end(), [](const LaserFitCheck& a, const LaserFitCheck& b) {
     return a.support != b.support ? a.support > b.support : a.rms < b.rms;
   });
+  return accepted;
+}
+
+bool LaserTargetTracker::ambiguous(const LaserScan& scan,
+                                   const std::vector<LaserFitCheck>& accepted) const {
   for (size_t k = 1; k < accepted.size(); ++k) {
     const bool far = (accepted[k].pose.translation() - accepted[0].pose.translation()).norm() >
                      p_.ambiguity_distance;
     const bool turned = std::abs(common::angleDiff(accepted[k].pose.theta,
                                                    accepted[0].pose.theta)) > common::deg2rad(10);
-    if (far) {
-      res.reason = "ambiguous";
-      return res;
-    }
+    if (far) return true;
     if (turned) {
       // Same place, different heading: keep the best only if the beams clearly prefer it.
       const double cost_best = robustCost(scan, accepted[0].pose, accepted[0].pose);
       const double cost_other = robustCost(scan, accepted[k].pose, accepted[0].pose);
-      if (cost_other - cost_best < p_.ambiguity_cost) {
-        res.reason = "ambiguous";
-        return res;
-      }
+      if (cost_other - cost_best < p_.ambiguity_cost) return true;
     }
   }
-  const LaserFitCheck& b = accepted[0];
+  return false;
+}
+
+TrackerDetection LaserTargetTracker::detectionFrom(const LaserFitCheck& b,
+                                                   const LaserScan& scan) const {
   TrackerDetection d;
   d.target = b.pose;
   d.target_cov = b.cov;
@@ -549,12 +529,43 @@ TrackerResult LaserTargetTracker::detect(const LaserScan& input,
   const double frac = b.predicted > 0 ? std::min(1.0, double(b.support) / b.predicted) : 1.0;
   const double excess = std::max(0.0, b.rms_sigma - 1.0);
   d.quality = frac * std::exp(-excess);
-  if (p_.scan_period > 0 && n > 0) {
+  if (p_.scan_period > 0 && scan.size() > 0) {
     double turned = std::atan2(b.pose.y, b.pose.x) - scan.angles[0];
     turned -= 2 * kPi * std::floor(turned / (2 * kPi));
     d.time_offset = p_.scan_period * turned / (2 * kPi);
   }
-  res.detection = std::move(d);
+  return d;
+}
+
+TrackerResult LaserTargetTracker::detect(const LaserScan& input,
+                                         const std::optional<LaserPrediction>& prediction) const {
+  LaserScan local;
+  if (!input.prepared()) {
+    local = input;
+    local.prepare();
+  }
+  const LaserScan& scan = input.prepared() ? input : local;
+  TrackerResult res;
+  const std::vector<int> order = beamOrder(scan, prediction);
+  if (std::none_of(order.begin(), order.end(), [&](int i) { return scan.valid(i); })) {
+    res.reason = "no_points";
+    return res;
+  }
+  const std::vector<ScanSegment> segs = segmenter_.segments(scan, order);
+  std::vector<Pose2> hyps = hypotheses(segs, prediction);
+  res.hypotheses = static_cast<int>(hyps.size());
+  if (hyps.empty()) {
+    res.reason = "no_fin_pair";
+    return res;
+  }
+  if (static_cast<int>(hyps.size()) > p_.max_hypotheses) hyps.resize(p_.max_hypotheses);
+  const std::vector<LaserFitCheck> accepted = acceptedFits(scan, hyps, prediction, &res.reason);
+  if (accepted.empty()) return res;
+  if (ambiguous(scan, accepted)) {
+    res.reason = "ambiguous";
+    return res;
+  }
+  res.detection = detectionFrom(accepted[0], scan);
   return res;
 }
 

@@ -137,6 +137,19 @@ class LaserTargetTracker {
   // sigmas; points among the fins that `pose` does not explain cost 25 too.
   double robustCost(const LaserScan& scan, const common::Pose2& pose,
                     const common::Pose2& window_pose) const;
+  // The beams detect examines, in scan order: the prediction's window, else the whole scan
+  // (a full circle from its largest gap, so that no cluster is cut at the seam).
+  std::vector<int> beamOrder(const LaserScan& scan,
+                             const std::optional<LaserPrediction>& prediction) const;
+  // Every hypothesis and, where a fin is poorly seen, its relabellings fitted and checked; the
+  // accepted fits (near-duplicates merged), best first. None: *reason says why.
+  std::vector<LaserFitCheck> acceptedFits(const LaserScan& scan,
+                                          const std::vector<common::Pose2>& hyps,
+                                          const std::optional<LaserPrediction>& prediction,
+                                          std::string* reason) const;
+  // True when another accepted fit is far from the best, or turned and not clearly worse.
+  bool ambiguous(const LaserScan& scan, const std::vector<LaserFitCheck>& accepted) const;
+  TrackerDetection detectionFrom(const LaserFitCheck& best, const LaserScan& scan) const;
 
   LaserTrackerParams p_;
   ThreePlaneModel model_;
