@@ -119,6 +119,107 @@ bool waitListening(ChildProcess& localize) {
   return logSays(localize, "listening on");
 }
 
+// What the single-robot test hears on the bus: the explorer's truth, its EXPLORER_POSE by
+// utime, and its latest status.
+struct WalkBus {
+  explicit WalkBus(tether::common::LcmNode& node) {
+    node.subscribe<tether::truth_t>(ch::kTruth,
+                                    [this](const tether::truth_t& m, const std::string&) {
+                                      for (int i = 0; i < m.num_robots; ++i)
+                                        if (m.names[i] == "explorer")
+                                          truth[m.utime] = tether::common::fromLcm(m.poses[i]);
+                                    });
+    node.subscribe<tether::pose_estimate_t>(
+        ch::kExplorerPose,
+        [this](const tether::pose_estimate_t& m, const std::string&) { poses[m.utime] = m; });
+    node.subscribe<tether::status_t>(ch::kStatus,
+                                     [this](const tether::status_t& m, const std::string&) {
+                                       if (m.process == "explorer") status = m;
+                                     });
+  }
+  std::map<int64_t, Pose2> truth;
+  std::map<int64_t, tether::pose_estimate_t> poses;
+  std::optional<tether::status_t> status;
+};
+
+// The explorer's last status counters, and the ends of the processes' logs.
+struct WalkRun {
+  std::map<std::string, int64_t> counters;
+  std::string localizer_log, explorer_log, sim_log;
+};
+
+// Runs tether-localize --lcm (listening first), tether-sim (tiny) and tether-explorer
+// --single-robot for `steps` steps on `url`, logs and the walk in `dir`, until the explorer
+// says done (or 60 s).
+WalkRun runSingleRobotWalk(const std::string& url, const fs::path& dir, const std::string& map_file,
+                           int steps, tether::common::LcmNode& node, WalkBus& bus) {
+  // The localizer first: it must be listening before the first image is taken.
+  ChildProcess localize("localize",
+                        {kBin + "/tether-localize", "--lcm", "--map", map_file, "--lcm-url", url},
+                        (dir / "localize.log").string());
+  WalkRun run;
+  const bool listening = waitListening(localize);
+  run.localizer_log = localize.logTail();
+  INFO("localizer log:\n" << run.localizer_log);
+  REQUIRE(listening);
+
+  ChildProcess sim("sim",
+                   // Ideal sensors: stops are matched with TRUTH by their exact simulation time.
+                   {kBin + "/tether-sim", "--world", "tiny", "--speed", "10", "--seed", "3",
+                    "--profile", "ideal", "--lcm-url", url},
+                   (dir / "sim.log").string());
+  // The robot is told what an operator would tell it: its start pose and the floor plan (the
+  // world's floor with the parked base in it); it never reads the world.
+  const tether::sim::World world = tether::sim::loadWorld("tiny");
+  const std::string floor_plan = tether::occupancy::saveMapServerFile(
+      tether::sim::worldFloorPlan(world, 0.05, {world.base_start}, world.base.radius),
+      (dir / "floor").string(), "tiny");
+  const Pose2 s0 = world.explorer_start;
+  ChildProcess explorer("explorer",
+                        {kBin + "/tether-explorer", "--single-robot", "--start",
+                         std::to_string(s0.x) + "," + std::to_string(s0.y) + "," +
+                             std::to_string(tether::common::rad2deg(s0.theta)),
+                         "--floor-plan", floor_plan, "--walk-steps", std::to_string(steps),
+                         "--seed", "2", "--out", (dir / "walk").string(), "--lcm-url", url},
+                        (dir / "explorer.log").string());
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < until && !(bus.status && bus.status->state == "done")) {
+    node.handle(50);
+    if (!sim.running() || !explorer.running() || !localize.running()) break;
+  }
+  for (int i = 0; i < 10; ++i) node.handle(20);
+  run.explorer_log = explorer.logTail(30);
+  run.sim_log = sim.logTail(5);
+  INFO("explorer log:\n" << run.explorer_log);
+  INFO("sim log:\n" << run.sim_log);
+  REQUIRE(bus.status);
+  REQUIRE(bus.status->state == "done");
+  for (int i = 0; i < bus.status->num_counters; ++i)
+    run.counters[bus.status->counter_names[i]] = bus.status->counter_values[i];
+  explorer.stop();
+  localize.stop();
+  sim.stop();
+  return run;
+}
+
+// At each stop: the distance to the truth of the same simulation time of the fused pose and
+// of the odometry-only pose in the EXPLORER_POSE published with the stop; the table in *table.
+void stopErrors(const std::vector<Row>& rows, const WalkBus& bus, std::vector<double>* fused,
+                std::vector<double>* odo, std::ostringstream* table) {
+  for (const Row& r : rows) {
+    const auto pe = bus.poses.find(r.utime);
+    const auto tr = bus.truth.find(r.utime);
+    REQUIRE(pe != bus.poses.end());
+    REQUIRE(tr != bus.truth.end());
+    fused->push_back(dist(tether::common::fromLcm(pe->second.pose), tr->second));
+    odo->push_back(dist(tether::common::fromLcm(pe->second.odometry_pose), tr->second));
+    CHECK(r.views >= 1);
+    CHECK(r.views <= 4);
+    *table << "stop " << r.step << " " << r.outcome << " (" << r.views << " views): fused "
+           << 100 * fused->back() << " cm, odometry " << 100 * odo->back() << " cm\n";
+  }
+}
+
 }  // namespace
 
 TEST_CASE("the map's view chooser turns to the direction the map sees most",
@@ -167,92 +268,26 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
       "udpm://239.255.76.67:" + std::to_string(tether::session::pickFreeUdpPort()) + "?ttl=0";
   const int steps = 30;
   tether::common::LcmNode node(url, "");
-  std::map<int64_t, Pose2> truth;
-  std::map<int64_t, tether::pose_estimate_t> poses;
-  std::optional<tether::status_t> status;
-  node.subscribe<tether::truth_t>(ch::kTruth, [&](const tether::truth_t& m, const std::string&) {
-    for (int i = 0; i < m.num_robots; ++i)
-      if (m.names[i] == "explorer") truth[m.utime] = tether::common::fromLcm(m.poses[i]);
-  });
-  node.subscribe<tether::pose_estimate_t>(
-      ch::kExplorerPose,
-      [&](const tether::pose_estimate_t& m, const std::string&) { poses[m.utime] = m; });
-  node.subscribe<tether::status_t>(ch::kStatus, [&](const tether::status_t& m, const std::string&) {
-    if (m.process == "explorer") status = m;
-  });
-
-  // The localizer first: it must be listening before the first image is taken.
-  ChildProcess localize("localize",
-                        {kBin + "/tether-localize", "--lcm", "--map", map_file, "--lcm-url", url},
-                        (dir / "localize.log").string());
-  const bool listening = waitListening(localize);
-  INFO("localizer log:\n" << localize.logTail());
-  REQUIRE(listening);
-
-  ChildProcess sim("sim",
-                   // Ideal sensors: stops are matched with TRUTH by their exact simulation time.
-                   {kBin + "/tether-sim", "--world", "tiny", "--speed", "10", "--seed", "3",
-                    "--profile", "ideal", "--lcm-url", url},
-                   (dir / "sim.log").string());
-  // The robot is told what an operator would tell it: its start pose and the floor plan (the
-  // world's floor with the parked base in it); it never reads the world.
-  const tether::sim::World world = tether::sim::loadWorld("tiny");
-  const std::string floor_plan = tether::occupancy::saveMapServerFile(
-      tether::sim::worldFloorPlan(world, 0.05, {world.base_start}, world.base.radius),
-      (dir / "floor").string(), "tiny");
-  const Pose2 s0 = world.explorer_start;
-  ChildProcess explorer(
-      "explorer",
-      {kBin + "/tether-explorer", "--single-robot", "--start",
-       std::to_string(s0.x) + "," + std::to_string(s0.y) + "," +
-           std::to_string(tether::common::rad2deg(s0.theta)),
-       "--floor-plan", floor_plan, "--walk-steps", std::to_string(steps), "--seed", "2", "--out",
-       (dir / "walk").string(), "--lcm-url", url},
-      (dir / "explorer.log").string());
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < until && !(status && status->state == "done")) {
-    node.handle(50);
-    if (!sim.running() || !explorer.running() || !localize.running()) break;
-  }
-  for (int i = 0; i < 10; ++i) node.handle(20);
-  INFO("explorer log:\n" << explorer.logTail(30));
-  INFO("sim log:\n" << sim.logTail(5));
-  REQUIRE(status);
-  REQUIRE(status->state == "done");
-  std::map<std::string, int64_t> counters;
-  for (int i = 0; i < status->num_counters; ++i)
-    counters[status->counter_names[i]] = status->counter_values[i];
-  explorer.stop();
-  localize.stop();
-  sim.stop();
+  WalkBus bus(node);
+  const WalkRun run = runSingleRobotWalk(url, dir, map_file, steps, node, bus);
+  INFO("localizer log:\n" << run.localizer_log);
+  INFO("explorer log:\n" << run.explorer_log);
+  INFO("sim log:\n" << run.sim_log);
+  std::map<std::string, int64_t> counters = run.counters;
 
   const auto rows = readStops((dir / "walk" / "localization_walk.csv").string());
   REQUIRE(rows.size() == static_cast<std::size_t>(steps));
-
-  // At each stop: the EXPLORER_POSE published with the stop's fused pose, against the truth of
-  // the same simulation time.
-  double max_fused = 0.0, sum_fused = 0.0;
   std::vector<double> fused, odo;
   std::ostringstream table;
-  for (const Row& r : rows) {
-    const auto pe = poses.find(r.utime);
-    const auto tr = truth.find(r.utime);
-    REQUIRE(pe != poses.end());
-    REQUIRE(tr != truth.end());
-    fused.push_back(dist(tether::common::fromLcm(pe->second.pose), tr->second));
-    odo.push_back(dist(tether::common::fromLcm(pe->second.odometry_pose), tr->second));
-    CHECK(r.views >= 1);
-    CHECK(r.views <= 4);
-    table << "stop " << r.step << " " << r.outcome << " (" << r.views << " views): fused " << 100 * fused.back()
-          << " cm, odometry " << 100 * odo.back() << " cm\n";
-    max_fused = std::max(max_fused, fused.back());
-    sum_fused += fused.back();
-  }
+  stopErrors(rows, bus, &fused, &odo, &table);
+  const double max_fused = *std::max_element(fused.begin(), fused.end());
+  double sum_fused = 0.0;
+  for (double f : fused) sum_fused += f;
   INFO(table.str() << "counters: fixes_used " << counters["fixes_used"] << ", gated "
                    << counters["fixes_gated"] << ", rejected by the localizer "
                    << counters["fixes_rejected_by_localizer"] << ", extra views "
                    << counters["extra_views"]);
-  CHECK(status->done == steps);
+  CHECK(bus.status->done == steps);
   CHECK(counters["fixes_timed_out"] == 0);
   CHECK(counters["stops_without_image"] == 0);
   CHECK(counters["steps_blocked"] == 0);
@@ -279,7 +314,7 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
   CHECK(mean_fused < 0.035);
   CHECK(fused_late < 0.045);
   CHECK(odo_late > 1.5 * fused_late);
-  CHECK((poses.rbegin()->second.sources & tether::pose_estimate_t::VISUAL) != 0);
+  CHECK((bus.poses.rbegin()->second.sources & tether::pose_estimate_t::VISUAL) != 0);
 }
 
 TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
