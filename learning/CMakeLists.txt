@@ -4,7 +4,7 @@
 find_package(OpenMP)
 tether_library(learning
   SOURCES training_set.cpp landmark_tracker.cpp feature_distinctiveness.cpp image_attitude.cpp
-          map_learner.cpp learn_params_reader.cpp learning_report.cpp
+          map_learner.cpp learn_params_reader.cpp learning_report.cpp landmark_fitting.cpp
   DEPS tether_landmarks tether_localization tether_common)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(tether_learning PUBLIC OpenMP::OpenMP_CXX)
