@@ -8,6 +8,13 @@ target_sources(tether_landmarks PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/localizer_params.cpp
   ${CMAKE_CURRENT_LIST_DIR}/localizer_params_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pose_posterior.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_group.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_search.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_candidates.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_optimiser.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_verification.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_refiners.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/localizer_acceptance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/map_localizer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sighting_overlay.cpp
   ${CMAKE_CURRENT_LIST_DIR}/same_place_views.cpp)
