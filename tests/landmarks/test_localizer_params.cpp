@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -115,4 +116,57 @@ TEST_CASE("localizer parameters from a file change what the localizer accepts",
   CHECK(r.reason.find("log-likelihood ratio") != std::string::npos);
   CHECK(std::abs(r.pose.x - by_default.pose.x) < 1e-6);
   CHECK(std::abs(r.pose.y - by_default.pose.y) < 1e-6);
+}
+
+namespace {
+
+// Every field as "key=value" text, in the order visit() lists them.
+struct FieldText {
+  std::vector<std::string> fields;
+  std::string prefix;
+  template <class T>
+  void operator()(const char* key, const T& value, const ParamRange&, const char*) {
+    std::ostringstream s;
+    s.precision(17);
+    s << prefix << key << "=" << value;
+    fields.push_back(s.str());
+  }
+  template <class Params>
+  void group(const char* key, const Params& params) {
+    FieldText child{{}, prefix + key + "."};
+    params.visit(child);
+    fields.insert(fields.end(), child.fields.begin(), child.fields.end());
+  }
+};
+
+std::vector<std::string> fieldsOf(const LocalizerParams& p) {
+  FieldText t;
+  p.visit(t);
+  return t.fields;
+}
+
+}  // namespace
+
+TEST_CASE("localizer parameters: what the writer writes reads back the same",
+          "[localizer][params]") {
+  LocalizerParams p;
+  p.outlier_fraction = 0.123456789;
+  p.twin_min_votes = 0;
+  p.guided_matching = false;
+  p.matcher.min_correlation = 0.8;
+  p.min_log_likelihood_ratio = -3.5;
+  const std::string yaml = localizerParamsYaml(p);
+  // Every key once, each after its doc and range.
+  CHECK(yaml.find("outlier_fraction: 0.123456789\n") != std::string::npos);
+  CHECK(yaml.find("matcher:\n") != std::string::npos);
+  CHECK(yaml.find("  min_correlation: 0.8\n") != std::string::npos);
+  CHECK(yaml.find("[0 <= value <= 1]\nmin_found_fraction: 0.8\n") != std::string::npos);
+  const LocalizerParams back = readLocalizerParams(writeYaml("written.yaml", yaml));
+  const auto want = fieldsOf(p), got = fieldsOf(back);
+  CHECK(want.size() == 54);
+  CHECK(got == want);
+  // The defaults' file is the defaults.
+  CHECK(fieldsOf(readLocalizerParams(writeYaml("defaults.yaml",
+                                               localizerParamsYaml(LocalizerParams{})))) ==
+        fieldsOf(LocalizerParams{}));
 }
