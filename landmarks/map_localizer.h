@@ -8,6 +8,9 @@
 //   optima: every landmark expected in view searched for around its prediction (the paper's
 //   "predictive model and tracking"), refined, searched again -> the best verified pose ->
 //   pose, covariance (inverse Gauss-Newton Hessian), log-likelihood ratio, accepted or not.
+// Each stage is its own file (localizer_candidates.h, localizer_optimiser.h,
+// localizer_verification.h, localizer_refiners.h, localizer_acceptance.h); the state they pass
+// is localizer_search.h.
 //
 // The bottom-up matches only propose poses; the evidence for a pose is what the guided search
 // finds there, each match against its search window, and what it does not find of the
