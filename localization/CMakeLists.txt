@@ -4,7 +4,9 @@
 find_package(OpenMP)
 tether_library(localization
   SOURCES landmark_matcher.cpp landmark_twins.cpp image_texture.cpp localizer_params.cpp
-          localizer_params_reader.cpp pose_posterior.cpp map_localizer.cpp sighting_overlay.cpp
+          localizer_params_reader.cpp pose_posterior.cpp localizer_group.cpp localizer_search.cpp
+          localizer_candidates.cpp localizer_optimiser.cpp localizer_verification.cpp
+          localizer_refiners.cpp localizer_acceptance.cpp map_localizer.cpp sighting_overlay.cpp
           same_place_views.cpp
   DEPS tether_landmarks tether_common)
 if(OpenMP_CXX_FOUND)
