@@ -37,8 +37,9 @@ BaseTrackerNode::BaseTrackerNode(const BaseNodeParams& p)
   if (p_.helix_calibration) {
     helix_.emplace(p_.helix, *p_.helix_calibration);
   } else if (p_.mode != TrackerMode::kLaser) {
-    throw std::invalid_argument("BaseTrackerNode: tracker mode helix or both needs a helix "
-                                "calibration table");
+    throw std::invalid_argument(
+        "BaseTrackerNode: tracker mode helix or both needs a helix "
+        "calibration table");
   }
 }
 
@@ -72,8 +73,9 @@ std::optional<tracker::LaserPrediction> BaseTrackerNode::prediction() const {
     pred.position = base_.pose.inverseTransformPoint(explorer_pose_->pose.translation());
     // Base uncertainty widens the gate (heading error moves far targets most).
     const double rho = pred.position.norm();
-    const double s_pos = std::sqrt(std::max(0.0, base_.cov(0, 0) + base_.cov(1, 1)) +
-                                   std::max(0.0, explorer_pose_->cov(0, 0) + explorer_pose_->cov(1, 1)));
+    const double s_pos =
+        std::sqrt(std::max(0.0, base_.cov(0, 0) + base_.cov(1, 1)) +
+                  std::max(0.0, explorer_pose_->cov(0, 0) + explorer_pose_->cov(1, 1)));
     const double s_th = std::sqrt(std::max(0.0, base_.cov(2, 2)));
     pred.gate_radius = p_.gate_radius + 3.0 * (s_pos + rho * s_th);
     return pred;
@@ -117,8 +119,7 @@ TrackerReport BaseTrackerNode::onLaserScan(int64_t utime, const tracker::LaserSc
   return r;
 }
 
-void BaseTrackerNode::accept(int64_t utime, const tracker::TrackerDetection& d,
-                             TrackerReport* r) {
+void BaseTrackerNode::accept(int64_t utime, const tracker::TrackerDetection& d, TrackerReport* r) {
   last_detection_utime_ = utime;
   last_target_ = d.target.translation();
   ever_detected_ = true;
@@ -189,9 +190,9 @@ std::optional<CameraRequest> BaseTrackerNode::cameraRequest(int64_t utime) {
   return q;
 }
 
-std::optional<TrackerReport> BaseTrackerNode::onCameraImage(
-    int64_t utime, const cv::Mat& gray, const common::CameraIntrinsics& k, double pan,
-    int64_t request_id) {
+std::optional<TrackerReport> BaseTrackerNode::onCameraImage(int64_t utime, const cv::Mat& gray,
+                                                            const common::CameraIntrinsics& k,
+                                                            double pan, int64_t request_id) {
   if (request_id >= 0 && request_id == pending_request_) pending_request_ = -1;
   if (!helixActive()) {
     ++counters_["images_unused"];
@@ -302,8 +303,8 @@ std::optional<common::StationGrid> BaseTrackerNode::floorGrid(int64_t utime) {
   if (scans_at_station_ < p_.grid_min_scans) return std::nullopt;
   const double since = (utime - last_grid_utime_) * 1e-6;
   // Noise flips a few cells at obstacle edges all the time: only a real change is news.
-  const bool changed = last_grid_changes_ < 0 ||
-                       floor_.changes() - last_grid_changes_ >= p_.grid_min_change;
+  const bool changed =
+      last_grid_changes_ < 0 || floor_.changes() - last_grid_changes_ >= p_.grid_min_change;
   if (!(changed && since >= p_.grid_period) && since < p_.grid_refresh) return std::nullopt;
   last_grid_utime_ = utime;
   last_grid_changes_ = floor_.changes();
@@ -322,7 +323,8 @@ void BaseTrackerNode::decideNextStation() {
     } else {
       next.next_station = common::BaseAnnouncement::kNoMore;
     }
-  } else if (const auto c = planner::chooseNextStation(floor_.grid(), visited_, p_.station_choice)) {
+  } else if (const auto c =
+                 planner::chooseNextStation(floor_.grid(), visited_, p_.station_choice)) {
     next.next_station = station_ + 1;
     next.next_pose = c->pose;
     ++counters_["stations_chosen"];

@@ -27,11 +27,10 @@
 // detections of the still explorer and takes EXPLORER_POSE), then tracks from there.
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,20 +72,20 @@ struct BaseNodeParams {
   std::vector<planner::SiteStation> site;
   planner::StationChoiceParams station_choice;
   occupancy::LaserGridParams grid;
-  int grid_every = 5;             // tracked scans per scan added to the floor grid
-  int grid_min_scans = 5;         // scans added at a station before its grid is offered
-  double grid_period = 2.0;       // s, shortest interval between two offered grids
-  int grid_min_change = 40;       // cell changes (0.1 m2 at 5 cm) that make a grid worth offering
-  double grid_refresh = 10.0;     // s, an unchanged grid is offered again after this
-  double announce_period = 1.0;   // s between announcements
-  double gate_radius = 0.5;          // m, around the predicted explorer position
-  int lost_after = 10;               // scans without a detection before the state is "lost"
-  int fix_scans = 5;                 // detections averaged for a relocation fix
+  int grid_every = 5;            // tracked scans per scan added to the floor grid
+  int grid_min_scans = 5;        // scans added at a station before its grid is offered
+  double grid_period = 2.0;      // s, shortest interval between two offered grids
+  int grid_min_change = 40;      // cell changes (0.1 m2 at 5 cm) that make a grid worth offering
+  double grid_refresh = 10.0;    // s, an unchanged grid is offered again after this
+  double announce_period = 1.0;  // s between announcements
+  double gate_radius = 0.5;      // m, around the predicted explorer position
+  int lost_after = 10;           // scans without a detection before the state is "lost"
+  int fix_scans = 5;             // detections averaged for a relocation fix
   // Relocation driving (on odometry) and the dead-reckoning uncertainty it adds.
   common::ControllerParams drive = relocationDrive();
-  double odom_sigma_per_m = 0.02;                // m of position std per m driven
+  double odom_sigma_per_m = 0.02;                          // m of position std per m driven
   double odom_heading_sigma_per_m = common::deg2rad(1.5);  // rad per m driven
-  double odom_heading_sigma_per_rad = 0.02;      // rad per rad turned
+  double odom_heading_sigma_per_rad = 0.02;                // rad per rad turned
   // Helix visual tracker. Without a calibration it is off (and "laser" has no fallback).
   TrackerMode mode = TrackerMode::kLaser;
   tracker::HelixTrackerParams helix;

@@ -1,11 +1,13 @@
 // Suite `error_sources`: what each error source of the realistic profile costs localization.
 // Experiment 2 (tether-experiment exp2: its own mapping session, learning and one-view
-// evaluation; --quick: its reduced version on 60 positions) with every source on, then with each switched off
-// alone (tether-experiment --sensor-off), then with the ideal profile. The source whose removal
-// helps most is the one to spend on first (a better lens, a stiffer mount, a flatter floor).
+// evaluation; --quick: its reduced version on 60 positions) with every source on, then with each
+// switched off alone (tether-experiment --sensor-off), then with the ideal profile. The source
+// whose removal helps most is the one to spend on first (a better lens, a stiffer mount, a flatter
+// floor).
+#include <unistd.h>
+
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 
 #include "bench/experiment_runs.h"
 #include "sim/sensor_profile.h"
@@ -41,8 +43,8 @@ nlohmann::json runErrorSources(const BenchOptions& opt) {
   out["seed"] = opt.seed;
   out["all_on"] = oneRun(root / "all_on", realistic, "");
   std::cerr << "error_sources: all on " << out["all_on"].dump() << "\n";
-  const double base = out["all_on"]["mean_cm"].is_number() ? out["all_on"]["mean_cm"].get<double>()
-                                                            : 0.0;
+  const double base =
+      out["all_on"]["mean_cm"].is_number() ? out["all_on"]["mean_cm"].get<double>() : 0.0;
   nlohmann::json sources = nlohmann::json::array();
   for (const std::string& name : sim::errorSourceNames()) {
     nlohmann::json j;

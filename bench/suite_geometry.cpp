@@ -13,7 +13,8 @@ template <typename F>
 double nsPerCall(int n, F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) f(i);
-  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
+  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+         n;
 }
 
 nlohmann::json runGeometry(const BenchOptions& opt) {
@@ -29,9 +30,8 @@ nlohmann::json runGeometry(const BenchOptions& opt) {
 
   nlohmann::json out;
   out["calls"] = n;
-  out["ns_per_compose"] = nsPerCall(n, [&](int i) {
-    sink = sink + poses[i & 1023].compose(poses[(i + 1) & 1023]).x;
-  });
+  out["ns_per_compose"] =
+      nsPerCall(n, [&](int i) { sink = sink + poses[i & 1023].compose(poses[(i + 1) & 1023]).x; });
   out["ns_per_compose_with_jacobians"] = nsPerCall(n, [&](int i) {
     Eigen::Matrix3d Ja, Jb;
     sink = sink + poses[i & 1023].compose(poses[(i + 1) & 1023], &Ja, &Jb).x + Ja(0, 2);
@@ -46,7 +46,8 @@ nlohmann::json runGeometry(const BenchOptions& opt) {
   return out;
 }
 
-const bool registered = registerSuite("geometry", "ns per SE(2) compose and per eq. 1.1 with covariance", runGeometry);
+const bool registered =
+    registerSuite("geometry", "ns per SE(2) compose and per eq. 1.1 with covariance", runGeometry);
 
 }  // namespace
 }  // namespace tether::bench

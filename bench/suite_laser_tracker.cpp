@@ -274,8 +274,11 @@ nlohmann::json runLaserTracker(const BenchOptions& opt) {
                               {"heading_rms_deg", 1.0},
                               {"detection_rate", 0.98},
                               {"false_detections", 0}};
-  out["targets"] = {{"position_rms_cm", 0.3}, {"heading_rms_deg", 0.5}, {"detection_rate", 0.99},
-                    {"false_detections", 0}, {"scans_per_s", 2000}};
+  out["targets"] = {{"position_rms_cm", 0.3},
+                    {"heading_rms_deg", 0.5},
+                    {"detection_rate", 0.99},
+                    {"false_detections", 0},
+                    {"scans_per_s", 2000}};
   return out;
 }
 

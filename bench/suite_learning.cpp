@@ -7,8 +7,8 @@
 
 #include "bench/suite_registry.h"
 #include "common/angle.h"
-#include "learning/learning_report.h"
 #include "landmarks/map_file.h"
+#include "learning/learning_report.h"
 #include "learning/map_learner.h"
 #include "sim/camera_renderer.h"
 #include "sim/world.h"
@@ -77,8 +77,8 @@ nlohmann::json runLearning(const BenchOptions& opt) {
   t0 = std::chrono::steady_clock::now();
   const LearnResult all = landmarks::learnMap(set, groups, cam, params, {});
   const double seconds_all = secondsSince(t0);
-  std::cerr << "learning: four headings " << seconds_all << " s, kept "
-            << all.map.landmarkCount() << "\n";
+  std::cerr << "learning: four headings " << seconds_all << " s, kept " << all.map.landmarkCount()
+            << "\n";
   t0 = std::chrono::steady_clock::now();
   const size_t map_bytes = landmarks::serializeMap(all.map).size();
   const double seconds_serialize = secondsSince(t0);

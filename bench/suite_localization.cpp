@@ -25,8 +25,8 @@
 #include "calibration/chessboard_calibration.h"
 #include "common/angle.h"
 #include "learning/map_learner.h"
-#include "localization/map_localizer.h"
 #include "learning/training_set.h"
+#include "localization/map_localizer.h"
 #include "sim/camera_errors.h"
 #include "sim/camera_renderer.h"
 #include "sim/chessboard_views.h"
@@ -312,10 +312,9 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   out["single_view"] = accuracy(loc, tests, false);
   out["four_view"] = accuracy(loc, tests, true);
   const double m1 = out["single_view"]["mean_cm"], m4 = out["four_view"]["mean_cm"];
-  out["four_view_gain"] = {
-      {"mean_cm_reduction", m1 > 0 && m4 > 0 ? m1 - m4 : 0.0},
-      {"rejected_reduction",
-       out["single_view"]["rejected"].get<int>() - out["four_view"]["rejected"].get<int>()}};
+  out["four_view_gain"] = {{"mean_cm_reduction", m1 > 0 && m4 > 0 ? m1 - m4 : 0.0},
+                           {"rejected_reduction", out["single_view"]["rejected"].get<int>() -
+                                                      out["four_view"]["rejected"].get<int>()}};
 
   // The structure-based peer on the same training images and north views (features/).
   std::vector<PeerTestView> north;

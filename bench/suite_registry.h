@@ -15,10 +15,10 @@
 namespace tether::bench {
 
 struct BenchOptions {
-  bool quick = false;              // fewer repetitions, for smoke runs
-  unsigned seed = 1;               // every random choice derives from it; reported
-  std::string world;               // for suites that run the simulator (empty: the suite's default)
-  std::vector<std::string> args;   // positional arguments after the suite name
+  bool quick = false;             // fewer repetitions, for smoke runs
+  unsigned seed = 1;              // every random choice derives from it; reported
+  std::string world;              // for suites that run the simulator (empty: the suite's default)
+  std::vector<std::string> args;  // positional arguments after the suite name
   sim::SensorProfile profile = sim::SensorProfile::kRealistic;  // of every simulated sensor
   std::vector<std::string> sensors_off;  // error sources off on top of it (loadBenchWorld)
 };

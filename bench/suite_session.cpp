@@ -23,7 +23,8 @@ struct SessionRun {
 
 SessionRun runSession(const BenchOptions& opt, const std::string& default_world, double speed) {
   const std::string world = opt.world.empty() ? default_world : opt.world;
-  const fs::path out = fs::temp_directory_path() / ("tether_bench_session_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("tether_bench_session_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const std::string cmd = programDir() + "/tether-session --world " + world + " --speed " +
                           std::to_string(speed) + " --seed " + std::to_string(opt.seed) +
@@ -70,9 +71,11 @@ nlohmann::json runExplorerSuite(const BenchOptions& opt) {
 }
 
 const bool registered_session = registerSuite(
-    "session", "a whole tiny mapping session: wall and sim time, captures, capture errors", runSessionSuite);
+    "session", "a whole tiny mapping session: wall and sim time, captures, capture errors",
+    runSessionSuite);
 const bool registered_explorer = registerSuite(
-    "explorer", "explorer pose error against truth at capture times (fused vs odometry)", runExplorerSuite);
+    "explorer", "explorer pose error against truth at capture times (fused vs odometry)",
+    runExplorerSuite);
 
 }  // namespace
 }  // namespace tether::bench

@@ -90,8 +90,8 @@ nlohmann::json runSingleRobotSuite(const BenchOptions& opt) {
     runProgram(bin + "/tether-sim --world " + world + " --seed " + std::to_string(opt.seed) +
                    " --chessboard-images '" + (cal / "images").string() + "'",
                "tether-sim (chessboard images)");
-    runProgram(bin + "/tether-calibrate-camera '" + (cal / "images").string() + "' --quiet --out '" +
-                   (cal / "camera.yaml").string() + "'",
+    runProgram(bin + "/tether-calibrate-camera '" + (cal / "images").string() +
+                   "' --quiet --out '" + (cal / "camera.yaml").string() + "'",
                "tether-calibrate-camera");
     calibration = " --calibration '" + (cal / "camera.yaml").string() + "'";
   }

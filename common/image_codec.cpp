@@ -2,7 +2,6 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
 #include <vector>
 
 namespace tether::common {
@@ -97,10 +96,12 @@ cv::Mat decodeImage(const tether::image_t& msg) {
       return out;
     }
     case tether::image_t::PNG:
-      if (!hasSignature(msg.data, {0x89, 'P', 'N', 'G'})) throw ImageCodecError(what + ": not a PNG payload");
+      if (!hasSignature(msg.data, {0x89, 'P', 'N', 'G'}))
+        throw ImageCodecError(what + ": not a PNG payload");
       break;
     case tether::image_t::JPEG:
-      if (!hasSignature(msg.data, {0xFF, 0xD8})) throw ImageCodecError(what + ": not a JPEG payload");
+      if (!hasSignature(msg.data, {0xFF, 0xD8}))
+        throw ImageCodecError(what + ": not a JPEG payload");
       break;
     default:
       throw ImageCodecError("image: unknown encoding code " + std::to_string(msg.encoding));
@@ -118,10 +119,14 @@ cv::Mat decodeImage(const tether::image_t& msg) {
 
 const char* encodingName(int8_t encoding) {
   switch (encoding) {
-    case tether::image_t::GRAY8: return "gray8";
-    case tether::image_t::PNG: return "png";
-    case tether::image_t::JPEG: return "jpeg";
-    default: return "unknown";
+    case tether::image_t::GRAY8:
+      return "gray8";
+    case tether::image_t::PNG:
+      return "png";
+    case tether::image_t::JPEG:
+      return "jpeg";
+    default:
+      return "unknown";
   }
 }
 
@@ -129,7 +134,8 @@ int8_t encodingFromName(const std::string& name) {
   if (name == "gray8") return tether::image_t::GRAY8;
   if (name == "png") return tether::image_t::PNG;
   if (name == "jpeg") return tether::image_t::JPEG;
-  throw std::invalid_argument("unknown image encoding '" + name + "' (expected gray8, png or jpeg)");
+  throw std::invalid_argument("unknown image encoding '" + name +
+                              "' (expected gray8, png or jpeg)");
 }
 
 CameraIntrinsics intrinsicsOf(const tether::image_t& msg) {

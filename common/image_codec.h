@@ -1,9 +1,8 @@
 #pragma once
 // Conversion between cv::Mat (8-bit grey) and tether::image_t (raw GRAY8, PNG or JPEG).
 
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>

@@ -5,10 +5,9 @@
 // Every tether tool that reads logs (learner, base re-run, viewer, launcher reports) reads them
 // through this, so a damaged log reads the same everywhere.
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <cstdint>
 #include <exception>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
 

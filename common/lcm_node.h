@@ -4,11 +4,10 @@
 // and per-channel counts of messages that failed to decode or validate. A bad message is
 // counted and skipped, never fatal.
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <memory>
 #include <optional>
@@ -68,7 +67,9 @@ class LcmNode {
  private:
   struct RawHandler {
     std::function<void(const lcm::ReceiveBuffer*, const std::string&)> fn;
-    void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) { fn(rbuf, channel); }
+    void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+      fn(rbuf, channel);
+    }
   };
 
   std::string url_;

@@ -39,8 +39,10 @@ ValidationResult validate(const tether::image_t& m) {
   if (m.width <= 0 || m.height <= 0 || m.width > 16384 || m.height > 16384) {
     return "image: size " + std::to_string(m.width) + "x" + std::to_string(m.height);
   }
-  if (m.size != static_cast<int32_t>(m.data.size())) return std::string("image: size field disagrees with data");
-  if (!finite({m.pan, m.fx, m.fy, m.cx, m.cy})) return std::string("image: non-finite pan or intrinsics");
+  if (m.size != static_cast<int32_t>(m.data.size()))
+    return std::string("image: size field disagrees with data");
+  if (!finite({m.pan, m.fx, m.fy, m.cx, m.cy}))
+    return std::string("image: non-finite pan or intrinsics");
   return std::nullopt;
 }
 
@@ -58,7 +60,8 @@ ValidationResult validate(const tether::velocity_cmd_t& m) {
 
 ValidationResult validate(const tether::camera_request_t& m) {
   if (!finite({m.pan})) return std::string("camera request: non-finite pan");
-  if (m.action < tether::camera_request_t::CAPTURE || m.action > tether::camera_request_t::PAN_AND_CAPTURE) {
+  if (m.action < tether::camera_request_t::CAPTURE ||
+      m.action > tether::camera_request_t::PAN_AND_CAPTURE) {
     return "camera request: unknown action " + std::to_string(m.action);
   }
   return std::nullopt;
@@ -71,7 +74,8 @@ ValidationResult validate(const tether::tracker_t& m) {
       !finiteArray(m.explorer_cov, 9)) {
     return std::string("tracker: non-finite value");
   }
-  if (m.num_used != static_cast<int32_t>(m.used_beams.size())) return std::string("tracker: num_used disagrees");
+  if (m.num_used != static_cast<int32_t>(m.used_beams.size()))
+    return std::string("tracker: num_used disagrees");
   return std::nullopt;
 }
 
@@ -83,7 +87,8 @@ ValidationResult validate(const tether::pose_estimate_t& m) {
 }
 
 ValidationResult validate(const tether::visual_fix_t& m) {
-  if (!finitePose(m.pose) || !finiteArray(m.cov, 9)) return std::string("visual fix: non-finite value");
+  if (!finitePose(m.pose) || !finiteArray(m.cov, 9))
+    return std::string("visual fix: non-finite value");
   return std::nullopt;
 }
 

@@ -6,7 +6,8 @@
 
 namespace tether::common {
 
-std::vector<double> parseNumberList(const std::string& text, std::size_t n, const std::string& option) {
+std::vector<double> parseNumberList(const std::string& text, std::size_t n,
+                                    const std::string& option) {
   std::vector<double> v;
   std::stringstream ss(text);
   std::string item;
@@ -18,7 +19,8 @@ std::vector<double> parseNumberList(const std::string& text, std::size_t n, cons
     } catch (const std::exception&) {
       throw std::invalid_argument(option + " '" + text + "': '" + item + "' is not a number");
     }
-    if (!std::isfinite(v.back())) throw std::invalid_argument(option + " '" + text + "': not finite");
+    if (!std::isfinite(v.back()))
+      throw std::invalid_argument(option + " '" + text + "': not finite");
   }
   if (v.size() != n) {
     throw std::invalid_argument(option + " '" + text + "': expected " + std::to_string(n) +

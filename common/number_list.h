@@ -8,6 +8,7 @@ namespace tether::common {
 
 // Exactly n finite numbers; throws std::invalid_argument naming `option`, the text and the
 // offending item.
-std::vector<double> parseNumberList(const std::string& text, std::size_t n, const std::string& option);
+std::vector<double> parseNumberList(const std::string& text, std::size_t n,
+                                    const std::string& option);
 
 }  // namespace tether::common

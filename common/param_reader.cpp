@@ -8,7 +8,8 @@ namespace tether::common {
 ParamReader::ParamReader(YAML::Node node, std::string source, std::string path)
     : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {
   if (node_ && !node_.IsNull() && !node_.IsMap()) {
-    throw ParamError(source_ + ": " + (path_.empty() ? std::string("document") : "key '" + path_ + "'") +
+    throw ParamError(source_ + ": " +
+                     (path_.empty() ? std::string("document") : "key '" + path_ + "'") +
                      " must be a mapping of key: value");
   }
 }
@@ -56,8 +57,8 @@ ParamReader& ParamReader::child(const std::string& key) {
     if (c->first == key) return c->second;
   }
   YAML::Node n = has(key) ? node_[key] : YAML::Node();
-  children_.push_back(
-      std::make_unique<std::pair<std::string, ParamReader>>(key, ParamReader(n, source_, keyPath(key))));
+  children_.push_back(std::make_unique<std::pair<std::string, ParamReader>>(
+      key, ParamReader(n, source_, keyPath(key))));
   return children_.back()->second;
 }
 

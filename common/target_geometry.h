@@ -4,7 +4,6 @@
 // in the explorer's body frame (x forward, y left, z up from the floor), metres and radians.
 
 #include <Eigen/Core>
-
 #include <array>
 #include <cmath>
 #include <vector>

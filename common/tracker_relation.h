@@ -43,8 +43,7 @@ Pose2 explorerFromBase(const Pose2& base, const TrackerTriplet& t,
 
 // Base pose from explorer pose and triplet (inverse of eq. 1.1), with Jacobians.
 Pose2 baseFromExplorer(const Pose2& explorer, const TrackerTriplet& t,
-                       Eigen::Matrix3d* J_explorer = nullptr,
-                       Eigen::Matrix3d* J_triplet = nullptr);
+                       Eigen::Matrix3d* J_explorer = nullptr, Eigen::Matrix3d* J_triplet = nullptr);
 
 // The triplet a perfect tracker at `base` would measure of `explorer`.
 TrackerTriplet tripletBetween(const Pose2& base, const Pose2& explorer);

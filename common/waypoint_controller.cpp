@@ -38,8 +38,7 @@ VelocityCommand WaypointController::driveTo(const Pose2& pose, double x, double 
   return c;
 }
 
-VelocityCommand WaypointController::turnTo(const Pose2& pose, double theta,
-                                           bool* arrived) const {
+VelocityCommand WaypointController::turnTo(const Pose2& pose, double theta, bool* arrived) const {
   const double err = angleDiff(theta, pose.theta);
   *arrived = std::abs(err) < p_.heading_tol;
   if (*arrived) return {};

@@ -8,15 +8,15 @@
 namespace tether::common {
 
 struct ControllerParams {
-  double v_max = 0.25;            // m/s
-  double omega_max = 0.8;         // rad/s
-  double k_v = 1.0;               // 1/s, speed per metre to go
-  double k_omega = 2.0;           // 1/s, turn rate per radian of error
-  double position_tol = 0.01;     // m, arrival
-  double heading_tol = 0.01;      // rad, arrival at a capture heading
-  double turn_in_place = 0.35;    // rad, bearing error above which the robot turns on the spot
-  double min_v = 0.02;            // m/s, so that the last centimetres do not take forever
-  double min_omega = 0.05;        // rad/s
+  double v_max = 0.25;          // m/s
+  double omega_max = 0.8;       // rad/s
+  double k_v = 1.0;             // 1/s, speed per metre to go
+  double k_omega = 2.0;         // 1/s, turn rate per radian of error
+  double position_tol = 0.01;   // m, arrival
+  double heading_tol = 0.01;    // rad, arrival at a capture heading
+  double turn_in_place = 0.35;  // rad, bearing error above which the robot turns on the spot
+  double min_v = 0.02;          // m/s, so that the last centimetres do not take forever
+  double min_omega = 0.05;      // rad/s
 };
 
 struct VelocityCommand {

@@ -15,13 +15,13 @@
 namespace tether::datasets {
 
 struct CarmenScan {
-  std::vector<float> ranges;  // m, as logged (the scanner's maximum, e.g. 50 or 81.9, = nothing)
-  double angle_min = 0.0;     // rad, beam 0, sensor frame (CCW, 0 forward)
+  std::vector<float> ranges;     // m, as logged (the scanner's maximum, e.g. 50 or 81.9, = nothing)
+  double angle_min = 0.0;        // rad, beam 0, sensor frame (CCW, 0 forward)
   double angle_increment = 0.0;  // rad
-  common::Pose2 laser_pose;   // world, as logged (SLAM-corrected in the "-corrected" logs)
+  common::Pose2 laser_pose;      // world, as logged (SLAM-corrected in the "-corrected" logs)
   common::Pose2 odom_pose;
-  double timestamp = 0.0;     // s
-  int line = 0;               // 1-based line number in the file
+  double timestamp = 0.0;  // s
+  int line = 0;            // 1-based line number in the file
 };
 
 struct CarmenLog {

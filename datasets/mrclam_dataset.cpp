@@ -213,8 +213,8 @@ std::vector<TimedPose> integrateOdometry(const std::vector<MrclamOdometry>& odom
       const double dt = 1e-6 * double(odometry[k].utime - o.utime);
       const double dth = o.omega * dt;
       // Exact arc: chord length 2 (v/w) sin(dth/2) along the mean heading.
-      const double chord = std::fabs(dth) > 1e-9 ? 2.0 * o.v / o.omega * std::sin(0.5 * dth)
-                                                 : o.v * dt;
+      const double chord =
+          std::fabs(dth) > 1e-9 ? 2.0 * o.v / o.omega * std::sin(0.5 * dth) : o.v * dt;
       p = p.compose(Pose2(chord * std::cos(0.5 * dth), chord * std::sin(0.5 * dth), dth));
     }
     out.push_back({odometry[k].utime, p});

@@ -12,7 +12,6 @@
 // malformed line throws MrclamError naming the file and the line.
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -38,7 +37,7 @@ struct MrclamOdometry {
 struct MrclamMeasurement {
   int64_t utime;
   int barcode;
-  int subject;  // through Barcodes.dat
+  int subject;     // through Barcodes.dat
   double range;    // m
   double bearing;  // rad, from the observer's heading, counter-clockwise
 };
@@ -55,8 +54,8 @@ struct MrclamLandmark {
 };
 
 struct MrclamRobot {
-  int subject = 0;       // 1..N
-  std::string name;      // "Robot1"
+  int subject = 0;   // 1..N
+  std::string name;  // "Robot1"
   std::vector<MrclamOdometry> odometry;
   std::vector<MrclamMeasurement> measurements;  // misreads removed
   std::vector<TimedPose> groundtruth;
@@ -65,8 +64,8 @@ struct MrclamRobot {
 
 struct MrclamDataset {
   std::string directory;
-  std::vector<MrclamRobot> robots;            // robots[i].subject == i + 1
-  std::map<int, MrclamLandmark> landmarks;    // by subject
+  std::vector<MrclamRobot> robots;          // robots[i].subject == i + 1
+  std::map<int, MrclamLandmark> landmarks;  // by subject
   std::map<int, int> barcode_to_subject;
   int64_t start_utime = 0;  // earliest time kept in any file
   int64_t end_utime = 0;    // latest time kept in any file

@@ -9,9 +9,9 @@
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <tuple>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "common/angle.h"
 #include "fusion/chi_square.h"
@@ -79,7 +79,6 @@ struct Accumulator {
     return m;
   }
 };
-
 
 struct Setup {
   const MrclamDataset& ds;
@@ -200,8 +199,7 @@ RunOutput runSingle(const Setup& s, int i, Mode mode, int base, bool keep_traj) 
 }
 
 // All robots in one MultiRobotEkf.
-std::vector<MethodErrors> runCooperative(const Setup& s, int plot_robot,
-                                         std::vector<Pose2>* traj) {
+std::vector<MethodErrors> runCooperative(const Setup& s, int plot_robot, std::vector<Pose2>* traj) {
   const MrclamDataset& ds = s.ds;
   const int n = ds.numRobots();
   fusion::MultiRobotEkf ekf(n, s.odo_noise, s.params.gate_probability);
@@ -283,7 +281,8 @@ std::vector<MethodErrors> runCooperative(const Setup& s, int plot_robot,
 }
 
 // Non-negative least squares y ~ a*x1 + b*x2 (two unknowns).
-std::pair<double, double> fitNonNegative(const std::vector<double>& y, const std::vector<double>& x1,
+std::pair<double, double> fitNonNegative(const std::vector<double>& y,
+                                         const std::vector<double>& x1,
                                          const std::vector<double>& x2) {
   double s11 = 0, s12 = 0, s22 = 0, b1 = 0, b2 = 0;
   for (size_t k = 0; k < y.size(); ++k) {
@@ -489,11 +488,17 @@ fusion::OdometryNoise estimateOdometryNoise(const MrclamDataset& ds, double wind
 MrclamEvalResult evaluateMrclam(const MrclamDataset& ds, const MrclamEvalParams& params) {
   const int n = ds.numRobots();
   if (params.plot_robot < 0 || params.plot_robot >= n) {
-    throw std::invalid_argument("plot_robot " + std::to_string(params.plot_robot) +
-                                " not in [0, " + std::to_string(n) + ")");
+    throw std::invalid_argument("plot_robot " + std::to_string(params.plot_robot) + " not in [0, " +
+                                std::to_string(n) + ")");
   }
-  Setup s{ds, params, params.measurement ? *params.measurement : estimateMeasurementNoise(ds),
-          params.odometry ? *params.odometry : estimateOdometryNoise(ds), {}, 0, 0, {}};
+  Setup s{ds,
+          params,
+          params.measurement ? *params.measurement : estimateMeasurementNoise(ds),
+          params.odometry ? *params.odometry : estimateOdometryNoise(ds),
+          {},
+          0,
+          0,
+          {}};
   s.t_start = std::numeric_limits<int64_t>::min();
   s.t_end = std::numeric_limits<int64_t>::max();
   for (const auto& r : ds.robots) {
@@ -601,9 +606,10 @@ std::string markdownReport(const MrclamEvalResult& r) {
     << r.measurement.range_inflation << " and " << r.measurement.bearing_inflation << ".\n\n";
   o << std::scientific << std::setprecision(2)
     << "Odometry noise (fitted, variance per m / per rad): forward " << r.odometry.forward_per_m
-    << " m^2/m + " << r.odometry.forward_per_rad << " m^2/rad, lateral "
-    << r.odometry.lateral_per_m << " m^2/m, heading " << r.odometry.heading_per_m
-    << " rad^2/m + " << r.odometry.heading_per_rad << " rad^2/rad.\n\n" << std::fixed;
+    << " m^2/m + " << r.odometry.forward_per_rad << " m^2/rad, lateral " << r.odometry.lateral_per_m
+    << " m^2/m, heading " << r.odometry.heading_per_m << " rad^2/m + " << r.odometry.heading_per_rad
+    << " rad^2/rad.\n\n"
+    << std::fixed;
   o << "Position RMSE (m) / heading RMSE (rad); NEES is the mean 3-dof pose NEES (3 if "
        "consistent), in brackets the fraction of samples within the 95% chi-square bound. "
        "(b) is the mean over the choices of base robot.\n\n";
@@ -640,8 +646,8 @@ std::string markdownReport(const MrclamEvalResult& r) {
       if (!t) {
         o << " - |";
       } else {
-        o << " " << std::setprecision(3) << t->position_rmse_m << " (" << t->counts.accepted
-          << "/" << t->counts.rejected << ") |";
+        o << " " << std::setprecision(3) << t->position_rmse_m << " (" << t->counts.accepted << "/"
+          << t->counts.rejected << ") |";
       }
     }
     o << "\n";
@@ -660,9 +666,9 @@ std::string plotTrajectories(const MrclamEvalResult& r, const std::string& out_d
     if (!f) throw std::runtime_error(dat.string() + ": cannot write");
     f << "# t truth_x truth_y odo_x odo_y tether_x tether_y landmark_x landmark_y coop_x coop_y\n";
     for (const auto& s : r.trajectory) {
-      f << s.t << " " << s.truth.x << " " << s.truth.y << " " << s.odometry.x << " "
-        << s.odometry.y << " " << s.tether.x << " " << s.tether.y << " " << s.landmark.x << " "
-        << s.landmark.y << " " << s.cooperative.x << " " << s.cooperative.y << "\n";
+      f << s.t << " " << s.truth.x << " " << s.truth.y << " " << s.odometry.x << " " << s.odometry.y
+        << " " << s.tether.x << " " << s.tether.y << " " << s.landmark.x << " " << s.landmark.y
+        << " " << s.cooperative.x << " " << s.cooperative.y << "\n";
     }
   }
   const fs::path gp = fs::path(out_dir) / ("trajectories_" + name + ".gp");

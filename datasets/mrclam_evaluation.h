@@ -14,7 +14,6 @@
 // given; odometry noise likewise (estimateOdometryNoise).
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -38,11 +37,11 @@ struct MeasurementNoise {
   double bearing_sigma_rad = 0.02;
   double range_inflation = 1.0;
   double bearing_inflation = 1.0;
-  double range_bias_m = 0.0;      // median residual (reported, not corrected)
-  double bearing_bias_rad = 0.0;  // median residual (reported, not corrected)
-  double range_correlation = 0.0;    // rho of consecutive residuals (same pair, < 1 s apart)
+  double range_bias_m = 0.0;       // median residual (reported, not corrected)
+  double bearing_bias_rad = 0.0;   // median residual (reported, not corrected)
+  double range_correlation = 0.0;  // rho of consecutive residuals (same pair, < 1 s apart)
   double bearing_correlation = 0.0;
-  int64_t samples = 0;            // residuals used
+  int64_t samples = 0;  // residuals used
 
   // The observation covariance used by the filters for a measurement at this range.
   Eigen::Matrix2d covariance(double range) const;
@@ -63,24 +62,24 @@ fusion::OdometryNoise estimateOdometryNoise(const MrclamDataset& ds, double wind
                                             double inflation = 2.0);
 
 struct MrclamEvalParams {
-  std::optional<MeasurementNoise> measurement;  // nullopt: estimated from the data
+  std::optional<MeasurementNoise> measurement;    // nullopt: estimated from the data
   std::optional<fusion::OdometryNoise> odometry;  // nullopt: estimated from the data
   double gate_probability = 0.999;
-  double initial_sigma_xy_m = 0.01;       // the initial (ground-truth) pose: Vicon accuracy
+  double initial_sigma_xy_m = 0.01;  // the initial (ground-truth) pose: Vicon accuracy
   double initial_sigma_theta_rad = 0.01;
-  double known_sigma_xy_m = 0.01;         // the base's ground-truth pose in (b)
+  double known_sigma_xy_m = 0.01;  // the base's ground-truth pose in (b)
   double known_sigma_theta_rad = 0.01;
-  double eval_period_s = 0.1;             // errors sampled every eval_period_s
-  int plot_robot = 0;                     // robot index whose trajectories are kept
+  double eval_period_s = 0.1;  // errors sampled every eval_period_s
+  int plot_robot = 0;          // robot index whose trajectories are kept
 };
 
 struct MethodErrors {
   double position_rmse_m = 0.0;
   double heading_rmse_rad = 0.0;
-  double mean_nees = 0.0;          // pose NEES (3 dof), mean over the samples; 0 for odometry
-  double nees_within_95 = 0.0;     // fraction of samples with NEES <= chi2(3, 0.95)
+  double mean_nees = 0.0;       // pose NEES (3 dof), mean over the samples; 0 for odometry
+  double nees_within_95 = 0.0;  // fraction of samples with NEES <= chi2(3, 0.95)
   int64_t samples = 0;
-  fusion::GateCounts counts;       // observations of this robot's filter
+  fusion::GateCounts counts;  // observations of this robot's filter
 };
 
 struct RobotResult {

@@ -2,13 +2,12 @@
 //   tether-mrclam to-lcm DATASET_DIR OUT.lcmlog   the dataset as an LCM log in time order
 //   tether-mrclam eval DATASET_DIR [--out DIR]     localisation RMSE/NEES table, JSON and plot
 #include <CLI/CLI.hpp>
-#include <lcm/lcm-cpp.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <vector>
 
@@ -127,8 +126,7 @@ int eval(const std::string& dir, const std::string& out_dir, const MrclamLoadOpt
     std::ofstream(std::filesystem::path(out_dir) / "mrclam_eval.json")
         << evaluationJson(r).dump(2) << "\n";
     const std::string png = plotTrajectories(r, out_dir);
-    std::cerr << "tether-mrclam: wrote " << out_dir << "/mrclam_eval.{md,json} and " << png
-              << "\n";
+    std::cerr << "tether-mrclam: wrote " << out_dir << "/mrclam_eval.{md,json} and " << png << "\n";
   }
   return 0;
 }
@@ -136,14 +134,16 @@ int eval(const std::string& dir, const std::string& out_dir, const MrclamLoadOpt
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"tether-mrclam: the UTIAS MRCLAM dataset as an LCM log, and localisation "
-               "experiments on it (odometry, virtual tether, landmarks, cooperative EKF)"};
+  CLI::App app{
+      "tether-mrclam: the UTIAS MRCLAM dataset as an LCM log, and localisation "
+      "experiments on it (odometry, virtual tether, landmarks, cooperative EKF)"};
   app.require_subcommand(1);
   std::string dir, out, prefix, out_dir;
   double wheel_base = 0.26;
-  auto* tolcm = app.add_subcommand("to-lcm", "Write the dataset as an LCM log in time order: "
-                                             "odometry_t on ROBOTn_ODOM, range_bearing_t on "
-                                             "ROBOTn_MEASUREMENT, truth_t on TRUTH");
+  auto* tolcm = app.add_subcommand("to-lcm",
+                                   "Write the dataset as an LCM log in time order: "
+                                   "odometry_t on ROBOTn_ODOM, range_bearing_t on "
+                                   "ROBOTn_MEASUREMENT, truth_t on TRUTH");
   tolcm->add_option("dataset", dir, "MRCLAM dataset directory")->required();
   tolcm->add_option("out", out, "Output LCM log file")->required();
   tolcm->add_option("--prefix", prefix, "Channel prefix");

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "localization/localizer_params_reader.h"
 #include "experiments/experiment_runner.h"
 #include "experiments/experiment_spec.h"
+#include "localization/localizer_params_reader.h"
 
 int main(int argc, char** argv) {
   using namespace tether::session;

@@ -13,9 +13,9 @@
 
 #include "common/camera_calibration.h"
 #include "common/shell_quote.h"
+#include "landmarks/map_file.h"
 #include "learning/learn_params_reader.h"
 #include "learning/learning_report.h"
-#include "landmarks/map_file.h"
 #include "learning/map_learner.h"
 #include "sim/scene_variants.h"
 

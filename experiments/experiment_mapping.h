@@ -16,15 +16,15 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/camera_calibration.h"
+#include "experiments/experiment_spec.h"
 #include "landmarks/landmark_map.h"
 #include "learning/training_set.h"
-#include "experiments/experiment_spec.h"
 #include "sim/world.h"
 
 namespace tether::session {

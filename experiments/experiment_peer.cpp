@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "experiments/experiment_stats.h"
 #include "features/feature_map_builder.h"
 #include "features/feature_map_file.h"
-#include "experiments/experiment_stats.h"
 
 namespace tether::session {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "experiments/experiment_positions.h"
 #include "features/feature_localizer.h"
 #include "learning/training_set.h"
-#include "experiments/experiment_positions.h"
 
 namespace tether::session {
 

@@ -14,14 +14,14 @@ namespace tether::session {
 
 namespace {
 
-const cv::Scalar kTracker(200, 60, 0);    // blue (BGR)
-const cv::Scalar kVision(0, 0, 210);      // red
-const cv::Scalar kFourView(0, 150, 0);    // green
-const cv::Scalar kOdometry(0, 140, 230);  // orange
-const cv::Scalar kFused(160, 0, 160);     // purple
-const cv::Scalar kTruth(90, 90, 90);      // grey
-const cv::Scalar kRejected(150, 150, 150);          // the map had nothing there
-const cv::Scalar kRejectedMapped(190, 170, 0);      // the map had landmarks there (teal)
+const cv::Scalar kTracker(200, 60, 0);          // blue (BGR)
+const cv::Scalar kVision(0, 0, 210);            // red
+const cv::Scalar kFourView(0, 150, 0);          // green
+const cv::Scalar kOdometry(0, 140, 230);        // orange
+const cv::Scalar kFused(160, 0, 160);           // purple
+const cv::Scalar kTruth(90, 90, 90);            // grey
+const cv::Scalar kRejected(150, 150, 150);      // the map had nothing there
+const cv::Scalar kRejectedMapped(190, 170, 0);  // the map had landmarks there (teal)
 
 void cross(cv::Mat& img, cv::Point c, int r, const cv::Scalar& col, int th = 2) {
   cv::line(img, c + cv::Point(-r, -r), c + cv::Point(r, r), col, th, cv::LINE_AA);
@@ -227,8 +227,8 @@ cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& 
   constexpr int kFull = 30;
   auto colour = [](int n) {
     if (n < kMinMapLandmarks) return cv::Scalar(60, 60, 220);
-    const double f = std::min(1.0, static_cast<double>(n - kMinMapLandmarks) /
-                                       (kFull - kMinMapLandmarks));
+    const double f =
+        std::min(1.0, static_cast<double>(n - kMinMapLandmarks) / (kFull - kMinMapLandmarks));
     return cv::Scalar(60, 200, 230 - 170 * f);  // yellow to green (BGR)
   };
   std::vector<cv::Mat> panels;
@@ -254,12 +254,12 @@ cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& 
     const cv::Point tip(static_cast<int>(centre.x + r * std::cos(h.reference_theta)),
                         static_cast<int>(centre.y - r * std::sin(h.reference_theta)));
     cv::arrowedLine(panel, centre, tip, cv::Scalar(0, 0, 0), 3, cv::LINE_AA, 0, 0.25);
-    const std::string label = "looking at " +
-                              std::to_string(static_cast<int>(std::lround(
-                                  common::rad2deg(h.reference_theta)))) +
-                              " deg: " + std::to_string(h.landmarks.size()) + " landmarks";
-    cv::putText(panel, label, cv::Point(10, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    const std::string label =
+        "looking at " +
+        std::to_string(static_cast<int>(std::lround(common::rad2deg(h.reference_theta)))) +
+        " deg: " + std::to_string(h.landmarks.size()) + " landmarks";
+    cv::putText(panel, label, cv::Point(10, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0),
+                1, cv::LINE_AA);
     panels.push_back(panel);
   }
   if (panels.empty()) return base;

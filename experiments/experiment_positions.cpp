@@ -11,9 +11,9 @@
 #include <string>
 
 #include "common/angle.h"
+#include "experiments/experiment_odometry_tour.h"
 #include "fusion/visual_fix_noise.h"
 #include "planner/random_poses.h"
-#include "experiments/experiment_odometry_tour.h"
 
 namespace tether::session {
 
@@ -29,11 +29,13 @@ nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
 
 // NNN_view_DEG.png: the position's index and the view's nominal world heading (0..359).
 void saveView(const std::string& dir, size_t index, double heading, const cv::Mat& image) {
-  const int deg = static_cast<int>(std::lround(common::rad2deg(common::wrapAngle(heading)) + 360)) % 360;
+  const int deg =
+      static_cast<int>(std::lround(common::rad2deg(common::wrapAngle(heading)) + 360)) % 360;
   char name[64];
   std::snprintf(name, sizeof name, "%03zu_view_%03d.png", index, deg);
   const std::string path = (std::filesystem::path(dir) / name).string();
-  if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write the test view '" + path + "'");
+  if (!cv::imwrite(path, image))
+    throw std::runtime_error("cannot write the test view '" + path + "'");
 }
 
 }  // namespace

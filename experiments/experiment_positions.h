@@ -14,9 +14,6 @@
 #include <vector>
 
 #include "common/pose2.h"
-#include "features/feature_localizer.h"
-#include "localization/map_localizer.h"
-#include "planner/floor_map.h"
 #include "experiments/experiment_consistency.h"
 #include "experiments/experiment_facing_distance.h"
 #include "experiments/experiment_observer.h"
@@ -24,6 +21,9 @@
 #include "experiments/experiment_retrieval.h"
 #include "experiments/experiment_spec.h"
 #include "experiments/experiment_stats.h"
+#include "features/feature_localizer.h"
+#include "localization/map_localizer.h"
+#include "planner/floor_map.h"
 
 namespace tether::session {
 
@@ -100,7 +100,7 @@ struct DirectionSummary {
 struct PositionSummary {
   int positions = 0;
   Rejections rejections;  // one-view estimates rejected by the localizer's tests
-  int no_tracker = 0;  // positions the tracker did not see
+  int no_tracker = 0;     // positions the tracker did not see
   ErrorStats vision_vs_tracker, vision_vs_truth;  // accepted one-view estimates
   ErrorStats all_vs_truth;                        // every one-view estimate, rejected included
   ErrorStats four_view_vs_tracker, four_view_vs_truth;  // accepted fused estimates

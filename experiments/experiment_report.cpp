@@ -35,7 +35,8 @@ void header(std::ostringstream& md, const ExperimentSpec& spec, const ReportCont
   md << "- world `" << ctx.world << "`, sensor profile `" << sim::sensorProfileName(spec.profile)
      << "`";
   for (const auto& off : spec.sensors_off) md << " without `" << off << "`";
-  md << ", localization in the `" << spec.scene << "` scene, seed-spreader spacing " << num(100 * spec.spacing, 0) << " cm, " << spec.headings
+  md << ", localization in the `" << spec.scene << "` scene, seed-spreader spacing "
+     << num(100 * spec.spacing, 0) << " cm, " << spec.headings
      << " capture heading(s); mapping session `" << ctx.session_dir << "`";
   if (!ctx.session_stopped.empty()) md << " (stopped: " << ctx.session_stopped << ")";
   md << "\n";
@@ -50,7 +51,8 @@ void header(std::ostringstream& md, const ExperimentSpec& spec, const ReportCont
     md << ")";
   }
   if (!ctx.calibration.empty())
-    md << "; the images undistorted with the explorer camera's calibration (" << ctx.calibration << ")";
+    md << "; the images undistorted with the explorer camera's calibration (" << ctx.calibration
+       << ")";
   md << "\n- seed " << spec.seed << (spec.quick ? " (quick version)" : "") << "\n";
   if (!spec.localizer_params_file.empty())
     md << "- localizer parameters from `" << spec.localizer_params_file << "` (not the defaults)\n";
@@ -168,10 +170,10 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
     for (const auto& p : sweep) {
       const int t = static_cast<int>(std::lround(p.threshold));
       if (t % 5 != 0 && std::abs(p.threshold - threshold) > 1e-9) continue;
-      md << "| " << num(p.threshold, 0) << (std::abs(p.threshold - threshold) < 1e-9 ? " (applied)" : "")
-         << " | " << p.rejected << " of " << s.positions << " | "
-         << (p.vs_tracker.n ? num(p.vs_tracker.mean_cm) : "–") << " | "
-         << (p.vs_tracker.n ? num(p.vs_tracker.max_cm) : "–") << " |\n";
+      md << "| " << num(p.threshold, 0)
+         << (std::abs(p.threshold - threshold) < 1e-9 ? " (applied)" : "") << " | " << p.rejected
+         << " of " << s.positions << " | " << (p.vs_tracker.n ? num(p.vs_tracker.mean_cm) : "–")
+         << " | " << (p.vs_tracker.n ? num(p.vs_tracker.max_cm) : "–") << " |\n";
     }
   }
   md << "\n## Against the truth\n\n" << kStatsHeader;

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "experiments/experiment_positions.h"
-#include "experiments/experiment_threshold_sweep.h"
 #include "experiments/experiment_spec.h"
+#include "experiments/experiment_threshold_sweep.h"
 #include "experiments/experiment_walk.h"
 
 namespace tether::session {

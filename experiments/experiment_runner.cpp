@@ -10,8 +10,6 @@
 #include <sstream>
 
 #include "common/angle.h"
-#include "localization/map_localizer.h"
-#include "planner/world_floor_map.h"
 #include "experiments/experiment_peer.h"
 #include "experiments/experiment_plots.h"
 #include "experiments/experiment_positions.h"
@@ -19,6 +17,8 @@
 #include "experiments/experiment_retrieval.h"
 #include "experiments/experiment_threshold_sweep.h"
 #include "experiments/experiment_walk.h"
+#include "localization/map_localizer.h"
+#include "planner/world_floor_map.h"
 
 namespace tether::session {
 

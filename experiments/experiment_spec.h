@@ -52,7 +52,7 @@ struct ExperimentSpec {
   // The scene the test views and the walk see (sim/scene_variants.h): "mapped" is the one the
   // mapping session saw, "changed" has other lights, people, a moved box and a new poster.
   std::string scene = "mapped";
-  std::string views_dir;            // write every test view here (empty: not written)
+  std::string views_dir;  // write every test view here (empty: not written)
   // The localizer's parameters: the defaults unless read from localizer_params_file (reported).
   landmarks::LocalizerParams localizer;
   std::string localizer_params_file;

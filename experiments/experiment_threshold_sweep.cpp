@@ -29,11 +29,12 @@ std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>
 nlohmann::json toJson(const std::vector<ThresholdPoint>& sweep) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : sweep) {
-    a.push_back({{"threshold", p.threshold},
-                 {"rejected", p.rejected},
-                 {"accepted", p.vs_tracker.n},
-                 {"mean_cm", p.vs_tracker.n ? nlohmann::json(p.vs_tracker.mean_cm) : nlohmann::json()},
-                 {"max_cm", p.vs_tracker.n ? nlohmann::json(p.vs_tracker.max_cm) : nlohmann::json()}});
+    a.push_back(
+        {{"threshold", p.threshold},
+         {"rejected", p.rejected},
+         {"accepted", p.vs_tracker.n},
+         {"mean_cm", p.vs_tracker.n ? nlohmann::json(p.vs_tracker.mean_cm) : nlohmann::json()},
+         {"max_cm", p.vs_tracker.n ? nlohmann::json(p.vs_tracker.max_cm) : nlohmann::json()}});
   }
   return a;
 }
@@ -44,8 +45,9 @@ bool plotThresholdSweep(const std::vector<ThresholdPoint>& sweep, int paper_reje
   c.title = "Likelihood-ratio threshold: rejected vs mean error (one view)";
   c.xlabel = "rejected estimates";
   c.ylabel = "mean error against the tracker (cm)";
-  Series s{"this localizer, thresholds " + std::to_string(static_cast<int>(sweep.front().threshold)) +
-               " to " + std::to_string(static_cast<int>(sweep.back().threshold)),
+  Series s{"this localizer, thresholds " +
+               std::to_string(static_cast<int>(sweep.front().threshold)) + " to " +
+               std::to_string(static_cast<int>(sweep.back().threshold)),
            {},
            "linespoints lw 2 pt 7 ps 0.7"};
   for (const auto& p : sweep) {
@@ -53,8 +55,8 @@ bool plotThresholdSweep(const std::vector<ThresholdPoint>& sweep, int paper_reje
   }
   c.series.push_back(s);
   if (paper_rejected >= 0) {
-    c.series.push_back({"paper", {{static_cast<double>(paper_rejected), paper_mean_cm}},
-                        "points pt 5 ps 2"});
+    c.series.push_back(
+        {"paper", {{static_cast<double>(paper_rejected), paper_mean_cm}}, "points pt 5 ps 2"});
   }
   return plotChart(c, png, error);
 }

@@ -7,10 +7,10 @@
 
 #include "common/angle.h"
 #include "common/waypoint_controller.h"
+#include "experiments/experiment_stats.h"
 #include "fusion/pose_ekf.h"
 #include "fusion/visual_fix_noise.h"
 #include "planner/random_poses.h"
-#include "experiments/experiment_stats.h"
 #include "sim/simulation.h"
 
 namespace tether::session {

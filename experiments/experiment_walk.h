@@ -17,11 +17,11 @@
 
 #include "common/pose2.h"
 #include "common/tracker_relation.h"
-#include "localization/map_localizer.h"
 #include "experiments/experiment_observer.h"
 #include "experiments/experiment_positions.h"
 #include "experiments/experiment_retrieval.h"
 #include "experiments/experiment_spec.h"
+#include "localization/map_localizer.h"
 
 namespace tether::session {
 

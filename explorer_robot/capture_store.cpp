@@ -68,8 +68,8 @@ std::string CaptureStore::formatLine(const CaptureRecord& r) {
   const Eigen::Matrix3d& c = r.fused_cov;
   os << r.capture_id << ',' << r.utime << ',' << r.leg << ',' << r.waypoint_id << ','
      << r.heading_id << ',' << r.file << ',' << r.fused.x << ',' << r.fused.y << ','
-     << r.fused.theta << ',' << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ',' << c(1, 1)
-     << ',' << c(1, 2) << ',' << c(2, 2) << ',' << r.odometry.x << ',' << r.odometry.y << ','
+     << r.fused.theta << ',' << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ',' << c(1, 1) << ','
+     << c(1, 2) << ',' << c(2, 2) << ',' << r.odometry.x << ',' << r.odometry.y << ','
      << r.odometry.theta << ',' << (r.tracker_valid ? 1 : 0) << ',' << r.tracker.x << ','
      << r.tracker.y << ',' << r.tracker.theta;
   return os.str();
@@ -94,7 +94,8 @@ CaptureRecord CaptureStore::parseLine(const std::string& line) {
                xt = toDouble(f[11], "cov_xt"), yy = toDouble(f[12], "cov_yy"),
                yt = toDouble(f[13], "cov_yt"), tt = toDouble(f[14], "cov_tt");
   r.fused_cov << xx, xy, xt, xy, yy, yt, xt, yt, tt;
-  r.odometry = {toDouble(f[15], "odom_x"), toDouble(f[16], "odom_y"), toDouble(f[17], "odom_theta")};
+  r.odometry = {toDouble(f[15], "odom_x"), toDouble(f[16], "odom_y"),
+                toDouble(f[17], "odom_theta")};
   r.tracker_valid = toDouble(f[18], "tracker_valid") != 0.0;
   r.tracker = {toDouble(f[19], "tracker_x"), toDouble(f[20], "tracker_y"),
                toDouble(f[21], "tracker_theta")};
@@ -120,7 +121,8 @@ CaptureStore::CaptureStore(const std::string& session_dir) {
     ++line_no;
     complete_last_line = !in.eof();
     if (line_no == 1) {
-      if (line != header()) throw std::runtime_error(index_path_ + ":1: not a capture index header");
+      if (line != header())
+        throw std::runtime_error(index_path_ + ":1: not a capture index header");
       continue;
     }
     if (line.empty()) continue;

@@ -13,9 +13,8 @@
 // DIR/captures.
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <set>
 #include <string>
 #include <utility>

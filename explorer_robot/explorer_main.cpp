@@ -9,7 +9,6 @@
 // EKF (odometry prediction) and fuses the VISUAL_FIX of an image taken at each step's end
 // (explorer_robot/localization_walk.h, single_robot_process.cpp).
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "common/angle.h"
@@ -63,30 +62,40 @@ int main(int argc, char** argv) {
                  "floor of the walk")
       ->check(CLI::ExistingFile);
   auto* o_spacing = app.add_option("--spacing", mo.spacing, "Mapping: seed-spreader spacing, m")
-                        ->check(CLI::Range(0.05, 5.0))->capture_default_str();
-  auto* o_headings = app.add_option("--headings", mo.headings, "Mapping: capture headings per waypoint: 1 or 4")
-                         ->check(CLI::IsMember({1, 4}))->capture_default_str();
-  auto* o_range = app.add_option("--tracker-range", mo.tracker_range,
-                                 "Mapping: m, the base laser's range (waypoints beyond are dropped)")
-                      ->check(CLI::Range(0.5, 100.0))->capture_default_str();
+                        ->check(CLI::Range(0.05, 5.0))
+                        ->capture_default_str();
+  auto* o_headings =
+      app.add_option("--headings", mo.headings, "Mapping: capture headings per waypoint: 1 or 4")
+          ->check(CLI::IsMember({1, 4}))
+          ->capture_default_str();
+  auto* o_range =
+      app.add_option("--tracker-range", mo.tracker_range,
+                     "Mapping: m, the base laser's range (waypoints beyond are dropped)")
+          ->check(CLI::Range(0.5, 100.0))
+          ->capture_default_str();
   auto* o_base = app.add_option("--base-radius", mo.base_radius,
                                 "Mapping: m, the base's body radius, kept clear of")
-                     ->check(CLI::Range(0.0, 5.0))->capture_default_str();
+                     ->check(CLI::Range(0.0, 5.0))
+                     ->capture_default_str();
   auto* o_clear = app.add_option("--clearance", mo.clearance,
                                  "Mapping: m from obstacles and unknown floor (the explorer's "
                                  "radius and a margin)")
-                      ->check(CLI::Range(0.0, 5.0))->capture_default_str();
+                      ->check(CLI::Range(0.0, 5.0))
+                      ->capture_default_str();
   app.add_option("--out", out_dir,
                  "Mapping: session directory (captures in OUT/captures). Single-robot: directory "
-                 "of localization_walk.csv (replaced)")->required();
+                 "of localization_walk.csv (replaced)")
+      ->required();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--prefix", prefix, "Channel name prefix");
   auto* f_single = app.add_flag("--single-robot", single_robot,
                                 "Single-robot localization walk (see above) instead of mapping");
   const std::vector<CLI::Option*> single_only = {
       app.add_option("--walk-steps", so.walk_steps, "Single-robot: random-walk steps")
-          ->check(CLI::Range(1, 10000))->capture_default_str(),
-      app.add_option("--seed", so.seed, "Single-robot: seed of the random walk")->capture_default_str(),
+          ->check(CLI::Range(1, 10000))
+          ->capture_default_str(),
+      app.add_option("--seed", so.seed, "Single-robot: seed of the random walk")
+          ->capture_default_str(),
       app.add_option("--start-sigma", so.start_sigma_text,
                      "Single-robot: start standard deviations s_xy,s_theta (m, rad)")
           ->capture_default_str(),
@@ -106,12 +115,15 @@ int main(int argc, char** argv) {
       app.add_option("--max-views", so.max_views,
                      "Single-robot: viewing directions tried at one stop while the localizer "
                      "rejects the view (1: one view per stop, as the paper's walk)")
-          ->check(CLI::Range(1, 16))->capture_default_str(),
+          ->check(CLI::Range(1, 16))
+          ->capture_default_str(),
       app.add_option("--fix-timeout", so.fix_timeout_s,
                      "Single-robot: s of message time to wait for an image's VISUAL_FIX")
-          ->check(CLI::Range(0.1, 600.0))->capture_default_str()};
+          ->check(CLI::Range(0.1, 600.0))
+          ->capture_default_str()};
   for (CLI::Option* opt : single_only) opt->needs(f_single);
-  for (CLI::Option* opt : {o_spacing, o_headings, o_range, o_base, o_clear}) f_single->excludes(opt);
+  for (CLI::Option* opt : {o_spacing, o_headings, o_range, o_base, o_clear})
+    f_single->excludes(opt);
   CLI11_PARSE(app, argc, argv);
 
   tether::common::installShutdownHandlers();

@@ -178,9 +178,8 @@ bool LocalizationWalk::lookAgain() {
   }
   if (untried.empty()) return false;
   // The least turn by default: a wall seen from too near is often the only thing wrong.
-  current_.view_heading = choose_view_
-                              ? choose_view_(pose(), untried, current_.goal.theta)
-                              : nearestViewHeading(untried, current_.view_heading);
+  current_.view_heading = choose_view_ ? choose_view_(pose(), untried, current_.goal.theta)
+                                       : nearestViewHeading(untried, current_.view_heading);
   looked_.push_back(current_.view_heading);
   ++current_.views;
   ++counters_.extra_views;
@@ -243,9 +242,9 @@ WalkOutputs LocalizationWalk::step(int64_t utime) {
         arrived = true;
       }
       if (arrived) {
-        current_.view_heading =
-            choose_view_ ? choose_view_(pose(), view_headings_, current_.goal.theta)
-                         : nearestViewHeading(view_headings_, current_.goal.theta);
+        current_.view_heading = choose_view_
+                                    ? choose_view_(pose(), view_headings_, current_.goal.theta)
+                                    : nearestViewHeading(view_headings_, current_.goal.theta);
         looked_.assign(1, current_.view_heading);
         current_.views = 1;
         enter(State::kTurning, now_);

@@ -7,9 +7,9 @@
 // it and it passes the EKF's Mahalanobis gate. Optionally (max_views > 1), when the localizer
 // rejects the view (a blank or too near wall, a part the map lacks), the robot turns to another
 // viewing direction and looks again (the paper: "an observation from a different viewing
-// direction would return an estimate with higher confidence"). Every stop ends in one record (fused pose,
-// odometry-only pose, what became of its last fix). Knows nothing of LCM: the process feeds it
-// messages and carries out its outputs, driven by message time.
+// direction would return an estimate with higher confidence"). Every stop ends in one record (fused
+// pose, odometry-only pose, what became of its last fix). Knows nothing of LCM: the process feeds
+// it messages and carries out its outputs, driven by message time.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -85,7 +85,7 @@ struct WalkCounters {
   int64_t fixes_used = 0;
   int64_t fixes_gated = 0;
   int64_t fixes_rejected_by_localizer = 0;  // per view
-  int64_t extra_views = 0;  // turns to another direction after a rejected view
+  int64_t extra_views = 0;                  // turns to another direction after a rejected view
   int64_t fixes_timed_out = 0;
   int64_t fixes_invalid = 0;
   int64_t fixes_unmatched = 0;  // a fix for no image awaited (late, or someone else's)
@@ -103,9 +103,8 @@ struct WalkOutputs {
 
 // Chooses where the camera looks at a stop: from the robot's estimate, the directions the map
 // knows and the step's own heading, a world heading (rad).
-using ViewChooser = std::function<double(const common::Pose2& estimate,
-                                         const std::vector<double>& view_headings,
-                                         double goal_heading)>;
+using ViewChooser = std::function<double(
+    const common::Pose2& estimate, const std::vector<double>& view_headings, double goal_heading)>;
 // The default: the view heading nearest the goal's (the goal's own when there are none).
 double nearestViewHeading(const std::vector<double>& view_headings, double goal_heading);
 

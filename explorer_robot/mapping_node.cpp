@@ -185,7 +185,8 @@ void MappingNode::advanceLegs(int64_t now, MappingOutputs& out) {
           for (const auto& o : stored_)
             here += (o.fused.translation() - r.fused.translation()).norm() <=
                     0.25 * p_.coverage.spacing;
-          if (r.leg < leg_ || here >= p_.coverage.headings) covered_.push_back(r.fused.translation());
+          if (r.leg < leg_ || here >= p_.coverage.headings)
+            covered_.push_back(r.fused.translation());
         }
         stations_.push_back(base_->pose);
         planLeg(leg_, base_->pose, base_->area, now);

@@ -32,18 +32,30 @@ void Mission::markDone(int waypoint_id, int heading_id) { done_.insert({waypoint
 
 const char* Mission::stateName(State s) {
   switch (s) {
-    case State::kWaitingForFix: return "waiting_for_fix";
-    case State::kWaitingForBase: return "waiting_for_base";
-    case State::kWaitingForPlan: return "waiting_for_plan";
-    case State::kDriving: return "driving";
-    case State::kSettling: return "settling";
-    case State::kTurning: return "turning";
-    case State::kSettlingForCapture: return "settling_for_capture";
-    case State::kCapturing: return "capturing";
-    case State::kLost: return "lost";
-    case State::kBackingUp: return "backing_up";
-    case State::kSearchTurn: return "search_turn";
-    case State::kDone: return "done";
+    case State::kWaitingForFix:
+      return "waiting_for_fix";
+    case State::kWaitingForBase:
+      return "waiting_for_base";
+    case State::kWaitingForPlan:
+      return "waiting_for_plan";
+    case State::kDriving:
+      return "driving";
+    case State::kSettling:
+      return "settling";
+    case State::kTurning:
+      return "turning";
+    case State::kSettlingForCapture:
+      return "settling_for_capture";
+    case State::kCapturing:
+      return "capturing";
+    case State::kLost:
+      return "lost";
+    case State::kBackingUp:
+      return "backing_up";
+    case State::kSearchTurn:
+      return "search_turn";
+    case State::kDone:
+      return "done";
   }
   return "unknown";
 }
@@ -88,7 +100,8 @@ void Mission::advanceToNextWork(const MissionInputs& in) {
       // A via-point (around an obstacle) matters only if work remains beyond it.
       if (!via_reached_ && (w.goal || hasWorkAfter(wp_))) break;
     } else {
-      while (heading_ < w.headings.size() && done_.count({w.id, static_cast<int>(heading_)})) ++heading_;
+      while (heading_ < w.headings.size() && done_.count({w.id, static_cast<int>(heading_)}))
+        ++heading_;
       if (heading_ < w.headings.size()) break;
     }
     via_reached_ = false;

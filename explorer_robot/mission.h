@@ -28,42 +28,52 @@ using common::WaypointController;
 struct MissionWaypoint {
   int id = 0;
   int leg = 0;
-  double x = 0.0, y = 0.0;          // m, world
-  std::vector<double> headings;     // rad, world; captured in this order; empty: a via-point
+  double x = 0.0, y = 0.0;       // m, world
+  std::vector<double> headings;  // rad, world; captured in this order; empty: a via-point
   bool goal = false;  // a via-point to reach even with no capture after it (a transfer point)
 };
 
 struct MissionParams {
-  double settle_s = 0.4;          // s standing still before a fix or image counts as "stopped"
-  double fix_timeout_s = 2.0;     // s without a fix while moving: stop and wait
-  double lost_wait_s = 6.0;       // s waiting for the tracker before backing up
-  double backup_step_m = 0.3;     // m, how far back towards the last tracked pose
-  double search_turn = 0.8;       // rad, turn on the spot when backing up did not help
-  double capture_timeout_s = 3.0; // s waiting for an image before asking again (no limit: a
-                                  // camera that never answers shows as a stalled session)
+  double settle_s = 0.4;           // s standing still before a fix or image counts as "stopped"
+  double fix_timeout_s = 2.0;      // s without a fix while moving: stop and wait
+  double lost_wait_s = 6.0;        // s waiting for the tracker before backing up
+  double backup_step_m = 0.3;      // m, how far back towards the last tracked pose
+  double search_turn = 0.8;        // rad, turn on the spot when backing up did not help
+  double capture_timeout_s = 3.0;  // s waiting for an image before asking again (no limit: a
+                                   // camera that never answers shows as a stalled session)
 };
 
 struct MissionInputs {
-  int64_t utime = 0;                  // us, message time
-  common::Pose2 pose;                 // fused estimate
-  std::optional<int64_t> last_fix_utime;   // time of the newest accepted tracker fix
+  int64_t utime = 0;                             // us, message time
+  common::Pose2 pose;                            // fused estimate
+  std::optional<int64_t> last_fix_utime;         // time of the newest accepted tracker fix
   std::optional<common::Pose2> last_fixed_pose;  // fused pose right after that fix
-  int base_station = -1;              // station the base reports tracking from (-1: unknown)
-  bool base_tracking = false;         // base says it is tracking (not relocating)
+  int base_station = -1;       // station the base reports tracking from (-1: unknown)
+  bool base_tracking = false;  // base says it is tracking (not relocating)
 };
 
 struct MissionOutputs {
   VelocityCommand cmd;
-  bool request_capture = false;       // ask the camera for an image now
+  bool request_capture = false;  // ask the camera for an image now
   int waypoint_id = -1, heading_id = -1, leg = -1;
-  std::optional<int> wants_base_at;   // leg whose station the base must move to
+  std::optional<int> wants_base_at;  // leg whose station the base must move to
 };
 
 class Mission {
  public:
   enum class State {
-    kWaitingForFix, kWaitingForBase, kWaitingForPlan, kDriving, kSettling, kTurning,
-    kSettlingForCapture, kCapturing, kLost, kBackingUp, kSearchTurn, kDone
+    kWaitingForFix,
+    kWaitingForBase,
+    kWaitingForPlan,
+    kDriving,
+    kSettling,
+    kTurning,
+    kSettlingForCapture,
+    kCapturing,
+    kLost,
+    kBackingUp,
+    kSearchTurn,
+    kDone
   };
 
   Mission(std::vector<MissionWaypoint> waypoints, MissionParams params = {},
@@ -116,10 +126,10 @@ class Mission {
   State state_ = State::kWaitingForFix;
   State resume_state_ = State::kDriving;
   int64_t state_since_ = 0;
-  std::size_t wp_ = 0;        // current waypoint index
-  std::size_t heading_ = 0;   // current heading index at that waypoint
-  int active_leg_ = -1;       // leg whose station the base has confirmed
-  bool finished_ = false;     // no waypoints will be appended
+  std::size_t wp_ = 0;       // current waypoint index
+  std::size_t heading_ = 0;  // current heading index at that waypoint
+  int active_leg_ = -1;      // leg whose station the base has confirmed
+  bool finished_ = false;    // no waypoints will be appended
   int waypoints_done_ = 0;
   bool via_reached_ = false;  // the current via-point has been reached
   int capture_retries_ = 0;

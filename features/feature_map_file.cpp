@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "common/binary_codec.h"
-
 #include "landmarks/map_file.h"
 
 namespace tether::features {

@@ -1,9 +1,8 @@
 #pragma once
 // Consistency helpers: normalised estimation error squared (NEES) and its chi-square bounds.
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
-
+#include <Eigen/Core>
 #include <utility>
 
 #include "common/pose2.h"

@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,10 +13,18 @@ namespace tether::fusion {
 
 void GateCounts::add(const UpdateResult& r) {
   switch (r.status) {
-    case UpdateResult::Status::kAccepted: ++accepted; break;
-    case UpdateResult::Status::kRejected: ++rejected; break;
-    case UpdateResult::Status::kTooOld: ++too_old; break;
-    default: ++invalid; break;
+    case UpdateResult::Status::kAccepted:
+      ++accepted;
+      break;
+    case UpdateResult::Status::kRejected:
+      ++rejected;
+      break;
+    case UpdateResult::Status::kTooOld:
+      ++too_old;
+      break;
+    default:
+      ++invalid;
+      break;
   }
 }
 
@@ -35,8 +42,8 @@ Gate::Gate(double probability) : probability_(probability) {
                                 std::to_string(probability));
   }
   for (int d = 1; d <= 6; ++d) {
-    thresholds_[d] = enabled() ? chiSquareQuantile(probability, d)
-                               : std::numeric_limits<double>::infinity();
+    thresholds_[d] =
+        enabled() ? chiSquareQuantile(probability, d) : std::numeric_limits<double>::infinity();
   }
 }
 

@@ -2,7 +2,6 @@
 // One Kalman measurement update with a Mahalanobis (chi-square) gate, shared by the filters.
 
 #include <Eigen/Core>
-
 #include <cstdint>
 
 namespace tether::fusion {
@@ -23,8 +22,8 @@ struct UpdateResult {
 
 struct GateCounts {
   int64_t accepted = 0;
-  int64_t rejected = 0;   // by the gate
-  int64_t too_old = 0;    // beyond the odometry buffer
+  int64_t rejected = 0;  // by the gate
+  int64_t too_old = 0;   // beyond the odometry buffer
   int64_t invalid = 0;
   int64_t total() const { return accepted + rejected + too_old + invalid; }
   void add(const UpdateResult& r);

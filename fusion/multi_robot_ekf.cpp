@@ -90,8 +90,8 @@ UpdateResult MultiRobotEkf::updateRelative(int observer, int subject, const Rang
   try {
     Eigen::Matrix<double, 2, 3> Jo;
     Eigen::Matrix2d Jp;
-    const Eigen::Vector2d h = predictRangeBearing(pose(observer), pose(subject).translation(),
-                                                  &Jo, &Jp);
+    const Eigen::Vector2d h =
+        predictRangeBearing(pose(observer), pose(subject).translation(), &Jo, &Jp);
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, 3 * n_);
     H.block<2, 3>(0, 3 * observer) = Jo;
     H.block<2, 2>(0, 3 * subject) = Jp;

@@ -10,7 +10,6 @@
 // can be at its own time between observations).
 
 #include <Eigen/Core>
-
 #include <vector>
 
 #include "common/pose2.h"

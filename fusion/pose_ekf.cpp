@@ -34,7 +34,8 @@ void PoseEkf::predict(State& s, const Pose2& odom_to) const {
   const Pose2 delta = s.odom.between(odom_to);
   Eigen::Matrix3d F, G;
   s.pose = s.pose.compose(delta, &F, &G);
-  s.cov = F * s.cov * F.transpose() + G * params_.odometry.incrementCovariance(delta) * G.transpose();
+  s.cov =
+      F * s.cov * F.transpose() + G * params_.odometry.incrementCovariance(delta) * G.transpose();
   s.odom = odom_to;
 }
 
@@ -207,8 +208,12 @@ UpdateResult PoseEkf::updatePose(int64_t utime, const common::PoseWithCovariance
 UpdateResult PoseEkf::updateTarget(int64_t utime, const RangeBearing& z, const Eigen::Matrix2d& R,
                                    const Eigen::Vector2d& target,
                                    const Eigen::Matrix2d& target_cov) {
-  Observation o{Kind::kTarget, utime, {z.range, z.bearing, 0.0}, Eigen::Matrix3d::Zero(),
-                Pose2(target.x(), target.y(), 0.0), Eigen::Matrix3d::Zero()};
+  Observation o{Kind::kTarget,
+                utime,
+                {z.range, z.bearing, 0.0},
+                Eigen::Matrix3d::Zero(),
+                Pose2(target.x(), target.y(), 0.0),
+                Eigen::Matrix3d::Zero()};
   o.z_cov.topLeftCorner<2, 2>() = R;
   o.other_cov.topLeftCorner<2, 2>() = target_cov;
   return addObservation(o);
@@ -216,8 +221,8 @@ UpdateResult PoseEkf::updateTarget(int64_t utime, const RangeBearing& z, const E
 
 UpdateResult PoseEkf::updateSeenBy(int64_t utime, const RangeBearing& z, const Eigen::Matrix2d& R,
                                    const common::PoseWithCovariance& observer) {
-  Observation o{Kind::kSeenBy, utime, {z.range, z.bearing, 0.0}, Eigen::Matrix3d::Zero(),
-                observer.pose, observer.cov};
+  Observation o{Kind::kSeenBy,           utime,         {z.range, z.bearing, 0.0},
+                Eigen::Matrix3d::Zero(), observer.pose, observer.cov};
   o.z_cov.topLeftCorner<2, 2>() = R;
   return addObservation(o);
 }

@@ -22,7 +22,6 @@
 // Alongside, the filter keeps the pure-odometry estimate (same start, same noise model).
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -121,10 +120,10 @@ class PoseEkf {
   PoseEkfParams params_;
   Gate gate_;
   bool initialized_ = false;
-  State base_;                  // the oldest state the filter can rewind to
-  State head_;                  // the current state
-  std::deque<Applied> applied_; // observations after base_, in utime order
-  std::deque<OdomSample> odom_; // odometry samples after base_.utime, in utime order
+  State base_;                   // the oldest state the filter can rewind to
+  State head_;                   // the current state
+  std::deque<Applied> applied_;  // observations after base_, in utime order
+  std::deque<OdomSample> odom_;  // odometry samples after base_.utime, in utime order
   GateCounts trimmed_counts_;
   int64_t rejected_odometry_ = 0;
   struct {

@@ -6,18 +6,17 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
-
 #include <vector>
 
 namespace tether::landmarks {
 
 struct AttentionParams {
-  double presmooth_sigma_px = 1.0;   // Gaussian blur before the Sobel gradient (noise)
-  double density_radius_px = 15.0;   // window radius; the Gaussian's sigma is half of it
-  double threshold_sigmas = 1.0;     // t: keep maxima above mean + t * stddev of the density
-  double min_separation_px = 8.0;    // two candidates are at least this far apart
-  int border_px = 18;                // no candidate closer than this to the image border
-  int max_candidates = 0;            // strongest first; 0 keeps all
+  double presmooth_sigma_px = 1.0;  // Gaussian blur before the Sobel gradient (noise)
+  double density_radius_px = 15.0;  // window radius; the Gaussian's sigma is half of it
+  double threshold_sigmas = 1.0;    // t: keep maxima above mean + t * stddev of the density
+  double min_separation_px = 8.0;   // two candidates are at least this far apart
+  int border_px = 18;               // no candidate closer than this to the image border
+  int max_candidates = 0;           // strongest first; 0 keeps all
 
   void validate() const;  // throws std::invalid_argument naming the field and value
 };

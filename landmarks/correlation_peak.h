@@ -3,9 +3,8 @@
 // the learner's tracker and the localizer's matcher so both place a match the same way.
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include <algorithm>
+#include <opencv2/core.hpp>
 
 namespace tether::landmarks {
 

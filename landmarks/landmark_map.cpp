@@ -20,8 +20,8 @@ Eigen::Vector2d LandmarkModel::predict(double x, double y, double theta,
   const double dtheta = common::angleDiff(theta, reference_theta);
   Eigen::Matrix2d Juv;
   Eigen::Vector2d Jt;
-  const Eigen::Vector2d uv = warpPixelByTurn(uv0, dtheta, camera, J ? &Juv : nullptr,
-                                             J ? &Jt : nullptr);
+  const Eigen::Vector2d uv =
+      warpPixelByTurn(uv0, dtheta, camera, J ? &Juv : nullptr, J ? &Jt : nullptr);
   if (J) {
     J->leftCols<2>() = Juv * Jxy;
     J->col(2) = Jt;

@@ -6,9 +6,8 @@
 // the map was learned with).
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,19 +22,19 @@ namespace tether::landmarks {
 
 // An observed appearance of the landmark: the patch seen from a training pose.
 struct LandmarkTemplate {
-  double x = 0.0, y = 0.0, theta = 0.0;  // training pose (world frame, m, rad)
+  double x = 0.0, y = 0.0, theta = 0.0;          // training pose (world frame, m, rad)
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // where it was seen, px
-  cv::Mat patch;                         // 8-bit grey, (2 patch_half + 1)^2
+  cv::Mat patch;                                 // 8-bit grey, (2 patch_half + 1)^2
 };
 
 class LandmarkModel {
  public:
-  int id = -1;                     // unique within its heading group
-  int observation_count = 0;       // matches the model was fitted to (after outlier removal)
+  int id = -1;                // unique within its heading group
+  int observation_count = 0;  // matches the model was fitted to (after outlier removal)
   Eigen::Vector2d prototype_uv = Eigen::Vector2d::Zero();  // in the bootstrap image
-  double reference_theta = 0.0;    // heading the model's (u, v) refer to (the group's), rad
-  CameraInfo camera;               // for the heading correction
-  RbfModel rbf;                    // (x, y) m -> (u, v) px at reference_theta
+  double reference_theta = 0.0;  // heading the model's (u, v) refer to (the group's), rad
+  CameraInfo camera;             // for the heading correction
+  RbfModel rbf;                  // (x, y) m -> (u, v) px at reference_theta
   Eigen::Matrix2d cv_covariance = Eigen::Matrix2d::Zero();  // C: LOO residual covariance, px^2
   std::vector<LandmarkTemplate> templates;
 
@@ -43,8 +42,7 @@ class LandmarkModel {
   Eigen::Vector2d predict(double x, double y) const;
   // Predicted image position at pose (x, y, theta): the model at (x, y), turned by
   // theta - reference_theta (heading_warp.h). J (2x3) = d(u, v) / d(x, y, theta).
-  Eigen::Vector2d predict(double x, double y, double theta,
-                          Eigen::Matrix<double, 2, 3>* J) const;
+  Eigen::Vector2d predict(double x, double y, double theta, Eigen::Matrix<double, 2, 3>* J) const;
   // Distance (m) from (x, y) to the nearest training pose that saw the landmark: beyond a few
   // kernel widths the model only returns its mean and the landmark is likely not visible.
   double distanceToSupport(double x, double y) const;

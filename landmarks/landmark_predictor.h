@@ -6,7 +6,6 @@
 // allocates per call.
 
 #include <Eigen/Core>
-
 #include <limits>
 #include <utility>
 #include <vector>

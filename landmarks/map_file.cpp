@@ -1,7 +1,6 @@
 #include "landmarks/map_file.h"
 
 #include <Eigen/LU>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -20,7 +19,7 @@ namespace {
 const std::string kMagic = std::string(kMapFormatName) + "\n";
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 constexpr size_t kHeaderSize = 20 + 4 + 4 + 8;  // magic is 20 bytes
-constexpr uint32_t kMaxCount = 1u << 24;       // guards allocations against garbage counts
+constexpr uint32_t kMaxCount = 1u << 24;        // guards allocations against garbage counts
 
 using Writer = common::BinaryWriter;
 
@@ -118,7 +117,8 @@ std::vector<uint8_t> serializeMap(const LandmarkMap& map) {
   for (double v : {c.fx, c.fy, c.cx, c.cy}) w.f64(v);
   writeCalibration(w, map);
   const AttentionParams& a = map.attention;
-  for (double v : {a.presmooth_sigma_px, a.density_radius_px, a.threshold_sigmas, a.min_separation_px})
+  for (double v :
+       {a.presmooth_sigma_px, a.density_radius_px, a.threshold_sigmas, a.min_separation_px})
     w.f64(v);
   w.i32(a.border_px);
   w.i32(a.max_candidates);
@@ -143,8 +143,8 @@ std::vector<uint8_t> serializeMap(const LandmarkMap& map) {
     w.i32(h.training_images);
     w.u32(static_cast<uint32_t>(h.landmarks.size()));
     for (const LandmarkModel& l : h.landmarks) {
-      const std::string who = "heading " + std::to_string(h.heading_id) + " landmark " +
-                              std::to_string(l.id);
+      const std::string who =
+          "heading " + std::to_string(h.heading_id) + " landmark " + std::to_string(l.id);
       const RbfModel& r = l.rbf;
       checkWritable(r.size() > 0 && r.inputDim() == 2 && r.outputDim() == 2,
                     who + ": model must map 2 inputs to 2 outputs");
@@ -172,9 +172,9 @@ std::vector<uint8_t> serializeMap(const LandmarkMap& map) {
         checkWritable(tp.patch.type() == CV_8UC1 && tp.patch.rows == side && tp.patch.cols == side,
                       who + ": template patch must be 8-bit " + std::to_string(side) + "x" +
                           std::to_string(side));
-        checkWritable(std::isfinite(tp.x) && std::isfinite(tp.y) && std::isfinite(tp.theta) &&
-                          finite2(tp.uv),
-                      who + ": non-finite template pose");
+        checkWritable(
+            std::isfinite(tp.x) && std::isfinite(tp.y) && std::isfinite(tp.theta) && finite2(tp.uv),
+            who + ": non-finite template pose");
         for (double v : {tp.x, tp.y, tp.theta, tp.uv.x(), tp.uv.y()}) w.f64(v);
         const cv::Mat p = tp.patch.isContinuous() ? tp.patch : tp.patch.clone();
         w.bytes(p.data, p.total());
@@ -396,7 +396,8 @@ void saveMap(const LandmarkMap& map, const std::string& file) {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw MapFileError("cannot open '" + tmp + "' for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
     if (!out) throw MapFileError("writing '" + tmp + "' failed");
   }
   if (std::rename(tmp.c_str(), file.c_str()) != 0) {

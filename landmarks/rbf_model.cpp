@@ -1,11 +1,10 @@
 #include "landmarks/rbf_model.h"
 
 #include <Eigen/Cholesky>
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -39,16 +38,17 @@ Eigen::MatrixXd squaredDistances(const Eigen::MatrixXd& X) {
   Eigen::MatrixXd D(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     D(j, j) = 0.0;
-    for (Eigen::Index i = j + 1; i < n; ++i) D(i, j) = D(j, i) = (X.row(i) - X.row(j)).squaredNorm();
+    for (Eigen::Index i = j + 1; i < n; ++i)
+      D(i, j) = D(j, i) = (X.row(i) - X.row(j)).squaredNorm();
   }
   return D;
 }
 
 // The parts of the regularized solve shared by fit and LOO: A Z, A 1, and (for LOO) diag(A).
 struct Solve {
-  Eigen::MatrixXd w;     // n x m weights, M Z
-  Eigen::VectorXd bias;  // m
-  Eigen::VectorXd mdiag; // diag(M), filled when asked
+  Eigen::MatrixXd w;      // n x m weights, M Z
+  Eigen::VectorXd bias;   // m
+  Eigen::VectorXd mdiag;  // diag(M), filled when asked
 };
 
 bool solveRegularized(const Eigen::MatrixXd& K, const Eigen::MatrixXd& Z, double lambda,
@@ -66,8 +66,7 @@ bool solveRegularized(const Eigen::MatrixXd& K, const Eigen::MatrixXd& Z, double
   out->w = AZ - A1 * out->bias.transpose();
   if (want_diag) {
     // diag(A) = squared column norms of L^-1.
-    const Eigen::MatrixXd Linv =
-        llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
+    const Eigen::MatrixXd Linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
     out->mdiag = Linv.colwise().squaredNorm().transpose() - A1.cwiseAbs2() / s;
     if (!(out->mdiag.minCoeff() > 0.0)) return false;
   }
@@ -112,13 +111,12 @@ RbfModel RbfModel::fit(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, doubl
   return m;
 }
 
-RbfModel RbfModel::fromParts(Eigen::MatrixXd centres, Eigen::MatrixXd weights,
-                             Eigen::VectorXd bias, double sigma, double lambda) {
+RbfModel RbfModel::fromParts(Eigen::MatrixXd centres, Eigen::MatrixXd weights, Eigen::VectorXd bias,
+                             double sigma, double lambda) {
   checkData(centres, weights, sigma, lambda, "RbfModel::fromParts");
   if (bias.size() != weights.cols() || !bias.allFinite()) {
     throw std::invalid_argument("RbfModel::fromParts: bias has " + std::to_string(bias.size()) +
-                                " finite components, expected " +
-                                std::to_string(weights.cols()));
+                                " finite components, expected " + std::to_string(weights.cols()));
   }
   RbfModel m;
   m.centres_ = std::move(centres);
@@ -217,8 +215,7 @@ HyperSearchResult selectHyperParameters(const Eigen::MatrixXd& X_all, const Eige
     const double sigma = std::exp(log_sigma), lambda = std::exp(log_lambda);
     const Eigen::MatrixXd K = (-D / (2.0 * sigma * sigma)).array().exp().matrix();
     if (!solveRegularized(K, Z, lambda, true, &s)) return 1e30;
-    const double mse =
-        (s.w.array().colwise() / s.mdiag.array()).square().rowwise().sum().mean();
+    const double mse = (s.w.array().colwise() / s.mdiag.array()).square().rowwise().sum().mean();
     if (!std::isfinite(mse)) return 1e30;
     if (mse < best.loo_mse) {
       best.loo_mse = mse;
@@ -243,11 +240,9 @@ HyperSearchResult selectHyperParameters(const Eigen::MatrixXd& X_all, const Eige
     opt.set_initial_step({0.25 * (hi_s - lo_s) / std::max(1, p.grid_sigma),
                           0.25 * (hi_l - lo_l) / std::max(1, p.grid_lambda)});
     using Fn = decltype(objective);
-    opt.set_min_objective(
-        [](const std::vector<double>& v, std::vector<double>&, void* data) {
-          return (*static_cast<Fn*>(data))(v[0], v[1]);
-        },
-        &objective);
+    opt.set_min_objective([](const std::vector<double>& v, std::vector<double>&,
+                             void* data) { return (*static_cast<Fn*>(data))(v[0], v[1]); },
+                          &objective);
     std::vector<double> v = {std::log(best.sigma), std::log(best.lambda)};
     double f = 0.0;
     try {

@@ -14,7 +14,6 @@
 // exactly what refitting without point i gives (tested against brute force).
 
 #include <Eigen/Core>
-
 #include <cstdint>
 
 namespace tether::landmarks {
@@ -27,8 +26,8 @@ class RbfModel {
   static RbfModel fit(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double sigma,
                       double lambda);
   // From stored parts (a map file); validates sizes and values like fit().
-  static RbfModel fromParts(Eigen::MatrixXd centres, Eigen::MatrixXd weights,
-                            Eigen::VectorXd bias, double sigma, double lambda);
+  static RbfModel fromParts(Eigen::MatrixXd centres, Eigen::MatrixXd weights, Eigen::VectorXd bias,
+                            double sigma, double lambda);
 
   // f(x) (m) and, if J is given, df/dx (m x d).
   Eigen::VectorXd predict(const Eigen::VectorXd& x, Eigen::MatrixXd* J = nullptr) const;
@@ -66,10 +65,10 @@ struct HyperSearchParams {
   double sigma_max_extent = 3.0;
   double lambda_min = 1e-6;
   double lambda_max = 10.0;
-  int grid_sigma = 6;      // coarse log grid first (the LOO error can have several minima) ...
+  int grid_sigma = 6;  // coarse log grid first (the LOO error can have several minima) ...
   int grid_lambda = 4;
-  int max_evals = 30;      // ... then NLopt BOBYQA from the best grid point, in log space
-  int max_points = 160;    // select on a seeded random subset when there are more points
+  int max_evals = 30;    // ... then NLopt BOBYQA from the best grid point, in log space
+  int max_points = 160;  // select on a seeded random subset when there are more points
   uint64_t seed = 1;
 };
 

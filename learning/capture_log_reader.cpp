@@ -1,10 +1,9 @@
 #include "learning/capture_log_reader.h"
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 
 #include "common/image_codec.h"
@@ -73,8 +72,8 @@ TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
       [](const TrainingImage& a, const TrainingImage& b) { return a.utime < b.utime; });
   if (set.images.empty()) {
     throw TrainingSetError("LCM log '" + file + "' holds no usable " + channel + " event (" +
-                           std::to_string(st.events) + " seen, " + std::to_string(st.bad) +
-                           " bad" + (st.first_error.empty() ? "" : ": " + st.first_error) + ")");
+                           std::to_string(st.events) + " seen, " + std::to_string(st.bad) + " bad" +
+                           (st.first_error.empty() ? "" : ": " + st.first_error) + ")");
   }
   return set;
 }

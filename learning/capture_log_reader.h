@@ -10,8 +10,8 @@
 namespace tether::landmarks {
 
 struct CaptureLogStats {
-  int events = 0;       // CAPTURE events seen
-  int bad = 0;          // skipped: undecodable message or image, or non-finite pose
+  int events = 0;  // CAPTURE events seen
+  int bad = 0;     // skipped: undecodable message or image, or non-finite pose
   std::string first_error;
 };
 

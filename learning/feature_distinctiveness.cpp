@@ -1,9 +1,8 @@
 #include "learning/feature_distinctiveness.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace tether::landmarks {
 

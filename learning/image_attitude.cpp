@@ -1,7 +1,6 @@
 #include "learning/image_attitude.h"
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 

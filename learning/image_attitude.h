@@ -8,7 +8,6 @@
 // step in front of a wall gives it too, and the models must keep the latter.
 
 #include <Eigen/Core>
-
 #include <vector>
 
 namespace tether::landmarks {

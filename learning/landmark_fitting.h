@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "learning/image_attitude.h"
 #include "landmarks/landmark_map.h"
+#include "learning/image_attitude.h"
 #include "learning/landmark_tracker.h"
 #include "learning/map_learner.h"
 #include "learning/training_set.h"

@@ -2,11 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <queue>
 #include <stdexcept>
@@ -133,8 +132,8 @@ cv::Mat scaledPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half, do
   if (std::abs(std::log(scale)) < 1e-3) return extractPatch(gray, uv, half);
   // Template pixel (x, y) samples the image at uv + ((x, y) - half) / scale.
   const double k = 1.0 / scale;
-  const cv::Mat M = (cv::Mat_<double>(2, 3) << k, 0.0, uv.x() - half * k, 0.0, k,
-                     uv.y() - half * k);
+  const cv::Mat M =
+      (cv::Mat_<double>(2, 3) << k, 0.0, uv.x() - half * k, 0.0, k, uv.y() - half * k);
   cv::Mat patch;
   cv::warpAffine(gray, patch, M, cv::Size(2 * half + 1, 2 * half + 1),
                  cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
@@ -242,8 +241,7 @@ bool bestMatch(const cv::Mat& image, int x0, int y0, int x1, int y1, const cv::M
   y1 = std::min(image.rows, y1);
   if (x1 - x0 < side || y1 - y0 < side) return false;
   cv::Mat score;
-  cv::matchTemplate(image(cv::Rect(x0, y0, x1 - x0, y1 - y0)), templ, score,
-                    cv::TM_CCOEFF_NORMED);
+  cv::matchTemplate(image(cv::Rect(x0, y0, x1 - x0, y1 - y0)), templ, score, cv::TM_CCOEFF_NORMED);
   double top = -2.0;
   cv::Point at;
   for (int r = 0; r < score.rows; ++r)
@@ -269,9 +267,8 @@ void checkTrackingInput(const std::vector<cv::Mat>& images,
   if (static_cast<int>(poses.size()) != n || static_cast<int>(neighbours.size()) != n) {
     throw std::invalid_argument("trackFeature: images, poses and neighbours differ in number");
   }
-  if (geometry && (static_cast<int>(geometry->headings.size()) != n ||
-                   !geometry->camera.valid() || !(geometry->min_depth_m > 0.0) ||
-                   !(geometry->band_px >= 0.0))) {
+  if (geometry && (static_cast<int>(geometry->headings.size()) != n || !geometry->camera.valid() ||
+                   !(geometry->min_depth_m > 0.0) || !(geometry->band_px >= 0.0))) {
     throw std::invalid_argument(
         "trackFeature: geometry needs one heading per image, a valid "
         "camera, min_depth_m > 0 and band_px >= 0");

@@ -19,7 +19,6 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
-
 #include <vector>
 
 #include "landmarks/camera_info.h"
@@ -35,8 +34,8 @@ struct TrackObservation {
 };
 
 struct Track {
-  int bootstrap = -1;        // image it starts from (index into the group's images)
-  int prototype = -1;        // index of the bootstrap candidate it starts from
+  int bootstrap = -1;  // image it starts from (index into the group's images)
+  int prototype = -1;  // index of the bootstrap candidate it starts from
   std::vector<TrackObservation> observations;  // the first one is the bootstrap image
 };
 

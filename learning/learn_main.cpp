@@ -1,9 +1,9 @@
 // tether-learn: the learning stage as a program. Reads training images with their poses (a
 // session directory, an LCM log of CAPTURE events, or a folder of images with poses.csv), learns
 // the landmark map per viewing direction and writes the map file and a learning report.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,10 +15,10 @@
 #include <string>
 
 #include "common/angle.h"
+#include "landmarks/map_file.h"
 #include "learning/capture_log_reader.h"
 #include "learning/learn_params_reader.h"
 #include "learning/learning_report.h"
-#include "landmarks/map_file.h"
 #include "learning/map_learner.h"
 #include "learning/training_set.h"
 

@@ -3,7 +3,8 @@
 // naming the file and key). Keys mirror the struct fields:
 //   attention: {presmooth_sigma_px, density_radius_px, threshold_sigmas, min_separation_px,
 //               border_px, max_candidates}
-//   tracking:  {patch_half, search_radius, wide_search_radius, min_correlation, neighbours, neighbour_radius,
+//   tracking:  {patch_half, search_radius, wide_search_radius, min_correlation, neighbours,
+//   neighbour_radius,
 //               max_prototypes}
 //   hyper:     {sigma_min_nn, sigma_max_extent, lambda_min, lambda_max, grid_sigma, grid_lambda,
 //               max_evals, max_points}

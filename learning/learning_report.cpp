@@ -1,8 +1,5 @@
 #include "learning/learning_report.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +7,8 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "common/angle.h"
 #include "common/pose2.h"
@@ -100,9 +99,12 @@ nlohmann::json learningSummary(const LearnResult& result) {
                     {"models", st.seconds_models}};
     nlohmann::json ls = nlohmann::json::array();
     for (const auto& d : st.landmarks) {
-      nlohmann::json l = {{"id", d.id},         {"track_length", d.track_length},
-                          {"outliers", d.outliers}, {"used", d.used},
-                          {"kept", d.kept},     {"cv_rms_px", d.cv_rms_px},
+      nlohmann::json l = {{"id", d.id},
+                          {"track_length", d.track_length},
+                          {"outliers", d.outliers},
+                          {"used", d.used},
+                          {"kept", d.kept},
+                          {"cv_rms_px", d.cv_rms_px},
                           {"cv_pose_rms_m", d.cv_pose_rms_m}};
       if (d.id >= 0 && d.id < static_cast<int>(st.tracks.size()) &&
           st.tracks[d.id].bootstrap >= 0) {
@@ -136,7 +138,8 @@ cv::Mat trackMosaic(const HeadingStats& st, int track_id, const TrainingSet& set
   const Track& t = st.tracks.at(track_id);
   std::vector<Eigen::Vector2d> poses;
   for (int m : st.members) poses.push_back(set.images[m].pose.translation());
-  Eigen::Vector2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  Eigen::Vector2d lo(std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
   for (const auto& p : poses) {
     lo = lo.cwiseMin(p);
@@ -166,7 +169,8 @@ cv::Mat trackMosaic(const HeadingStats& st, int track_id, const TrainingSet& set
     cv::cvtColor(big, bgr, cv::COLOR_GRAY2BGR);
     const cv::Point o = cellOf(poses[ob.image]);
     bgr.copyTo(canvas(cv::Rect(o.x, o.y, side, side)));
-    if (k == 0) cv::rectangle(canvas, cv::Rect(o.x - 2, o.y - 2, side + 4, side + 4), {0, 0, 255}, 2);
+    if (k == 0)
+      cv::rectangle(canvas, cv::Rect(o.x - 2, o.y - 2, side + 4, side + 4), {0, 0, 255}, 2);
   }
   return canvas;
 }
@@ -179,7 +183,8 @@ std::vector<std::string> blindSpotWarnings(const LearnResult& result, const Trai
     double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18, sx = 0.0, sy = 0.0;
     for (int i : st.unseen_images) {
       const common::Pose2& p = set.images[i].pose;
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
       sx += std::cos(p.theta), sy += std::sin(p.theta);
     }
     const int deg = static_cast<int>(std::lround(common::rad2deg(std::atan2(sy, sx))));

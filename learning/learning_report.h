@@ -3,12 +3,12 @@
 // candidates, tracked, kept; timings; every landmark's diagnostics), a histogram of the
 // cross-validation errors, a mosaic of one tracked landmark's thumbnails laid out by pose
 // (paper Fig. 1.5a), plots of that landmark's model, and coverage.png: per heading group, how many
-// landmarks the localizer expects in view over the training area (where a view will be rejected). Plots are drawn by a gnuplot subprocess
-// (pngcairo, else png); without gnuplot the report says so and keeps the rest.
+// landmarks the localizer expects in view over the training area (where a view will be rejected).
+// Plots are drawn by a gnuplot subprocess (pngcairo, else png); without gnuplot the report says so
+// and keeps the rest.
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
 
@@ -24,8 +24,8 @@ double medianCvErrorPx(const LearnResult& result);
 
 // Thumbnails (patch scaled by `scale`) of track `track_id` of `stats`, each placed at the pose it
 // was seen from (x right, y up); poses without a match show as a dot. 8-bit BGR.
-cv::Mat trackMosaic(const HeadingStats& stats, int track_id, const TrainingSet& set,
-                    int patch_half, int scale = 3);
+cv::Mat trackMosaic(const HeadingStats& stats, int track_id, const TrainingSet& set, int patch_half,
+                    int scale = 3);
 
 // Per heading group whose training images include at least 3 (and 5 %) that no tracked landmark
 // sees: where they are, as a warning (the localizer will reject a view from there).

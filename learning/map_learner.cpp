@@ -8,9 +8,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "landmarks/map_area.h"
 #include "learning/feature_distinctiveness.h"
 #include "learning/landmark_fitting.h"
-#include "landmarks/map_area.h"
 
 namespace tether::landmarks {
 namespace {

@@ -26,8 +26,8 @@
 
 #include "landmarks/attention.h"
 #include "landmarks/landmark_map.h"
-#include "learning/landmark_tracker.h"
 #include "landmarks/rbf_model.h"
+#include "learning/landmark_tracker.h"
 #include "learning/training_set.h"
 
 namespace tether::landmarks {
@@ -43,17 +43,17 @@ struct LearnParams {
   }();
   TrackingParams tracking;
   HyperSearchParams hyper;
-  int min_observations = 15;     // drop landmarks matched in fewer images
+  int min_observations = 15;  // drop landmarks matched in fewer images
   // The a-priori utility: landmarks are dropped when sqrt(trace C) exceeds max_cv_rms_px, or
   // their LOO errors in pose units (|e_i| over how fast the landmark moves in the image at that
   // pose, px per m) exceed max_cv_pose_m. A landmark on a near wall moves 100 px per 20 cm
   // step: its model errs by several px and still places the robot to a few cm.
   double max_cv_rms_px = 12.0;
   double max_cv_pose_m = 0.05;
-  double outlier_sigmas = 4.0;   // LOO residuals beyond this many robust sigmas ...
-  double outlier_min_px = 3.0;   // ... and beyond this many px are mismatches: removed, refit
-  double duplicate_px = 2.0;     // two tracks this close in most shared images are one landmark
-                                 // (the longer one stays) ...
+  double outlier_sigmas = 4.0;      // LOO residuals beyond this many robust sigmas ...
+  double outlier_min_px = 3.0;      // ... and beyond this many px are mismatches: removed, refit
+  double duplicate_px = 2.0;        // two tracks this close in most shared images are one landmark
+                                    // (the longer one stays) ...
   double duplicate_model_px = 3.0;  // ... and two kept landmarks this close: the smaller C stays
                                     // (one feature tracked from two bootstraps drifts 2-3 px)
   // Templates stored per landmark, spread over the pose space (farthest-point sampling): at
@@ -68,9 +68,9 @@ struct LearnParams {
   // scaled tracking templates halve the rejections at 40 cm spacing but admit aliased poses on
   // periodic textures; this test removes those and many good features with them.
   double max_self_similarity = 1.0;
-  int max_bootstraps = 32;       // bootstrap images per heading group (see above) ...
-  int min_coverage = 30;         // ... until every image is seen by this many tracked landmarks
-  bool derotate = true;          // see above
+  int max_bootstraps = 32;  // bootstrap images per heading group (see above) ...
+  int min_coverage = 30;    // ... until every image is seen by this many tracked landmarks
+  bool derotate = true;     // see above
   // Each training image's attitude (tilt, roll, heading error: image_attitude.h) estimated
   // from its landmarks' residuals and taken out before the models are fitted; the first fits
   // use an RBF width of attitude_sigma_spacings median spacings and ridge attitude_lambda, and
@@ -95,11 +95,11 @@ struct LandmarkDiagnostics {
   int outliers = 0;      // removed by the LOO residual test
   int used = 0;          // observations in the model
   double sigma = 0.0, lambda = 0.0;
-  double cv_rms_px = 0.0;          // sqrt(trace C)
-  double cv_pose_rms_m = 0.0;      // the LOO errors in pose units (landmark_fitting.cpp)
-  std::vector<double> cv_errors;   // |e_i| of every used observation, px
+  double cv_rms_px = 0.0;         // sqrt(trace C)
+  double cv_pose_rms_m = 0.0;     // the LOO errors in pose units (landmark_fitting.cpp)
+  std::vector<double> cv_errors;  // |e_i| of every used observation, px
   bool kept = false;
-  std::string reason;              // why dropped
+  std::string reason;  // why dropped
 };
 
 struct HeadingStats {
@@ -112,19 +112,19 @@ struct HeadingStats {
   int images_covered = 0;          // images seen by at least params' min_coverage of them
   std::vector<int> unseen_images;  // seen by none (e.g. a blank wall close ahead), set indices
   double candidates_per_image = 0.0;
-  int prototypes = 0;              // tracked (per bootstrap, its strongest max_prototypes
-                                   // candidates not already followed by a track)
-  int duplicates = 0;              // tracks merged as the same landmark
-  int repetitive = 0;              // bootstrap candidates not tracked: not distinctive
-  int tracked = 0;                 // tracks with at least min_observations matches
-  int images_levelled = 0;         // images whose attitude was estimated (level_images)
+  int prototypes = 0;                     // tracked (per bootstrap, its strongest max_prototypes
+                                          // candidates not already followed by a track)
+  int duplicates = 0;                     // tracks merged as the same landmark
+  int repetitive = 0;                     // bootstrap candidates not tracked: not distinctive
+  int tracked = 0;                        // tracks with at least min_observations matches
+  int images_levelled = 0;                // images whose attitude was estimated (level_images)
   double median_attitude_shift_px = 0.0;  // their median common feature motion
   int kept = 0;
   double max_heading_deviation = 0.0;  // rad
   double seconds_attention = 0.0, seconds_tracking = 0.0, seconds_models = 0.0;
   std::vector<LandmarkDiagnostics> landmarks;  // one per non-duplicate track, id order
-  std::vector<int> members;        // training-set indices of the group, in track image order
-  std::vector<Track> tracks;       // ids = position in this vector; image = index into members
+  std::vector<int> members;   // training-set indices of the group, in track image order
+  std::vector<Track> tracks;  // ids = position in this vector; image = index into members
 };
 
 struct LearnResult {

@@ -1,11 +1,10 @@
 #include "learning/training_set.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "common/angle.h"
@@ -57,9 +56,7 @@ class CsvTable {
   }
   size_t size() const { return rows_.size(); }
   bool has(const std::string& c) const { return col_.count(c) > 0; }
-  const std::string& text(size_t row, const std::string& c) const {
-    return rows_[row][col_.at(c)];
-  }
+  const std::string& text(size_t row, const std::string& c) const { return rows_[row][col_.at(c)]; }
   double number(size_t row, const std::string& c) const {
     const std::string& t = text(row, c);
     size_t used = 0;
@@ -125,9 +122,8 @@ TrainingSet loadTable(const fs::path& index, const fs::path& image_dir, bool ses
     ti.source = file.string();
     if (!set.images.empty() && ti.image.size() != set.images.front().image.size()) {
       throw TrainingSetError("'" + index.string() + "' line " + std::to_string(t.line(r)) +
-                             ": image '" + file.string() + "' is " +
-                             std::to_string(ti.image.cols) + "x" + std::to_string(ti.image.rows) +
-                             ", the first image is " +
+                             ": image '" + file.string() + "' is " + std::to_string(ti.image.cols) +
+                             "x" + std::to_string(ti.image.rows) + ", the first image is " +
                              std::to_string(set.images.front().image.cols) + "x" +
                              std::to_string(set.images.front().image.rows));
     }

@@ -3,10 +3,9 @@
 // folder of images (formats in learning/README.md; LCM logs are read by tether-learn itself, as
 // the library knows nothing of LCM), and their grouping by viewing direction.
 
-#include <opencv2/core.hpp>
-
 #include <cstdint>
 #include <functional>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -24,16 +23,16 @@ class TrainingSetError : public std::runtime_error {
 };
 
 struct TrainingImage {
-  cv::Mat image;            // 8-bit grey
-  common::Pose2 pose;       // the (fused, tracker-corrected) pose to learn from, world frame
-  int heading_id = -1;      // capture heading index; -1 when unknown
-  int64_t utime = 0;        // us, 0 when unknown
-  std::string source;       // file name or log event, for messages
+  cv::Mat image;        // 8-bit grey
+  common::Pose2 pose;   // the (fused, tracker-corrected) pose to learn from, world frame
+  int heading_id = -1;  // capture heading index; -1 when unknown
+  int64_t utime = 0;    // us, 0 when unknown
+  std::string source;   // file name or log event, for messages
 };
 
 struct TrainingSet {
   std::vector<TrainingImage> images;
-  CameraInfo camera;        // intrinsics when the input states them (fx = 0 otherwise)
+  CameraInfo camera;  // intrinsics when the input states them (fx = 0 otherwise)
   // Set by undistortTrainingSet: the lens the images were undistorted with into `camera`
   // (learnMap records it in the map).
   std::optional<common::CameraCalibration> calibration;

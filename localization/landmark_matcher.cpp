@@ -1,10 +1,9 @@
 #include "localization/landmark_matcher.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -82,12 +81,11 @@ LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const 
     first_row_.push_back(r);
     for (const LandmarkTemplate& t : group.landmarks[l].templates) {
       if (t.patch.rows != side || t.patch.cols != side || t.patch.type() != CV_8UC1) {
-        throw std::invalid_argument("LandmarkMatcher: landmark " +
-                                    std::to_string(group.landmarks[l].id) + " of heading " +
-                                    std::to_string(group.heading_id) + " has a " +
-                                    std::to_string(t.patch.cols) + "x" +
-                                    std::to_string(t.patch.rows) + " template, expected " +
-                                    std::to_string(side) + "x" + std::to_string(side));
+        throw std::invalid_argument(
+            "LandmarkMatcher: landmark " + std::to_string(group.landmarks[l].id) + " of heading " +
+            std::to_string(group.heading_id) + " has a " + std::to_string(t.patch.cols) + "x" +
+            std::to_string(t.patch.rows) + " template, expected " + std::to_string(side) + "x" +
+            std::to_string(side));
       }
       const cv::Mat b = blurFloat(t.patch, p_.descriptor_blur_px);
       float* out = bank_.row(r).data();
@@ -119,7 +117,7 @@ LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const 
 }
 
 AttentionParams LandmarkMatcher::candidateAttention(const AttentionParams& map_attention,
-                                                   const MatcherParams& p) {
+                                                    const MatcherParams& p) {
   AttentionParams a = map_attention;
   if (p.candidate_density_radius_px > 0.0) a.density_radius_px = p.candidate_density_radius_px;
   if (p.candidate_min_separation_px > 0.0) a.min_separation_px = p.candidate_min_separation_px;
@@ -195,8 +193,7 @@ void LandmarkMatcher::correlate(const PreparedImage& image, const cv::Rect& r, i
 }
 
 std::optional<LandmarkMatch> LandmarkMatcher::refine(const PreparedImage& image, int t,
-                                                     const Eigen::Vector2d& uv,
-                                                     int radius) const {
+                                                     const Eigen::Vector2d& uv, int radius) const {
   const cv::Mat& gray = image.gray;
   const int h = half_, side = 2 * h + 1;
   const int cu = static_cast<int>(std::lround(uv.x())), cv_ = static_cast<int>(std::lround(uv.y()));
@@ -248,8 +245,7 @@ std::vector<LandmarkMatch> LandmarkMatcher::match(const PreparedImage& image,
     for (int i = 0; i < k; ++i) {
       const int l = order[i];
       if (best_row[l].first < p_.min_prescore || best_row[l].second < 0) break;
-      const auto m = refine(image, best_row[l].second, image.candidates[j].uv,
-                            p_.refine_radius_px);
+      const auto m = refine(image, best_row[l].second, image.candidates[j].uv, p_.refine_radius_px);
       if (!m) continue;
       if (!best || m->correlation > best->correlation) {
         if (best) second = std::max(second, best->correlation);

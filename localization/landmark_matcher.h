@@ -14,7 +14,6 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
-
 #include <optional>
 #include <vector>
 
@@ -25,21 +24,21 @@
 namespace tether::landmarks {
 
 struct LandmarkMatch {
-  int landmark = -1;        // index into the heading group's landmarks
-  Eigen::Vector2d uv;       // px, where it was found
+  int landmark = -1;   // index into the heading group's landmarks
+  Eigen::Vector2d uv;  // px, where it was found
   double correlation = 0.0;
-  double margin = 1.0;      // over the next best landmark (1 when there was none)
-  int candidate = -1;       // attention candidate it came from (-1: top-down)
+  double margin = 1.0;  // over the next best landmark (1 when there was none)
+  int candidate = -1;   // attention candidate it came from (-1: top-down)
 };
 
 // An image prepared once for matching against any number of heading groups.
 struct PreparedImage {
-  cv::Mat gray;                    // 8-bit
-  cv::Mat grayf;                   // CV_32F copy, for the correlations: a view of a buffer
-                                   // padded on the right (the correlation reads past windows)
-  cv::Mat sum, sqsum;              // CV_64F summed-area tables of gray and gray^2
-  cv::Mat blurred;                 // CV_32F, for the descriptors
-  cv::Mat edges;                   // CV_32F, the attention operator's edge map
+  cv::Mat gray;        // 8-bit
+  cv::Mat grayf;       // CV_32F copy, for the correlations: a view of a buffer
+                       // padded on the right (the correlation reads past windows)
+  cv::Mat sum, sqsum;  // CV_64F summed-area tables of gray and gray^2
+  cv::Mat blurred;     // CV_32F, for the descriptors
+  cv::Mat edges;       // CV_32F, the attention operator's edge map
   std::vector<Candidate> candidates;
 };
 
@@ -80,17 +79,17 @@ class LandmarkMatcher {
   // image region r (template top-left corners).
   void correlate(const PreparedImage& image, const cv::Rect& r, int t, cv::Mat* score) const;
   // Best correlation of template row t within radius of uv: score and position.
-  std::optional<LandmarkMatch> refine(const PreparedImage& image, int t,
-                                      const Eigen::Vector2d& uv, int radius) const;
+  std::optional<LandmarkMatch> refine(const PreparedImage& image, int t, const Eigen::Vector2d& uv,
+                                      int radius) const;
 
   MatcherParams p_;
   int half_ = 8;
   int landmark_count_ = 0;
   std::vector<int> offsets_;  // descriptor sample offsets (px), one axis
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> bank_;  // rows: templates
-  std::vector<int> owner_;     // landmark of each bank row
-  std::vector<int> first_row_;  // first bank row of each landmark (rows are grouped)
-  std::vector<cv::Mat> patches_;  // 8-bit template of each bank row
+  std::vector<int> owner_;                     // landmark of each bank row
+  std::vector<int> first_row_;                 // first bank row of each landmark (rows are grouped)
+  std::vector<cv::Mat> patches_;               // 8-bit template of each bank row
   std::vector<std::vector<float>> zero_mean_;  // each template minus its mean ...
   std::vector<double> norms_;                  // ... and the norm of that
 };

@@ -1,10 +1,9 @@
 #include "localization/landmark_twins.h"
 
 #include <Eigen/LU>
-#include <opencv2/core.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
 
 namespace tether::landmarks {
 

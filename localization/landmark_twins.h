@@ -25,7 +25,7 @@ struct TwinParams {
 };
 
 struct TwinShift {
-  int twin = -1;                                 // landmark index in the group
+  int twin = -1;                                    // landmark index in the group
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();  // m: a pose p looks like p + shift
 };
 

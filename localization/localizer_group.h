@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "landmarks/landmark_map.h"
-#include "localization/landmark_matcher.h"
 #include "landmarks/landmark_predictor.h"
+#include "localization/landmark_matcher.h"
 #include "localization/landmark_twins.h"
 #include "localization/localizer_params.h"
 

@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -66,8 +65,8 @@ double PosePosterior::term(const PoseObservation& o, const Prediction& p,
     dlogv = -t / support_;
   }
   // log of (1 - eps) v N, computed in logs so far-off matches do not underflow to NaN.
-  const double logg = std::log1p(-eps_) + logv - std::log(2.0 * common::kPi) - 0.5 * p.log_det -
-                      0.5 * m2;
+  const double logg =
+      std::log1p(-eps_) + logv - std::log(2.0 * common::kPi) - 0.5 * p.log_det - 0.5 * m2;
   const double lo = std::log(out);
   const double mx = std::max(logg, lo);
   const double lp = mx + std::log(std::exp(logg - mx) + std::exp(lo - mx));
@@ -135,7 +134,8 @@ std::vector<ViewAttitude> PosePosterior::solveAttitudes(const std::vector<Predic
       }
     }
     const ViewAttitude a = solveAttitude(pr, view);
-    for (size_t i : view) (*shift)[i] = pr[i].ok ? a.shiftAt(pr[i].f, attitude_) : Eigen::Vector2d::Zero();
+    for (size_t i : view)
+      (*shift)[i] = pr[i].ok ? a.shiftAt(pr[i].f, attitude_) : Eigen::Vector2d::Zero();
     if (attitude_.tilt_sigma_px > 0.0)
       *log_prior -= 0.5 * std::pow(a.shift_px / attitude_.tilt_sigma_px, 2);
     if (attitude_.roll_sigma_rad > 0.0)

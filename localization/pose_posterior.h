@@ -15,7 +15,6 @@
 // (ViewAttitudePrior), set to its most probable value at every x.
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <vector>
 
@@ -47,9 +46,9 @@ struct ViewAttitude {
 };
 
 struct PoseObservation {
-  const LandmarkPredictor* model = nullptr;  // not owned
+  const LandmarkPredictor* model = nullptr;     // not owned
   Eigen::Vector2d z = Eigen::Vector2d::Zero();  // px
-  double heading_offset = 0.0;  // rad: the view's heading is theta + offset
+  double heading_offset = 0.0;                  // rad: the view's heading is theta + offset
   // Where the match was searched for (px^2); 0: the whole image. A match found by searching a
   // small window around a prediction is, if wrong, spread over that window, not the image:
   // the outlier term and the ratio against "outlier" use this area.
@@ -60,8 +59,8 @@ struct PosteriorSummary {
   double log_likelihood = 0.0;        // sum_i log p(z_i | x), densities in px^-2
   double log_likelihood_ratio = 0.0;  // against every match being an outlier (sum log(A_i p_i))
   double log_prior = 0.0;
-  int inliers = 0;                    // responsibility of the Gaussian term > 0.5
-  std::vector<double> responsibility; // per observation
+  int inliers = 0;                     // responsibility of the Gaussian term > 0.5
+  std::vector<double> responsibility;  // per observation
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  // Gauss-Newton, incl. the prior
 };
 

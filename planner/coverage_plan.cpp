@@ -44,8 +44,8 @@ double Plan::pathLength() const {
   return d;
 }
 
-std::string visibilityProblem(const FloorMap& map, const common::Pose2& station,
-                              const Vector2d& p, const CoverageParams& params) {
+std::string visibilityProblem(const FloorMap& map, const common::Pose2& station, const Vector2d& p,
+                              const CoverageParams& params) {
   const double r = (p - station.translation()).norm();
   if (r > params.tracker_range) return "out_of_range";
   if (r < params.min_range) return "too_close";
@@ -143,8 +143,8 @@ LaneWaypoints laneWaypoints(const PointTest& free_here, const Vector2d& lo, cons
     if (in) intervals.push_back({start, last});
     const bool reverse = k % 2 == 1;
     if (reverse) std::reverse(intervals.begin(), intervals.end());
-    const double heading = u == 0 ? (reverse ? common::kPi : 0.0)
-                                  : (reverse ? -0.5 * common::kPi : 0.5 * common::kPi);
+    const double heading =
+        u == 0 ? (reverse ? common::kPi : 0.0) : (reverse ? -0.5 * common::kPi : 0.5 * common::kPi);
     for (const auto& [a, b] : intervals) {
       const double len = b - a;
       const int n = std::max(1, static_cast<int>(std::ceil(len / d - 1e-9)));
@@ -275,8 +275,7 @@ Leg planLeg(const FloorMap& map, const LegSpec& spec, const CoverageParams& p,
 
 std::optional<std::vector<Vector2d>> planTransfer(const FloorMap& map, const common::Pose2& from,
                                                   const common::Pose2& to, const Polygon& to_area,
-                                                  const Vector2d& start,
-                                                  const CoverageParams& p) {
+                                                  const Vector2d& start, const CoverageParams& p) {
   checkParams(p);
   const Vector2d s0 = from.translation(), s1 = to.translation();
   const FloorMap old_map = withBaseAt(map, from, p.base_radius);
@@ -293,8 +292,8 @@ std::optional<std::vector<Vector2d>> planTransfer(const FloorMap& map, const com
                            : pointInPolygon(q, to_area);
   };
   auto usable = [&](const Vector2d& q) {
-    return inNext(q) && old_map.isFree(q, p.clearance) &&
-           new_map.isFree(q, p.clearance) && pointSegmentDistance(q, s0, s1) >= corridor &&
+    return inNext(q) && old_map.isFree(q, p.clearance) && new_map.isFree(q, p.clearance) &&
+           pointSegmentDistance(q, s0, s1) >= corridor &&
            visibilityProblem(map, from, q, p).empty() && visibilityProblem(map, to, q, p).empty();
   };
   const auto [lo, hi] = map.bounds();

@@ -39,10 +39,10 @@ struct CoverageParams {
   double min_range = 0.6;       // m, nearest (the base's own body and the tracker's minimum)
   // The base standing at a leg's station is a disc of this radius the explorer keeps `clearance`
   // away from while that leg is mapped (it does not block the tracker's sight). 0: ignored.
-  double base_radius = 0.0;     // m
+  double base_radius = 0.0;  // m
   // Sight lines passing this far either side of a waypoint must be clear too (the tracked
   // target's half-width: grazing an obstacle hides part of it). 0: the centre only.
-  double sight_margin = 0.0;    // m
+  double sight_margin = 0.0;  // m
   // Where the explorer stands when the plan starts: the first leg begins with the way from
   // there to its first waypoint, around the base and obstacles (a straight drive may run into
   // the base). Empty: the explorer starts at the first waypoint.
@@ -50,7 +50,7 @@ struct CoverageParams {
 };
 
 struct Waypoint {
-  int id = 0;                    // plan-wide, in execution order
+  int id = 0;  // plan-wide, in execution order
   int leg = 0;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   std::vector<double> headings;  // rad, world; empty: a via-point (pass through, no capture)
@@ -76,10 +76,10 @@ struct Plan {
   std::vector<Leg> legs;
   std::vector<DroppedWaypoint> dropped;
 
-  int numWaypoints() const;        // all, via-points included
+  int numWaypoints() const;  // all, via-points included
   int numCaptureWaypoints() const;
-  int numCaptures() const;         // sum of headings
-  double pathLength() const;       // m, along the waypoints of every leg (not between legs)
+  int numCaptures() const;    // sum of headings
+  double pathLength() const;  // m, along the waypoints of every leg (not between legs)
 };
 
 // Why `p` is not visible from `station` ("" if it is).
@@ -89,16 +89,16 @@ std::string visibilityProblem(const FloorMap& map, const common::Pose2& station,
 // One leg to plan on its own (the explorer plans each leg when the base stands at its station
 // and has mapped the floor from there).
 struct LegSpec {
-  int index = 0;               // leg number (waypoints carry it)
+  int index = 0;  // leg number (waypoints carry it)
   std::string name;
   common::Pose2 base_station;
-  Polygon area;                // the part of the floor to cover; empty: all of the map
+  Polygon area;  // the part of the floor to cover; empty: all of the map
   // Points already covered (by earlier legs): not planned again. Empty: none.
   std::function<bool(const Eigen::Vector2d&)> excluded;
   // Where the explorer stands when the leg starts: the leg begins with the way from there to
   // its first waypoint, around the base and obstacles. Empty: at the first waypoint.
   std::optional<Eigen::Vector2d> start;
-  int first_id = 0;            // waypoint ids count from here
+  int first_id = 0;  // waypoint ids count from here
 };
 
 // The leg's seed-spreader waypoints (see the top of this file). Dropped waypoints are appended
@@ -111,12 +111,9 @@ Leg planLeg(const FloorMap& map, const LegSpec& spec, const CoverageParams& para
 // `from`, where the floor still to map is), is free and visible from both stations, and is out
 // of the base's straight drive from one to the other.
 // Returns the via-points with T last, or nullopt when there is no such point or way.
-std::optional<std::vector<Eigen::Vector2d>> planTransfer(const FloorMap& map,
-                                                         const common::Pose2& from,
-                                                         const common::Pose2& to,
-                                                         const Polygon& to_area,
-                                                         const Eigen::Vector2d& start,
-                                                         const CoverageParams& params);
+std::optional<std::vector<Eigen::Vector2d>> planTransfer(
+    const FloorMap& map, const common::Pose2& from, const common::Pose2& to, const Polygon& to_area,
+    const Eigen::Vector2d& start, const CoverageParams& params);
 
 // Every room of the map in order (a point belongs to the first room containing it), with the
 // transfers between them. Throws std::invalid_argument on bad parameters (spacing <= 0,

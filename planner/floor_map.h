@@ -7,7 +7,6 @@
 // Metres, world frame.
 
 #include <Eigen/Core>
-
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,10 +37,10 @@ struct KeepOut {
 
 struct FloorMap {
   std::string name;
-  std::vector<Room> rooms;           // in mapping order
-  std::vector<Segment> blocking;     // walls and obstacle edges
-  std::vector<Polygon> obstacles;    // footprints (their edges should also be in `blocking`)
-  std::vector<KeepOut> keep_out;     // no motion within radius + clearance; sight unaffected
+  std::vector<Room> rooms;                // in mapping order
+  std::vector<Segment> blocking;          // walls and obstacle edges
+  std::vector<Polygon> obstacles;         // footprints (their edges should also be in `blocking`)
+  std::vector<KeepOut> keep_out;          // no motion within radius + clearance; sight unaffected
   std::shared_ptr<const GridFloor> grid;  // optional
 
   // Index of the first room containing p, or -1.

@@ -12,8 +12,8 @@ json planToJson(const Plan& plan) {
   for (const auto& l : plan.legs) {
     json wps = json::array();
     for (const auto& w : l.waypoints) {
-      wps.push_back({{"id", w.id}, {"x", w.position.x()}, {"y", w.position.y()},
-                     {"headings", w.headings}});
+      wps.push_back(
+          {{"id", w.id}, {"x", w.position.x()}, {"y", w.position.y()}, {"headings", w.headings}});
     }
     legs.push_back({{"room", l.room},
                     {"base_station", {l.base_station.x, l.base_station.y, l.base_station.theta}},
@@ -21,11 +21,11 @@ json planToJson(const Plan& plan) {
   }
   json dropped = json::array();
   for (const auto& d : plan.dropped) {
-    dropped.push_back({{"leg", d.leg}, {"x", d.position.x()}, {"y", d.position.y()},
-                       {"reason", d.reason}});
+    dropped.push_back(
+        {{"leg", d.leg}, {"x", d.position.x()}, {"y", d.position.y()}, {"reason", d.reason}});
   }
   return {{"format", "tether-plan-1"}, {"world", plan.world}, {"spacing", plan.spacing},
-          {"headings", plan.headings},  {"legs", legs},        {"dropped", dropped}};
+          {"headings", plan.headings}, {"legs", legs},        {"dropped", dropped}};
 }
 
 namespace {
@@ -90,9 +90,10 @@ Plan planFromJson(const json& j, const std::string& source) {
   }
   if (j.contains("dropped")) {
     for (const auto& d : j.at("dropped")) {
-      p.dropped.push_back({static_cast<int>(number(d, "leg", source + ".dropped")),
-                           {number(d, "x", source + ".dropped"), number(d, "y", source + ".dropped")},
-                           field(d, "reason", source + ".dropped").get<std::string>()});
+      p.dropped.push_back(
+          {static_cast<int>(number(d, "leg", source + ".dropped")),
+           {number(d, "x", source + ".dropped"), number(d, "y", source + ".dropped")},
+           field(d, "reason", source + ".dropped").get<std::string>()});
     }
   }
   return p;

@@ -9,7 +9,6 @@
 // waypoint_t{id, leg = k, x, y, headings}; the conversion lives with the process that publishes.
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 
 #include "planner/coverage_plan.h"

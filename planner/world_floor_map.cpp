@@ -1,9 +1,8 @@
 #include "planner/world_floor_map.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "common/target_geometry.h"
 #include "sim/top_down_map.h"

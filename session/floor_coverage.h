@@ -3,7 +3,6 @@
 // world's own geometry (evaluation only).
 
 #include <Eigen/Core>
-
 #include <vector>
 
 #include "common/occupancy_grid.h"

@@ -52,7 +52,8 @@ bool plotChart(const Chart& chart, const std::string& png, std::string* error) {
     std::ofstream d(data);
     for (const auto& [x, y] : s.points) d << x << " " << y << "\n";
     if (s.points.empty()) d << "NaN NaN\n";
-    plot += (i ? ", " : "") + quote(data) + " using 1:2 with " + s.style + " title " + quote(s.title);
+    plot +=
+        (i ? ", " : "") + quote(data) + " using 1:2 with " + s.style + " title " + quote(s.title);
   }
   gp << plot << "\n";
   gp.close();

@@ -21,8 +21,8 @@ struct Chart {
   bool equal_axes = false;
 };
 
-// Writes `png`, and its gnuplot script and data files into plot_data/ beside it. Returns false with *error set if
-// gnuplot is missing or fails; reports never fail for want of a chart.
+// Writes `png`, and its gnuplot script and data files into plot_data/ beside it. Returns false with
+// *error set if gnuplot is missing or fails; reports never fail for want of a chart.
 bool plotChart(const Chart& chart, const std::string& png, std::string* error);
 
 }  // namespace tether::session

@@ -41,7 +41,7 @@ LocalizationSummary summarizeLocalization(const SessionLog& log,
     s.stops.push_back(st);
   }
   for (RunningErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg,
-                        &s.fix_used, &s.fix_not_used})
+                               &s.fix_used, &s.fix_not_used})
     e->finish();
   return s;
 }

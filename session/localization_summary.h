@@ -24,18 +24,18 @@ struct LocalizationStop {
   std::optional<common::Pose2> fix;
   std::string outcome;  // of the fix: used, gated, rejected_by_localizer, timed_out, ...
   bool reached = true;
-  int views = 1;  // viewing directions looked in
+  int views = 1;                                   // viewing directions looked in
   double fused_error = 0.0, odometry_error = 0.0;  // m, position against truth
 };
 
 struct LocalizationSummary {
   double sim_s = 0.0, distance_m = 0.0, rotation_rad = 0.0;
-  int steps_planned = -1;            // from the explorer's last STATUS (-1: none in the log)
-  int steps_blocked = 0;             // steps given up before their goal
-  std::map<std::string, int> fixes;  // stops by fix outcome (every outcome listed)
-  int views = 0;                     // images localized over all stops ...
-  int stops_looked_again = 0;        // ... and stops that looked in more than one direction
-  RunningErrorStats fused, odometry;        // position error at the stops, m
+  int steps_planned = -1;             // from the explorer's last STATUS (-1: none in the log)
+  int steps_blocked = 0;              // steps given up before their goal
+  std::map<std::string, int> fixes;   // stops by fix outcome (every outcome listed)
+  int views = 0;                      // images localized over all stops ...
+  int stops_looked_again = 0;         // ... and stops that looked in more than one direction
+  RunningErrorStats fused, odometry;  // position error at the stops, m
   RunningErrorStats fused_heading_deg, odometry_heading_deg;
   RunningErrorStats fix_used, fix_not_used;  // position error of the fixes fused / not fused, m
   std::vector<LocalizationStop> stops;

@@ -1,11 +1,10 @@
 #include "session/session_report.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "session/gnuplot.h"
 #include "session/session_log.h"
@@ -18,7 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void writeTrajectoryMap(const SessionLog& log, const std::vector<explorer_robot::CaptureRecord>& captures,
+void writeTrajectoryMap(const SessionLog& log,
+                        const std::vector<explorer_robot::CaptureRecord>& captures,
                         const sim::World& world, const std::string& png) {
   TrajectoryCanvas c = trajectoryCanvas(world);
   drawExplorerTracks(c, log);
@@ -65,10 +65,10 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
     // say so rather than report the stale one.
     if (!logged || logged->done != live->done) {
       j["waypoints"]["logged_done"] = logged ? nlohmann::json(logged->done) : nlohmann::json();
-      j["warnings"].push_back(
-          "the session log misses the explorer's last STATUS (waypoints done " +
-          std::to_string(live->done) + " as received live, " +
-          (logged ? std::to_string(logged->done) : std::string("none")) + " in the log)");
+      j["warnings"].push_back("the session log misses the explorer's last STATUS (waypoints done " +
+                              std::to_string(live->done) + " as received live, " +
+                              (logged ? std::to_string(logged->done) : std::string("none")) +
+                              " in the log)");
     }
   } else if (logged) {
     j["waypoints"] = {{"done", logged->done}, {"total", logged->total}};
@@ -76,7 +76,8 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   j.update(extra);
   std::ofstream(fs::path(session_dir) / "summary.json") << j.dump(2) << "\n";
 
-  writeTrajectoryMap(log, store.records(), world, (fs::path(session_dir) / "trajectories.png").string());
+  writeTrajectoryMap(log, store.records(), world,
+                     (fs::path(session_dir) / "trajectories.png").string());
   Chart chart;
   chart.title = "Explorer position error against distance travelled (" + world.name + ")";
   chart.xlabel = "distance travelled (m)";

@@ -26,7 +26,10 @@ void RunningErrorStats::finish() {
 }
 
 nlohmann::json RunningErrorStats::json(double scale) const {
-  return {{"n", n}, {"mean", mean * scale}, {"rms", rms * scale}, {"max", max * scale},
+  return {{"n", n},
+          {"mean", mean * scale},
+          {"rms", rms * scale},
+          {"max", max * scale},
           {"final", last * scale}};
 }
 
@@ -36,7 +39,8 @@ double TrueTrack::distanceAt(int64_t t) const {
 }
 
 TrueTrack measureTrack(const SessionLog& log) {
-  if (log.truth_explorer.size() < 2) throw std::runtime_error("the log has no TRUTH of the explorer");
+  if (log.truth_explorer.size() < 2)
+    throw std::runtime_error("the log has no TRUTH of the explorer");
   const auto& tr = log.truth_explorer;
   TrueTrack s;
   s.sim_s = (tr.back().utime - tr.front().utime) * 1e-6;
@@ -101,7 +105,9 @@ SessionSummary summarize(const SessionLog& log,
     s.fused_heading_deg.add(headingErrorDeg(c.fused, truth));
     s.odometry_heading_deg.add(headingErrorDeg(c.odometry, truth));
   }
-  for (RunningErrorStats* e : {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg}) e->finish();
+  for (RunningErrorStats* e :
+       {&s.fused, &s.odometry, &s.fused_heading_deg, &s.odometry_heading_deg})
+    e->finish();
 
   // Error against distance, sampled from the explorer's published estimates (about 2 Hz).
   int64_t last = 0;
@@ -142,7 +148,8 @@ SessionSummary summarize(const SessionLog& log,
   if (base != log.last_status.end()) {
     const auto& st = base->second;
     for (int i = 0; i < st.num_counters; ++i) {
-      if (st.counter_names[i] == "relocations") s.base_relocations = static_cast<int>(st.counter_values[i]);
+      if (st.counter_names[i] == "relocations")
+        s.base_relocations = static_cast<int>(st.counter_values[i]);
     }
   }
   return s;
@@ -159,9 +166,12 @@ nlohmann::json toJson(const SessionSummary& s) {
   j["captures_planned"] = s.captures_planned;
   j["captures_duplicated"] = s.captures_duplicated;
   j["capture_events_duplicated_in_log"] = s.capture_events_duplicated;
-  j["tracker"] = {{"messages", s.tracker_messages}, {"valid", s.tracker_valid},
-                  {"fixes_used", s.fixes_used}, {"fixes_rejected", s.fixes_rejected}};
-  j["base"] = {{"relocations", s.base_relocations}, {"sigma_m_by_station", s.base_sigma_by_station}};
+  j["tracker"] = {{"messages", s.tracker_messages},
+                  {"valid", s.tracker_valid},
+                  {"fixes_used", s.fixes_used},
+                  {"fixes_rejected", s.fixes_rejected}};
+  j["base"] = {{"relocations", s.base_relocations},
+               {"sigma_m_by_station", s.base_sigma_by_station}};
   j["capture_error"] = {{"fused_cm", s.fused.json(100.0)},
                         {"odometry_cm", s.odometry.json(100.0)},
                         {"fused_heading_deg", s.fused_heading_deg.json(1.0)},

@@ -6,7 +6,6 @@
 // come first.
 
 #include <nlohmann/json.hpp>
-
 #include <utility>
 #include <vector>
 
@@ -30,9 +29,9 @@ struct RunningErrorStats {
 // The explorer's true track, measured: length, turning, and the distance travelled by each time.
 struct TrueTrack {
   double sim_s = 0.0;
-  double distance_m = 0.0;     // path length
-  double rotation_rad = 0.0;   // total absolute turning
-  int in_place_rotations = 0;  // turning episodes while standing
+  double distance_m = 0.0;                              // path length
+  double rotation_rad = 0.0;                            // total absolute turning
+  int in_place_rotations = 0;                           // turning episodes while standing
   std::vector<std::pair<int64_t, double>> distance_at;  // (utime, distance so far)
   double distanceAt(int64_t utime) const;
 };
@@ -56,10 +55,10 @@ struct SessionSummary {
   int captures_duplicated = 0;        // index lines repeating a (waypoint, heading) captured
   int captures_planned = 0;           // waypoint headings of the explorer's last PLAN
   int tracker_messages = 0, tracker_valid = 0;
-  int fixes_used = 0, fixes_rejected = 0;   // by the explorer's filter (gate)
+  int fixes_used = 0, fixes_rejected = 0;  // by the explorer's filter (gate)
   int base_relocations = 0;
   std::vector<double> base_sigma_by_station;  // m, sqrt(σx² + σy²) of the base at each station
-  RunningErrorStats fused, odometry;                 // position error at capture times
+  RunningErrorStats fused, odometry;          // position error at capture times
   RunningErrorStats fused_heading_deg, odometry_heading_deg;
   double sim_s = 0.0;
   // Odometry-only position error against distance travelled (Fig. 1.8b / 1.11b).

@@ -40,11 +40,11 @@ struct RenderEffects {
 
 struct RobotBody {
   common::Pose2 pose;
-  bool helix_target = false;        // the explorer's visual target (paper Fig. 1.3)
-  bool three_plane_target = false;  // the explorer's laser target fins
-  double radius = 0.2;              // m, body cylinder
-  double height = 0.3;              // m
-  double intensity = 0.22;          // body shade
+  bool helix_target = false;         // the explorer's visual target (paper Fig. 1.3)
+  bool three_plane_target = false;   // the explorer's laser target fins
+  double radius = 0.2;               // m, body cylinder
+  double height = 0.3;               // m
+  double intensity = 0.22;           // body shade
   const Texture* texture = nullptr;  // a person's clothes: wrapped around, tiled upwards
   double texture_scale = 0.5;        // m: height of one copy of the texture
 };

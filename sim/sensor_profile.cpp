@@ -1,9 +1,9 @@
 #include "sim/sensor_profile.h"
 
+#include <stdexcept>
+
 #include "sim/camera_errors.h"
 #include "sim/world.h"
-
-#include <stdexcept>
 
 namespace tether::sim {
 

@@ -15,8 +15,8 @@
 #include "sim/diff_drive.h"
 #include "sim/laser_params.h"
 #include "sim/odometry_model.h"
-#include "sim/sensor_timing.h"
 #include "sim/scene.h"
+#include "sim/sensor_timing.h"
 #include "sim/texture.h"
 
 namespace tether::sim {
@@ -104,9 +104,9 @@ struct World {
   common::Pose2 base_start, explorer_start;
 
   RobotSpec base, explorer;
-  LaserParams laser;                                                // on the base
-  SensorTiming timing;  // drivers' latency and the robots' clocks
-  CameraModel explorer_camera;                                      // forward-looking, fixed
+  LaserParams laser;            // on the base
+  SensorTiming timing;          // drivers' latency and the robots' clocks
+  CameraModel explorer_camera;  // forward-looking, fixed
   CameraModel base_camera{640, 480, 1.0471975511965976, 0.5, 0.0, {}};  // on a pan head
   Appearance appearance;
   bool camera_sees_fins = false;                   // draw the three-plane target in camera images

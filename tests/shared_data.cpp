@@ -1,7 +1,6 @@
 #include "tests/shared_data.h"
 
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <filesystem>
 

@@ -46,7 +46,7 @@ namespace tr = tether::tracker;
 
 struct Setup {
   sim::World world;
-  Pose2 base;  // camera pose (pan 0)
+  Pose2 base;                          // camera pose (pan 0)
   tether::common::CameraIntrinsics k;  // nominal, of the images and of the level view
   std::optional<tether::common::CameraCalibration> lens;
   double gain_jitter = 0.08, offset_jitter = 6.0, noise = 2.0;

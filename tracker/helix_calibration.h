@@ -72,7 +72,7 @@ class HelixCalibration {
   static constexpr const char* kFormat = "tether_helix_calibration";
   static constexpr int kVersion = 2;
 
-  int width = 0, height = 0;  // px, image size it was made for
+  int width = 0, height = 0;    // px, image size it was made for
   CameraIntrinsics intrinsics;  // of the images given to the tracker (the driver's nominal)
   // The camera's own calibration (tether-calibrate-camera); none: images are ideal pinholes.
   std::optional<common::CameraCalibration> lens;

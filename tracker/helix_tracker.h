@@ -142,8 +142,7 @@ class HelixTracker {
   void columnRuns(const Planes& pl, int u, int j_begin, std::vector<Run>* runs) const;
   // Candidates; the stripes are searched from row j_begin down (below the horizon when the
   // camera is above them).
-  std::vector<Pattern> findPatterns(const Planes& pl, const CameraIntrinsics& k,
-                                    int j_begin) const;
+  std::vector<Pattern> findPatterns(const Planes& pl, const CameraIntrinsics& k, int j_begin) const;
   // Step 1: the matches of the stripe signature in every column (ascending u).
   std::vector<ColumnFit> columnFits(const Planes& pl, int j_begin) const;
   // Column u's match of the signature starting at run i (v: scratch, one entry per edge), or

@@ -4,7 +4,6 @@
 // beams over 360°, CARMEN logs' 180-361 beams over 180°) are handled alike.
 
 #include <Eigen/Core>
-
 #include <vector>
 
 namespace tether::tracker {

@@ -117,8 +117,7 @@ std::vector<Pose2> LaserTargetTracker::hypotheses(
   const double L = p_.target.fin_length;
   std::vector<const ScanSegment*> fins;
   for (const auto& s : segments) {
-    if (!s.fitted || s.length() < p_.min_segment_length ||
-        s.length() > L + p_.length_tolerance) {
+    if (!s.fitted || s.length() < p_.min_segment_length || s.length() > L + p_.length_tolerance) {
       continue;
     }
     if (prediction && (s.centroid - prediction->position).norm() > prediction->gate_radius + L) {
@@ -260,8 +259,8 @@ LaserFitCheck LaserTargetTracker::check(const LaserScan& scan, const Pose2& pose
           }
           i = (i + n) % n;
         }
-        const double lateral = std::abs(common::angleDiff(scan.angles[i], scan.angles[edge])) *
-                               std::max(rho - L, 0.0);
+        const double lateral =
+            std::abs(common::angleDiff(scan.angles[i], scan.angles[edge])) * std::max(rho - L, 0.0);
         if (examined >= 2 && lateral > reach) break;
         if (!scan.valid(i)) {
           ++examined;  // a beam passing by freely
@@ -387,8 +386,8 @@ LaserFitCheck LaserTargetTracker::fitAndCheck(const LaserScan& input, const Pose
 double LaserTargetTracker::robustCost(const LaserScan& scan, const Pose2& pose,
                                       const Pose2& window_pose) const {
   const double rho = window_pose.translation().norm();
-  const std::vector<int> win = windowBeams(scan, std::atan2(window_pose.y, window_pose.x),
-                                           model_.angularRadius(rho, 0.05));
+  const std::vector<int> win =
+      windowBeams(scan, std::atan2(window_pose.y, window_pose.x), model_.angularRadius(rho, 0.05));
   const double cap2 = 25.0;  // a beam the pose cannot explain costs as much as a 5-sigma one
   const double L = p_.target.fin_length;
   double cost = 0.0;
@@ -451,8 +450,8 @@ std::vector<LaserFitCheck> LaserTargetTracker::acceptedFits(
   rejected.reserve(hyps.size());
   auto consider = [&](const Pose2& h) {
     LaserFitCheck c = fitAndCheck(scan, h);
-    if (prediction && (c.pose.translation() - prediction->position).norm() >
-                          prediction->gate_radius) {
+    if (prediction &&
+        (c.pose.translation() - prediction->position).norm() > prediction->gate_radius) {
       c.reject = "out_of_gate";
     }
     if (!c.reject.empty()) {

@@ -19,7 +19,6 @@
 // are examined, which is also much faster; without, the whole scan is searched.
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,16 +44,16 @@ struct LaserTrackerParams {
   // residuals are judged against it.
   double sigma = 0.003;  // m, at normal incidence; floor of the fit's sigma
   double incidence_exponent = 0.0;
-  double resolution = 0.0;               // m, the scanner's output step
-  double angular_jitter = 0.0;           // rad, std of a beam's angle
-  double min_segment_length = 0.05;      // m, shortest segment taken as (part of) a fin
-  double length_tolerance = 0.04;        // m, a fin segment may exceed fin_length by this
-  double centre_tolerance = 0.04;        // m, a segment may start this far before the centre
+  double resolution = 0.0;           // m, the scanner's output step
+  double angular_jitter = 0.0;       // rad, std of a beam's angle
+  double min_segment_length = 0.05;  // m, shortest segment taken as (part of) a fin
+  double length_tolerance = 0.04;    // m, a fin segment may exceed fin_length by this
+  double centre_tolerance = 0.04;    // m, a segment may start this far before the centre
   double angle_tolerance = common::deg2rad(8.0);  // rad, pair angle vs. 100°/120°/140°
-  double min_target_range = 0.35;        // m, nearer target centres are not considered
-  int min_points = 8;                    // supported beams in all
-  int min_fin_points = 4;                // supported beams on each of at least two fins
-  double max_rms_sigma = 1.6;            // accepted range-residual RMS, in units of sigma
+  double min_target_range = 0.35;                 // m, nearer target centres are not considered
+  int min_points = 8;                             // supported beams in all
+  int min_fin_points = 4;                         // supported beams on each of at least two fins
+  double max_rms_sigma = 1.6;                     // accepted range-residual RMS, in units of sigma
   double support_sigma = 5.0;            // a beam supports the fit within this many sigma ...
   double support_min = 0.01;             // ... or this many metres, whichever is larger
   double max_violation_fraction = 0.10;  // beams contradicting the fit, of those it predicts
@@ -94,21 +93,21 @@ struct LaserPrediction {
 
 // The outcome of fitting and checking one target pose against a scan.
 struct LaserFitCheck {
-  common::Pose2 pose;                 // fitted, sensor frame
+  common::Pose2 pose;  // fitted, sensor frame
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();
-  int predicted = 0;                  // beams the target should return (clear geometry)
-  int support = 0;                    // beams that fit
-  int occluded = 0;                   // measured just in front of the target (free space)
-  int hidden = 0;                     // stopped by something well in front (foreground_gap)
-  int missing = 0;                    // no return, or behind where a fin should be
-  int continuation = 0;               // surfaces continuing past a fin tip
-  bool at_scan_edge = false;          // the field of view ends just past the target
-  int fins_seen = 0;                  // fins with >= min_fin_points support
-  int second_fin_support = 0;         // support of the second best-supported fin
-  double rms = 0.0;                   // m, range residuals of the supporting beams
-  double rms_sigma = 0.0;             // the same in units of each beam's expected noise
+  int predicted = 0;           // beams the target should return (clear geometry)
+  int support = 0;             // beams that fit
+  int occluded = 0;            // measured just in front of the target (free space)
+  int hidden = 0;              // stopped by something well in front (foreground_gap)
+  int missing = 0;             // no return, or behind where a fin should be
+  int continuation = 0;        // surfaces continuing past a fin tip
+  bool at_scan_edge = false;   // the field of view ends just past the target
+  int fins_seen = 0;           // fins with >= min_fin_points support
+  int second_fin_support = 0;  // support of the second best-supported fin
+  double rms = 0.0;            // m, range residuals of the supporting beams
+  double rms_sigma = 0.0;      // the same in units of each beam's expected noise
   std::vector<int> support_beams;
-  std::string reject;                 // empty when accepted, else why
+  std::string reject;  // empty when accepted, else why
 };
 
 class LaserTargetTracker {
@@ -130,8 +129,7 @@ class LaserTargetTracker {
                                         const std::optional<LaserPrediction>& prediction) const;
 
  private:
-  std::vector<int> windowBeams(const LaserScan& scan, double centre_angle,
-                               double half_width) const;
+  std::vector<int> windowBeams(const LaserScan& scan, double centre_angle, double half_width) const;
   LaserFitCheck check(const LaserScan& scan, const common::Pose2& pose) const;
   // Sum over the beams around window_pose of min(e², 25), e the range residual of `pose` in
   // sigmas; points among the fins that `pose` does not explain cost 25 too.

@@ -67,8 +67,7 @@ void ScanSegmenter::split(const std::vector<Eigen::Vector2d>& pts, int lo, int h
   int k = -1;
   for (int i = lo + 1; i < hi; ++i) {
     const Eigen::Vector2d v = pts[i] - a;
-    const double dist =
-        len > 1e-9 ? std::abs(v.x() * d.y() - v.y() * d.x()) / len : v.norm();
+    const double dist = len > 1e-9 ? std::abs(v.x() * d.y() - v.y() * d.x()) / len : v.norm();
     if (dist > best) {
       best = dist;
       k = i;

@@ -65,8 +65,7 @@ double ThreePlaneModel::distanceToFins(const PosedTarget& t, const Eigen::Vector
   return best;
 }
 
-std::optional<FinHit> ThreePlaneModel::rayCast(const common::Pose2& pose,
-                                               double beam_angle) const {
+std::optional<FinHit> ThreePlaneModel::rayCast(const common::Pose2& pose, double beam_angle) const {
   return rayCast(posed(pose), Eigen::Vector2d(std::cos(beam_angle), std::sin(beam_angle)));
 }
 

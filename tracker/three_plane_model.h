@@ -5,7 +5,6 @@
 // the rigid fit (range residuals with their Jacobian with respect to the target pose).
 
 #include <Eigen/Core>
-
 #include <array>
 #include <optional>
 
@@ -15,9 +14,9 @@
 namespace tether::tracker {
 
 struct FinHit {
-  double range = 0.0;  // m along the beam
-  int fin = -1;        // 0..2
-  double s = 0.0;      // m from the target centre along the fin
+  double range = 0.0;          // m along the beam
+  int fin = -1;                // 0..2
+  double s = 0.0;              // m from the target centre along the fin
   double incidence_cos = 0.0;  // |cos| of the angle between the beam and the fin's normal
 };
 

@@ -11,7 +11,7 @@ void setTripletFromTarget(TrackerDetection* d) {
   const double r2 = x * x + y * y, r = std::sqrt(r2);
   d->triplet = {r, std::atan2(y, x), common::wrapAngle(d->target.theta)};
   Eigen::Matrix3d J;
-  J << x / r, y / r, 0,  //
+  J << x / r, y / r, 0,    //
       -y / r2, x / r2, 0,  //
       0, 0, 1;
   d->cov = J * d->target_cov * J.transpose();

@@ -3,7 +3,6 @@
 // paper's triplet [ρ φ θ] of the explorer as seen from the sensor, with covariance and quality.
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,16 +13,16 @@
 namespace tether::tracker {
 
 struct TrackerDetection {
-  common::TrackerTriplet triplet;                       // [ρ φ θ], sensor frame
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();   // of [ρ φ θ]
-  common::Pose2 target;                                 // the same as (x, y, θ) in the sensor frame
+  common::TrackerTriplet triplet;                     // [ρ φ θ], sensor frame
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();  // of [ρ φ θ]
+  common::Pose2 target;                               // the same as (x, y, θ) in the sensor frame
   Eigen::Matrix3d target_cov = Eigen::Matrix3d::Identity();  // of (x, y, θ)
-  double quality = 0.0;          // 0..1 (1: every expected measurement fits at the noise level)
-  double residual_rms = 0.0;     // m (laser: range residuals; helix: 0)
-  std::vector<int> used_beams;   // laser beams on the target, ascending (empty for the helix)
-  int visible_fins = 0;          // laser: fins with enough support
-  double time_offset = 0.0;      // s after the scan's stamp at which the target was seen
-                                 // (laser: its beams; 0 for the helix)
+  double quality = 0.0;         // 0..1 (1: every expected measurement fits at the noise level)
+  double residual_rms = 0.0;    // m (laser: range residuals; helix: 0)
+  std::vector<int> used_beams;  // laser beams on the target, ascending (empty for the helix)
+  int visible_fins = 0;         // laser: fins with enough support
+  double time_offset = 0.0;     // s after the scan's stamp at which the target was seen
+                                // (laser: its beams; 0 for the helix)
 };
 
 // A detection, or the reason there is none (a short machine-readable word, see the trackers).

@@ -14,7 +14,7 @@ inline const cv::Scalar kWarning(0, 0, 200);
 inline const cv::Scalar kPanel(238, 238, 238);
 
 inline const cv::Scalar kPlanPath(200, 200, 200);
-inline const cv::Scalar kFloorFree(170, 230, 170);     // the base's grid: free floor
+inline const cv::Scalar kFloorFree(170, 230, 170);   // the base's grid: free floor
 inline const cv::Scalar kFloorOccupied(40, 40, 40);  // the base's grid: obstacles
 inline const cv::Scalar kWaypointPending(150, 150, 150);
 inline const cv::Scalar kWaypointDone(60, 170, 60);

@@ -124,8 +124,8 @@ void drawFloorGrid(cv::Mat& img, const MapTransform& t, const common::OccupancyG
     for (int i = 0; i < g.width; ++i) {
       const bool occ = g.occupiedCell(i, j);
       if (!occ && !g.freeCell(i, j)) continue;
-      const cv::Point p = t.toPoint(g.origin.x() + i * g.resolution,
-                                    g.origin.y() + (j + 1) * g.resolution);
+      const cv::Point p =
+          t.toPoint(g.origin.x() + i * g.resolution, g.origin.y() + (j + 1) * g.resolution);
       cv::rectangle(overlay, cv::Rect(p.x, p.y, px, px),
                     occ ? style::kFloorOccupied : style::kFloorFree, cv::FILLED);
     }

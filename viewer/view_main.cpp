@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "common/channels.h"
+#include "common/lcm_log_reader.h"
 #include "common/lcm_node.h"
 #include "common/shutdown_signal.h"
 #include "sim/world.h"
@@ -32,7 +33,6 @@
 #include "tether/truth_t.hpp"
 #include "tether/visual_fix_t.hpp"
 #include "viewer/frame_outputs.h"
-#include "common/lcm_log_reader.h"
 #include "viewer/viewer.h"
 
 namespace {

@@ -1,13 +1,12 @@
 #include "viewer/view_state.h"
 
-#include "common/occupancy_grid_lcm.h"
-
 #include <cmath>
 #include <utility>
 
 #include "common/image_codec.h"
 #include "common/lcm_convert.h"
 #include "common/message_validation.h"
+#include "common/occupancy_grid_lcm.h"
 
 namespace tether::viewer {
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "common/occupancy_grid.h"
 #include "common/pose2.h"
 #include "tether/capture_t.hpp"
 #include "tether/image_t.hpp"
-#include "common/occupancy_grid.h"
 #include "tether/laser_scan_t.hpp"
 #include "tether/occupancy_grid_t.hpp"
 #include "tether/plan_t.hpp"

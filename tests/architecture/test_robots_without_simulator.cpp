@@ -61,9 +61,9 @@ TEST_CASE("the robot programs link nothing of the simulator", "[architecture]") 
 TEST_CASE("the robots' sources and libraries include nothing of the simulator", "[architecture]") {
   const fs::path root = TETHER_SOURCE_DIR;
   int files = 0;
-  for (const char* folder : {"common", "occupancy", "tracker", "planner", "fusion", "landmarks",
-                             "learning", "localization", "features", "base_robot",
-                             "explorer_robot"}) {
+  for (const char* folder :
+       {"common", "occupancy", "tracker", "planner", "fusion", "landmarks", "learning",
+        "localization", "features", "base_robot", "explorer_robot"}) {
     for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
       const std::string ext = e.path().extension().string();
       if (ext != ".h" && ext != ".cpp") continue;
@@ -84,8 +84,9 @@ TEST_CASE("the robots' sources and libraries include nothing of the simulator", 
   CHECK(files > 100);
 }
 
-TEST_CASE("the map model knows nothing of learning or localization, localization nothing of learning",
-          "[architecture]") {
+TEST_CASE(
+    "the map model knows nothing of learning or localization, localization nothing of learning",
+    "[architecture]") {
   const std::vector<std::pair<const char*, std::vector<const char*>>> rules = {
       {"landmarks", {"#include \"learning/", "#include \"localization/"}},
       {"localization", {"#include \"learning/"}}};

@@ -1,9 +1,8 @@
 // BaseTrackerNode closed-loop with the simulator library (no LCM): tracking a still explorer,
 // and a relocation where the base drives to a new station on odometry and re-estimates its
 // own pose from the explorer with the inverse of eq. 1.1.
-#include <catch2/catch.hpp>
-
 #include <Eigen/LU>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "base_robot/base_tracker_node.h"
@@ -19,8 +18,8 @@ using sim::RobotId;
 namespace {
 
 tracker::LaserScan scanOf(const std::vector<float>& r, const sim::LaserParams& lp) {
-  return tracker::LaserScan::uniform(r, sim::laserAngleMin(), sim::laserIncrement(lp),
-                                     lp.range_min, lp.range_max);
+  return tracker::LaserScan::uniform(r, sim::laserAngleMin(), sim::laserIncrement(lp), lp.range_min,
+                                     lp.range_max);
 }
 
 double mahalanobis(const Eigen::Vector3d& e, const Eigen::Matrix3d& cov) {
@@ -29,8 +28,7 @@ double mahalanobis(const Eigen::Vector3d& e, const Eigen::Matrix3d& cov) {
 
 }  // namespace
 
-TEST_CASE("base node tracks a still explorer: eq. 1.1 pose matches the truth",
-          "[base_robot]") {
+TEST_CASE("base node tracks a still explorer: eq. 1.1 pose matches the truth", "[base_robot]") {
   sim::Simulation s(sim::loadWorld("two_rooms"));
   base_robot::BaseNodeParams p;
   p.start.pose = s.world().base_start;

@@ -5,3 +5,6 @@ tether_test(test_common
   DEPS tether_common)
 tether_program(tether-test-lcm-echo SOURCES lcm_echo_main.cpp DEPS tether_common)
 add_dependencies(test_common tether-test-lcm-echo)
+# test_lcm_node forges a message's array count after encoding it: gcc 12 then sees
+# lcm_coretypes.h's inlined encoders write past the buffer (a false -Warray-bounds).
+set_source_files_properties(test_lcm_node.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

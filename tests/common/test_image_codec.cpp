@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,7 +10,8 @@ namespace {
 cv::Mat testImage() {
   cv::Mat img(240, 320, CV_8UC1);
   for (int r = 0; r < img.rows; ++r)
-    for (int c = 0; c < img.cols; ++c) img.at<uint8_t>(r, c) = static_cast<uint8_t>((r * 3 + c * 7) % 256);
+    for (int c = 0; c < img.cols; ++c)
+      img.at<uint8_t>(r, c) = static_cast<uint8_t>((r * 3 + c * 7) % 256);
   cv::circle(img, {160, 120}, 40, cv::Scalar(255), -1);
   return img;
 }

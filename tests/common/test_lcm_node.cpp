@@ -1,8 +1,7 @@
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -20,11 +19,12 @@ TEST_CASE("publish and subscribe round trip over memq", "[lcm]") {
   LcmNode node("memq://", "T1_");
   int received = 0;
   double got_x = 0.0;
-  node.subscribe<tether::odometry_t>("ODOM", [&](const tether::odometry_t& m, const std::string& ch) {
-    ++received;
-    got_x = m.pose.x;
-    CHECK(ch == "T1_ODOM");
-  });
+  node.subscribe<tether::odometry_t>("ODOM",
+                                     [&](const tether::odometry_t& m, const std::string& ch) {
+                                       ++received;
+                                       got_x = m.pose.x;
+                                       CHECK(ch == "T1_ODOM");
+                                     });
   tether::odometry_t m{};
   m.utime = 5;
   m.pose.x = 1.25;

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -68,7 +67,8 @@ TEST_CASE("a bad parameter file names the file, the key and the value", "[params
     CHECK_THROWS_WITH(ParamReader::fromFile(f), Catch::Contains(f));
   }
   SECTION("missing file") {
-    CHECK_THROWS_WITH(ParamReader::fromFile("/nonexistent/x.yaml"), Catch::Contains("/nonexistent/x.yaml"));
+    CHECK_THROWS_WITH(ParamReader::fromFile("/nonexistent/x.yaml"),
+                      Catch::Contains("/nonexistent/x.yaml"));
   }
 }
 

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "common/angle.h"
@@ -81,7 +80,9 @@ TEST_CASE("Pose2 Jacobians match central differences", "[pose2][jacobian]") {
     auto it = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
       return Pose2::fromVector(v).inverseTransformPoint(p);
     };
-    auto ip = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return a.inverseTransformPoint(v); };
+    auto ip = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+      return a.inverseTransformPoint(v);
+    };
     CHECK((Jt - numericJacobian(it, a.vector())).norm() < 1e-6);
     CHECK((Jp - numericJacobian(ip, p)).norm() < 1e-6);
   }

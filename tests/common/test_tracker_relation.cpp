@@ -1,6 +1,5 @@
-#include <catch2/catch.hpp>
-
 #include <Eigen/Cholesky>
+#include <catch2/catch.hpp>
 #include <random>
 
 #include "common/angle.h"
@@ -124,7 +123,8 @@ TEST_CASE("eq. 1.1 covariance propagation matches Monte Carlo", "[tracker_relati
   for (const auto& s : samples) cov += (s - mean) * (s - mean).transpose();
   cov /= (N - 1);
   for (int r = 0; r < 3; ++r) {
-    INFO("diagonal " << r << ": Monte Carlo " << cov(r, r) << " vs first order " << predicted.cov(r, r));
+    INFO("diagonal " << r << ": Monte Carlo " << cov(r, r) << " vs first order "
+                     << predicted.cov(r, r));
     CHECK(cov(r, r) == Approx(predicted.cov(r, r)).epsilon(0.05));
   }
   // Correlation between x and y (large here through the shared bearing).

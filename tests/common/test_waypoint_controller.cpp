@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/angle.h"
@@ -25,7 +24,8 @@ double driveUntilArrived(const WaypointController& c, Pose2& pose, double x, dou
 }
 }  // namespace
 
-TEST_CASE("waypoint controller arrives from every side, close targets included", "[common][controller]") {
+TEST_CASE("waypoint controller arrives from every side, close targets included",
+          "[common][controller]") {
   const WaypointController c;
   const double tol = c.params().position_tol;
   for (const double dist : {0.015, 0.025, 0.05, 0.14, 1.0}) {

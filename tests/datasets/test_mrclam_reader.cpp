@@ -1,7 +1,6 @@
 // The MRCLAM reader on small synthetic files: errors name the file and line; misreads are
 // counted; the time slice and the odometry integration.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -28,8 +27,8 @@ fs::path makeDataset(const std::string& name) {
     std::ofstream(dir / (n + "_Groundtruth.dat"))
         << kHeader << "99.990\t0.0\t0.0\t0.0\n100.990\t1.0\t0.0\t0.2\n";
     std::ofstream(dir / (n + "_Measurement.dat"))
-        << kHeader << "100.100\t63\t1.5\t0.1\n100.200\t99\t2.0\t0.0\n100.300\t"
-        << (r == 1 ? 14 : 5) << "\t3.0\t-0.2\n";
+        << kHeader << "100.100\t63\t1.5\t0.1\n100.200\t99\t2.0\t0.0\n100.300\t" << (r == 1 ? 14 : 5)
+        << "\t3.0\t-0.2\n";
   }
   return dir;
 }
@@ -63,8 +62,7 @@ TEST_CASE("MRCLAM reader maps barcodes, counts misreads and slices time", "[mrcl
 }
 
 TEST_CASE("MRCLAM odometry integration and track interpolation", "[mrclam]") {
-  std::vector<datasets::MrclamOdometry> o{{0, 0.2, 0.0}, {1000000, 0.1, 0.5},
-                                          {2000000, 0.0, 0.0}};
+  std::vector<datasets::MrclamOdometry> o{{0, 0.2, 0.0}, {1000000, 0.1, 0.5}, {2000000, 0.0, 0.0}};
   const auto p = datasets::integrateOdometry(o, common::Pose2(1.0, 0.0, 0.0));
   REQUIRE(p.size() == 3);
   CHECK(p[1].pose.x == Approx(1.2));
@@ -73,13 +71,13 @@ TEST_CASE("MRCLAM odometry integration and track interpolation", "[mrclam]") {
   CHECK(p[2].pose.y == Approx(0.2 * (1.0 - std::cos(0.5))));
   CHECK(p[2].pose.theta == Approx(0.5));
 
-  std::vector<datasets::TimedPose> track{{0, {0, 0, 3.0}}, {100000, {1, 2, -3.0}},
-                                         {1000000, {5, 5, 0}}};
+  std::vector<datasets::TimedPose> track{
+      {0, {0, 0, 3.0}}, {100000, {1, 2, -3.0}}, {1000000, {5, 5, 0}}};
   const auto mid = datasets::interpolateTrack(track, 50000);
   REQUIRE(mid);
   CHECK(mid->x == Approx(0.5));
   CHECK(std::fabs(mid->theta) == Approx(common::kPi).margin(1e-9));  // the short way round
-  CHECK_FALSE(datasets::interpolateTrack(track, 500000));  // across a 0.9 s gap
+  CHECK_FALSE(datasets::interpolateTrack(track, 500000));            // across a 0.9 s gap
   CHECK_FALSE(datasets::interpolateTrack(track, 2000000));
 }
 

@@ -1,10 +1,8 @@
 // The MRCLAM reader and evaluation on the real Dataset7 files (label realdata).
 #include <catch2/catch.hpp>
-
-#include <lcm/lcm-cpp.hpp>
-
 #include <cstdlib>
 #include <filesystem>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 
 #include "datasets/mrclam_dataset.h"

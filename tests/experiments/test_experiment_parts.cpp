@@ -9,7 +9,6 @@
 #include <random>
 
 #include "common/angle.h"
-#include "planner/world_floor_map.h"
 #include "experiments/experiment_consistency.h"
 #include "experiments/experiment_mapping.h"
 #include "experiments/experiment_observer.h"
@@ -19,6 +18,7 @@
 #include "experiments/experiment_spec.h"
 #include "experiments/experiment_stats.h"
 #include "experiments/experiment_threshold_sweep.h"
+#include "planner/world_floor_map.h"
 #include "sim/camera_renderer.h"
 
 using namespace tether;

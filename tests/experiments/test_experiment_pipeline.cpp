@@ -10,10 +10,10 @@
 #include <random>
 
 #include "common/angle.h"
-#include "learning/map_learner.h"
 #include "experiments/experiment_mapping.h"
 #include "experiments/experiment_runner.h"
 #include "experiments/experiment_stats.h"
+#include "learning/map_learner.h"
 #include "sim/camera_renderer.h"
 #include "sim/sensor_profile.h"
 #include "sim/world.h"
@@ -45,8 +45,7 @@ const MappedEnvironment& renderedLab() {
       }
     }
     e.map = landmarks::learnMap(e.training, landmarks::groupByHeading(e.training.images),
-                                e.training.camera,
-                                landmarks::LearnParams{})
+                                e.training.camera, landmarks::LearnParams{})
                 .map;
     return e;
   }();
@@ -134,7 +133,8 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   CHECK(fs::exists(out / "map_coverage.png"));
   // Every test view is written (one per position: only the north direction is mapped).
   int views = 0;
-  for (const auto& e : fs::directory_iterator(out / "views")) views += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(out / "views"))
+    views += e.path().extension() == ".png";
   CHECK(views == 8);
   CHECK(fs::exists(out / "results.md"));
   CHECK(fs::exists(out / "results.json"));

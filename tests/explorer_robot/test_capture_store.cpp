@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -57,8 +56,14 @@ TEST_CASE("captures are stored and a reopened store resumes them", "[capture_sto
 TEST_CASE("a torn last index line is dropped and the capture retaken", "[capture_store]") {
   const std::string dir = freshDir("tether_capture_store_torn");
   cv::Mat img(24, 32, CV_8UC1, cv::Scalar(1));
-  { CaptureStore s(dir); s.append(record(0, 0), img); }
-  { std::ofstream(fs::path(dir) / "captures" / "index.csv", std::ios::app) << "1,1001,0,1,0,x.png,0.1"; }
+  {
+    CaptureStore s(dir);
+    s.append(record(0, 0), img);
+  }
+  {
+    std::ofstream(fs::path(dir) / "captures" / "index.csv", std::ios::app)
+        << "1,1001,0,1,0,x.png,0.1";
+  }
   CaptureStore s(dir);
   CHECK(s.size() == 1);
   CHECK_FALSE(s.has(1, 0));
@@ -67,10 +72,14 @@ TEST_CASE("a torn last index line is dropped and the capture retaken", "[capture
   CHECK(s2.size() == 2);
 }
 
-TEST_CASE("a corrupt index line in the middle is an error naming file and line", "[capture_store]") {
+TEST_CASE("a corrupt index line in the middle is an error naming file and line",
+          "[capture_store]") {
   const std::string dir = freshDir("tether_capture_store_bad");
   cv::Mat img(24, 32, CV_8UC1, cv::Scalar(1));
-  { CaptureStore s(dir); s.append(record(0, 0), img); }
+  {
+    CaptureStore s(dir);
+    s.append(record(0, 0), img);
+  }
   const fs::path idx = fs::path(dir) / "captures" / "index.csv";
   std::string text;
   {

@@ -380,9 +380,9 @@ TEST_CASE("a view chooser decides where the robot looks at each stop", "[localiz
   for (std::size_t k = 0; k < h.stops.size(); ++k) {
     const auto& s = h.stops[k];
     INFO("stop " << s.step);
-    CHECK(std::abs(tether::common::angleDiff(s.view_heading,
-                                             nearestViewHeading({0.0, kPi / 2, kPi, -kPi / 2},
-                                                                s.goal.theta + kPi))) < 1e-9);
+    CHECK(std::abs(tether::common::angleDiff(
+              s.view_heading,
+              nearestViewHeading({0.0, kPi / 2, kPi, -kPi / 2}, s.goal.theta + kPi))) < 1e-9);
     // Asked at the end of the step, from the estimate there, and the robot turned that way
     // (the step's turn and the half turn, up to 1.4 pi, on odometry that over-reads rotation by
     // 8 % end up to 0.35 rad short).

@@ -138,8 +138,7 @@ TEST_CASE("the explorer maps the floor the base's laser saw, and finishes", "[ex
   CHECK(loop.coverage(0.4, 0.3) > 0.9);
 }
 
-TEST_CASE("an explorer restarted on its captures does not take them again",
-          "[explorer][mapping]") {
+TEST_CASE("an explorer restarted on its captures does not take them again", "[explorer][mapping]") {
   ClosedLoop whole("tiny", 0.4, /*site=*/true);
   whole.run(900.0);
   REQUIRE(whole.explorer.mission().done());
@@ -160,7 +159,8 @@ TEST_CASE("an explorer restarted on its captures does not take them again",
       CHECK_FALSE(same);
     }
   }
-  CHECK(std::abs(static_cast<int>(loop.captures.size()) - static_cast<int>(whole.captures.size())) <= 3);
+  CHECK(std::abs(static_cast<int>(loop.captures.size()) -
+                 static_cast<int>(whole.captures.size())) <= 3);
   CHECK(loop.coverage(0.4, 0.3) > 0.9);
 }
 

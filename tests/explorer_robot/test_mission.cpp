@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/angle.h"
@@ -47,7 +46,11 @@ struct Harness {
 TEST_CASE("the mission visits every waypoint and captures every heading", "[mission]") {
   std::vector<MissionWaypoint> w = {
       {0, 0, 0.5, 0.0, {0.0}},
-      {1, 0, 0.5, 0.5, {0.0, tether::common::kPi / 2, tether::common::kPi, -tether::common::kPi / 2}},
+      {1,
+       0,
+       0.5,
+       0.5,
+       {0.0, tether::common::kPi / 2, tether::common::kPi, -tether::common::kPi / 2}},
       {2, 0, 0.0, 0.5, {tether::common::kPi}}};
   Harness h(w);
   h.run(120.0);
@@ -99,7 +102,8 @@ TEST_CASE("a new leg waits until the base tracks from its station", "[mission]")
 }
 
 TEST_CASE("via-points are driven through without captures", "[mission]") {
-  std::vector<MissionWaypoint> w = {{0, 0, 0.4, 0.0, {0.0}}, {1, 0, 0.4, 0.4, {}}, {2, 0, 0.0, 0.4, {0.0}}};
+  std::vector<MissionWaypoint> w = {
+      {0, 0, 0.4, 0.0, {0.0}}, {1, 0, 0.4, 0.4, {}}, {2, 0, 0.0, 0.4, {0.0}}};
   Harness h(w);
   h.run(60.0);
   REQUIRE(h.mission.done());
@@ -108,8 +112,8 @@ TEST_CASE("via-points are driven through without captures", "[mission]") {
 }
 
 TEST_CASE("a resumed mission keeps the via-points before its remaining work", "[mission]") {
-  std::vector<MissionWaypoint> w = {{0, 0, 0.4, 0.0, {0.0}}, {1, 0, 0.4, 0.4, {}}, {2, 0, 0.0, 0.4, {0.0}},
-                                    {3, 0, 0.0, 0.8, {}}};
+  std::vector<MissionWaypoint> w = {
+      {0, 0, 0.4, 0.0, {0.0}}, {1, 0, 0.4, 0.4, {}}, {2, 0, 0.0, 0.4, {0.0}}, {3, 0, 0.0, 0.8, {}}};
   Harness h(w);
   h.mission.markDone(0, 0);
   h.run(60.0);
@@ -123,7 +127,8 @@ TEST_CASE("at a capture heading the tracker cannot see, the image is still taken
   // Fixes while driving and stopping, none once the robot stands at its capture heading.
   std::vector<MissionWaypoint> w = {{0, 0, 0.5, 0.0, {tether::common::kPi / 2}}};
   Harness h(w);
-  for (int i = 0; i < 3000 && h.mission.state() != Mission::State::kSettlingForCapture; ++i) h.run(0.02);
+  for (int i = 0; i < 3000 && h.mission.state() != Mission::State::kSettlingForCapture; ++i)
+    h.run(0.02);
   REQUIRE(h.mission.state() == Mission::State::kSettlingForCapture);
   h.tracked = false;
   h.run(20.0);

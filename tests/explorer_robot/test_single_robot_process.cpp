@@ -28,9 +28,9 @@
 #include "common/lcm_node.h"
 #include "explorer_robot/map_view_chooser.h"
 #include "landmarks/map_file.h"
+#include "occupancy/map_server_file.h"
 #include "session/child_process.h"
 #include "sim/camera_renderer.h"
-#include "occupancy/map_server_file.h"
 #include "sim/floor_plan_export.h"
 #include "sim/world.h"
 #include "tests/explorer_robot/tiny_map_fixture.h"
@@ -405,8 +405,8 @@ TEST_CASE("tether-localize names the file and the problem of a bad input",
   std::ofstream(text) << "not an image\n";
   const std::string out = (dir / "out.txt").string();
   auto run = [&](const std::string& args) {
-    const int rc = std::system((kBin + "/tether-localize --map " + map_file + " " + args + " > " +
-                                out + " 2>&1").c_str());
+    const int rc = std::system(
+        (kBin + "/tether-localize --map " + map_file + " " + args + " > " + out + " 2>&1").c_str());
     std::ifstream in(out);
     std::stringstream ss;
     ss << in.rdbuf();

@@ -4,7 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-
 #include <random>
 
 #include "common/pose2.h"

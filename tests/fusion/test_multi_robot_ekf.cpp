@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "fusion/consistency.h"
@@ -44,7 +43,8 @@ TEST_CASE("one-robot joint EKF equals the single-robot EKF with landmark updates
     single.addOdometry(t, sim.odom);
     joint.predict(0, before.between(sim.odom));
     if (k % 4 == 0) {
-      const Eigen::Vector2d z = fusion::predictRangeBearing(sim.truth, lm) + testing::gaussian(rng, R);
+      const Eigen::Vector2d z =
+          fusion::predictRangeBearing(sim.truth, lm) + testing::gaussian(rng, R);
       const auto a = single.updateTarget(t, {z.x(), z.y()}, R, lm, Eigen::Matrix2d::Zero());
       const auto b = joint.updateLandmark(0, {z.x(), z.y()}, R, lm, Eigen::Matrix2d::Zero());
       REQUIRE(a.status == b.status);
@@ -54,9 +54,10 @@ TEST_CASE("one-robot joint EKF equals the single-robot EKF with landmark updates
   CHECK((single.covariance() - joint.covariance(0)).norm() < 1e-12);
 }
 
-TEST_CASE("cooperative EKF: relative observations localise a robot without landmarks, "
-          "consistently",
-          "[fusion][multi_robot][nees]") {
+TEST_CASE(
+    "cooperative EKF: relative observations localise a robot without landmarks, "
+    "consistently",
+    "[fusion][multi_robot][nees]") {
   // Robot 0 sees a landmark; robot 1 only sees robot 0 (and is seen by it); robot 2 is alone.
   const int runs = 40, steps = 300;
   std::mt19937 rng(99);
@@ -85,15 +86,15 @@ TEST_CASE("cooperative EKF: relative observations localise a robot without landm
         ekf.updateLandmark(0, {z.x(), z.y()}, R, lm, Eigen::Matrix2d::Zero());
       }
       if (k % 3 == 1) {
-        const Eigen::Vector2d z = fusion::predictRangeBearing(
-                                      sims[1].truth, sims[0].truth.translation()) +
-                                  testing::gaussian(rng, R);
+        const Eigen::Vector2d z =
+            fusion::predictRangeBearing(sims[1].truth, sims[0].truth.translation()) +
+            testing::gaussian(rng, R);
         ekf.updateRelative(1, 0, {z.x(), z.y()}, R);
       }
       if (k % 3 == 2) {
-        const Eigen::Vector2d z = fusion::predictRangeBearing(
-                                      sims[0].truth, sims[1].truth.translation()) +
-                                  testing::gaussian(rng, R);
+        const Eigen::Vector2d z =
+            fusion::predictRangeBearing(sims[0].truth, sims[1].truth.translation()) +
+            testing::gaussian(rng, R);
         ekf.updateRelative(0, 1, {z.x(), z.y()}, R);
       }
     }
@@ -116,8 +117,7 @@ TEST_CASE("cooperative EKF rejects an outlying relative observation", "[fusion][
   ekf.setRobot(1, Pose2(2, 0, 0), Eigen::Matrix3d::Identity() * 1e-4);
   const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.02 * 0.02).asDiagonal();
   CHECK(ekf.updateRelative(0, 1, {2.02, 0.01}, R).accepted());
-  CHECK(ekf.updateRelative(0, 1, {3.5, 0.8}, R).status ==
-        fusion::UpdateResult::Status::kRejected);
+  CHECK(ekf.updateRelative(0, 1, {3.5, 0.8}, R).status == fusion::UpdateResult::Status::kRejected);
   CHECK(ekf.counts(0).rejected == 1);
   CHECK(ekf.totalCounts().accepted == 1);
   CHECK_THROWS(ekf.updateRelative(0, 2, {1.0, 0.0}, R));

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "fusion/consistency.h"
@@ -28,7 +27,7 @@ const Eigen::Matrix3d kFixCov = Eigen::Vector3d(0.02 * 0.02, 0.03 * 0.03, 0.01 *
 TEST_CASE("pose EKF is consistent over Monte Carlo runs of odometry and pose fixes",
           "[fusion][pose_ekf][nees]") {
   const int runs = 60, steps = 600;  // 60 s at 10 Hz, a fix every second
-  std::mt19937 rng(20240601);  // seed reported by the test name's data: fixed
+  std::mt19937 rng(20240601);        // seed reported by the test name's data: fixed
   std::vector<double> nees_sum(steps, 0.0);
   std::vector<double> odo_nees_sum(steps, 0.0);
   for (int r = 0; r < runs; ++r) {
@@ -92,14 +91,15 @@ TEST_CASE("pose EKF with range-bearing observations is consistent", "[fusion][po
                    sim.odom);
     // The landmark and the known robot's pose are themselves uncertain: draw them once a run.
     const Eigen::Vector2d lm_true = landmark + testing::gaussian(rng, lcov);
-    const Pose2 known_true = Pose2::fromVector(known.pose.vector() + testing::gaussian(rng, known.cov));
+    const Pose2 known_true =
+        Pose2::fromVector(known.pose.vector() + testing::gaussian(rng, known.cov));
     for (int k = 0; k < steps; ++k) {
       sim.advance(rng);
       const int64_t t = (k + 1) * 100000;
       ekf.addOdometry(t, sim.odom);
       if (k % 5 == 0) {
-        Eigen::Vector2d z = fusion::predictRangeBearing(sim.truth, lm_true) +
-                            testing::gaussian(rng, R);
+        Eigen::Vector2d z =
+            fusion::predictRangeBearing(sim.truth, lm_true) + testing::gaussian(rng, R);
         ekf.updateTarget(t, {z.x(), z.y()}, R, landmark, lcov);
       }
       if (k % 7 == 0) {
@@ -170,8 +170,8 @@ TEST_CASE("late observations through the odometry buffer equal in-order processi
     if (k % 9 == 4) {
       // Fix times fall between odometry samples (37 ms after one).
       const Eigen::Vector3d e = testing::gaussian(rng, kFixCov);
-      fixes.push_back({(k + 1) * 100000 + 37000,
-                       {Pose2::fromVector(sim.truth.vector() + e), kFixCov}});
+      fixes.push_back(
+          {(k + 1) * 100000 + 37000, {Pose2::fromVector(sim.truth.vector() + e), kFixCov}});
     }
   }
   // Reference: every fix delivered as soon as its time has passed, in order.

@@ -1,9 +1,7 @@
-#include <catch2/catch.hpp>
-
-#include <opencv2/imgproc.hpp>
-
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "landmarks/attention.h"
 
@@ -17,8 +15,8 @@ cv::Mat gaussianBumps(const std::vector<std::array<double, 3>>& bumps, double si
     for (int c = 0; c < d.cols; ++c) {
       double v = 0.0;
       for (const auto& b : bumps)
-        v += b[2] * std::exp(-((c - b[0]) * (c - b[0]) + (r - b[1]) * (r - b[1])) /
-                             (2 * sigma * sigma));
+        v += b[2] *
+             std::exp(-((c - b[0]) * (c - b[0]) + (r - b[1]) * (r - b[1])) / (2 * sigma * sigma));
       d.at<float>(r, c) = static_cast<float>(v);
     }
   return d;
@@ -30,8 +28,8 @@ cv::Mat texturedSquares(const std::vector<cv::Point>& centres, int contrast) {
   for (const auto& c : centres)
     for (int r = -10; r < 10; ++r)
       for (int k = -10; k < 10; ++k)
-        img.at<uint8_t>(c.y + r, c.x + k) =
-            static_cast<uint8_t>(128 + ((((r + 10) / 4 + (k + 10) / 4) % 2) ? contrast : -contrast));
+        img.at<uint8_t>(c.y + r, c.x + k) = static_cast<uint8_t>(
+            128 + ((((r + 10) / 4 + (k + 10) / 4) % 2) ? contrast : -contrast));
   return img;
 }
 
@@ -61,14 +59,16 @@ TEST_CASE("attention finds the maxima of a synthetic edge-density image", "[atte
     CHECK(densityMaxima(d, low).size() == 4);
   }
   SECTION("nearby maxima collapse to the stronger one") {
-    const cv::Mat two = gaussianBumps({{{100, 100, 1.0}}, {{105, 100, 0.9}}, {{250, 60, 1.0}}}, 2.0);
+    const cv::Mat two =
+        gaussianBumps({{{100, 100, 1.0}}, {{105, 100, 0.9}}, {{250, 60, 1.0}}}, 2.0);
     AttentionParams q = p;
     q.min_separation_px = 8.0;
     const auto cc = densityMaxima(two, q);
     REQUIRE(cc.size() == 2);
     // The stronger of the close pair survives (ties with the far one are broken by density).
     bool found_left = false;
-    for (const auto& k : cc) found_left = found_left || (k.uv - Eigen::Vector2d(100, 100)).norm() < 1.0;
+    for (const auto& k : cc)
+      found_left = found_left || (k.uv - Eigen::Vector2d(100, 100)).norm() < 1.0;
     CHECK(found_left);
   }
   SECTION("no candidate in the border band") {
@@ -86,7 +86,8 @@ TEST_CASE("the attention operator picks textured regions of an image", "[attenti
   REQUIRE(c.size() == 3);
   for (const auto& centre : centres) {
     double best = 1e9;
-    for (const auto& k : c) best = std::min(best, (k.uv - Eigen::Vector2d(centre.x, centre.y)).norm());
+    for (const auto& k : c)
+      best = std::min(best, (k.uv - Eigen::Vector2d(centre.x, centre.y)).norm());
     CHECK(best < 2.0);
   }
 }

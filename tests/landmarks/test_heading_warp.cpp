@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/angle.h"
@@ -15,7 +14,7 @@ TEST_CASE("turning the camera moves pixels as the pinhole projection does", "[he
   const CameraInfo cam = CameraInfo::of(model.width, model.height, model.intrinsics());
   const Pose2 pose(1.0, 2.0, 0.3);
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(4.0, 2.5, 1.2), Eigen::Vector3d(3.5, 3.4, 0.1),
-                                  Eigen::Vector3d(5.0, 1.0, 0.8)}) {
+                                   Eigen::Vector3d(5.0, 1.0, 0.8)}) {
     for (double d : {-0.2, -0.03, 0.05, 0.25}) {
       const auto a = tether::sim::projectPoint(pose, model, p);
       const auto b = tether::sim::projectPoint(Pose2(pose.x, pose.y, pose.theta + d), model, p);

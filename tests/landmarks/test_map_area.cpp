@@ -18,7 +18,8 @@ landmarks::LandmarkModel seenFrom(const std::vector<Eigen::Vector2d>& at) {
 
 }  // namespace
 
-TEST_CASE("a map's area: its landmarks' training positions and their spacing", "[landmarks][area]") {
+TEST_CASE("a map's area: its landmarks' training positions and their spacing",
+          "[landmarks][area]") {
   // A 5 x 4 grid at 25 cm, seen by two landmarks of one group and one of another, which saw
   // the same waypoints a few mm off (the tracker's noise).
   std::vector<Eigen::Vector2d> left, right, shifted;
@@ -36,11 +37,11 @@ TEST_CASE("a map's area: its landmarks' training positions and their spacing", "
   const landmarks::MapArea area(map);
   CHECK(area.positions().size() == 20);
   CHECK(area.spacing() == Approx(0.25).margin(0.006));
-  CHECK(area.contains({1.5, 2.4}));           // inside the grid
-  CHECK(area.contains({2.2, 2.0}));           // one spacing beyond its east edge
-  CHECK_FALSE(area.contains({2.3, 2.0}));     // farther
-  CHECK(area.contains({2.3, 2.0}, 2.0));      // unless two spacings are allowed
-  CHECK_FALSE(area.contains({1.5, 1.6}));     // south of it
+  CHECK(area.contains({1.5, 2.4}));        // inside the grid
+  CHECK(area.contains({2.2, 2.0}));        // one spacing beyond its east edge
+  CHECK_FALSE(area.contains({2.3, 2.0}));  // farther
+  CHECK(area.contains({2.3, 2.0}, 2.0));   // unless two spacings are allowed
+  CHECK_FALSE(area.contains({1.5, 1.6}));  // south of it
   CHECK(area.distance({1.0, 1.5}) == Approx(0.5).margin(0.006));
 
   // The spacing alone: coincident positions do not count, fewer than two have none.

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
@@ -40,7 +39,8 @@ TEST_CASE("the RBF fit reproduces a known smooth function", "[rbf]") {
   double worst = 0.0;
   for (int k = 0; k < 200; ++k) {
     const double x = u(rng), y = u(rng);
-    worst = std::max(worst, (m.predict(Eigen::Vector2d(x, y)) - smooth(x, y)).cwiseAbs().maxCoeff());
+    worst =
+        std::max(worst, (m.predict(Eigen::Vector2d(x, y)) - smooth(x, y)).cwiseAbs().maxCoeff());
   }
   INFO("sigma " << h.sigma << " lambda " << h.lambda << " loo mse " << h.loo_mse);
   CHECK(worst < 0.05);  // px on a function spanning ~100 px
@@ -76,8 +76,8 @@ TEST_CASE("closed-form leave-one-out equals brute-force refitting", "[rbf]") {
     X.row(i) << u(rng), u(rng);
     Z.row(i) = smooth(X(i, 0), X(i, 1)).transpose() + Eigen::RowVector2d(g(rng), g(rng));
   }
-  for (const auto& [sigma, lambda] : std::vector<std::pair<double, double>>{
-           {0.3, 1e-3}, {0.8, 1e-2}, {1.5, 0.5}, {3.0, 1e-4}}) {
+  for (const auto& [sigma, lambda] :
+       std::vector<std::pair<double, double>>{{0.3, 1e-3}, {0.8, 1e-2}, {1.5, 0.5}, {3.0, 1e-4}}) {
     const Eigen::MatrixXd fast = looResiduals(X, Z, sigma, lambda);
     const Eigen::MatrixXd slow = looResidualsBruteForce(X, Z, sigma, lambda);
     INFO("sigma " << sigma << " lambda " << lambda);
@@ -109,7 +109,11 @@ TEST_CASE("hyper-parameter selection minimizes the LOO error", "[rbf]") {
   for (double fs : {0.7, 1.4})
     for (double fl : {0.3, 3.0}) {
       const double mse = looResiduals(Xn, Zn, noisy.sigma * fs, noisy.lambda * fl)
-                             .array().square().rowwise().sum().mean();
+                             .array()
+                             .square()
+                             .rowwise()
+                             .sum()
+                             .mean();
       CHECK(mse >= noisy.loo_mse * (1.0 - 1e-9));
     }
   CHECK(noisy.evaluations > 10);

@@ -1,8 +1,6 @@
 #include <catch2/catch.hpp>
-
-#include <lcm/lcm-cpp.hpp>
-
 #include <filesystem>
+#include <lcm/lcm-cpp.hpp>
 #include <vector>
 
 #include "common/image_codec.h"
@@ -43,13 +41,14 @@ std::vector<uint8_t> capture(int id, double x, int heading) {
 }  // namespace
 
 TEST_CASE("CAPTURE events of an LCM log become training images", "[capture_log]") {
-  const auto file = std::filesystem::temp_directory_path() / "tether_test_landmarks_captures.lcmlog";
+  const auto file =
+      std::filesystem::temp_directory_path() / "tether_test_landmarks_captures.lcmlog";
   {
     lcm::LogFile log(file.string(), "w");
     REQUIRE(log.good());
     writeEvent(log, "CAPTURE", capture(1, 1.5, 0), 1);
-    writeEvent(log, "EXPLORER_POSE", {1, 2, 3}, 2);      // another channel: ignored
-    writeEvent(log, "CAPTURE", {9, 9, 9, 9, 9, 9}, 3);   // garbage: counted, skipped
+    writeEvent(log, "EXPLORER_POSE", {1, 2, 3}, 2);     // another channel: ignored
+    writeEvent(log, "CAPTURE", {9, 9, 9, 9, 9, 9}, 3);  // garbage: counted, skipped
     writeEvent(log, "CAPTURE", capture(2, 1.7, 3), 4);
   }
   CaptureLogStats st;

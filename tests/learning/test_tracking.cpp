@@ -1,14 +1,12 @@
-#include <catch2/catch.hpp>
-
 #include <Eigen/LU>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -206,8 +204,8 @@ TEST_CASE("the epipolar segment holds a point's image from any depth", "[trackin
                ub = tether::sim::projectPoint(b, model, P);
     if (!ua || !ub) continue;
     Eigen::Vector2d far, near;
-    REQUIRE(epipolarSegment(*ua, a.translation(), a.theta, b.translation(), b.theta, cam, 0.3,
-                            &far, &near));
+    REQUIRE(epipolarSegment(*ua, a.translation(), a.theta, b.translation(), b.theta, cam, 0.3, &far,
+                            &near));
     const Eigen::Vector2d ab = near - far;
     const double t = std::clamp((*ub - far).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
     INFO("depth " << z << " m: seen at " << ub->transpose() << ", segment " << far.transpose()
@@ -338,10 +336,10 @@ TEST_CASE("templates scaled by the depth ratio track steps towards a wall", "[tr
   }
   REQUIRE(features >= 5);
   std::sort(errs.begin(), errs.end());
-  INFO(features << " wall features: " << right_plain << " right matches unscaled, "
-                << right_scaled << " scaled (" << wrong_plain << " and " << wrong_scaled
-                << " wrong); smallest scale "
-                << min_scale << ", median error " << errs[errs.size() / 2] << " px");
+  INFO(features << " wall features: " << right_plain << " right matches unscaled, " << right_scaled
+                << " scaled (" << wrong_plain << " and " << wrong_scaled
+                << " wrong); smallest scale " << min_scale << ", median error "
+                << errs[errs.size() / 2] << " px");
   CHECK(right_scaled >= 1.3 * right_plain);
   CHECK(min_scale < 0.7);
   CHECK(wrong_scaled <= 0.1 * errs.size());
@@ -474,8 +472,10 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
     return v[static_cast<size_t>(q * (v.size() - 1))];
   };
   INFO("found vs predicted: median " << pct(found_err, 0.5) << " px, 90% " << pct(found_err, 0.9)
-                                     << " px over " << found_err.size() << "; landmarks with C < "
-                                     "1.5 px: 90% " << pct(good_err, 0.9) << " px; normalized 90% "
+                                     << " px over " << found_err.size()
+                                     << "; landmarks with C < "
+                                        "1.5 px: 90% "
+                                     << pct(good_err, 0.9) << " px; normalized 90% "
                                      << pct(normalized, 0.9));
   CHECK(pct(found_err, 0.5) < 1.0);
   CHECK(pct(good_err, 0.9) < 2.0);
@@ -499,8 +499,7 @@ TEST_CASE("learned models predict where a landmark appears at new poses", "[trac
     for (const Eigen::Vector2d& d : {Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, -10),
                                      Eigen::Vector2d(-10, 10), Eigen::Vector2d(10, 10)}) {
       int other = -1;
-      interior = interior && wallPointAt(g.world, from, model, t0.uv + d, &other) &&
-                 other == wall;
+      interior = interior && wallPointAt(g.world, from, model, t0.uv + d, &other) && other == wall;
     }
     if (!interior) continue;
     for (const Pose2& q : held) {
@@ -522,14 +521,14 @@ TEST_CASE("the learning report holds the counts, the plots and the map's coverag
           "[tracking][learn][report]") {
   const RenderedGrid g = renderGrid(7, 0.7, 1.3, 0.7, 1.3, 0.0, 0.0, 4);
   const TrainingSet set = trainingSetOf(g);
-  const LearnResult res = learnMap(set, groupByHeading(set.images),
-                                   cameraInfo(g.world.explorer_camera), LearnParams{});
+  const LearnResult res =
+      learnMap(set, groupByHeading(set.images), cameraInfo(g.world.explorer_camera), LearnParams{});
   REQUIRE(res.map.landmarkCount() >= 5);
   const std::string dir =
       (std::filesystem::temp_directory_path() / "tether_test_learning_report").string();
   std::filesystem::remove_all(dir);
-  const ReportFiles files = writeLearningReport(res, set, dir, "test.tlm",
-                                                {{"seed", 7}, {"params_yaml", "max_templates: 3\n"}});
+  const ReportFiles files = writeLearningReport(
+      res, set, dir, "test.tlm", {{"seed", 7}, {"params_yaml", "max_templates: 3\n"}});
   REQUIRE(std::filesystem::exists(files.json));
   std::ifstream in(files.json);
   const nlohmann::json j = nlohmann::json::parse(in);

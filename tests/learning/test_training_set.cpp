@@ -1,9 +1,7 @@
 #include <catch2/catch.hpp>
-
-#include <opencv2/imgcodecs.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 
 #include "common/angle.h"
 #include "learning/training_set.h"
@@ -47,9 +45,9 @@ TEST_CASE("bad training tables are rejected naming file, line and field", "[trai
   writeImage(d / "a.png", 10);
   SECTION("not a number") {
     std::ofstream(d / "poses.csv") << "file,x,y,theta\na.png,1.0,zwei,0.1\n";
-    CHECK_THROWS_WITH(loadImagesDir(d.string()),
-                      Catch::Contains("line 2") && Catch::Contains("'y'") &&
-                          Catch::Contains("zwei"));
+    CHECK_THROWS_WITH(loadImagesDir(d.string()), Catch::Contains("line 2") &&
+                                                     Catch::Contains("'y'") &&
+                                                     Catch::Contains("zwei"));
   }
   SECTION("missing column") {
     std::ofstream(d / "poses.csv") << "file,x,y\na.png,1.0,2.0\n";

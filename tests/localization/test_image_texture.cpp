@@ -1,7 +1,5 @@
 #include <catch2/catch.hpp>
-
 #include <opencv2/core.hpp>
-
 #include <stdexcept>
 
 #include "landmarks/attention.h"

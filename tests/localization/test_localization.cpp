@@ -1,17 +1,15 @@
 // The single-image localizer on rendered images of the simulator's lab (fixture: a small map
 // learned from a 9 x 9 grid of poses, 12.5 cm apart, looking north and east).
-#include <catch2/catch.hpp>
-
 #include <Eigen/Dense>
-
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "common/angle.h"
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include "landmarks/map_file.h"
 #include "tests/localization/test_localization_fixture.h"
 #include "tests/numeric_jacobian.h"
@@ -58,7 +56,8 @@ TEST_CASE("the fast landmark evaluator equals the landmark model", "[localizer][
   for (size_t g = 0; g < f.map.headings.size(); ++g) {
     const HeadingMap& hm = f.map.headings[g];
     for (size_t l = 0; l < hm.landmarks.size(); l += 3) {
-      const LandmarkPredictor& fast = f.localizer->predictor(static_cast<int>(g), static_cast<int>(l));
+      const LandmarkPredictor& fast =
+          f.localizer->predictor(static_cast<int>(g), static_cast<int>(l));
       for (int k = 0; k < 5; ++k) {
         const Eigen::Vector3d x(u(rng), u(rng), hm.reference_theta + t(rng));
         Eigen::Matrix<double, 2, 3> J, Jm;
@@ -82,7 +81,8 @@ TEST_CASE("the fast landmark evaluator equals the landmark model", "[localizer][
   }
 }
 
-TEST_CASE("the robust posterior's gradient matches a numerical derivative", "[localizer][posterior]") {
+TEST_CASE("the robust posterior's gradient matches a numerical derivative",
+          "[localizer][posterior]") {
   const auto& f = labMap();
   std::mt19937_64 rng(4);
   const Pose2 truth = randomPose(rng, f.theta);
@@ -98,9 +98,10 @@ TEST_CASE("the robust posterior's gradient matches a numerical derivative", "[lo
   const PosePosterior post(obs, 0.3, 320.0 * 240.0, 0.7, 0.15, prior);
   for (double extra : {0.0, 3.0}) {
     // Some points near the truth, one far outside the landmarks' support.
-    for (const Eigen::Vector3d& x : {Eigen::Vector3d(truth.x + 0.01, truth.y - 0.02, truth.theta + 0.01),
-                                    Eigen::Vector3d(truth.x - 0.05, truth.y + 0.03, truth.theta - 0.02),
-                                    Eigen::Vector3d(2.9, 2.8, f.theta + 0.1)}) {
+    for (const Eigen::Vector3d& x :
+         {Eigen::Vector3d(truth.x + 0.01, truth.y - 0.02, truth.theta + 0.01),
+          Eigen::Vector3d(truth.x - 0.05, truth.y + 0.03, truth.theta - 0.02),
+          Eigen::Vector3d(2.9, 2.8, f.theta + 0.1)}) {
       Eigen::Vector3d g;
       post.logPosterior(x, &g, extra);
       const Eigen::MatrixXd gn = tether::testing::numericJacobian(
@@ -108,8 +109,7 @@ TEST_CASE("the robust posterior's gradient matches a numerical derivative", "[lo
             return Eigen::VectorXd::Constant(1, post.logPosterior(p, nullptr, extra));
           },
           x, 1e-6);
-      INFO("extra " << extra << " at " << x.transpose() << ": " << g.transpose() << " vs "
-                    << gn);
+      INFO("extra " << extra << " at " << x.transpose() << ": " << g.transpose() << " vs " << gn);
       CHECK((g - gn.transpose()).norm() < 1e-4 * (1.0 + g.norm()));
     }
   }
@@ -234,8 +234,8 @@ TEST_CASE("an image from another world or a blank wall is rejected", "[localizer
       Pose2 p(ux(rng), uy(rng), ut(rng));
       if (other.clearance(p.translation()) < 0.4 || other.insideBox(p.translation())) continue;
       const LocalizationResult r = f.localizer->localize(renderAt(other, p, &rng));
-      INFO(name << " pose " << k << ": matched " << r.landmarks_matched << " inliers "
-                << r.inliers << " llr " << r.log_likelihood_ratio);
+      INFO(name << " pose " << k << ": matched " << r.landmarks_matched << " inliers " << r.inliers
+                << " llr " << r.log_likelihood_ratio);
       CHECK_FALSE(r.accepted);
       rejected += !r.accepted;
       ++total;
@@ -244,7 +244,8 @@ TEST_CASE("an image from another world or a blank wall is rejected", "[localizer
   CHECK(total >= 6);
   // The lab looking west or south: walls the map has never seen.
   for (double heading : {kPi, -kPi / 2}) {
-    const LocalizationResult r = f.localizer->localize(renderAt(f.world, Pose2(2.0, 2.0, heading), &rng));
+    const LocalizationResult r =
+        f.localizer->localize(renderAt(f.world, Pose2(2.0, 2.0, heading), &rng));
     INFO("heading " << heading << ": llr " << r.log_likelihood_ratio);
     CHECK_FALSE(r.accepted);
   }
@@ -320,17 +321,17 @@ TEST_CASE("an estimate held at a wrong pose by a tight prior is rejected", "[loc
   for (int k = 0; k < 4; ++k) {
     const Pose2 truth = randomPose(rng, f.theta);
     const cv::Mat img = renderAt(f.world, truth, &rng);
-    for (const Eigen::Vector3d& off : {Eigen::Vector3d(0.0, 0.0, 0.0),
-                                       Eigen::Vector3d(0.3, 0.0, 0.0),
-                                       Eigen::Vector3d(0.0, 0.0, 0.1)}) {
+    for (const Eigen::Vector3d& off :
+         {Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.3, 0.0, 0.0),
+          Eigen::Vector3d(0.0, 0.0, 0.1)}) {
       LocalizeOptions o;
       o.prior = PosePrior{};
       o.prior->mean = truth.vector() + off;
       o.prior->information = Eigen::Vector3d(1e6, 1e6, 1e7).asDiagonal();
       const LocalizationResult r = f.localizer->localize(img, o);
-      INFO("pose " << k << " prior off by " << off.transpose() << ": llr "
-                   << r.log_likelihood_ratio << ", found " << r.landmarks_found << " of "
-                   << r.landmarks_in_view << "; " << r.reason);
+      INFO("pose " << k << " prior off by " << off.transpose() << ": llr " << r.log_likelihood_ratio
+                   << ", found " << r.landmarks_found << " of " << r.landmarks_in_view << "; "
+                   << r.reason);
       CHECK(r.accepted == off.isZero());
       if (!off.isZero()) {
         CHECK(r.landmarks_found < 0.5 * r.landmarks_in_view);
@@ -423,7 +424,8 @@ TEST_CASE("a prior is combined with the image", "[localizer][prior]") {
   LocalizeOptions o;
   o.prior = PosePrior{};
   o.prior->mean = truth.vector() + Eigen::Vector3d(0.03, -0.02, 0.01);
-  o.prior->information = Eigen::Vector3d(1 / 0.05 / 0.05, 1 / 0.05 / 0.05, 1 / 0.03 / 0.03).asDiagonal();
+  o.prior->information =
+      Eigen::Vector3d(1 / 0.05 / 0.05, 1 / 0.05 / 0.05, 1 / 0.03 / 0.03).asDiagonal();
   const LocalizationResult with = f.localizer->localize(img, o);
   REQUIRE(alone.accepted);
   REQUIRE(with.accepted);
@@ -450,7 +452,8 @@ TEST_CASE("images and maps that do not fit give clear errors", "[localizer][erro
   CHECK_THAT(message(cv::Mat(240, 320, CV_8UC3, cv::Scalar(0))), Catch::Contains("8-bit grey"));
   LocalizeOptions bad;
   bad.heading_hint = std::nan("");
-  CHECK_THROWS_AS(loc.localize(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), bad), LocalizerInputError);
+  CHECK_THROWS_AS(loc.localize(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), bad),
+                  LocalizerInputError);
   CHECK_THROWS_AS(loc.localizeMatches({ViewMatches{5, 0.0, {}}}), LocalizerInputError);
   CHECK_THROWS_AS(MapLocalizer(LandmarkMap{}), std::invalid_argument);
   LocalizerParams wrong_params;

@@ -2,15 +2,14 @@
 // a period apart, and the localizer's use of them. tiny's west wall is a picture tiled every
 // 1.2 m along y: looking west from (0.7, 0.4) or from (0.7, 1.6) the views are nearly the same.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
 #include "common/angle.h"
-#include "localization/landmark_twins.h"
 #include "learning/map_learner.h"
-#include "localization/map_localizer.h"
 #include "learning/training_set.h"
+#include "localization/landmark_twins.h"
+#include "localization/map_localizer.h"
 #include "sim/world.h"
 #include "tests/localization/test_localization_fixture.h"
 
@@ -59,8 +58,8 @@ const WestWallMap& westWallMap() {
 }  // namespace
 
 TEST_CASE("consensus shifts: the largest clusters, each with enough votes", "[localizer][twins]") {
-  const std::vector<Eigen::Vector2d> shifts{{0.0, 1.2},  {0.02, 1.19}, {-0.01, 1.21},
-                                            {0.5, 0.0},  {0.52, 0.01}, {-0.9, 0.4}};
+  const std::vector<Eigen::Vector2d> shifts{{0.0, 1.2}, {0.02, 1.19}, {-0.01, 1.21},
+                                            {0.5, 0.0}, {0.52, 0.01}, {-0.9, 0.4}};
   const auto two = landmarks::consensusShifts(shifts, 0.05, 2, 5);
   REQUIRE(two.size() == 2);
   CHECK(two[0].x() == Approx(0.01 / 3).margin(1e-9));

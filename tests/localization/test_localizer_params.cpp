@@ -1,7 +1,6 @@
 // Localizer parameters from YAML (localization/localizer_params_reader.h): what a file sets is
 // used, the rest keeps its default, and a bad file is an error naming the file, key and value.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -107,8 +106,8 @@ TEST_CASE("localizer parameters from a file change what the localizer accepts",
   // A threshold above this view's ratio rejects it, for that reason alone, at the same pose.
   const double above = by_default.log_likelihood_ratio + 1.0;
   const MapLocalizer strict(
-      f.map, readLocalizerParams(writeYaml("strict.yaml", "min_log_likelihood_ratio: " +
-                                                              std::to_string(above) + "\n")));
+      f.map, readLocalizerParams(writeYaml(
+                 "strict.yaml", "min_log_likelihood_ratio: " + std::to_string(above) + "\n")));
   const LocalizationResult r = strict.localize(image);
   INFO("strict: " << r.reason);
   CHECK_FALSE(r.accepted);
@@ -166,7 +165,7 @@ TEST_CASE("localizer parameters: what the writer writes reads back the same",
   CHECK(want.size() == 54);
   CHECK(got == want);
   // The defaults' file is the defaults.
-  CHECK(fieldsOf(readLocalizerParams(writeYaml("defaults.yaml",
-                                               localizerParamsYaml(LocalizerParams{})))) ==
+  CHECK(fieldsOf(readLocalizerParams(
+            writeYaml("defaults.yaml", localizerParamsYaml(LocalizerParams{})))) ==
         fieldsOf(LocalizerParams{}));
 }

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/angle.h"
@@ -113,7 +112,9 @@ TEST_CASE("forward heading points along the route, range limits drop waypoints",
     const Vector2d dir = w[k + 1].position - w[k].position;
     CHECK(w[k].headings.at(0) == Approx(std::atan2(dir.y(), dir.x())));
   }
-  CHECK_THROWS(planner::planCoverage(m, planner::CoverageParams{0.0}));
+  planner::CoverageParams no_spacing;
+  no_spacing.spacing = 0.0;
+  CHECK_THROWS(planner::planCoverage(m, no_spacing));
   planner::CoverageParams bad;
   bad.headings = 2;
   CHECK_THROWS(planner::planCoverage(m, bad));
@@ -136,7 +137,7 @@ TEST_CASE("obstacle cutting a lane gets a via-point detour", "[planner][coverage
   // The wall hides the region behind it from the station.
   CHECK_FALSE(plan.dropped.empty());
   for (size_t i = 1; i < plan.legs[0].waypoints.size(); ++i) {
-    CHECK(m.segmentFree(plan.legs[0].waypoints[i - 1].position,
-                        plan.legs[0].waypoints[i].position, p.clearance - 1e-9));
+    CHECK(m.segmentFree(plan.legs[0].waypoints[i - 1].position, plan.legs[0].waypoints[i].position,
+                        p.clearance - 1e-9));
   }
 }

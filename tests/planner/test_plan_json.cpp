@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "floor_fixture.h"
@@ -29,9 +28,9 @@ TEST_CASE("plan JSON round trip", "[planner][json]") {
 TEST_CASE("malformed plan JSON names the field", "[planner][json]") {
   nlohmann::json j = planner::planToJson(planner::planCoverage(testing::twoRooms(), {}));
   j["legs"][0]["waypoints"][2]["x"] = "left";
-  CHECK_THROWS_WITH(planner::planFromJson(j, "p.json"),
-                    Catch::Contains("p.json.legs[0].waypoints[2].x") &&
-                        Catch::Contains("\"left\""));
+  CHECK_THROWS_WITH(
+      planner::planFromJson(j, "p.json"),
+      Catch::Contains("p.json.legs[0].waypoints[2].x") && Catch::Contains("\"left\""));
   j["format"] = "other";
   CHECK_THROWS_WITH(planner::planFromJson(j, "p.json"), Catch::Contains("format"));
   CHECK_THROWS_WITH(planner::loadPlan("/nonexistent/plan.json"), Catch::Contains("cannot open"));

@@ -53,12 +53,12 @@ TEST_CASE("random walks take only the steps the caller allows", "[planner][rando
   // Stops within 0.8 m of (1.2, 1.2), e.g. where a map was learned.
   const Eigen::Vector2d centre(1.2, 1.2);
   int asked = 0;
-  const auto walk = planner::randomWalk(m, start, 100, p, 7,
-                                        [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
-                                          ++asked;
-                                          CHECK(m.isFree(from, p.clearance - 1e-9));
-                                          return (to - centre).norm() <= 0.8;
-                                        });
+  const auto walk = planner::randomWalk(
+      m, start, 100, p, 7, [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+        ++asked;
+        CHECK(m.isFree(from, p.clearance - 1e-9));
+        return (to - centre).norm() <= 0.8;
+      });
   REQUIRE(walk.size() == 100);
   double travelled = 0.0;
   common::Pose2 prev = start;

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <limits>
 #include <string>
 
@@ -85,7 +84,8 @@ TEST_CASE("explorer routes keep clear of the base and move ahead before it reloc
           CHECK(w.roomAt(t) == static_cast<int>(k + 1));
           CHECK(w.lineOfSight(s, t));
           CHECK(w.lineOfSight(next.base_station.translation(), t));
-          CHECK(planner::pointSegmentDistance(t, s, next.base_station.translation()) >= contact + 0.08);
+          CHECK(planner::pointSegmentDistance(t, s, next.base_station.translation()) >=
+                contact + 0.08);
         }
       }
       int id = 0;

@@ -1,17 +1,16 @@
 // Replays of the sample session log in logs/: the base's trackers re-run on the recorded raw
 // sensor channels reproduce the recorded TRACKER messages, reading the log directly and when
 // lcm-logplayer publishes it to a live tether-base.
-#include <catch2/catch.hpp>
-
-#include <lcm/lcm-cpp.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <thread>
 
@@ -80,33 +79,36 @@ TEST_CASE("re-running the base on the sample log reproduces its TRACKER messages
   checkSame(recorded, a, 0.95);
 }
 
-TEST_CASE("lcm-logplayer replays the sample log's sensors into a live tether-base", "[replay][multiprocess]") {
+TEST_CASE("lcm-logplayer replays the sample log's sensors into a live tether-base",
+          "[replay][multiprocess]") {
   REQUIRE(fs::exists(kSample));
   const auto recorded = trackerMessages(kSample);
   const std::string url = "udpm://239.255.76.67:17662?ttl=0";
   tether::common::LcmNode node(url, "");
   std::map<int64_t, tether::tracker_t> live;
-  node.subscribe<tether::tracker_t>("TRACKER", [&](const tether::tracker_t& m, const std::string&) {
-    live[m.utime] = m;
-  });
+  node.subscribe<tether::tracker_t>(
+      "TRACKER", [&](const tether::tracker_t& m, const std::string&) { live[m.utime] = m; });
   const pid_t base = fork();
   if (base == 0) {
     const std::string exe = kBin + "/tether-base";
-    execl(exe.c_str(), exe.c_str(), "--start", "0.4,1.0,0", "--laser-model", "exact",
-          "--lcm-url", url.c_str(), static_cast<char*>(nullptr));
+    execl(exe.c_str(), exe.c_str(), "--start", "0.4,1.0,0", "--laser-model", "exact", "--lcm-url",
+          url.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   // Only the raw sensor channels and what the base listens to; not the recorded TRACKER.
   const pid_t player = fork();
   if (player == 0) {
-    execlp("lcm-logplayer", "lcm-logplayer", "-s", "1", "-e", "^(BASE_LASER|BASE_ODOM|EXPLORER_POSE|RELOCATION)$",
-           ("--lcm-url=" + tether::common::resolveLcmUrl(url)).c_str(), kSample.c_str(), static_cast<char*>(nullptr));
+    execlp("lcm-logplayer", "lcm-logplayer", "-s", "1", "-e",
+           "^(BASE_LASER|BASE_ODOM|EXPLORER_POSE|RELOCATION)$",
+           ("--lcm-url=" + tether::common::resolveLcmUrl(url)).c_str(), kSample.c_str(),
+           static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (waitpid(player, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < until) node.handle(50);
+  while (waitpid(player, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < until)
+    node.handle(50);
   for (int i = 0; i < 20; ++i) node.handle(50);
   kill(base, SIGTERM);
   waitpid(base, &status, 0);

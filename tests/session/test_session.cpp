@@ -1,7 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -26,8 +25,9 @@ namespace {
 pid_t startSession(const std::string& out, unsigned seed, const std::string& extra = "",
                    const std::string& world = "tiny", const std::string& spacing = "0.5",
                    const std::string& speed = "40") {
-  std::vector<std::string> args = {"--world", world, "--speed", speed, "--seed",
-                                   std::to_string(seed), "--spacing", spacing, "--out", out};
+  std::vector<std::string> args = {
+      "--world",   world,   "--speed", speed, "--seed", std::to_string(seed),
+      "--spacing", spacing, "--out",   out};
   if (!extra.empty()) args.push_back(extra);
   return tether::testing::startSessionProgram(args, out + ".launcher.log");
 }
@@ -127,7 +127,8 @@ TEST_CASE("Ctrl-C ends every child and keeps the captures", "[session][multiproc
     std::ifstream in(index);
     return static_cast<int>(std::count(std::istreambuf_iterator<char>(in), {}, '\n'));
   };
-  while (std::chrono::steady_clock::now() < until && lines() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  while (std::chrono::steady_clock::now() < until && lines() < 3)
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   REQUIRE(lines() >= 3);
   const auto children = childPids(out);
   REQUIRE(children.size() >= 4);

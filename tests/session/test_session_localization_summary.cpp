@@ -65,10 +65,11 @@ TEST_CASE("the walk's stops are read back as the explorer writes them", "[sessio
   CHECK(rows[0].views == 1);
   CHECK(rows[1].views == 3);
   // A file of an explorer that wrote no views column: one view per stop.
-  const std::string old_header = "step,utime,image_utime,reached,x,y,theta,odom_x,odom_y,"
-                                 "odom_theta,fix_x,fix_y,fix_theta,outcome";
-  const auto old_rows = readWalkStops(writeFile(
-      "tether_walk_stops_old.csv", old_header + "\n1,2,1,1,0,0,0,0,0,0,,,,no_image\n"));
+  const std::string old_header =
+      "step,utime,image_utime,reached,x,y,theta,odom_x,odom_y,"
+      "odom_theta,fix_x,fix_y,fix_theta,outcome";
+  const auto old_rows = readWalkStops(
+      writeFile("tether_walk_stops_old.csv", old_header + "\n1,2,1,1,0,0,0,0,0,0,,,,no_image\n"));
   REQUIRE(old_rows.size() == 1);
   CHECK(old_rows[0].views == 1);
 }

@@ -49,11 +49,10 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   const std::string map = tinyMapFile();
   const std::string out = freshDir("tether_session_single_robot");
   const int steps = 20;
-  const int rc =
-      runSessionProgram({"--single-robot", "--map", map, "--world", "tiny", "--walk-steps",
-                         std::to_string(steps), "--seed", "1", "--speed", "30", "--max-views",
-                         "1", "--out", out},
-                        out + ".launcher.log", 90.0);
+  const int rc = runSessionProgram(
+      {"--single-robot", "--map", map, "--world", "tiny", "--walk-steps", std::to_string(steps),
+       "--seed", "1", "--speed", "30", "--max-views", "1", "--out", out},
+      out + ".launcher.log", 90.0);
   INFO("launcher log:\n" << readText(out + ".launcher.log"));
   INFO("explorer log:\n" << readText(out + "/logs/tether-explorer.log"));
   REQUIRE(rc == 0);
@@ -72,10 +71,11 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   // 20-stop walk's mean lands within about 1.5 cm of the walk target of 5 cm from run to run;
   // the bound leaves that room. A fix the
   // localizer got ~10 cm wrong can pass the gate (explorer_robot/README.md), hence the room left
-  // on the largest error, which also bounds the final stop's (one sample, no bound of its own). The odometry's drift differs from run to run (the controllers run on
-  // the wall clock), and so does the share of views the localizer rejects: the fused mean has
-  // come out at 0.46-0.77 of the odometry's. Without fused fixes the fused pose is the
-  // odometry's (a ratio of 1) and the comparison fails.
+  // on the largest error, which also bounds the final stop's (one sample, no bound of its own). The
+  // odometry's drift differs from run to run (the controllers run on the wall clock), and so does
+  // the share of views the localizer rejects: the fused mean has come out at 0.46-0.77 of the
+  // odometry's. Without fused fixes the fused pose is the odometry's (a ratio of 1) and the
+  // comparison fails.
   CHECK(s["fixes"]["used"].get<int>() >= steps / 5);
   CHECK(stat(s, "fused_cm", "mean") < 6.5);
   CHECK(stat(s, "fused_cm", "max") < 15.0);

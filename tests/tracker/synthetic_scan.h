@@ -31,13 +31,12 @@ struct ScanScene {
 };
 
 // A scan of `beams` over [angle_min, angle_min + beams * increment) from the origin.
-inline tracker::LaserScan scanScene(const ScanScene& scene, std::mt19937_64* rng,
-                                    int beams = 4096, double sigma = 0.003,
-                                    double angle_min = -common::kPi, double fov = 2 * common::kPi,
-                                    double range_max = 12.0) {
+inline tracker::LaserScan scanScene(const ScanScene& scene, std::mt19937_64* rng, int beams = 4096,
+                                    double sigma = 0.003, double angle_min = -common::kPi,
+                                    double fov = 2 * common::kPi, double range_max = 12.0) {
   const double inc = fov / beams;
-  const auto d = sim::castBeams(scene.segments, common::Pose2(0, 0, 0), angle_min, inc, beams,
-                                range_max);
+  const auto d =
+      sim::castBeams(scene.segments, common::Pose2(0, 0, 0), angle_min, inc, beams, range_max);
   std::vector<float> r(beams, 0.0f);
   std::normal_distribution<double> n(0.0, sigma);
   for (int i = 0; i < beams; ++i) {

@@ -16,11 +16,11 @@
 #include "tracker/helix_tracker.h"
 
 using namespace tether;
+using common::CameraIntrinsics;
 using common::deg2rad;
 using common::kPi;
 using common::Pose2;
 using tracker::HelixCalibration;
-using common::CameraIntrinsics;
 using tracker::HelixTracker;
 
 namespace {

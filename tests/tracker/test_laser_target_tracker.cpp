@@ -1,6 +1,5 @@
-#include <catch2/catch.hpp>
-
 #include <Eigen/LU>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
@@ -171,7 +170,8 @@ TEST_CASE("laser tracker gating: only near the prediction, same answer as whole-
   const auto scan = scanScene(scene, &rng);
   const auto whole = tracker.detect(scan);
   REQUIRE(whole);
-  const auto gated = tracker.detect(scan, LaserPrediction{a.translation() + Eigen::Vector2d(0.2, -0.1), 0.5});
+  const auto gated =
+      tracker.detect(scan, LaserPrediction{a.translation() + Eigen::Vector2d(0.2, -0.1), 0.5});
   REQUIRE(gated);
   CHECK((gated.detection->target.translation() - whole.detection->target.translation()).norm() <
         1e-6);
@@ -263,8 +263,8 @@ TEST_CASE("laser tracker rejects fin-like structures at wrong angles or lengths"
       const Eigen::Vector2d tip = apex + 0.25 * Eigen::Vector2d(std::cos(d0), std::sin(d0));
       // A wall going on sideways from one tip, across the line of sight, and one bending back
       // towards the laser from the other tip.
-      s.addWall(tip, tip + 0.6 * Eigen::Vector2d(std::cos(facing - kPi / 2),
-                                                 std::sin(facing - kPi / 2)));
+      s.addWall(
+          tip, tip + 0.6 * Eigen::Vector2d(std::cos(facing - kPi / 2), std::sin(facing - kPi / 2)));
       const auto r = tracker.detect(scanScene(s, &rng));
       INFO("reason " << r.reason);
       CHECK_FALSE(r);
@@ -307,11 +307,10 @@ TEST_CASE("laser tracker works at other angular resolutions", "[laser_tracker]")
 
 TEST_CASE("laser tracker handles empty and degenerate scans", "[laser_tracker]") {
   const LaserTargetTracker tracker;
-  auto empty = tracker::LaserScan::uniform(std::vector<float>(4096, 0.0f), -kPi, 2 * kPi / 4096,
-                                           0.05, 12);
+  auto empty =
+      tracker::LaserScan::uniform(std::vector<float>(4096, 0.0f), -kPi, 2 * kPi / 4096, 0.05, 12);
   CHECK(tracker.detect(empty).reason == "no_points");
-  CHECK_THROWS_AS(tracker::LaserScan::uniform({1.0f}, 0.0, 0.0, 0.0, 10.0),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(tracker::LaserScan::uniform({1.0f}, 0.0, 0.0, 0.0, 10.0), std::invalid_argument);
   tracker::LaserScan bad;
   bad.ranges = {1, 2};
   bad.angles = {0.1, 0.0};

@@ -2,8 +2,8 @@
 #include <cmath>
 
 #include "common/image_codec.h"
-#include "session_log_fixture.h"
 #include "common/occupancy_grid_lcm.h"
+#include "session_log_fixture.h"
 #include "viewer/view_state.h"
 
 using namespace tether::viewer;
@@ -142,7 +142,8 @@ TEST_CASE("the base's floor grid is kept, a malformed one refused", "[viewer][st
   tether::viewer::ViewState s;
   tether::common::StationGrid g;
   g.utime = 5;
-  g.grid = tether::common::OccupancyGrid(4, 3, 0.05, {1.0, 2.0}, tether::common::OccupancyGrid::kFree);
+  g.grid =
+      tether::common::OccupancyGrid(4, 3, 0.05, {1.0, 2.0}, tether::common::OccupancyGrid::kFree);
   g.grid.at(3, 2) = tether::common::OccupancyGrid::kOccupied;
   REQUIRE(s.apply(tether::common::toLcm(g)));
   REQUIRE(s.floorGrid());
