@@ -12,6 +12,19 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 # Warnings apply to project code only; third-party headers are included as SYSTEM.
 set(TETHER_WARNINGS -Wall -Wextra)
 
+# The libFuzzer harnesses of tests/fuzz (scripts/fuzz): clang only, every library they link
+# instrumented for coverage and checked by AddressSanitizer and UndefinedBehaviorSanitizer, and
+# nothing else of the project configured (tests/fuzz/fuzz_libraries.cmake).
+option(TETHER_FUZZ "Build only the fuzz harnesses (tests/fuzz) and the libraries they need" OFF)
+if(TETHER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TETHER_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(LCM REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui videoio calib3d)
@@ -26,8 +39,10 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   target_link_libraries(tether_nlopt INTERFACE NLopt::nlopt)
 endif()
-find_package(Catch2 2 REQUIRED)
-find_package(Java COMPONENTS Development)
+if(NOT TETHER_FUZZ)
+  find_package(Catch2 2 REQUIRED)
+  find_package(Java COMPONENTS Development)
+endif()
 
 # Where the shared real-data folder is expected (relative to the repository root).
 set(TETHER_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Real datasets")
@@ -36,11 +51,15 @@ set(TETHER_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 include(TetherModule)
 enable_testing()
 include(CTest)
-include(Catch)
 
 add_subdirectory(lcmtypes)
+if(TETHER_FUZZ)
+  add_subdirectory(tests/fuzz)  # with the parts of the modules it needs
+  return()
+endif()
 add_subdirectory(common)
 add_subdirectory(occupancy)
+include(Catch)
 foreach(module sim calibration tracker planner fusion landmarks features datasets relay base_robot explorer_robot session viewer bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -8,3 +8,5 @@ foreach(lib sim calibration tracker planner planner_world fusion landmarks featu
 endforeach()
 tether_program(tether-bench SOURCES ${bench_sources}
   DEPS tether_common CLI11::CLI11 nlohmann_json::nlohmann_json ${bench_libs})
+# Suites that run the repository's scripts (fuzz: scripts/fuzz) find them here.
+target_compile_definitions(tether-bench PRIVATE TETHER_SOURCE_DIR="${TETHER_SOURCE_DIR}")

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
                  "Switch these error sources off on top of the profile (comma separated; "
                  "simulator-world suites)")
       ->delimiter(',');
+  app.add_option("--seconds", opt.seconds,
+                 "Seconds each part of a timed suite runs (fuzz: per harness, default 60)")
+      ->check(CLI::PositiveNumber);
   std::string markdown_file;
   app.add_option("--markdown", markdown_file,
                  "Also write the suite's Markdown table (suites that make one, e.g. "

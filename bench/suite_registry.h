@@ -21,6 +21,7 @@ struct BenchOptions {
   std::vector<std::string> args;   // positional arguments after the suite name
   sim::SensorProfile profile = sim::SensorProfile::kRealistic;  // of every simulated sensor
   std::vector<std::string> sensors_off;  // error sources off on top of it (loadBenchWorld)
+  int seconds = 0;                 // for suites that run for a time (fuzz: per harness)
 };
 
 // A world with the sensor profile of the options applied.

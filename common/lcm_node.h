@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "common/lcm_decode.h"
+
 namespace tether::common {
 
 // The LCM URL used when neither --lcm-url nor LCM_DEFAULT_URL is given.
@@ -87,14 +89,7 @@ void LcmNode::subscribe(const std::string& name, Handler<Msg> handler,
   raw->fn = [this, handler = std::move(handler), validate = std::move(validate)](
                 const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
     Msg msg;
-    // A forged body can make the generated decoder throw (a negative or huge array count).
-    bool decoded = false;
-    try {
-      decoded = msg.decode(rbuf->data, 0, rbuf->data_size) == static_cast<int>(rbuf->data_size);
-    } catch (const std::exception&) {
-      decoded = false;
-    }
-    if (!decoded) {
+    if (!decodeMessage(rbuf->data, rbuf->data_size, msg)) {
       ++decode_errors_[ch];
       last_error_ = ch + ": message could not be decoded";
       return;

@@ -87,4 +87,29 @@ ValidationResult validate(const tether::visual_fix_t& m) {
   return std::nullopt;
 }
 
+ValidationResult validate(const tether::status_t& m) {
+  // Bounds far above what any process sends, so that a forged heartbeat cannot put megabytes
+  // into a summary or a progress line.
+  constexpr size_t kMaxName = 64, kMaxDetail = 4096;
+  constexpr int kMaxCounters = 1024;
+  if (m.process.empty() || m.process.size() > kMaxName) {
+    return "status: process name of " + std::to_string(m.process.size()) + " characters";
+  }
+  if (m.state.size() > kMaxName || m.detail.size() > kMaxDetail) {
+    return "status: state or detail longer than " + std::to_string(kMaxDetail) + " characters";
+  }
+  if (m.done < 0 || m.total < 0) {
+    return "status: progress " + std::to_string(m.done) + " of " + std::to_string(m.total);
+  }
+  if (m.num_counters < 0 || m.num_counters > kMaxCounters ||
+      m.counter_names.size() != static_cast<size_t>(m.num_counters) ||
+      m.counter_values.size() != static_cast<size_t>(m.num_counters)) {
+    return "status: " + std::to_string(m.num_counters) + " counters";
+  }
+  for (const std::string& name : m.counter_names) {
+    if (name.size() > kMaxName) return "status: counter name longer than 64 characters";
+  }
+  return std::nullopt;
+}
+
 }  // namespace tether::common

@@ -10,6 +10,7 @@
 #include "tether/laser_scan_t.hpp"
 #include "tether/odometry_t.hpp"
 #include "tether/pose_estimate_t.hpp"
+#include "tether/status_t.hpp"
 #include "tether/tracker_t.hpp"
 #include "tether/velocity_cmd_t.hpp"
 #include "tether/visual_fix_t.hpp"
@@ -26,6 +27,8 @@ ValidationResult validate(const tether::camera_request_t& m);
 ValidationResult validate(const tether::tracker_t& m);
 ValidationResult validate(const tether::pose_estimate_t& m);
 ValidationResult validate(const tether::visual_fix_t& m);
+// A process's heartbeat: a short name and state, bounded text, non-negative progress.
+ValidationResult validate(const tether::status_t& m);
 
 // A validator usable with LcmNode::subscribe.
 template <typename Msg>

@@ -156,7 +156,13 @@ void ParamReader::read(const std::string& key, std::vector<double>& value) {
 void ParamReader::finish() const {
   if (node_ && node_.IsMap()) {
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      // YAML allows a list or a mapping as a key ("? [a, b]"); no parameter has one.
+      if (!kv.first.IsScalar()) {
+        throw ParamError(source_ + ": " +
+                         (path_.empty() ? std::string("document") : "key '" + path_ + "'") +
+                         " has a key that is a list or mapping, not a parameter name");
+      }
+      const std::string key = kv.first.Scalar();
       if (!used_.count(key)) fail(key, "is not a known parameter (misspelt?)");
     }
   }

@@ -96,7 +96,8 @@ FeatureMap parseFeatureMap(const std::vector<uint8_t>& b, const std::string& nam
     throw FeatureMapFileError(pre +
                               "field 'byte_order_mark' is not 0x01020304 (not little-endian)");
   const uint64_t payload = h.u64("payload_size");
-  if (payload + 4 != b.size() - kHeaderSize)
+  // (A payload size near 2^64 must not wrap round to the bytes there are.)
+  if (payload > b.size() - kHeaderSize || payload + 4 != b.size() - kHeaderSize)
     throw FeatureMapFileError(pre + "field 'payload_size' = " + std::to_string(payload) +
                               " but the file holds " + std::to_string(b.size() - kHeaderSize) +
                               " bytes after the header (expected payload + 4): truncated or "

@@ -1,5 +1,7 @@
 #include "landmarks/learn_params_reader.h"
 
+#include <stdexcept>
+
 #include "common/param_reader.h"
 
 namespace tether::landmarks {
@@ -55,7 +57,11 @@ LearnParams readLearnParams(const std::string& file, const LearnParams& defaults
   r.read("seed", seed, 0);
   p.seed = static_cast<uint64_t>(seed);
   r.finish();
-  p.validate();
+  try {
+    p.validate();  // ranges that relate two fields
+  } catch (const std::invalid_argument& e) {
+    throw common::ParamError(file + ": " + e.what());
+  }
   return p;
 }
 

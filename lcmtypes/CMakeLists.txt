@@ -9,7 +9,8 @@ foreach(lcm_file ${TETHER_LCM_FILES})
   add_custom_command(
     OUTPUT ${header}
     COMMAND ${LCM_GEN_EXECUTABLE} --cpp --cpp-hpath ${gen_dir} ${lcm_file}
-    DEPENDS ${lcm_file}
+    COMMAND ${CMAKE_COMMAND} -DHEADER=${header} -P ${CMAKE_CURRENT_SOURCE_DIR}/harden_decoders.cmake
+    DEPENDS ${lcm_file} ${CMAKE_CURRENT_SOURCE_DIR}/harden_decoders.cmake
     COMMENT "lcm-gen ${type_name}"
     VERBATIM)
   list(APPEND headers ${header})

@@ -51,7 +51,8 @@ MapServerHeader readHeader(const std::string& file) {
   const std::set<std::string> known = {"image",           "resolution",  "origin", "negate",
                                        "occupied_thresh", "free_thresh", "mode"};
   for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) fail(file, "has a key that is a list or mapping, not a key name");
+    const std::string k = kv.first.Scalar();
     if (!known.count(k)) fail(file, "unknown key '" + k + "'");
   }
   for (const char* k : {"image", "resolution", "origin", "occupied_thresh", "free_thresh"}) {

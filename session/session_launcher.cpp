@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "common/channels.h"
+#include "common/message_validation.h"
 #include "common/shutdown_signal.h"
 #include "tether/status_t.hpp"
 
@@ -64,7 +65,8 @@ SessionLauncher::SessionLauncher(LaunchOptions options)
                                       for (const auto& c : o_.shown_counters)
                                         shown.push_back(counter(m, c.second));
                                       onStatus(m.process, m.done, m.total, m.state, shown, m.utime);
-                                    });
+                                    },
+                                    common::validateMessage<tether::status_t>);
 }
 
 SessionLauncher::~SessionLauncher() { stopAll(false); }

@@ -3,7 +3,7 @@ target_link_libraries(tether_test_main PUBLIC Catch2::Catch2)
 target_include_directories(tether_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(tether_test_main PRIVATE TETHER_SHARED_DATA="${TETHER_SHARED_DATA}")
 
-foreach(module architecture common occupancy sim calibration tracker planner fusion landmarks features datasets relay base_robot explorer_robot session viewer bench)
+foreach(module architecture fuzz common occupancy sim calibration tracker planner fusion landmarks features datasets relay base_robot explorer_robot session viewer bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -83,3 +83,15 @@ TEST_CASE("lists of mappings are read element by element", "[params]") {
   CHECK(x == 2.0);
   CHECK_THROWS_WITH(r.finish(), Catch::Contains("walls[1].y"));
 }
+
+TEST_CASE("a key that is a list or a mapping is a parameter error, not a YAML exception",
+          "[params]") {
+  for (const char* text : {"? [a, b]\n: 1\n", "laser:\n  ? {beams: 2}\n  : 1\n"}) {
+    ParamReader r = ParamReader::fromString(text, "odd.yaml");
+    LaserParams p;
+    CHECK_THROWS_AS(load(r, p), ParamError);
+    ParamReader again = ParamReader::fromString(text, "odd.yaml");
+    CHECK_THROWS_WITH(load(again, p), Catch::Contains("odd.yaml") &&
+                                          Catch::Contains("list or mapping"));
+  }
+}

@@ -77,6 +77,12 @@ TEST_CASE("bad feature map files are rejected naming file, field and value", "[f
   b.resize(b.size() - 10);
   CHECK_THAT(errorOf(b), Catch::Contains("payload_size") && Catch::Contains("truncated"));
 
+  // A payload size that wraps round to the 4 checksum bytes when 4 is added.
+  b = good;
+  b.resize(19 + 4 + 4 + 8);
+  for (int k = 0; k < 8; ++k) b[27 + k] = k == 0 ? 0xfc : 0xff;
+  CHECK_THAT(errorOf(b), Catch::Contains("payload_size") && Catch::Contains("truncated"));
+
   // The first point's x (after the fixed part of the payload) set to NaN.
   const size_t header = 19 + 4 + 4 + 8;
   const size_t fixed = 2 * 4 + 4 * 8 + 2 * 8 + 2 * 4 + 3 * 8 + 4 + 8 + 4 + 4 + 4;

@@ -115,5 +115,7 @@ TEST_CASE("a bad floor plan is refused naming the file, the key and the value",
                          "occupied_thresh: 0.65\nfree_thresh: 0.196\n"),
                     Contains("'resolution' is required"));
   CHECK_THROWS_WITH(load("mode.yaml", good + "mode: fancy\n"), Contains("'fancy'"));
+  CHECK_THROWS_WITH(load("listkey.yaml", "? [image]\n: m.pgm\n" + good),
+                    Contains("listkey.yaml") && Contains("list or mapping"));
   CHECK_THROWS_WITH(occupancy::loadMapServerFile(dir + "/absent.yaml"), Contains("absent.yaml"));
 }

@@ -1,0 +1,19 @@
+# tiny: a small 2.5 m x 2 m room for fast tests. Format: sim/worlds/README.md.
+name: tiny
+walls:
+  - {a: [0, 0], b: [2.5, 0], height: 2.5, texture: building.jpg, texture_scale: 1.2}
+  - {a: [2.5, 0], b: [2.5, 2], height: 2.5, texture: fruits.jpg, texture_scale: 0.8}
+  - {a: [2.5, 2], b: [0, 2], height: 2.5, intensity: 0.7,
+     posters: [{at: 0.4, width: 0.8, bottom: 0.6, height: 0.6, texture: starry_night.jpg},
+               {at: 1.5, width: 0.6, bottom: 0.5, height: 0.8, texture: baboon.jpg}]}
+  - {a: [0, 2], b: [0, 0], height: 2.5, texture: board.jpg, texture_scale: 0.9}
+boxes:
+  - {center: [2.1, 1.65], size: [0.5, 0.4], height: 0.7, texture: stuff.jpg}
+rooms:
+  - name: tiny
+    polygon: [[0, 0], [2.5, 0], [2.5, 2], [0, 2]]
+    base_station: [0.4, 1.0, 0]
+base:
+  start: [0.4, 1.0, 0]
+explorer:
+  start: [1.5, 1.0, 0]

@@ -1,0 +1,26 @@
+// LCM log files as tether's tools read them: tether-learn's CAPTURE reader
+// (landmarks/capture_log_reader.h), the report's session log (session/session_log.h) and
+// tether-view's reader that steps over damage (viewer/log_reader.h). The input is the log file.
+// Errors: TrainingSetError (no usable capture) and std::runtime_error from the file-opening
+// checks of the other two; an undecodable or damaged event is counted, never thrown.
+#include <stdexcept>
+
+#include "landmarks/capture_log_reader.h"
+#include "session/session_log.h"
+#include "tests/fuzz/fuzz_input.h"
+#include "viewer/log_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string file =
+      tether::fuzz::writeScratchFile("fuzz.lcmlog", tether::fuzz::asText(data, size));
+  try {
+    tether::landmarks::CaptureLogStats stats;
+    tether::landmarks::loadCaptureLog(file, "CAPTURE", &stats);
+  } catch (const tether::landmarks::TrainingSetError&) {
+  }
+  tether::session::readSessionLog(file);
+  tether::viewer::LogReader reader(file);
+  while (reader.next()) {
+  }
+  return 0;
+}

@@ -1,0 +1,14 @@
+// tether-learn --params (landmarks/learn_params_reader.h). Errors: common::ParamError.
+#include "common/param_reader.h"
+#include "landmarks/learn_params_reader.h"
+#include "tests/fuzz/fuzz_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string file =
+      tether::fuzz::writeScratchFile("learn.yaml", tether::fuzz::asText(data, size));
+  try {
+    tether::landmarks::readLearnParams(file);
+  } catch (const tether::common::ParamError&) {
+  }
+  return 0;
+}
