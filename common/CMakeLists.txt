@@ -2,6 +2,6 @@ tether_library(common
   SOURCES pose2.cpp tracker_relation.cpp param_reader.cpp lcm_node.cpp image_codec.cpp
           message_validation.cpp shutdown_signal.cpp waypoint_controller.cpp number_list.cpp
           shell_quote.cpp relocation.cpp occupancy_grid.cpp occupancy_grid_lcm.cpp
-          status_message.cpp camera_calibration.cpp
+          status_message.cpp camera_calibration.cpp lcm_log_check.cpp
   DEPS Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp tether_lcmtypes)
 target_include_directories(tether_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -28,12 +28,25 @@ bool CameraCalibration::distorted() const {
   return false;
 }
 
+namespace {
+// An absent node passes; a matrix must declare at most `max_elements` (integer rows and cols).
+void checkMatrixSize(const cv::FileNode& n, int max_elements, const std::string& file,
+                     const std::string& key) {
+  if (n.empty() || !n.isMap()) return;
+  const cv::FileNode rows = n["rows"], cols = n["cols"];
+  if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 0 || static_cast<int>(cols) < 0 ||
+      static_cast<int64_t>(static_cast<int>(rows)) * static_cast<int>(cols) > max_elements) {
+    fail(file, key, "must be a matrix of at most " + std::to_string(max_elements) + " elements");
+  }
+}
+}  // namespace
+
 CameraCalibration loadCalibration(const std::string& file) {
   if (!std::filesystem::exists(file)) fail(file, "", "does not exist");
   cv::FileStorage fs;
   try {
     fs.open(file, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error
     fail(file, "", std::string("is not an OpenCV FileStorage file: ") + e.what());
   }
   if (!fs.isOpened()) fail(file, "", "cannot be read as an OpenCV FileStorage file");
@@ -50,6 +63,9 @@ CameraCalibration loadCalibration(const std::string& file) {
                std::to_string(c.height));
     }
     cv::Mat k, d;
+    // OpenCV allocates the rows x cols a matrix node declares before reading its data.
+    checkMatrixSize(fs["camera_matrix"], 9, file, "camera_matrix");
+    checkMatrixSize(fs["distortion_coefficients"], 5, file, "distortion_coefficients");
     fs["camera_matrix"] >> k;
     if (k.rows != 3 || k.cols != 3) fail(file, "camera_matrix", "must be a 3x3 matrix");
     k.convertTo(k, CV_64F);
@@ -74,7 +90,9 @@ CameraCalibration loadCalibration(const std::string& file) {
     if (!fs["nr_of_frames"].empty()) fs["nr_of_frames"] >> c.views;
     if (!fs["nframes"].empty()) fs["nframes"] >> c.views;  // OpenCV's older sample
     if (!fs["source"].empty()) fs["source"] >> c.source;
-  } catch (const cv::Exception& e) {
+  } catch (const CalibrationError&) {
+    throw;
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from the parser
     fail(file, "", std::string("is malformed: ") + e.what());
   }
   if (c.source.empty()) c.source = file;

@@ -3,6 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstring>
+#include <optional>
 #include <vector>
 
 namespace tether::common {
@@ -75,12 +77,54 @@ bool hasSignature(const std::vector<uint8_t>& d, std::initializer_list<uint8_t> 
   }
   return true;
 }
+
+uint32_t bigEndian(const std::vector<uint8_t>& d, std::size_t at, int bytes) {
+  uint32_t v = 0;
+  for (int k = 0; k < bytes; ++k) v = (v << 8) | d[at + k];
+  return v;
+}
+
+// The width and height a PNG or JPEG header declares, read before decoding: the decoder
+// allocates the picture its header declares, so a forged header of a few hundred bytes could
+// otherwise cost gigabytes and a minute. nullopt when there is no such header where the format
+// puts it.
+std::optional<cv::Size> declaredSize(const std::vector<uint8_t>& d, int8_t encoding) {
+  if (encoding == tether::image_t::PNG) {
+    // Signature (8), then the IHDR chunk first: length (4), type (4), width (4), height (4).
+    if (d.size() < 24 || std::memcmp(&d[12], "IHDR", 4) != 0) return std::nullopt;
+    return cv::Size(static_cast<int>(bigEndian(d, 16, 4) & 0x7fffffff),
+                    static_cast<int>(bigEndian(d, 20, 4) & 0x7fffffff));
+  }
+  // JPEG: segments after SOI up to the frame header (SOF0..SOF15 but DHT, JPG and DAC), which
+  // holds precision (1), height (2), width (2).
+  std::size_t i = 2;
+  while (i + 4 <= d.size()) {
+    if (d[i] != 0xFF) return std::nullopt;
+    const uint8_t marker = d[i + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++i;
+      continue;
+    }
+    if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+      if (i + 9 > d.size()) return std::nullopt;
+      return cv::Size(static_cast<int>(bigEndian(d, i + 7, 2)),
+                      static_cast<int>(bigEndian(d, i + 5, 2)));
+    }
+    const uint32_t length = bigEndian(d, i + 2, 2);
+    if (length < 2) return std::nullopt;
+    i += 2 + length;
+  }
+  return std::nullopt;
+}
 }  // namespace
 
 cv::Mat decodeImage(const tether::image_t& msg) {
   const std::string what = std::string("image ") + std::to_string(msg.width) + "x" +
                            std::to_string(msg.height) + " " + encodingName(msg.encoding);
   if (msg.width <= 0 || msg.height <= 0) throw ImageCodecError(what + ": non-positive size");
+  if (static_cast<int64_t>(msg.width) * msg.height > kMaxImagePixels) {
+    throw ImageCodecError(what + ": more than " + std::to_string(kMaxImagePixels) + " pixels");
+  }
   if (msg.size != static_cast<int32_t>(msg.data.size())) {
     throw ImageCodecError(what + ": size field " + std::to_string(msg.size) + " but " +
                           std::to_string(msg.data.size()) + " data bytes");
@@ -105,7 +149,17 @@ cv::Mat decodeImage(const tether::image_t& msg) {
     default:
       throw ImageCodecError("image: unknown encoding code " + std::to_string(msg.encoding));
   }
-  out = cv::imdecode(msg.data, cv::IMREAD_UNCHANGED);
+  const std::optional<cv::Size> declared = declaredSize(msg.data, msg.encoding);
+  if (!declared) throw ImageCodecError(what + ": payload has no readable image header");
+  if (*declared != cv::Size(msg.width, msg.height)) {
+    throw ImageCodecError(what + ": payload decodes to " + std::to_string(declared->width) + "x" +
+                          std::to_string(declared->height) + " (its header says)");
+  }
+  try {
+    out = cv::imdecode(msg.data, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw ImageCodecError(what + ": payload cannot be decoded: " + e.what());
+  }
   if (out.empty()) throw ImageCodecError(what + ": payload is truncated or corrupt");
   if (out.channels() == 3) cv::cvtColor(out, out, cv::COLOR_BGR2GRAY);
   if (out.type() != CV_8UC1) throw ImageCodecError(what + ": payload is not 8-bit grey");

@@ -29,8 +29,13 @@ tether::image_t jpegImageMessage(const std::vector<uint8_t>& jpeg, int width, in
                                  int64_t utime, const CameraIntrinsics& k = {}, double pan = 0.0,
                                  int64_t request_id = -1);
 
+// The largest image decodeImage accepts (8192 x 4096): far above any camera tether drives, and
+// a bound on what one forged message can make a process allocate.
+constexpr int64_t kMaxImagePixels = int64_t{1} << 25;
+
 // Decodes to an 8-bit single-channel image. Throws ImageCodecError when the payload is
-// truncated, not of the stated encoding, or of another size than width x height.
+// truncated, not of the stated encoding, of another size than width x height (checked on its
+// header, before anything is decoded) or larger than kMaxImagePixels.
 cv::Mat decodeImage(const tether::image_t& msg);
 
 const char* encodingName(int8_t encoding);

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "common/image_codec.h"
+#include "common/lcm_log_check.h"
 #include "tether/capture_t.hpp"
 
 namespace tether::landmarks {
@@ -31,7 +32,9 @@ TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
     ++st.bad;
     if (st.first_error.empty()) st.first_error = why;
   };
-  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+  // A damaged event header ends the reading (the log is read as cut off there).
+  while (const lcm::LogEvent* ev =
+             fp && common::nextLogEventFits(fp) ? log.readNextEvent() : nullptr) {
     if (ev->channel != channel) continue;
     ++st.events;
     const std::string where = "event " + std::to_string(ev->eventnum);

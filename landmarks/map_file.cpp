@@ -277,8 +277,10 @@ RbfModel readRbf(Reader& r, int observation_count, double sigma, double lambda) 
     r.fail("centre_count", "= " + std::to_string(n) + " exceeds observation_count " +
                                std::to_string(observation_count));
   }
+  // Read before the comma initializer: one left unfinished by a throw asserts.
+  const double bias_u = r.f64("bias"), bias_v = r.f64("bias");
   Eigen::VectorXd bias(2);
-  bias << r.f64("bias"), r.f64("bias");
+  bias << bias_u, bias_v;
   Eigen::MatrixXd centres(n, 2), weights(n, 2);
   for (uint32_t i = 0; i < n; ++i)
     for (int d = 0; d < 2; ++d) centres(i, d) = r.f64("centres");

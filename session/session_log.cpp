@@ -7,6 +7,7 @@
 
 #include "common/angle.h"
 #include "common/channels.h"
+#include "common/lcm_log_check.h"
 #include "common/lcm_convert.h"
 #include "tether/truth_t.hpp"
 
@@ -24,7 +25,10 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
   lcm::LogFile log(path, "r");
   if (!log.good()) throw std::runtime_error("cannot open LCM log " + path);
   SessionLog s;
-  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+  std::FILE* fp = log.getFilePtr();
+  // A damaged event header ends the reading (the log is read as cut off there).
+  while (const lcm::LogEvent* ev =
+             fp && common::nextLogEventFits(fp) ? log.readNextEvent() : nullptr) {
     ++s.events_by_channel[ev->channel];
     if (ev->channel.rfind(prefix, 0) != 0) continue;
     const std::string name = ev->channel.substr(prefix.size());

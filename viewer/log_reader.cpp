@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/lcm_log_check.h"
+
 namespace tether::viewer {
 
 namespace {
@@ -23,7 +25,9 @@ const lcm::LogEvent* LogReader::next() {
   while (true) {
     const long before = std::ftell(f);
     if (before < 0 || before >= size_) return nullptr;
-    if (const lcm::LogEvent* ev = log_->readNextEvent()) return ev;
+    if (common::nextLogEventFits(f)) {
+      if (const lcm::LogEvent* ev = log_->readNextEvent()) return ev;
+    }
     // LogFile gave up before the end: skip to the next header after the failed one.
     ++damaged_;
     const bool found = resync(before + 1);

@@ -54,6 +54,23 @@ TEST_CASE("truncated or mislabelled image payloads are rejected", "[image_codec]
     png.width = 100;
     CHECK_THROWS_WITH(decodeImage(png), Catch::Contains("decodes to 320x240"));
   }
+  SECTION("a JPEG header declaring another size than the message") {
+    tether::image_t jpeg = encodeImage(img, tether::image_t::JPEG, 0);
+    // The frame header (SOF0, FF C0): length (2), precision (1), height (2), width (2).
+    size_t sof = 2;
+    while (!(jpeg.data[sof] == 0xFF && jpeg.data[sof + 1] == 0xC0))
+      sof += 2 + ((jpeg.data[sof + 2] << 8) | jpeg.data[sof + 3]);
+    for (int k : {5, 7}) {  // 30000 x 30000: the decoder would allocate 900 MB
+      jpeg.data[sof + k] = 30000 >> 8;
+      jpeg.data[sof + k + 1] = 30000 & 0xff;
+    }
+    CHECK_THROWS_WITH(decodeImage(jpeg), Catch::Contains("decodes to 30000x30000"));
+    jpeg.width = jpeg.height = 30000;
+    CHECK_THROWS_WITH(decodeImage(jpeg), Catch::Contains("pixels"));
+    jpeg.width = 1 << 14;
+    jpeg.height = 1 << 11;  // within the limit, but not what the header says
+    CHECK_THROWS_WITH(decodeImage(jpeg), Catch::Contains("decodes to 30000x30000"));
+  }
   SECTION("short raw gray8") {
     tether::image_t raw = encodeImage(img, tether::image_t::GRAY8, 0);
     raw.data.pop_back();
