@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "common/channels.h"
+#include "common/message_validation.h"
 #include "common/shutdown_signal.h"
 #include "tether/status_t.hpp"
 
@@ -58,13 +59,14 @@ SessionLauncher::SessionLauncher(LaunchOptions options)
       shown_(o_.shown_counters.size(), 0),
       last_progress_(std::chrono::steady_clock::now()) {
   common::installShutdownHandlers();
-  node_.subscribe<tether::status_t>(common::channels::kStatus,
-                                    [this](const tether::status_t& m, const std::string&) {
-                                      std::vector<int64_t> shown;
-                                      for (const auto& c : o_.shown_counters)
-                                        shown.push_back(counter(m, c.second));
-                                      onStatus(m.process, m.done, m.total, m.state, shown, m.utime);
-                                    });
+  node_.subscribe<tether::status_t>(
+      common::channels::kStatus,
+      [this](const tether::status_t& m, const std::string&) {
+        std::vector<int64_t> shown;
+        for (const auto& c : o_.shown_counters) shown.push_back(counter(m, c.second));
+        onStatus(m.process, m.done, m.total, m.state, shown, m.utime);
+      },
+      common::validateMessage<tether::status_t>);
 }
 
 SessionLauncher::~SessionLauncher() { stopAll(false); }

@@ -8,6 +8,7 @@
 #include "common/angle.h"
 #include "common/channels.h"
 #include "common/lcm_convert.h"
+#include "common/lcm_log_check.h"
 #include "common/lcm_log_reader.h"
 #include "tether/truth_t.hpp"
 
