@@ -5,6 +5,8 @@ tether_test(test_common
   DEPS tether_common)
 tether_program(tether-test-lcm-echo SOURCES lcm_echo_main.cpp DEPS tether_common)
 add_dependencies(test_common tether-test-lcm-echo)
-# test_lcm_node forges a message's array count after encoding it: gcc 12 then sees
-# lcm_coretypes.h's inlined encoders write past the buffer (a false -Warray-bounds).
-set_source_files_properties(test_lcm_node.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+# These tests forge messages' counts and bodies around the generated coders: gcc 12, inlining
+# them, then warns inside lcm_coretypes.h and the generated headers (false -Warray-bounds and
+# -Wmaybe-uninitialized on the hash that decode reads first).
+set_source_files_properties(test_lcm_node.cpp test_lcm_decode.cpp PROPERTIES COMPILE_OPTIONS
+                            "-Wno-array-bounds;-Wno-maybe-uninitialized")
