@@ -36,7 +36,13 @@ void checkMatrixSize(const cv::FileNode& n, int max_elements, const std::string&
   const cv::FileNode rows = n["rows"], cols = n["cols"];
   if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 0 || static_cast<int>(cols) < 0 ||
       static_cast<int64_t>(static_cast<int>(rows)) * static_cast<int>(cols) > max_elements) {
-    fail(file, key, "must be a matrix of at most " + std::to_string(max_elements) + " elements");
+    const std::string declared =
+        rows.isInt() && cols.isInt()
+            ? std::to_string(static_cast<int>(rows)) + "x" + std::to_string(static_cast<int>(cols))
+            : std::string("no integer rows and cols");
+    fail(file, key,
+         "must be a matrix of at most " + std::to_string(max_elements) + " elements, not " +
+             declared);
   }
 }
 }  // namespace
