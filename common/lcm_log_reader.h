@@ -6,10 +6,11 @@
 // through this, so a damaged log reads the same everywhere.
 
 #include <cstdint>
-#include <exception>
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
+
+#include "common/lcm_decode.h"
 
 namespace tether::common {
 
@@ -40,15 +41,11 @@ class LcmLogReader {
   std::string last_damage_;
 };
 
-// Decodes an event's payload as Msg: false when it does not decode whole (a forged or torn body
-// can make the generated decoder throw; that is false too).
+// Decodes an event's payload as Msg (common/lcm_decode.h: false, never a throw, when it does not
+// decode whole).
 template <typename Msg>
 bool decodeEvent(const lcm::LogEvent& ev, Msg& msg) {
-  try {
-    return msg.decode(ev.data, 0, ev.datalen) == ev.datalen;
-  } catch (const std::exception&) {
-    return false;
-  }
+  return ev.datalen >= 0 && decodeMessage(ev.data, static_cast<size_t>(ev.datalen), msg);
 }
 
 }  // namespace tether::common
