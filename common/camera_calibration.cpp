@@ -1,10 +1,15 @@
 #include "common/camera_calibration.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <vector>
 
 namespace tether::common {
 
@@ -29,77 +34,105 @@ bool CameraCalibration::distorted() const {
 }
 
 namespace {
-// An absent node passes; a matrix must declare at most `max_elements` (integer rows and cols).
-void checkMatrixSize(const cv::FileNode& n, int max_elements, const std::string& file,
-                     const std::string& key) {
-  if (n.empty() || !n.isMap()) return;
-  const cv::FileNode rows = n["rows"], cols = n["cols"];
-  if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 0 || static_cast<int>(cols) < 0 ||
-      static_cast<int64_t>(static_cast<int>(rows)) * static_cast<int>(cols) > max_elements) {
-    const std::string declared =
-        rows.isInt() && cols.isInt()
-            ? std::to_string(static_cast<int>(rows)) + "x" + std::to_string(static_cast<int>(cols))
-            : std::string("no integer rows and cols");
-    fail(file, key,
-         "must be a matrix of at most " + std::to_string(max_elements) + " elements, not " +
-             declared);
+
+// OpenCV writes "%YAML:1.0", which no YAML parser accepts as a directive; the rest of its
+// FileStorage YAML is plain YAML 1.1 with `!!opencv-matrix` tags.
+std::string yamlText(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "", "cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  if (s.rfind("%YAML:", 0) == 0) s.erase(0, std::min(s.find('\n'), s.size()));
+  return s;
+}
+
+template <typename T>
+T scalar(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsDefined() || !n.IsScalar()) fail(file, key, "must be a number");
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(file, key, "must be a number, not '" + n.Scalar().substr(0, 40) + "'");
   }
 }
+
+// An !!opencv-matrix mapping (rows, cols, data) of at most `max_elements`, row-major.
+std::vector<double> matrix(const YAML::Node& n, int max_elements, const std::string& file,
+                           const std::string& key, int* rows_out, int* cols_out) {
+  if (!n.IsDefined() || !n.IsMap()) fail(file, key, "must be a matrix (rows, cols, dt, data)");
+  const long rows = scalar<long>(n["rows"], file, key + ".rows");
+  const long cols = scalar<long>(n["cols"], file, key + ".cols");
+  if (rows < 0 || cols < 0 || rows * cols > max_elements) {
+    fail(file, key,
+         "must be a matrix of at most " + std::to_string(max_elements) + " elements, not " +
+             std::to_string(rows) + "x" + std::to_string(cols));
+  }
+  const YAML::Node data = n["data"];
+  if (!data.IsDefined() || !data.IsSequence() || static_cast<long>(data.size()) != rows * cols) {
+    fail(file, key + ".data", "must list rows x cols = " + std::to_string(rows * cols) + " values");
+  }
+  std::vector<double> values;
+  for (const auto& v : data) {
+    values.push_back(scalar<double>(v, file, key + ".data"));
+    if (!std::isfinite(values.back())) fail(file, key + ".data", "is not finite");
+  }
+  *rows_out = static_cast<int>(rows);
+  *cols_out = static_cast<int>(cols);
+  return values;
+}
+
+void readIntrinsics(const YAML::Node& root, const std::string& file, CameraCalibration* c) {
+  int rows = 0, cols = 0;
+  const auto k = matrix(root["camera_matrix"], 9, file, "camera_matrix", &rows, &cols);
+  if (rows != 3 || cols != 3) fail(file, "camera_matrix", "must be a 3x3 matrix");
+  c->intrinsics = {k[0], k[4], k[2], k[5]};
+  if (!(c->intrinsics.fx > 0) || !(c->intrinsics.fy > 0) || k[1] != 0.0) {
+    fail(file, "camera_matrix", "must hold fx > 0, fy > 0, finite cx, cy and no skew");
+  }
+  if (!root["distortion_coefficients"]) return;
+  const auto d =
+      matrix(root["distortion_coefficients"], 5, file, "distortion_coefficients", &rows, &cols);
+  if (d.size() != 4 && d.size() != 5) {
+    fail(file, "distortion_coefficients",
+         "must hold 4 or 5 values (k1 k2 p1 p2 [k3]), got " + std::to_string(d.size()));
+  }
+  std::copy(d.begin(), d.end(), c->distortion.begin());
+}
+
 }  // namespace
 
+// Read with yaml-cpp rather than cv::FileStorage: OpenCV 4.6's parser hangs on some malformed
+// files and allocates whatever size a matrix declares.
 CameraCalibration loadCalibration(const std::string& file) {
   if (!std::filesystem::exists(file)) fail(file, "", "does not exist");
-  cv::FileStorage fs;
+  YAML::Node root;
   try {
-    fs.open(file, cv::FileStorage::READ);
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error
-    fail(file, "", std::string("is not an OpenCV FileStorage file: ") + e.what());
+    root = YAML::Load(yamlText(file));
+  } catch (const YAML::Exception& e) {
+    fail(file, "", std::string("is not YAML: ") + e.what());
   }
-  if (!fs.isOpened()) fail(file, "", "cannot be read as an OpenCV FileStorage file");
+  if (!root.IsMap()) fail(file, "", "must be a mapping of calibration keys");
   CameraCalibration c;
-  try {
-    if (fs["image_width"].empty() || fs["image_height"].empty()) {
-      fail(file, "image_width", "and image_height are required");
-    }
-    fs["image_width"] >> c.width;
-    fs["image_height"] >> c.height;
-    if (c.width <= 0 || c.height <= 0) {
-      fail(file, "image_width",
-           "/image_height must be positive, got " + std::to_string(c.width) + "x" +
-               std::to_string(c.height));
-    }
-    cv::Mat k, d;
-    // OpenCV allocates the rows x cols a matrix node declares before reading its data.
-    checkMatrixSize(fs["camera_matrix"], 9, file, "camera_matrix");
-    checkMatrixSize(fs["distortion_coefficients"], 5, file, "distortion_coefficients");
-    fs["camera_matrix"] >> k;
-    if (k.rows != 3 || k.cols != 3) fail(file, "camera_matrix", "must be a 3x3 matrix");
-    k.convertTo(k, CV_64F);
-    c.intrinsics = {k.at<double>(0, 0), k.at<double>(1, 1), k.at<double>(0, 2), k.at<double>(1, 2)};
-    if (!(c.intrinsics.fx > 0) || !(c.intrinsics.fy > 0) || !std::isfinite(c.intrinsics.cx) ||
-        !std::isfinite(c.intrinsics.cy) || k.at<double>(0, 1) != 0.0) {
-      fail(file, "camera_matrix", "must hold fx > 0, fy > 0, finite cx, cy and no skew");
-    }
-    fs["distortion_coefficients"] >> d;
-    if (!d.empty()) {
-      d.convertTo(d, CV_64F);
-      if (d.total() != 4 && d.total() != 5) {
-        fail(file, "distortion_coefficients",
-             "must hold 4 or 5 values (k1 k2 p1 p2 [k3]), got " + std::to_string(d.total()));
-      }
-      for (size_t i = 0; i < d.total(); ++i) {
-        c.distortion[i] = d.at<double>(static_cast<int>(i));
-        if (!std::isfinite(c.distortion[i])) fail(file, "distortion_coefficients", "is not finite");
-      }
-    }
-    if (!fs["avg_reprojection_error"].empty()) fs["avg_reprojection_error"] >> c.rms_px;
-    if (!fs["nr_of_frames"].empty()) fs["nr_of_frames"] >> c.views;
-    if (!fs["nframes"].empty()) fs["nframes"] >> c.views;  // OpenCV's older sample
-    if (!fs["source"].empty()) fs["source"] >> c.source;
-  } catch (const CalibrationError&) {
-    throw;
-  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from the parser
-    fail(file, "", std::string("is malformed: ") + e.what());
+  if (!root["image_width"] || !root["image_height"]) {
+    fail(file, "image_width", "and image_height are required");
+  }
+  c.width = scalar<int>(root["image_width"], file, "image_width");
+  c.height = scalar<int>(root["image_height"], file, "image_height");
+  if (c.width <= 0 || c.height <= 0) {
+    fail(file, "image_width",
+         "/image_height must be positive, got " + std::to_string(c.width) + "x" +
+             std::to_string(c.height));
+  }
+  readIntrinsics(root, file, &c);
+  if (root["avg_reprojection_error"]) {
+    c.rms_px = scalar<double>(root["avg_reprojection_error"], file, "avg_reprojection_error");
+  }
+  if (root["nr_of_frames"]) c.views = scalar<int>(root["nr_of_frames"], file, "nr_of_frames");
+  if (root["nframes"]) c.views = scalar<int>(root["nframes"], file, "nframes");  // older sample
+  if (root["source"]) {
+    if (!root["source"].IsScalar()) fail(file, "source", "must be text");
+    c.source = root["source"].Scalar();
   }
   if (c.source.empty()) c.source = file;
   return c;

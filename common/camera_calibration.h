@@ -6,7 +6,8 @@
 // File format: OpenCV FileStorage YAML with the keys OpenCV's own calibration sample writes
 // (image_width, image_height, camera_matrix, distortion_coefficients, avg_reprojection_error,
 // nr_of_frames), so that a calibration made with OpenCV's tools loads as it is; tether adds
-// `source` (what it was estimated from). Distortion is OpenCV's model: k1, k2, p1, p2, k3.
+// `source` (what it was estimated from); other keys OpenCV's tools write are ignored. Distortion
+// is OpenCV's model: k1, k2, p1, p2, k3.
 
 #include <array>
 #include <opencv2/core.hpp>
