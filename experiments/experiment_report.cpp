@@ -152,7 +152,7 @@ std::string positionsMarkdown(const ExperimentSpec& spec, const ReportContext& c
      << " landmarks of the map in view at their true pose (the map has nothing there to localize "
         "them with: blank wall areas, a wall or box too near), and "
      << s.rejections.featureless << " were featureless (under "
-     << num(100 * spec.localizer.featureless_fraction, 0)
+     << num(100 * spec.localizer.acceptance.featureless_fraction, 0)
      << " % of the image on an edge: a blank surface that no map and no localizer can place)";
   for (const auto& d : s.by_direction) {
     md << (&d == &s.by_direction.front() ? ". By direction: " : "; ")

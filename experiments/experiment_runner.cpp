@@ -262,8 +262,8 @@ void evaluatePositions(const landmarks::MapLocalizer& localizer,
   r["trials"] = trialsJson(trials);
   r["metrics"] = o->metrics;
   r["median_ms_per_image"] = ctx->median_ms_per_image;
-  o->markdown =
-      positionsMarkdown(spec, *ctx, summary, sweep, localizer.params().min_log_likelihood_ratio);
+  o->markdown = positionsMarkdown(spec, *ctx, summary, sweep,
+                                  localizer.params().acceptance.min_log_likelihood_ratio);
   if (peer) {
     std::error_code ec;
     const auto bytes = fs::file_size(map_file, ec);

@@ -38,26 +38,28 @@ AcceptanceTests runTests(const SearchContext& ctx, const VerifiedPose& best, int
   const LocalizerParams& p = ctx.params;
   const PosteriorSummary& sum = best.sum;
   AcceptanceTests t;
-  if (sum.inliers < p.min_inliers) {
+  if (sum.inliers < p.acceptance.min_inliers) {
     t.inliers = "too few inliers (" + std::to_string(sum.inliers) + " < " +
-                std::to_string(p.min_inliers) + ")";
+                std::to_string(p.acceptance.min_inliers) + ")";
   }
-  if (best.score < p.min_log_likelihood_ratio) {
+  if (best.score < p.acceptance.min_log_likelihood_ratio) {
     t.ratio = "log-likelihood ratio " + std::to_string(best.score) + " < " +
-              std::to_string(p.min_log_likelihood_ratio) + " (" + std::to_string(best.found) +
-              " of " + std::to_string(best.in_view) + " landmarks in view found)";
+              std::to_string(p.acceptance.min_log_likelihood_ratio) + " (" +
+              std::to_string(best.found) + " of " + std::to_string(best.in_view) +
+              " landmarks in view found)";
   }
-  if (best.best_view_fit < p.min_found_fraction - 1e-9) {
+  if (best.best_view_fit < p.acceptance.min_found_fraction - 1e-9) {
     t.fit = "only " + std::to_string(best.found) + " of " + std::to_string(best.in_view) +
             " landmarks expected in view found (best view: " +
             std::to_string(static_cast<int>(std::lround(100 * best.best_view_fit))) + " %)";
   }
   if (rank < 3) t.rank = "pose not constrained (singular information)";
-  if (ctx.guided && best.score - rival < p.ambiguity_margin) {
-    t.ambiguity = "ambiguous: a pose " +
-                  std::to_string(static_cast<int>(std::lround(100 * p.ambiguity_distance_m))) +
-                  "+ cm away scores within " + std::to_string(p.ambiguity_margin) + " (ratio " +
-                  std::to_string(rival) + ")";
+  if (ctx.guided && best.score - rival < p.acceptance.ambiguity_margin) {
+    t.ambiguity =
+        "ambiguous: a pose " +
+        std::to_string(static_cast<int>(std::lround(100 * p.acceptance.ambiguity_distance_m))) +
+        "+ cm away scores within " + std::to_string(p.acceptance.ambiguity_margin) + " (ratio " +
+        std::to_string(rival) + ")";
   }
   t.edge = edgeTest(ctx, best);
   return t;
@@ -68,7 +70,7 @@ AcceptanceTests runTests(const SearchContext& ctx, const VerifiedPose& best, int
 double bestRival(const SearchContext& ctx, const SearchState& state) {
   double rival = -std::numeric_limits<double>::infinity();
   for (const auto& [x, score] : state.scored) {
-    if ((x.head<2>() - state.best.x.head<2>()).norm() > ctx.params.ambiguity_distance_m)
+    if ((x.head<2>() - state.best.x.head<2>()).norm() > ctx.params.acceptance.ambiguity_distance_m)
       rival = std::max(rival, score);
   }
   return rival;
@@ -102,7 +104,7 @@ LocalizationResult rejectedResult(const LandmarkMap& map, const LocalizerParams&
   r.covariance.setZero();
   r.covariance(0, 0) = (xb - xa) * (xb - xa) / 12.0;
   r.covariance(1, 1) = (yb - ya) * (yb - ya) / 12.0;
-  const double w = 2.0 * common::deg2rad(params.heading_search_deg);
+  const double w = 2.0 * common::deg2rad(params.candidates.heading_search_deg);
   r.covariance(2, 2) = hyps.size() > 1 ? common::kPi * common::kPi / 3.0 : w * w / 12.0;
   r.heading_id = h ? h->heading_id : -1;
   return r;

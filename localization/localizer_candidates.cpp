@@ -21,7 +21,8 @@ struct GridTerm {
 
 std::vector<GridTerm> gridTerms(const SearchContext& ctx, const BottomUpPosterior& b) {
   const LocalizerParams& p = ctx.params;
-  const double var = p.min_sigma_px * p.min_sigma_px + p.grid_sigma_px * p.grid_sigma_px;
+  const double var = p.likelihood.min_sigma_px * p.likelihood.min_sigma_px +
+                     p.candidates.grid_sigma_px * p.candidates.grid_sigma_px;
   std::vector<GridTerm> terms(b.obs.size());
   for (size_t i = 0; i < b.obs.size(); ++i) {
     Eigen::Matrix2d S = b.obs[i].model->covariance();
@@ -72,9 +73,10 @@ void scoreHypothesis(const SearchContext& ctx, int h, std::vector<GridStart>* al
   const BottomUpPosterior& b = ctx.bottom_up[h];
   if (b.obs.empty()) return;
   const int cells = grid.cells();
-  const int kt = static_cast<int>(std::floor(p.heading_search_deg / p.heading_step_deg + 1e-9));
+  const int kt = static_cast<int>(
+      std::floor(p.candidates.heading_search_deg / p.candidates.heading_step_deg + 1e-9));
   const PoseBounds& bounds = ctx.map.headings[ctx.hyps[h].g0].bounds;
-  const double m = p.bounds_margin_m + 1e-9;
+  const double m = p.candidates.bounds_margin_m + 1e-9;
   const int n = static_cast<int>(b.obs.size());
   const std::vector<GridTerm> terms = gridTerms(ctx, b);
   std::vector<char> inside(cells, 0);
@@ -117,9 +119,10 @@ std::vector<GridStart> gridStarts(const SearchContext& ctx) {
   if (!all.empty()) {
     double top = -kInf;
     for (const GridStart& a : all) top = std::max(top, a.score);
-    all.erase(std::remove_if(all.begin(), all.end(),
-                             [&](const GridStart& a) { return a.score < top - p.start_gap; }),
-              all.end());
+    all.erase(
+        std::remove_if(all.begin(), all.end(),
+                       [&](const GridStart& a) { return a.score < top - p.optimiser.start_gap; }),
+        all.end());
   }
   // Best first, popped from a heap: only the few that become starts are ever ordered.
   const auto lower = [](const GridStart& a, const GridStart& b) { return a.score < b.score; };
@@ -139,7 +142,7 @@ std::vector<GridStart> gridStarts(const SearchContext& ctx) {
     }
     if (near) continue;
     starts.push_back(s);
-    if (static_cast<int>(starts.size()) >= p.starts) break;
+    if (static_cast<int>(starts.size()) >= p.optimiser.starts) break;
   }
   return starts;
 }

@@ -16,8 +16,8 @@ struct GridStart {
   int h, cx, cy, t;  // t: heading steps from the hypothesis' centre
 };
 
-// Up to params.starts cells, best first, each more than two cells or heading steps from every
-// better one, all within params.start_gap of the best cell.
+// Up to params.optimiser.starts cells, best first, each more than two cells or heading steps from
+// every better one, all within params.optimiser.start_gap of the best cell.
 std::vector<GridStart> gridStarts(const SearchContext& ctx);
 
 }  // namespace tether::landmarks

@@ -29,9 +29,10 @@ double trainingSpacing(const HeadingMap& g) {
 // The guided search covers the model's own spread: 2.5 sigma of its larger axis.
 int guidedRadius(const LandmarkModel& lm, const LocalizerParams& p) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(lm.cv_covariance);
-  const double sd = std::sqrt(std::max(0.0, es.eigenvalues()(1)) + p.min_sigma_px * p.min_sigma_px);
-  return std::clamp(static_cast<int>(std::ceil(2.5 * sd)), p.guided_radius_px,
-                    p.guided_max_radius_px);
+  const double sd = std::sqrt(std::max(0.0, es.eigenvalues()(1)) +
+                              p.likelihood.min_sigma_px * p.likelihood.min_sigma_px);
+  return std::clamp(static_cast<int>(std::ceil(2.5 * sd)), p.verification.guided_radius_px,
+                    p.verification.guided_max_radius_px);
 }
 
 // g.poses and g.seen from the models' centres.
@@ -91,13 +92,13 @@ SearchGrid SearchGrid::over(const LandmarkMap& map, const LocalizerParams& param
     ya = std::min(ya, h.bounds.y_min);
     yb = std::max(yb, h.bounds.y_max);
   }
-  const double m = params.bounds_margin_m;
+  const double m = params.candidates.bounds_margin_m;
   xa -= m, xb += m, ya -= m, yb += m;
   SearchGrid grid;
-  grid.step = params.grid_spacing_m > 0.0
-                  ? params.grid_spacing_m
-                  : std::max(params.grid_min_spacing_m,
-                             std::sqrt((xb - xa) * (yb - ya) / params.grid_cells));
+  grid.step = params.candidates.grid_spacing_m > 0.0
+                  ? params.candidates.grid_spacing_m
+                  : std::max(params.candidates.grid_min_spacing_m,
+                             std::sqrt((xb - xa) * (yb - ya) / params.candidates.grid_cells));
   grid.nx = std::max(1, static_cast<int>(std::floor((xb - xa) / grid.step)) + 1);
   grid.ny = std::max(1, static_cast<int>(std::floor((yb - ya) / grid.step)) + 1);
   grid.x0 = 0.5 * (xa + xb) - 0.5 * grid.step * (grid.nx - 1);
@@ -121,14 +122,14 @@ LocalizerGroup LocalizerGroup::build(const HeadingMap& h, const LandmarkMap& map
     g.predictors.emplace_back(lm);
     g.radius.push_back(guidedRadius(lm, params));
   }
-  if (params.twin_min_votes > 0) {
+  if (params.refiners.twin_min_votes > 0) {
     TwinParams tp;
-    tp.min_correlation = params.twin_min_correlation;
-    tp.min_shift_m = params.ambiguity_distance_m;
+    tp.min_correlation = params.refiners.twin_min_correlation;
+    tp.min_shift_m = params.acceptance.ambiguity_distance_m;
     g.twins = findTwins(h, g.predictors, tp);
   }
-  if (params.support_radius_m > 0.0) {
-    g.support = params.support_radius_m;
+  if (params.likelihood.support_radius_m > 0.0) {
+    g.support = params.likelihood.support_radius_m;
   } else {
     const double s = trainingSpacing(h);
     g.support = s > 0.0 ? 1.5 * s : 0.3;

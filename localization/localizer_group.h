@@ -21,7 +21,7 @@ struct SearchGrid {
   double x0 = 0.0, y0 = 0.0, step = 0.1;  // origin and spacing (m)
   int nx = 1, ny = 1;
 
-  // Over the map's pose bounds plus params.bounds_margin_m, centred on them.
+  // Over the map's pose bounds plus params.candidates.bounds_margin_m, centred on them.
   static SearchGrid over(const LandmarkMap& map, const LocalizerParams& params);
   int cells() const { return nx * ny; }
   double cellX(int c) const { return x0 + step * (c % nx); }

@@ -73,9 +73,9 @@ std::vector<Optimum> optimiseStarts(const SearchContext& ctx,
     Eigen::Vector3d x(grid.x0 + grid.step * s.cx, grid.y0 + grid.step * s.cy,
                       ctx.hyps[s.h].theta_center + s.t * ctx.step_t);
     const PosePosterior& post = *ctx.bottom_up[s.h].post;
-    if (p.anneal_sigma_px > 0.0)
-      x = optimisePose(post, x, lo, hi, p.anneal_sigma_px, p.max_evaluations);
-    x = optimisePose(post, x, lo, hi, 0.0, p.max_evaluations);
+    if (p.optimiser.anneal_sigma_px > 0.0)
+      x = optimisePose(post, x, lo, hi, p.optimiser.anneal_sigma_px, p.optimiser.max_evaluations);
+    x = optimisePose(post, x, lo, hi, 0.0, p.optimiser.max_evaluations);
     optima.push_back(
         {post.logPosterior(x) + post.observations().size() * std::log(ctx.area), s.h, x});
   }

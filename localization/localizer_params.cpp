@@ -13,8 +13,8 @@ std::string number(double v) {
   return s.str();
 }
 
-// Checks every field against its range; the first outside it throws, naming the group (the
-// struct), the field and the value.
+// Checks every field against its range; the first outside it throws, naming the stage, the field
+// and the value.
 class Validator {
  public:
   explicit Validator(const char* group) : group_(group) {}
@@ -33,8 +33,8 @@ class Validator {
 
  private:
   [[noreturn]] void fail(const char* key, const std::string& value, const ParamRange& range) const {
-    throw std::invalid_argument(std::string(group_) + " parameter " + key + " = " + value +
-                                ": expected " + range.expected());
+    throw std::invalid_argument(std::string("localizer parameter ") + group_ + "." + key + " = " +
+                                value + ": expected " + range.expected());
   }
   const char* group_;
 };
@@ -58,14 +58,13 @@ std::string ParamRange::expected() const {
   return text;
 }
 
-void MatcherParams::validate() const {
-  const Validator v("matcher");
-  visit(v);
-}
-
-void LocalizerParams::validate() const {
-  const Validator v("localizer");
-  visit(v);
-}
+void MatcherParams::validate() const { visit(Validator("matcher")); }
+void LikelihoodParams::validate() const { visit(Validator("likelihood")); }
+void CandidateParams::validate() const { visit(Validator("candidates")); }
+void OptimiserParams::validate() const { visit(Validator("optimiser")); }
+void VerificationParams::validate() const { visit(Validator("verification")); }
+void RefinerParams::validate() const { visit(Validator("refiners")); }
+void AcceptanceParams::validate() const { visit(Validator("acceptance")); }
+void LocalizerParams::validate() const { visit(Validator("")); }
 
 }  // namespace tether::landmarks

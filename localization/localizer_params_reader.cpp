@@ -11,22 +11,33 @@ namespace tether::landmarks {
 namespace {
 
 // Reads every field the file sets (types and keys; the ranges are validate()'s, some relate
-// two fields).
+// two fields). Files written before the stages were nested set the stages' fields at the top
+// level (`min_inliers: 5` for `acceptance: {min_inliers: 5}`): `flat` is that top level, read
+// too, and a field set both ways is an error.
 class Reader {
  public:
-  explicit Reader(common::ParamReader* r) : r_(r) {}
+  explicit Reader(common::ParamReader* r, common::ParamReader* flat = nullptr)
+      : r_(r), flat_(flat) {}
   template <class T>
   void operator()(const char* key, T& value, const ParamRange&, const char*) {
+    if (flat_ && flat_->has(key)) {
+      if (r_->has(key)) flat_->fail(key, "is set twice: here and as " + r_->keyPath(key));
+      flat_->read(key, value);
+      return;
+    }
     r_->read(key, value);
   }
   template <class Params>
   void group(const char* key, Params& params) {
-    Reader child(&r_->child(key));
+    // The matcher was always nested: its keys never stood at the top level.
+    const bool stage = flat_ == nullptr && std::string(key) != "matcher";
+    Reader child(&r_->child(key), stage ? r_ : nullptr);
     params.visit(child);
   }
 
  private:
   common::ParamReader* r_;
+  common::ParamReader* flat_;
 };
 
 // Writes every field as YAML, each after a comment with its doc and range.

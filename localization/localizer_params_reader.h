@@ -1,11 +1,12 @@
 #pragma once
 // LocalizerParams from and to YAML (common/param_reader.h: unknown keys and wrong types are
 // errors naming the file and key; a value LocalizerParams::validate refuses is one naming the
-// file, the field and the value). The keys are the struct's fields as listed by their visit()
-// (localizer_params.h), the matcher's nested:
+// file, the field and the value). One mapping per stage, its keys the stage's fields as listed
+// by their fields() (localizer_params.h):
 //   matcher: {min_correlation: 0.8}
-//   min_log_likelihood_ratio: 15
-// A file sets only what it names; every other field keeps its default.
+//   acceptance: {min_log_likelihood_ratio: 15}
+// A file sets only what it names; every other field keeps its default. Files of the flat layout
+// before the stages (`min_log_likelihood_ratio: 15` at the top level) still read the same.
 
 #include <string>
 

@@ -40,9 +40,9 @@ Optimum twinPose(const SearchContext& ctx, const std::vector<VerifiedPose::Found
   shifted.x.head<2>() += d;
   Eigen::Vector3d lo, hi;
   ctx.boundsOf(h0, &lo, &hi);
-  const PosePosterior twins(std::move(obs), ctx.eps, ctx.area, p.min_sigma_px,
+  const PosePosterior twins(std::move(obs), ctx.eps, ctx.area, p.likelihood.min_sigma_px,
                             ctx.groups[ctx.hyps[h0].g0].support, ctx.prior, ctx.attitude);
-  shifted.x = optimisePose(twins, shifted.x, lo, hi, 0.0, p.max_evaluations);
+  shifted.x = optimisePose(twins, shifted.x, lo, hi, 0.0, p.optimiser.max_evaluations);
   return shifted;
 }
 
@@ -75,19 +75,20 @@ void StartRefiner::refine(const SearchContext& ctx, SearchState* state) const {
       ctx.hyps[h].theta_center + common::angleDiff(start.theta, ctx.hyps[h].theta_center));
   x = x.cwiseMax(lo).cwiseMin(hi);
   ++state->verified;
-  state->offer(verifyPose(ctx, Optimum{0.0, static_cast<int>(h), x}, ctx.params.guided_rounds));
+  state->offer(
+      verifyPose(ctx, Optimum{0.0, static_cast<int>(h), x}, ctx.params.verification.guided_rounds));
 }
 
 void AliasHeadingRefiner::refine(const SearchContext& ctx, SearchState* state) const {
   const LocalizerParams& p = ctx.params;
   const VerifiedPose& best = state->best;
   if (!(ctx.guided && best.h >= 0 && best.in_view > 0 &&
-        best.found < p.alias_found_fraction * best.in_view))
+        best.found < p.refiners.alias_found_fraction * best.in_view))
     return;
   // One round each (search and refine); the best of them gets the full verification.
   std::optional<Optimum> better;
   double better_score = best.score;
-  for (int k = -p.alias_steps; k <= p.alias_steps; ++k) {
+  for (int k = -p.refiners.alias_steps; k <= p.refiners.alias_steps; ++k) {
     if (k == 0) continue;
     Optimum shifted{0.0, best.h, best.x};
     shifted.x(2) += k * ctx.step_t;
@@ -98,17 +99,18 @@ void AliasHeadingRefiner::refine(const SearchContext& ctx, SearchState* state) c
       better = Optimum{0.0, v.h, v.x};
     }
   }
-  if (better) state->offer(verifyPose(ctx, *better, p.guided_rounds));
+  if (better) state->offer(verifyPose(ctx, *better, p.verification.guided_rounds));
 }
 
 void TwinRefiner::refine(const SearchContext& ctx, SearchState* state) const {
   const LocalizerParams& p = ctx.params;
-  if (!(ctx.guided && p.twin_min_votes > 0 && state->best.h >= 0)) return;
+  if (!(ctx.guided && p.refiners.twin_min_votes > 0 && state->best.h >= 0)) return;
   std::vector<Eigen::Vector2d> shifts;
   for (const auto& f : state->best.found_landmarks)
     for (const TwinShift& t : ctx.groups[f.group].twins[f.landmark]) shifts.push_back(t.shift);
-  const double radius = 0.5 * p.ambiguity_distance_m;
-  const auto places = consensusShifts(shifts, radius, p.twin_min_votes, p.twin_shifts);
+  const double radius = 0.5 * p.acceptance.ambiguity_distance_m;
+  const auto places =
+      consensusShifts(shifts, radius, p.refiners.twin_min_votes, p.refiners.twin_shifts);
   // What the shifted poses start from (the best may be replaced by one of them).
   const int h0 = state->best.h;
   const Eigen::Vector3d x0 = state->best.x;
@@ -119,8 +121,9 @@ void TwinRefiner::refine(const SearchContext& ctx, SearchState* state) const {
     // verification.
     ++state->verified;
     VerifiedPose v = verifyPose(ctx, shifted, 1);
-    if (v.score > state->best.score - 2.0 * p.ambiguity_margin && p.guided_rounds > 1)
-      v = verifyPose(ctx, Optimum{0.0, v.h, v.x}, p.guided_rounds);
+    if (v.score > state->best.score - 2.0 * p.acceptance.ambiguity_margin &&
+        p.verification.guided_rounds > 1)
+      v = verifyPose(ctx, Optimum{0.0, v.h, v.x}, p.verification.guided_rounds);
     state->offer(std::move(v));
   }
 }
@@ -128,22 +131,22 @@ void TwinRefiner::refine(const SearchContext& ctx, SearchState* state) const {
 void RidgeRefiner::refine(const SearchContext& ctx, SearchState* state) const {
   const LocalizerParams& p = ctx.params;
   const VerifiedPose& best = state->best;
-  if (!(ctx.guided && p.ridge_steps > 0 && best.post)) return;
+  if (!(ctx.guided && p.refiners.ridge_steps > 0 && best.post)) return;
   const double turned = common::angleDiff(best.x(2), ctx.hyps[best.h].theta_center);
-  if (!(std::abs(turned) > common::deg2rad(p.ridge_min_turn_deg))) return;
+  if (!(std::abs(turned) > common::deg2rad(p.refiners.ridge_min_turn_deg))) return;
   const std::optional<Eigen::Vector3d> dir = ridgeDirection(best, turned);
   if (!dir) return;
   const int h0 = best.h;
   const Eigen::Vector3d x0 = best.x;
   Eigen::Vector3d lo, hi;
   ctx.boundsOf(h0, &lo, &hi);
-  for (int k = 1; k <= p.ridge_steps; ++k) {
-    const Eigen::Vector3d x = x0 + k * p.ridge_step_m * *dir;
+  for (int k = 1; k <= p.refiners.ridge_steps; ++k) {
+    const Eigen::Vector3d x = x0 + k * p.refiners.ridge_step_m * *dir;
     if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) break;
     ++state->verified;
     VerifiedPose v = verifyPose(ctx, Optimum{0.0, h0, x}, 1);
-    if (v.score <= state->best.score - 2.0 * p.ambiguity_margin) continue;
-    v = verifyPose(ctx, Optimum{0.0, v.h, v.x}, p.guided_rounds);
+    if (v.score <= state->best.score - 2.0 * p.acceptance.ambiguity_margin) continue;
+    v = verifyPose(ctx, Optimum{0.0, v.h, v.x}, p.verification.guided_rounds);
     state->keepIfBetter(std::move(v));
   }
 }

@@ -12,10 +12,11 @@ namespace {
 // it settles where along the sideways-and-turn ridge of a single view the estimate lies.
 std::optional<PosePrior> searchPrior(const LocalizeOptions& o, const LocalizerParams& p) {
   std::optional<PosePrior> prior = o.prior;
-  if (!prior && o.heading_hint && p.heading_hint_sigma_deg > 0.0) {
+  if (!prior && o.heading_hint && p.likelihood.heading_hint_sigma_deg > 0.0) {
     prior.emplace();
     prior->mean(2) = common::wrapAngle(*o.heading_hint);
-    prior->information(2, 2) = 1.0 / std::pow(common::deg2rad(p.heading_hint_sigma_deg), 2);
+    prior->information(2, 2) =
+        1.0 / std::pow(common::deg2rad(p.likelihood.heading_hint_sigma_deg), 2);
   }
   return prior;
 }
@@ -41,10 +42,10 @@ SearchContext::SearchContext(const LandmarkMap& map_in, const LocalizerParams& p
       attitude(attitude_in),
       prior(searchPrior(options_in, params_in)),
       area(static_cast<double>(map_in.camera.width) * map_in.camera.height),
-      eps(params_in.outlier_fraction),
-      step_t(common::deg2rad(params_in.heading_step_deg)),
-      guided(params_in.guided_matching && !images_in.empty()),
-      from_start(options_in.start && params_in.verify_start && guided) {
+      eps(params_in.likelihood.outlier_fraction),
+      step_t(common::deg2rad(params_in.candidates.heading_step_deg)),
+      guided(params_in.verification.guided_matching && !images_in.empty()),
+      from_start(options_in.start && params_in.verification.verify_start && guided) {
   bottom_up.resize(hyps.size());
   for (size_t h = 0; h < hyps.size(); ++h) {
     BottomUpPosterior& b = bottom_up[h];
@@ -58,8 +59,8 @@ SearchContext::SearchContext(const LandmarkMap& map_in, const LocalizerParams& p
       }
     }
     // The support radius is the group's of view 0 (groups are learned with one spacing).
-    b.post.emplace(b.obs, eps, area, params.min_sigma_px, groups[hyps[h].g0].support, prior,
-                   attitude);
+    b.post.emplace(b.obs, eps, area, params.likelihood.min_sigma_px, groups[hyps[h].g0].support,
+                   prior, attitude);
   }
 }
 
@@ -71,8 +72,8 @@ bool SearchContext::anyMatch() const {
 
 void SearchContext::boundsOf(int h, Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
   const PoseBounds& b = map.headings[hyps[h].g0].bounds;
-  const double m = params.bounds_margin_m;
-  const double w = common::deg2rad(params.heading_search_deg) + 2.0 * step_t;
+  const double m = params.candidates.bounds_margin_m;
+  const double w = common::deg2rad(params.candidates.heading_search_deg) + 2.0 * step_t;
   *lo = {b.x_min - m, b.y_min - m, hyps[h].theta_center - w};
   *hi = {b.x_max + m, b.y_max + m, hyps[h].theta_center + w};
 }

@@ -36,7 +36,7 @@ struct GuidedRound {
 void searchView(const SearchContext& ctx, size_t k, const std::vector<ViewAttitude>& atts,
                 VerifiedPose* v, GuidedRound* round) {
   const LocalizerParams& p = ctx.params;
-  const double pf = p.guided_false_detection;
+  const double pf = p.verification.guided_false_detection;
   const double offset = ctx.offsets[k];
   const int g = ctx.hyps[v->h].view_group[k];
   const LocalizerGroup& grp = ctx.groups[g];
@@ -56,7 +56,7 @@ void searchView(const SearchContext& ctx, size_t k, const std::vector<ViewAttitu
     const auto m = grp.matcher.matchNear(*ctx.images[k], static_cast<int>(l), ti, uv, radius);
     // Expected to be found: seen from most training poses near here (not hidden, e.g. by an
     // obstacle, from part of them).
-    const double pd = p.guided_detection * seen[l];
+    const double pd = p.verification.guided_detection * seen[l];
     if (pd > pf) {
       ++v->in_view;
       round->detection += m ? std::log(pd / pf) : std::log((1.0 - pd) / (1.0 - pf));
@@ -122,7 +122,9 @@ VerifiedPose verifyPose(const SearchContext& ctx, const Optimum& opt, int rounds
     v.score = v.sum.log_likelihood_ratio;
     return v;
   }
-  const int max_rounds = rounds < p.guided_rounds ? rounds : std::max(rounds, p.guided_max_rounds);
+  const int max_rounds = rounds < p.verification.guided_rounds
+                             ? rounds
+                             : std::max(rounds, p.verification.guided_max_rounds);
   double detection = 0.0;  // the detection evidence of the last round
   for (int r = 0; r < max_rounds; ++r) {
     // Where the camera's tilt and roll put the landmarks: the attitudes most probable under
@@ -131,16 +133,16 @@ VerifiedPose verifyPose(const SearchContext& ctx, const Optimum& opt, int rounds
     const std::vector<ViewAttitude> atts = last.attitudes(v.x);
     GuidedRound round = searchAllViews(ctx, atts, &v);
     detection = round.detection;
-    v.post.emplace(std::move(round.obs), ctx.eps, ctx.area, p.min_sigma_px,
+    v.post.emplace(std::move(round.obs), ctx.eps, ctx.area, p.likelihood.min_sigma_px,
                    ctx.groups[ctx.hyps[v.h].g0].support, ctx.prior, ctx.attitude);
     Eigen::Vector3d lo, hi;
     ctx.boundsOf(v.h, &lo, &hi);
     const Eigen::Vector3d searched_at = v.x;
-    v.x = optimisePose(*v.post, v.x, lo, hi, 0.0, p.max_evaluations);
+    v.x = optimisePose(*v.post, v.x, lo, hi, 0.0, p.optimiser.max_evaluations);
     v.per_view = round.counts;
     const Eigen::Vector3d moved = v.x - searched_at;
-    if (r + 1 >= rounds && moved.head<2>().norm() < p.guided_converged_m &&
-        std::abs(moved(2)) < common::deg2rad(p.guided_converged_deg))
+    if (r + 1 >= rounds && moved.head<2>().norm() < p.verification.guided_converged_m &&
+        std::abs(moved(2)) < common::deg2rad(p.verification.guided_converged_deg))
       break;
   }
   v.sum = v.post->summarize(v.x);
@@ -154,7 +156,7 @@ VerifiedPose verifyPose(const SearchContext& ctx, const Optimum& opt, int rounds
 void verifyOptima(const SearchContext& ctx, const std::vector<Optimum>& optima,
                   SearchState* state) {
   const LocalizerParams& p = ctx.params;
-  const int most = std::max(1, ctx.guided ? p.verify_hypotheses : 1);
+  const int most = std::max(1, ctx.guided ? p.verification.verify_hypotheses : 1);
   for (size_t i = 0; i < optima.size() && state->verified < most; ++i) {
     bool repeated = false;
     for (size_t j = 0; j < i; ++j) {
@@ -165,7 +167,7 @@ void verifyOptima(const SearchContext& ctx, const std::vector<Optimum>& optima,
     }
     if (repeated) continue;
     ++state->verified;
-    state->offer(verifyPose(ctx, optima[i], p.guided_rounds));
+    state->offer(verifyPose(ctx, optima[i], p.verification.guided_rounds));
   }
 }
 

@@ -51,8 +51,8 @@ MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
 
 ViewAttitudePrior MapLocalizer::attitudePrior() const {
   ViewAttitudePrior a;
-  a.tilt_sigma_px = map_.camera.fy * std::tan(common::deg2rad(params_.tilt_sigma_deg));
-  a.roll_sigma_rad = common::deg2rad(params_.roll_sigma_deg);
+  a.tilt_sigma_px = map_.camera.fy * std::tan(common::deg2rad(params_.likelihood.tilt_sigma_deg));
+  a.roll_sigma_rad = common::deg2rad(params_.likelihood.roll_sigma_deg);
   a.cx = map_.camera.cx;
   a.cy = map_.camera.cy;
   return a;
@@ -67,7 +67,9 @@ int MapLocalizer::expectedInView(const common::Pose2& pose) const {
   grp.seenFractions(pose.x, pose.y, &seen);
   int n = 0;
   for (size_t l = 0; l < hm->landmarks.size(); ++l) {
-    if (params_.guided_detection * seen[l] <= params_.guided_false_detection) continue;
+    if (params_.verification.guided_detection * seen[l] <=
+        params_.verification.guided_false_detection)
+      continue;
     n += grp.predictInImage(l, pose.x, pose.y, pose.theta, map_.camera, map_.tracking.patch_half)
              .has_value();
   }
@@ -171,7 +173,8 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
         LandmarkMatcher::prepare(undistort_(views[k].image), map_.attention, params_.matcher));
     const PreparedImage& im = prepared.back();
     candidates += static_cast<int>(im.candidates.size());
-    textured = std::max(textured, texturedFraction(im.edges, params_.texture_min_gradient));
+    textured =
+        std::max(textured, texturedFraction(im.edges, params_.acceptance.texture_min_gradient));
     for (const auto& h : hyps) {
       const int g = h.view_group[k];
       if (searched[k][g]) continue;
@@ -188,8 +191,8 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
   // not, as starts; the guided verification and every acceptance test judge the poses so found.
   // Only views whose best pose had too few inliers (found next to nothing): the try costs
   // another solve, and a pose that did find its landmarks was not for want of a start.
-  if (!r.accepted && r.inliers < params_.min_inliers && params_.guided_matching &&
-      params_.retry_ambiguous) {
+  if (!r.accepted && r.inliers < params_.acceptance.min_inliers &&
+      params_.verification.guided_matching && params_.verification.retry_ambiguous) {
     bool added = false;
     for (size_t k = 0; k < views.size(); ++k) {
       for (size_t g = 0; g < groups_.size(); ++g) {
@@ -206,11 +209,11 @@ LocalizationResult MapLocalizer::localizeViews(const std::vector<LocalizationVie
   }
   r.candidates = candidates;
   r.textured_fraction = textured;
-  r.featureless = textured < params_.featureless_fraction;
+  r.featureless = textured < params_.acceptance.featureless_fraction;
   if (!r.accepted && r.featureless) {
     r.reason = std::string(views.size() > 1 ? "featureless views" : "featureless view") + " (" +
                percent(textured) + " of the pixels on an edge, under " +
-               percent(params_.featureless_fraction) + "): " + r.reason;
+               percent(params_.acceptance.featureless_fraction) + "): " + r.reason;
   }
   return r;
 }

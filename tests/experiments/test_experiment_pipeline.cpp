@@ -149,7 +149,7 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   // a threshold no view reaches rejects every one, for that reason.
   spec.positions = 3;
   spec.views_dir.clear();
-  spec.localizer.min_log_likelihood_ratio = 1e6;
+  spec.localizer.acceptance.min_log_likelihood_ratio = 1e6;
   spec.localizer_params_file = "strict.yaml";
   const ExperimentOutcome strict =
       evaluateExperiment(spec, env, out.string(), "rendered", "memory");

@@ -183,9 +183,9 @@ TEST_CASE("landmarks expected in view: many inside the mapped area, none far out
   // An accepted estimate passes every test, the ratio threshold included, and beats every
   // verified pose elsewhere by the ambiguity margin.
   CHECK(r.passes_except_ratio);
-  CHECK(r.log_likelihood_ratio >= f.localizer->params().min_log_likelihood_ratio);
+  CHECK(r.log_likelihood_ratio >= f.localizer->params().acceptance.min_log_likelihood_ratio);
   CHECK(r.log_likelihood_ratio - r.rival_log_likelihood_ratio >=
-        f.localizer->params().ambiguity_margin);
+        f.localizer->params().acceptance.ambiguity_margin);
 }
 
 TEST_CASE("an accepted estimate from the weaker heading group is a correct one", "[localizer]") {
@@ -457,7 +457,7 @@ TEST_CASE("images and maps that do not fit give clear errors", "[localizer][erro
   CHECK_THROWS_AS(loc.localizeMatches({ViewMatches{5, 0.0, {}}}), LocalizerInputError);
   CHECK_THROWS_AS(MapLocalizer(LandmarkMap{}), std::invalid_argument);
   LocalizerParams wrong_params;
-  wrong_params.ambiguity_distance_m = 0.0;
+  wrong_params.acceptance.ambiguity_distance_m = 0.0;
   CHECK_THROWS_WITH(MapLocalizer(f.map, wrong_params), Catch::Contains("ambiguity_distance_m"));
 
   // A map file of another format version is refused by the loader, naming the version.
@@ -486,7 +486,7 @@ TEST_CASE("a start pose is verified: found from near it when bottom-up matching 
   blind_params.matcher.min_prescore = 1.0;
   const MapLocalizer blind(f.map, blind_params);
   LocalizerParams ignoring_params = blind_params;
-  ignoring_params.verify_start = false;
+  ignoring_params.verification.verify_start = false;
   const MapLocalizer ignoring(f.map, ignoring_params);
   std::mt19937_64 rng(21);
   for (int k = 0; k < 4; ++k) {

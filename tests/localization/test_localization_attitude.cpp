@@ -86,8 +86,8 @@ TEST_CASE("a view with the camera tilted is placed better with the tilt nuisance
           "[localizer][attitude]") {
   const auto& f = tether::testing::labMap();
   LocalizerParams level_params, tilt_params;
-  level_params.tilt_sigma_deg = 0.0;
-  tilt_params.tilt_sigma_deg = 1.0;
+  level_params.likelihood.tilt_sigma_deg = 0.0;
+  tilt_params.likelihood.tilt_sigma_deg = 1.0;
   const MapLocalizer level(f.map, level_params), tilt(f.map, tilt_params);
   // A camera pitched down by about 0.8 degrees moves the whole image up by f tan(0.8 deg).
   const double shift = f.camera.fy * std::tan(tether::common::deg2rad(0.8));
@@ -137,8 +137,8 @@ TEST_CASE("a view with the camera rolled is placed better with the roll nuisance
           "[localizer][attitude]") {
   const auto& f = tether::testing::labMap();
   LocalizerParams upright_params, roll_params;
-  upright_params.roll_sigma_deg = 0.0;
-  roll_params.roll_sigma_deg = 1.0;
+  upright_params.likelihood.roll_sigma_deg = 0.0;
+  roll_params.likelihood.roll_sigma_deg = 1.0;
   const MapLocalizer upright(f.map, upright_params), roll(f.map, roll_params);
   // The camera rolled by 1.2 degrees turns the image about its principal point.
   const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(f.camera.cx, f.camera.cy), 1.2, 1.0);

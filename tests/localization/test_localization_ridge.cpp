@@ -25,10 +25,10 @@ TEST_CASE("views of a far wall stuck sideways and turned are walked back along t
   // The views are level renders; without the attitude nuisance, whose extra freedom changes
   // where these two views settle, the walk alone is tested.
   LocalizerParams walk;
-  walk.tilt_sigma_deg = 0.0;
-  walk.roll_sigma_deg = 0.0;
+  walk.likelihood.tilt_sigma_deg = 0.0;
+  walk.likelihood.roll_sigma_deg = 0.0;
   LocalizerParams off = walk;
-  off.ridge_steps = 0;
+  off.refiners.ridge_steps = 0;
   const MapLocalizer without(f.map, off);
   const MapLocalizer with(f.map, walk);  // the defaults walk the ridge
   // East views (the wall 3.4-4.4 m away) at random poses over the map, as a robot that turned
@@ -62,7 +62,7 @@ TEST_CASE("views of a far wall stuck sideways and turned are walked back along t
 TEST_CASE("an estimate facing where the robot turned is not walked", "[localizer][ridge]") {
   const auto& f = testing::labMap();
   LocalizerParams off;
-  off.ridge_steps = 0;
+  off.refiners.ridge_steps = 0;
   const MapLocalizer without(f.map, off);
   const common::Pose2 truth(2.0, 2.0, f.theta);  // north, the wall 3 m ahead
   std::mt19937_64 rng(7);

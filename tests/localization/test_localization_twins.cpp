@@ -151,7 +151,7 @@ TEST_CASE("a view of a tiled wall is checked against the other period", "[locali
                       << r.log_likelihood_ratio << ", rival " << r.rival_log_likelihood_ratio
                       << ", " << (r.accepted ? "accepted" : r.reason));
       // The other period was verified, and explains the view well.
-      *rivals += r.rival_log_likelihood_ratio >= params.min_log_likelihood_ratio;
+      *rivals += r.rival_log_likelihood_ratio >= params.acceptance.min_log_likelihood_ratio;
       // Accepted: at the view's place or a period off, nowhere else.
       const double off = std::hypot(r.pose.x - truth.x, r.pose.y - truth.y);
       if (r.accepted) CHECK((off < 0.1 || std::abs(off - 1.2) < 0.1));
@@ -163,7 +163,7 @@ TEST_CASE("a view of a tiled wall is checked against the other period", "[locali
   CHECK(rivals >= 7);
   CHECK(elsewhere <= 4);
   landmarks::LocalizerParams no_twins;
-  no_twins.twin_min_votes = 0;
+  no_twins.refiners.twin_min_votes = 0;
   run(no_twins, &rivals, &elsewhere);
   CHECK(rivals == 0);
 }
@@ -179,7 +179,7 @@ TEST_CASE("a rejected view of a tiled box is tried again from its ambiguous matc
   const auto map = gridMap(world, 3.2, 0.8, 0.1, 9, 8, 0.0, 4);
   std::mt19937_64 rng(5);
   landmarks::LocalizerParams once;
-  once.retry_ambiguous = false;
+  once.verification.retry_ambiguous = false;
   const landmarks::MapLocalizer first_only(map, once), with_retry(map);
   landmarks::LocalizeOptions o;
   o.heading_hint = 0.0;

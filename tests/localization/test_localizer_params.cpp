@@ -39,29 +39,51 @@ std::string errorOf(const std::string& file) {
 
 TEST_CASE("localizer parameters: a file overrides what it sets", "[localizer][params]") {
   const std::string file = writeYaml("some.yaml",
-                                     "min_log_likelihood_ratio: 15\n"
-                                     "twin_min_votes: 0\n"
-                                     "guided_matching: false\n"
-                                     "matcher: {min_correlation: 0.8}\n"
-                                     "featureless_fraction: 0.05\n"
-                                     "ridge_steps: 1\n");
+                                     "acceptance:\n"
+                                     "  min_log_likelihood_ratio: 15\n"
+                                     "  featureless_fraction: 0.05\n"
+                                     "refiners: {twin_min_votes: 0, ridge_steps: 1}\n"
+                                     "verification: {guided_matching: false}\n"
+                                     "matcher: {min_correlation: 0.8}\n");
   const LocalizerParams d;
   const LocalizerParams p = readLocalizerParams(file);
-  CHECK(p.min_log_likelihood_ratio == 15.0);
-  CHECK(p.twin_min_votes == 0);
-  CHECK_FALSE(p.guided_matching);
+  CHECK(p.acceptance.min_log_likelihood_ratio == 15.0);
+  CHECK(p.refiners.twin_min_votes == 0);
+  CHECK_FALSE(p.verification.guided_matching);
   CHECK(p.matcher.min_correlation == 0.8);
-  CHECK(p.featureless_fraction == 0.05);
-  CHECK(p.ridge_steps == 1);
+  CHECK(p.acceptance.featureless_fraction == 0.05);
+  CHECK(p.refiners.ridge_steps == 1);
   // Everything else: the defaults given.
-  CHECK(p.min_found_fraction == d.min_found_fraction);
-  CHECK(p.ambiguity_margin == d.ambiguity_margin);
+  CHECK(p.acceptance.min_found_fraction == d.acceptance.min_found_fraction);
+  CHECK(p.acceptance.ambiguity_margin == d.acceptance.ambiguity_margin);
   CHECK(p.matcher.min_margin == d.matcher.min_margin);
   LocalizerParams other;
-  other.min_found_fraction = 0.5;
-  CHECK(readLocalizerParams(file, other).min_found_fraction == 0.5);
+  other.acceptance.min_found_fraction = 0.5;
+  CHECK(readLocalizerParams(file, other).acceptance.min_found_fraction == 0.5);
   // An empty file: the defaults.
-  CHECK(readLocalizerParams(writeYaml("empty.yaml", "")).starts == d.starts);
+  CHECK(readLocalizerParams(writeYaml("empty.yaml", "")).optimiser.starts == d.optimiser.starts);
+}
+
+TEST_CASE("localizer parameters: a flat file of the layout before the stages reads the same",
+          "[localizer][params]") {
+  const LocalizerParams flat = readLocalizerParams(writeYaml("flat.yaml",
+                                                             "min_log_likelihood_ratio: 15\n"
+                                                             "twin_min_votes: 0\n"
+                                                             "guided_matching: false\n"
+                                                             "matcher: {min_correlation: 0.8}\n"));
+  CHECK(flat.acceptance.min_log_likelihood_ratio == 15.0);
+  CHECK(flat.refiners.twin_min_votes == 0);
+  CHECK_FALSE(flat.verification.guided_matching);
+  CHECK(flat.matcher.min_correlation == 0.8);
+  CHECK(flat.optimiser.starts == LocalizerParams{}.optimiser.starts);
+  // Set both ways, a field is an error naming both places.
+  const std::string twice = writeYaml("twice.yaml", "starts: 4\noptimiser: {starts: 6}\n");
+  const std::string e = errorOf(twice);
+  CHECK(e.find("'starts'") != std::string::npos);
+  CHECK(e.find("optimiser.starts") != std::string::npos);
+  // The matcher was always nested: its fields at the top level are unknown keys.
+  CHECK(errorOf(writeYaml("matcher_flat.yaml", "min_correlation: 0.8\n")).find("min_correlation") !=
+        std::string::npos);
 }
 
 TEST_CASE("localizer parameters: a bad file names the file, the key and the value",
@@ -74,6 +96,10 @@ TEST_CASE("localizer parameters: a bad file names the file, the key and the valu
   const std::vector<Case> cases{
       {"typo.yaml", "min_log_likelihood: 15\n", {"min_log_likelihood"}},
       {"nested.yaml", "matcher: {min_corelation: 0.8}\n", {"matcher.min_corelation"}},
+      {"stage.yaml", "acceptance: {min_inlier: 3}\n", {"acceptance.min_inlier"}},
+      {"nested_range.yaml",
+       "acceptance: {min_found_fraction: 2}\n",
+       {"acceptance.min_found_fraction", "2"}},
       {"range.yaml", "min_found_fraction: 1.5\n", {"min_found_fraction", "1.5"}},
       {"texture.yaml", "featureless_fraction: -0.1\n", {"featureless_fraction", "-0.1"}},
       {"ridge.yaml", "ridge_step_m: 0\n", {"ridge_step_m", "0"}},
@@ -149,17 +175,18 @@ std::vector<std::string> fieldsOf(const LocalizerParams& p) {
 TEST_CASE("localizer parameters: what the writer writes reads back the same",
           "[localizer][params]") {
   LocalizerParams p;
-  p.outlier_fraction = 0.123456789;
-  p.twin_min_votes = 0;
-  p.guided_matching = false;
+  p.likelihood.outlier_fraction = 0.123456789;
+  p.refiners.twin_min_votes = 0;
+  p.verification.guided_matching = false;
   p.matcher.min_correlation = 0.8;
-  p.min_log_likelihood_ratio = -3.5;
+  p.acceptance.min_log_likelihood_ratio = -3.5;
   const std::string yaml = localizerParamsYaml(p);
   // Every key once, each after its doc and range.
   CHECK(yaml.find("outlier_fraction: 0.123456789\n") != std::string::npos);
   CHECK(yaml.find("matcher:\n") != std::string::npos);
   CHECK(yaml.find("  min_correlation: 0.8\n") != std::string::npos);
-  CHECK(yaml.find("[0 <= value <= 1]\nmin_found_fraction: 0.8\n") != std::string::npos);
+  CHECK(yaml.find("acceptance:\n") != std::string::npos);
+  CHECK(yaml.find("[0 <= value <= 1]\n  min_found_fraction: 0.8\n") != std::string::npos);
   const LocalizerParams back = readLocalizerParams(writeYaml("written.yaml", yaml));
   const auto want = fieldsOf(p), got = fieldsOf(back);
   CHECK(want.size() == 54);

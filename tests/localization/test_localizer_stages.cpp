@@ -77,11 +77,11 @@ TEST_CASE("grid candidates: separated, best first, within the start gap", "[loca
   REQUIRE(s.ctx->anyMatch());
   const std::vector<GridStart> starts = gridStarts(*s.ctx);
   REQUIRE(!starts.empty());
-  CHECK(static_cast<int>(starts.size()) <= s.params.starts);
+  CHECK(static_cast<int>(starts.size()) <= s.params.optimiser.starts);
   bool near_truth = false;
   for (size_t i = 0; i < starts.size(); ++i) {
     CHECK(starts[i].score <= starts[0].score);
-    CHECK(starts[i].score >= starts[0].score - s.params.start_gap);
+    CHECK(starts[i].score >= starts[0].score - s.params.optimiser.start_gap);
     for (size_t j = 0; j < i; ++j) {
       const bool close = std::abs(starts[i].cx - starts[j].cx) <= 2 &&
                          std::abs(starts[i].cy - starts[j].cy) <= 2 &&
@@ -109,7 +109,8 @@ TEST_CASE("optimisation climbs the posterior within the bounds", "[localizer][st
     s.ctx->boundsOf(st.h, &lo, &hi);
     const Eigen::Vector3d x0(s.grid.x0 + s.grid.step * st.cx, s.grid.y0 + s.grid.step * st.cy,
                              s.hyps[st.h].theta_center + st.t * s.ctx->step_t);
-    const Eigen::Vector3d x = optimisePose(post, x0, lo, hi, 0.0, s.params.max_evaluations);
+    const Eigen::Vector3d x =
+        optimisePose(post, x0, lo, hi, 0.0, s.params.optimiser.max_evaluations);
     CHECK(post.logPosterior(x) >= post.logPosterior(x0) - 1e-9);
     CHECK(((x - lo).array() >= 0.0).all());
     CHECK(((hi - x).array() >= 0.0).all());
@@ -123,11 +124,12 @@ TEST_CASE("guided verification finds what is in view at the right pose, not 30 c
   const common::Pose2 truth(2.0, 2.1, testing::labMap().theta);
   StageSetup s(truth);
   const Eigen::Vector3d at(truth.x, truth.y, truth.theta);
-  const VerifiedPose right = verifyPose(*s.ctx, Optimum{0.0, 0, at}, s.params.guided_rounds);
+  const VerifiedPose right =
+      verifyPose(*s.ctx, Optimum{0.0, 0, at}, s.params.verification.guided_rounds);
   INFO("right: " << right.found << " of " << right.in_view << ", score " << right.score);
   REQUIRE(right.in_view > 10);
   CHECK(right.found >= 0.8 * right.in_view);
-  CHECK(right.score > s.params.min_log_likelihood_ratio);
+  CHECK(right.score > s.params.acceptance.min_log_likelihood_ratio);
   CHECK(right.sightings.size() == static_cast<size_t>(right.in_view));
   checkNear(right.x, truth);
   // From 30 cm sideways, one round: fewer landmarks found and a lower score.
@@ -180,7 +182,7 @@ TEST_CASE("acceptance: every test on its own, the first failure is the reason",
   }
   {
     LocalizerParams strict;
-    strict.min_inliers = 10000;
+    strict.acceptance.min_inliers = 10000;
     StageSetup s(truth, strict);
     SearchState state;
     verifyOptima(*s.ctx, optimiseStarts(*s.ctx, gridStarts(*s.ctx)), &state);
@@ -196,7 +198,7 @@ TEST_CASE("acceptance: every test on its own, the first failure is the reason",
     verifyOptima(*s.ctx, optimiseStarts(*s.ctx, gridStarts(*s.ctx)), &state);
     Eigen::Vector3d far = state.best.x;
     far(0) += 1.0;
-    state.scored.emplace_back(far, state.best.score - 0.5 * s.params.ambiguity_margin);
+    state.scored.emplace_back(far, state.best.score - 0.5 * s.params.acceptance.ambiguity_margin);
     const LocalizationResult r = acceptBest(*s.ctx, state);
     CHECK_FALSE(r.accepted);
     CHECK(r.reason.find("ambiguous") == 0);
