@@ -17,8 +17,9 @@ tether_library(experiments
     experiment_plots.cpp
     experiment_report.cpp
     experiment_runner.cpp
-  DEPS tether_session_lib tether_learning tether_localization tether_features tether_tracker tether_planner_world tether_planner
-       tether_fusion tether_sim tether_common nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  DEPS tether_session_lib tether_learning tether_localization tether_features tether_tracker
+       tether_planner_world tether_planner tether_explorer_walk tether_fusion tether_sim
+       tether_common nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 tether_program(tether-experiment SOURCES experiment_main.cpp
   DEPS tether_experiments CLI11::CLI11)
 # It runs the mapping session as a subprocess from its own directory.

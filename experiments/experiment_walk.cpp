@@ -1,15 +1,14 @@
 #include "experiments/experiment_walk.h"
 
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 
 #include "common/angle.h"
-#include "common/waypoint_controller.h"
 #include "experiments/experiment_stats.h"
-#include "fusion/pose_ekf.h"
-#include "fusion/visual_fix_noise.h"
+#include "explorer_robot/localization_walk.h"
 #include "planner/random_poses.h"
 #include "sim/simulation.h"
 
@@ -20,12 +19,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
-
-// A visual fix as the EKF takes it: the localizer's covariance with a floor for what its
-// curvature does not know (model error), so one fix cannot collapse the filter.
-common::PoseWithCovariance visualFix(const landmarks::LocalizationResult& r) {
-  return fusion::visualFixObservation(r.pose, r.covariance);
-}
 
 // The map's viewing directions a walk can look in: those with 5 landmarks or more.
 std::vector<double> walkHeadings(const landmarks::LandmarkMap& map) {
@@ -38,14 +31,6 @@ std::vector<double> walkHeadings(const landmarks::LandmarkMap& map) {
         "runRandomWalk: no viewing direction of the map has 5 landmarks or more (" +
         std::to_string(map.landmarkCount()) + " landmarks)");
   return headings;
-}
-
-double nearestHeading(const std::vector<double>& headings, double theta) {
-  double best = headings.front();
-  for (double h : headings) {
-    if (std::abs(common::angleDiff(h, theta)) < std::abs(common::angleDiff(best, theta))) best = h;
-  }
-  return best;
 }
 
 // A walk "through the mapped environment" from walk->start: the first seed whose steps all stay
@@ -87,14 +72,14 @@ sim::SimulationOptions walkSimulationOptions(const ExperimentSpec& spec) {
   return so;
 }
 
-// The walking robot: the simulated explorer driven by the waypoint controller on its filtered
-// pose, the base tracking it from one station, and the pose filter fed by odometry and
-// accepted visual fixes.
-class WalkRobot {
+// The simulated robots of the walk: the explorer's body and odometry, the base's laser from
+// one station, and what the experiment measures at a stop (the tracker's estimate, the image
+// localized, the retrieval baseline, the views looking again).
+class WalkRig {
  public:
-  WalkRobot(const landmarks::MapLocalizer& localizer, const NearestImageRetrieval* retrieval,
-            const sim::World& world, const ExperimentSpec& spec, const common::Pose2& start,
-            const std::vector<double>& headings)
+  WalkRig(const landmarks::MapLocalizer& localizer, const NearestImageRetrieval* retrieval,
+          const sim::World& world, const ExperimentSpec& spec, const common::Pose2& start,
+          const std::vector<double>& headings)
       : localizer_(localizer),
         retrieval_(retrieval),
         headings_(headings),
@@ -103,96 +88,72 @@ class WalkRobot {
         turn_error_(0.0, common::deg2rad(0.3)),
         station_(observer_.stationFor(start.translation())),
         so_(walkSimulationOptions(spec)),
-        simu_(walkWorld(world, start, observer_.stationPose(station_)), so_) {
-    odom_ = simu_.odometry(kExp).pose;
+        simu_(walkWorld(world, start, observer_.stationPose(station_)), so_) {}
+
+  double seconds() const { return simu_.time(); }
+
+  // One physics step under `cmd`; the odometry sample when one fell due.
+  std::optional<sim::OdometrySample> advance(const common::VelocityCommand& cmd) {
+    simu_.command(kExp, {cmd.v, cmd.omega});
+    if (!simu_.step().odom_due) return std::nullopt;
+    return simu_.takeOdometry(kExp);
   }
 
-  void settle(double seconds) {
+  // Stands still for `seconds`; the last odometry sample.
+  sim::OdometrySample settle(double seconds) {
+    sim::OdometrySample last;
     const int n = static_cast<int>(seconds * so_.physics_rate_hz);
-    for (int i = 0; i < n; ++i) advance({});
-  }
-
-  // Drives to (x, y); false if it did not get there within a minute (blocked?).
-  bool driveTo(double x, double y) {
-    bool arrived = false;
-    for (int i = 0; !arrived; ++i) {
-      if (i > 60 * so_.physics_rate_hz) return false;
-      advance(controller_.driveTo(controlPose(), x, y, &arrived));
+    for (int i = 0; i < n; ++i) {
+      if (auto s = advance({})) last = *s;
     }
-    return true;
+    return last;
   }
 
-  void turnTo(double theta) {
-    bool arrived = false;
-    for (int i = 0; !arrived && i < 30 * so_.physics_rate_hz; ++i) {
-      advance(controller_.turnTo(controlPose(), theta, &arrived));
-    }
-  }
-
-  // One stop: the tracker's fix, one view localized (looking again in the other directions
-  // when it is rejected) and the retrieval baseline; the filter is not updated yet.
-  WalkStop measure(double nominal) {
-    WalkStop s;
-    s.nominal_heading = nominal;
+  // The tracker's estimate from three scans; `expected` (world) is where the robot believes
+  // it stands.
+  std::optional<common::PoseWithCovariance> trackerFix(const Eigen::Vector2d& expected) {
     std::vector<std::vector<float>> scans;
     for (int k = 0; k < 3; ++k) scans.push_back(simu_.laserScan());
-    s.tracker = observer_.trackerFromScans(scans, station_, controlPose().translation()).explorer;
+    return observer_.trackerFromScans(scans, station_, expected).explorer;
+  }
+
+  // One stop, the robot facing `view` (its estimate `estimate`): the tracker's fix (`tracker`
+  // when given), one view localized (looking again in the other directions when it is
+  // rejected) and the retrieval baseline.
+  WalkStop measure(double view, const common::Pose2& estimate,
+                   const std::optional<common::PoseWithCovariance>& tracker) {
+    WalkStop s;
+    s.nominal_heading = view;
+    s.tracker = tracker ? tracker : trackerFix(estimate.translation());
     const cv::Mat image = simu_.renderExplorerCamera();
     s.utime = simu_.utime();
     s.truth = simu_.truePose(kExp);
     landmarks::LocalizeOptions o;
-    o.heading_hint = nominal;
+    o.heading_hint = view;
     s.vision = localizer_.localize(image, o);
-    if (retrieval_) s.retrieval = retrieval_->query(image, nominal);
-    s.look_again = s.vision;
-    // Looking again: turned on the spot by 90, 180, 270 degrees (turns measured by odometry,
-    // small errors), rendered without moving the walk's robot so that the walk stays the
-    // paper's.
-    std::vector<landmarks::LocalizationView> views{{image, 0.0}};
-    for (int k = 1; k < 4 && !s.look_again.accepted; ++k) {
-      const double off = k * common::kPi / 2;
-      if (std::abs(common::angleDiff(nearestHeading(headings_, nominal + off), nominal + off)) >
-          common::deg2rad(20.0))
-        continue;  // a direction the map has not learned
-      const common::Pose2 turned(s.truth.x, s.truth.y, s.truth.theta + off + turn_error_(rng_));
-      views.push_back({observer_.image(turned, station_), off});
-      s.look_again = localizer_.localizeViews(views, o);
-      s.look_again_views = static_cast<int>(views.size());
-    }
+    if (retrieval_) s.retrieval = retrieval_->query(image, view);
+    lookAgain(image, o, &s);
     return s;
-  }
-
-  // Paper: "Initially the odometry estimate is set to the value of the robot tracker
-  // estimate". `first` must have a tracker fix.
-  void startFilter(const WalkStop& first) {
-    anchor_ = first.tracker->pose.compose(odom_.inverse());
-    Eigen::Matrix3d cov0 = first.tracker->cov;
-    cov0(0, 0) += 1e-6;
-    cov0(1, 1) += 1e-6;
-    cov0(2, 2) += 1e-6;
-    ekf_.initialize(first.utime, first.tracker->pose, cov0, odom_);
-  }
-
-  // The stop's accepted visual fix into the filter; the filtered and odometry-only poses.
-  void finish(WalkStop& s) {
-    if (s.vision.accepted) s.fix_used = ekf_.updatePose(s.utime, visualFix(s.vision)).accepted();
-    s.fused = ekf_.pose();
-    s.fused_cov = ekf_.covariance();
-    s.odometry = ekf_.odometryOnly().pose;
   }
 
  private:
   static constexpr sim::RobotId kExp = sim::RobotId::kExplorer;
 
-  common::Pose2 controlPose() const { return anchor_.compose(odom_); }
-
-  void advance(const common::VelocityCommand& c) {
-    simu_.command(kExp, {c.v, c.omega});
-    const sim::StepEvents ev = simu_.step();
-    if (ev.odom_due) {
-      const sim::OdometrySample s = simu_.takeOdometry(kExp);
-      odom_ = s.pose;
-      if (ekf_.initialized()) ekf_.addOdometry(s.utime, s.pose);
+  // Beyond the paper, where the view is rejected: turned on the spot by 90, 180, 270 degrees
+  // (small turn errors), rendered without moving the mission's robot so that the walk stays
+  // the paper's; the views fused.
+  void lookAgain(const cv::Mat& image, const landmarks::LocalizeOptions& o, WalkStop* s) {
+    s->look_again = s->vision;
+    std::vector<landmarks::LocalizationView> views{{image, 0.0}};
+    for (int k = 1; k < 4 && !s->look_again.accepted; ++k) {
+      const double turn = k * common::kPi / 2, heading = s->nominal_heading + turn;
+      const double known = explorer_robot::nearestViewHeading(headings_, heading);
+      if (std::abs(common::angleDiff(known, heading)) > common::deg2rad(20.0))
+        continue;  // a direction the map has not learned
+      const common::Pose2 turned(s->truth.x, s->truth.y, s->truth.theta + turn + turn_error_(rng_));
+      views.push_back({observer_.image(turned, station_), turn});
+      s->look_again = localizer_.localizeViews(views, o);
+      s->look_again_views = static_cast<int>(views.size());
     }
   }
 
@@ -205,11 +166,78 @@ class WalkRobot {
   const int station_;
   const sim::SimulationOptions so_;
   sim::Simulation simu_;
-  fusion::PoseEkf ekf_;
-  common::Pose2 odom_;    // latest odometry sample
-  common::Pose2 anchor_;  // world <- odometry frame, set at the start fix
-  const common::WaypointController controller_;
 };
+
+// Paper: "Initially the odometry estimate is set to the value of the robot tracker estimate":
+// the mission's filter starts there (a floor keeps the covariance positive definite).
+common::PoseWithCovariance startBelief(const common::PoseWithCovariance& tracker) {
+  common::PoseWithCovariance start = tracker;
+  start.cov += Eigen::Matrix3d::Identity() * 1e-6;
+  return start;
+}
+
+// The mission's route: a first stop where the robot stands (the view at the start, heading
+// `h0`), then the planned steps.
+std::vector<common::Pose2> missionGoals(const common::Pose2& start_estimate, double h0,
+                                        const std::vector<common::Pose2>& planned) {
+  std::vector<common::Pose2> goals{common::Pose2(start_estimate.x, start_estimate.y, h0)};
+  goals.insert(goals.end(), planned.begin(), planned.end());
+  return goals;
+}
+
+// The stop the mission has just completed, as the experiment reports it: `measured` is what
+// the experiment measured at the stop's image.
+WalkStop reportedStop(WalkStop measured, const explorer_robot::WalkStopRecord& r) {
+  measured.nominal_heading = r.view_heading;
+  measured.fused = r.fused;
+  measured.fused_cov = r.fused_cov;
+  measured.odometry = r.odometry;
+  measured.fix_used = r.outcome == explorer_robot::FixOutcome::kUsed;
+  measured.fix_outcome = explorer_robot::fixOutcomeName(r.outcome);
+  measured.reached = r.reached;
+  return measured;
+}
+
+// Runs the mission to its end on the rig: odometry in, commands out, each image it asks for
+// rendered, measured and its fix handed back at once (the localizer runs in-process).
+void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
+                const common::PoseWithCovariance& start_fix, WalkResult* walk,
+                const std::function<void(int, int)>& progress) {
+  // Each stop is bounded by the mission's own timeouts; this only guards against a mission
+  // that never ends.
+  const double limit_s = rig.seconds() + 300.0 * mission.stepCount();
+  common::VelocityCommand cmd;
+  std::optional<WalkStop> measured;
+  while (!mission.done()) {
+    if (rig.seconds() > limit_s)
+      throw std::runtime_error("runRandomWalk: the mission did not end within " +
+                               std::to_string(limit_s) + " s of simulation time (" +
+                               std::to_string(mission.stepsDone()) + " of " +
+                               std::to_string(mission.stepCount()) + " stops)");
+    const std::optional<sim::OdometrySample> odom = rig.advance(cmd);
+    if (!odom) continue;
+    mission.addOdometry(odom->utime, odom->pose);
+    const explorer_robot::WalkOutputs out = mission.step(odom->utime);
+    cmd = out.cmd;
+    if (out.request_image) {
+      // Stop 0 is the start: its tracker estimate is the one the filter started from.
+      const bool first = walk->stops.empty();
+      measured = rig.measure(mission.viewHeading(), mission.pose(),
+                             first ? std::make_optional(start_fix) : std::nullopt);
+      mission.imageArrived(*out.request_image, measured->utime);
+      const landmarks::LocalizationResult& v = measured->vision;
+      mission.visualFix(measured->utime, {v.pose, v.covariance}, v.accepted);
+    }
+    if (!out.stop) continue;
+    assert(measured && "every stop of the in-process mission has its image");
+    walk->stops.push_back(reportedStop(std::move(*measured), *out.stop));
+    measured.reset();
+    const int step = static_cast<int>(walk->stops.size()) - 1;
+    if (!out.stop->reached)
+      walk->warning = "step " + std::to_string(step) + " did not reach its goal (blocked?)";
+    if (progress && step > 0) progress(step, static_cast<int>(walk->planned.size()));
+  }
+}
 
 }  // namespace
 
@@ -225,31 +253,19 @@ WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
   walk.start = common::Pose2(p0.x(), p0.y(), h0);
   planWalk(area, spec, &walk);
 
-  WalkRobot robot(localizer, retrieval, world, spec, walk.start, headings);
-  robot.settle(0.5);
-  WalkStop first = robot.measure(h0);
-  if (!first.tracker) {
+  WalkRig rig(localizer, retrieval, world, spec, walk.start, headings);
+  const sim::OdometrySample odom = rig.settle(0.5);
+  const std::optional<common::PoseWithCovariance> start_fix =
+      rig.trackerFix(odom.pose.translation());
+  if (!start_fix) {
     throw std::runtime_error("runRandomWalk: the tracker does not see the start position (" +
                              std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ")");
   }
-  robot.startFilter(first);
-  robot.finish(first);
-  walk.stops.push_back(first);
-  for (size_t k = 0; k < walk.planned.size(); ++k) {
-    const auto& goal = walk.planned[k];
-    const bool reached = robot.driveTo(goal.x, goal.y);
-    if (!reached)
-      walk.warning = "step " + std::to_string(k + 1) + " did not reach its goal (blocked?)";
-    // The step's own heading (a step may be a turn on the spot) decides the view.
-    const double nominal = nearestHeading(headings, goal.theta);
-    robot.turnTo(nominal);
-    robot.settle(0.5);
-    WalkStop s = robot.measure(nominal);
-    s.reached = reached;
-    robot.finish(s);
-    walk.stops.push_back(s);
-    if (progress) progress(static_cast<int>(k + 1), static_cast<int>(walk.planned.size()));
-  }
+  // The mission as tether-explorer --single-robot runs it, one view per stop (the paper's).
+  explorer_robot::LocalizationWalk mission(missionGoals(start_fix->pose, h0, walk.planned),
+                                           headings, startBelief(*start_fix));
+  mission.addOdometry(odom.utime, odom.pose);
+  runMission(mission, rig, *start_fix, &walk, progress);
   return walk;
 }
 
@@ -327,6 +343,7 @@ nlohmann::json walkJson(const WalkResult& walk) {
     o["fused"] = poseJson(s.fused);
     if (s.retrieval.index >= 0) o["nn_retrieval"] = poseJson(s.retrieval.pose);
     o["fix_used"] = s.fix_used;
+    o["fix_outcome"] = s.fix_outcome;
     o["reached"] = s.reached;
     j["stops"].push_back(o);
   }

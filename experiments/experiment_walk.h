@@ -1,12 +1,14 @@
 #pragma once
 // The random walk of paper §1.6.2.1 (Fig. 1.12b): the explorer starts at a random position of
 // the mapped area, takes `steps` random steps through free space (planner::randomWalk), and
-// after each step turns to the nearest viewing direction of the map and takes an image. Three
-// estimates are followed: odometry alone (set to the tracker's estimate at the start, as in the
-// paper), vision alone (one image per step localized with the map) and vision + odometry (the
-// pose EKF predicting with odometry and updated with each accepted visual fix). The robots are
-// simulated by sim::Simulation (diff-drive bodies, odometry errors, the base's laser); the
-// explorer drives on its odometry, as a robot that has no other estimate while it moves.
+// after each step turns to the nearest viewing direction of the map and takes an image. The walk
+// is the shipped single-robot mission, explorer_robot::LocalizationWalk, run in-process on
+// sim::Simulation (diff-drive bodies, odometry errors, the base's laser): it drives on its EKF
+// (odometry, and each visual fix it accepts), settles, asks for an image, and the experiment
+// renders it, localizes it with the map and hands the fix back. Three estimates are followed:
+// odometry alone (set to the tracker's estimate at the start, as in the paper), vision alone
+// (one image per stop) and vision + odometry (the mission's EKF). At the start the robot looks
+// once before its first step: stop 0.
 
 #include <Eigen/Core>
 #include <functional>
@@ -28,7 +30,7 @@ namespace tether::session {
 struct WalkStop {
   int64_t utime = 0;
   common::Pose2 truth;
-  double nominal_heading = 0.0;  // map heading turned to (by odometry)
+  double nominal_heading = 0.0;  // map heading turned to (on the mission's estimate)
   std::optional<common::PoseWithCovariance> tracker;
   common::Pose2 odometry;  // odometry only, world frame
   landmarks::LocalizationResult vision;
@@ -39,8 +41,9 @@ struct WalkStop {
   RetrievalResult retrieval;  // nearest-neighbour baseline on the same image
   common::Pose2 fused;        // EKF after this stop's visual fix
   Eigen::Matrix3d fused_cov = Eigen::Matrix3d::Zero();
-  bool fix_used = false;  // the EKF accepted the visual fix
-  bool reached = true;    // the step's goal was reached (not blocked)
+  bool fix_used = false;    // the EKF accepted the visual fix
+  std::string fix_outcome;  // what the mission made of it (explorer_robot::fixOutcomeName)
+  bool reached = true;      // the step's goal was reached (not blocked)
 };
 
 struct WalkResult {

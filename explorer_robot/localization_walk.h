@@ -154,6 +154,9 @@ class LocalizationWalk {
   const fusion::PoseEkf& ekf() const { return ekf_; }
   // The estimate the robot drives on (the start pose until odometry arrives).
   common::Pose2 pose() const { return ekf_.initialized() ? ekf_.pose() : start_.pose; }
+  // Where the camera looks at the current stop (rad, world): the heading the robot turns to,
+  // and faces from kSettling to kWaitingForFix, when its image is asked for.
+  double viewHeading() const { return current_.view_heading; }
 
  private:
   void enter(State s, int64_t utime);

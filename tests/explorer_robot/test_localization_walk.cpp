@@ -51,7 +51,9 @@ struct Harness {
   std::vector<WalkStopRecord> stops;
   std::vector<Pose2> truth_at_stop;
   std::vector<int64_t> requests;
-  int image_view = 0;  // which view of its stop the last image was (1: the first)
+  std::vector<double> request_views;  // walk.viewHeading() when each image was asked for
+  std::vector<Pose2> request_truth;   // the truth then
+  int image_view = 0;                 // which view of its stop the last image was (1: the first)
   int64_t extra_at_stop_start = 0;
 
   Harness(std::vector<Pose2> goals, LocalizationWalkParams p = {},
@@ -72,6 +74,8 @@ struct Harness {
       const WalkOutputs out = walk.step(t);
       if (out.request_image) {
         requests.push_back(*out.request_image);
+        request_views.push_back(walk.viewHeading());
+        request_truth.push_back(truth);
         image_view = static_cast<int>(walk.counters().extra_views - extra_at_stop_start) + 1;
         if (answer_images) {
           walk.imageArrived(*out.request_image, t);
@@ -211,6 +215,35 @@ TEST_CASE("a rejected view makes the robot look in another direction", "[localiz
   for (const auto& s : h1.stops) {
     CHECK(s.outcome == FixOutcome::kRejectedByLocalizer);
     CHECK(s.views == 1);
+  }
+}
+
+TEST_CASE("the view heading is where the robot faces when it asks for an image",
+          "[localization_walk]") {
+  LocalizationWalkParams four;
+  four.max_views = 4;
+  Harness h(route(4), four);
+  // The first view of each stop is rejected: the second is asked for in another direction.
+  h.fixer = [&h](const Pose2& at) {
+    return std::make_optional(std::make_pair(
+        PoseWithCovariance{at, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal()}, h.image_view > 1));
+  };
+  h.run(900.0);
+  REQUIRE(h.stops.size() == 4);
+  REQUIRE(h.request_views.size() == 8);
+  for (std::size_t k = 0; k < h.stops.size(); ++k) {
+    const auto& s = h.stops[k];
+    INFO("stop " << s.step);
+    const double first = h.request_views[2 * k], second = h.request_views[2 * k + 1];
+    const double nearest = nearestViewHeading({0.0, kPi / 2, kPi, -kPi / 2}, s.goal.theta);
+    CHECK(std::abs(tether::common::angleDiff(first, nearest)) < 1e-9);
+    CHECK(std::abs(std::abs(tether::common::angleDiff(second, first)) - kPi / 2) < 1e-9);
+    // The record keeps the last view's heading; the robot faced each one when asked (within
+    // the heading error its odometry gathered since the last fix).
+    CHECK(std::abs(tether::common::angleDiff(second, s.view_heading)) < 1e-12);
+    for (std::size_t v : {2 * k, 2 * k + 1})
+      CHECK(std::abs(tether::common::angleDiff(h.request_truth[v].theta, h.request_views[v])) <
+            0.15);
   }
 }
 
