@@ -15,6 +15,7 @@
 #include "datasets/mrclam_dataset.h"
 #include "datasets/mrclam_evaluation.h"
 #include "datasets/mrclam_json.h"
+#include "datasets/mrclam_report.h"
 #include "tether/odometry_t.hpp"
 #include "tether/range_bearing_t.hpp"
 #include "tether/truth_t.hpp"
