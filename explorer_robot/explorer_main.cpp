@@ -10,6 +10,7 @@
 // (explorer_robot/localization_walk.h, single_robot_process.cpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <vector>
 
 #include "common/angle.h"
 #include "common/number_list.h"
@@ -23,6 +24,65 @@ namespace {
 tether::common::Pose2 parseStart(const std::string& text) {
   const auto v = tether::common::parseNumberList(text, 3, "--start");
   return {v[0], v[1], tether::common::deg2rad(v[2])};
+}
+
+// The options of the mapping mode only.
+std::vector<CLI::Option*> addMappingOptions(CLI::App& app, MappingOptions& mo) {
+  auto* spacing = app.add_option("--spacing", mo.spacing, "Mapping: seed-spreader spacing, m")
+                      ->check(CLI::Range(0.05, 5.0))
+                      ->capture_default_str();
+  auto* headings =
+      app.add_option("--headings", mo.headings, "Mapping: capture headings per waypoint: 1 or 4")
+          ->check(CLI::IsMember({1, 4}))
+          ->capture_default_str();
+  auto* range = app.add_option("--tracker-range", mo.tracker_range,
+                               "Mapping: m, the base laser's range (waypoints beyond are dropped)")
+                    ->check(CLI::Range(0.5, 100.0))
+                    ->capture_default_str();
+  auto* base = app.add_option("--base-radius", mo.base_radius,
+                              "Mapping: m, the base's body radius, kept clear of")
+                   ->check(CLI::Range(0.0, 5.0))
+                   ->capture_default_str();
+  auto* clearance = app.add_option("--clearance", mo.clearance,
+                                   "Mapping: m from obstacles and unknown floor (the explorer's "
+                                   "radius and a margin)")
+                        ->check(CLI::Range(0.0, 5.0))
+                        ->capture_default_str();
+  return {spacing, headings, range, base, clearance};
+}
+
+// The options of the single-robot mode only.
+std::vector<CLI::Option*> addSingleRobotOptions(CLI::App& app, SingleRobotOptions& so) {
+  return {app.add_option("--walk-steps", so.walk_steps, "Single-robot: random-walk steps")
+              ->check(CLI::Range(1, 10000))
+              ->capture_default_str(),
+          app.add_option("--seed", so.seed, "Single-robot: seed of the random walk")
+              ->capture_default_str(),
+          app.add_option("--start-sigma", so.start_sigma_text,
+                         "Single-robot: start standard deviations s_xy,s_theta (m, rad)")
+              ->capture_default_str(),
+          app.add_option("--view-headings", so.view_headings_text,
+                         "Single-robot: viewing directions the map knows, degrees, comma-separated")
+              ->capture_default_str(),
+          app.add_option("--map", so.map_file,
+                         "Single-robot: the learned map; at each stop the robot then turns to the "
+                         "view heading in which the map has the most landmarks from its estimate "
+                         "(ties: the nearest to the step's direction)")
+              ->check(CLI::ExistingFile),
+          app.add_option("--walk-area", so.walk_area_file,
+                         "Single-robot: a learned map; every step of the walk ends within one "
+                         "training spacing of a position whose images gave its landmarks (default: "
+                         "anywhere on the free floor)")
+              ->check(CLI::ExistingFile),
+          app.add_option("--max-views", so.max_views,
+                         "Single-robot: viewing directions tried at one stop while the localizer "
+                         "rejects the view (1: one view per stop, as the paper's walk)")
+              ->check(CLI::Range(1, 16))
+              ->capture_default_str(),
+          app.add_option("--fix-timeout", so.fix_timeout_s,
+                         "Single-robot: s of message time to wait for an image's VISUAL_FIX")
+              ->check(CLI::Range(0.1, 600.0))
+              ->capture_default_str()};
 }
 
 }  // namespace
@@ -61,27 +121,7 @@ int main(int argc, char** argv) {
                  "plan on it instead of the base's FLOOR_MAP. Single-robot: required, the free "
                  "floor of the walk")
       ->check(CLI::ExistingFile);
-  auto* o_spacing = app.add_option("--spacing", mo.spacing, "Mapping: seed-spreader spacing, m")
-                        ->check(CLI::Range(0.05, 5.0))
-                        ->capture_default_str();
-  auto* o_headings =
-      app.add_option("--headings", mo.headings, "Mapping: capture headings per waypoint: 1 or 4")
-          ->check(CLI::IsMember({1, 4}))
-          ->capture_default_str();
-  auto* o_range =
-      app.add_option("--tracker-range", mo.tracker_range,
-                     "Mapping: m, the base laser's range (waypoints beyond are dropped)")
-          ->check(CLI::Range(0.5, 100.0))
-          ->capture_default_str();
-  auto* o_base = app.add_option("--base-radius", mo.base_radius,
-                                "Mapping: m, the base's body radius, kept clear of")
-                     ->check(CLI::Range(0.0, 5.0))
-                     ->capture_default_str();
-  auto* o_clear = app.add_option("--clearance", mo.clearance,
-                                 "Mapping: m from obstacles and unknown floor (the explorer's "
-                                 "radius and a margin)")
-                      ->check(CLI::Range(0.0, 5.0))
-                      ->capture_default_str();
+  const std::vector<CLI::Option*> mapping_only = addMappingOptions(app, mo);
   app.add_option("--out", out_dir,
                  "Mapping: session directory (captures in OUT/captures). Single-robot: directory "
                  "of localization_walk.csv (replaced)")
@@ -90,40 +130,9 @@ int main(int argc, char** argv) {
   app.add_option("--prefix", prefix, "Channel name prefix");
   auto* f_single = app.add_flag("--single-robot", single_robot,
                                 "Single-robot localization walk (see above) instead of mapping");
-  const std::vector<CLI::Option*> single_only = {
-      app.add_option("--walk-steps", so.walk_steps, "Single-robot: random-walk steps")
-          ->check(CLI::Range(1, 10000))
-          ->capture_default_str(),
-      app.add_option("--seed", so.seed, "Single-robot: seed of the random walk")
-          ->capture_default_str(),
-      app.add_option("--start-sigma", so.start_sigma_text,
-                     "Single-robot: start standard deviations s_xy,s_theta (m, rad)")
-          ->capture_default_str(),
-      app.add_option("--view-headings", so.view_headings_text,
-                     "Single-robot: viewing directions the map knows, degrees, comma-separated")
-          ->capture_default_str(),
-      app.add_option("--map", so.map_file,
-                     "Single-robot: the learned map; at each stop the robot then turns to the "
-                     "view heading in which the map has the most landmarks from its estimate "
-                     "(ties: the nearest to the step's direction)")
-          ->check(CLI::ExistingFile),
-      app.add_option("--walk-area", so.walk_area_file,
-                     "Single-robot: a learned map; every step of the walk ends within one "
-                     "training spacing of a position whose images gave its landmarks (default: "
-                     "anywhere on the free floor)")
-          ->check(CLI::ExistingFile),
-      app.add_option("--max-views", so.max_views,
-                     "Single-robot: viewing directions tried at one stop while the localizer "
-                     "rejects the view (1: one view per stop, as the paper's walk)")
-          ->check(CLI::Range(1, 16))
-          ->capture_default_str(),
-      app.add_option("--fix-timeout", so.fix_timeout_s,
-                     "Single-robot: s of message time to wait for an image's VISUAL_FIX")
-          ->check(CLI::Range(0.1, 600.0))
-          ->capture_default_str()};
+  const std::vector<CLI::Option*> single_only = addSingleRobotOptions(app, so);
   for (CLI::Option* opt : single_only) opt->needs(f_single);
-  for (CLI::Option* opt : {o_spacing, o_headings, o_range, o_base, o_clear})
-    f_single->excludes(opt);
+  for (CLI::Option* opt : mapping_only) f_single->excludes(opt);
   CLI11_PARSE(app, argc, argv);
 
   tether::common::installShutdownHandlers();

@@ -183,6 +183,10 @@ TEST_CASE("random walk on a rendered map: three estimates, odometry starts at th
     const common::Pose2 truth(s["truth"][0], s["truth"][1], s["truth"][2]);
     const common::Pose2 fused(s["fused"][0], s["fused"][1], s["fused"][2]);
     CHECK(positionErrorCm(fused, truth) < 5.0);
+    // The mission's verdict on the stop's fix: fused, gated by its EKF, or rejected before.
+    const std::string outcome = s["fix_outcome"];
+    CHECK(s["fix_used"].get<bool>() == (outcome == "used"));
+    CHECK(s["vision_accepted"].get<bool>() == (outcome != "rejected_by_localizer"));
     const auto& again = s["look_again"];
     if (s["vision_accepted"].get<bool>()) {
       ++accepted;
