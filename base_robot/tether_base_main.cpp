@@ -80,7 +80,8 @@ tether::tracker_t toMessage(const base_robot::TrackerReport& r) {
 
 // The command line.
 struct Options {
-  std::string lcm_url, prefix, site_file, base_pose_text, base_sigma_text = "0,0,0", params_file;
+  std::string lcm_url, prefix, auth_key, site_file, base_pose_text, base_sigma_text = "0,0,0",
+                                                                    params_file;
   std::string tracker_mode = "laser", log_in, log_out;
   std::string helix_calibration = tracker::HelixCalibration::realisticPath(), helix_params_file;
   std::string laser_model = "accurange4000";
@@ -92,6 +93,9 @@ void addOptions(CLI::App& app, Options& o) {
   base_robot::BaseNodeParams& params = o.params;
   app.add_option("--lcm-url", o.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or the udpm default)");
   app.add_option("--prefix", o.prefix, "prefix of every channel name");
+  app.add_option("--auth-key", o.auth_key,
+                 "key file authenticating the command channels (default: $TETHER_AUTH_KEY; "
+                 "common/message_auth.h)");
   app.add_option("--start", o.base_pose_text,
                  "the base's world pose at start: X,Y,THETA_DEG (default: the site's first "
                  "station)");
@@ -213,6 +217,7 @@ class BaseProcess {
     if (node_) {
       for (const auto& [k, v] : node_->decodeErrors()) counters["undecodable_" + k] = v;
       for (const auto& [k, v] : node_->invalidMessages()) counters["invalid_" + k] = v;
+      for (const auto& [k, v] : node_->unauthenticated()) counters["unauthenticated_" + k] = v;
     }
     const auto d = counters.find("detections");
     publish(ch::kStatus,
@@ -370,7 +375,7 @@ int replayLog(BaseProcess& proc, const Options& o) {
 int runLive(BaseProcess& proc, base_robot::BaseTrackerNode& base, const Options& o) {
   common::installShutdownHandlers();
   try {
-    proc.goLive(std::make_unique<common::LcmNode>(o.lcm_url, o.prefix));
+    proc.goLive(std::make_unique<common::LcmNode>(o.lcm_url, o.prefix, o.auth_key));
   } catch (const std::exception& e) {
     std::cerr << "tether-base: " << e.what() << "\n";
     return 2;

@@ -3,5 +3,6 @@ tether_library(common
           message_validation.cpp shutdown_signal.cpp waypoint_controller.cpp number_list.cpp
           shell_quote.cpp relocation.cpp occupancy_grid.cpp occupancy_grid_lcm.cpp
           status_message.cpp camera_calibration.cpp lcm_log_reader.cpp lcm_log_check.cpp
-  DEPS Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp tether_lcmtypes)
+          message_auth.cpp
+  DEPS Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp OpenSSL::Crypto tether_lcmtypes)
 target_include_directories(tether_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

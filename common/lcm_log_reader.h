@@ -11,6 +11,7 @@
 #include <string>
 
 #include "common/lcm_decode.h"
+#include "common/message_auth.h"
 
 namespace tether::common {
 
@@ -42,10 +43,16 @@ class LcmLogReader {
 };
 
 // Decodes an event's payload as Msg (common/lcm_decode.h: false, never a throw, when it does not
-// decode whole).
+// decode whole). A command recorded from an authenticated session ends in its tag
+// (message_auth.h): the message before it is read, unchecked; a log is a record, not the bus.
 template <typename Msg>
 bool decodeEvent(const lcm::LogEvent& ev, Msg& msg) {
-  return ev.datalen >= 0 && decodeMessage(ev.data, static_cast<size_t>(ev.datalen), msg);
+  if (ev.datalen < 0) return false;
+  const auto size = static_cast<size_t>(ev.datalen);
+  if (decodeMessage(ev.data, size, msg)) return true;
+  constexpr size_t kTag = MessageAuthenticator::kTagBytes;
+  return MessageAuthenticator::covers(ev.channel) && size > kTag &&
+         decodeMessage(ev.data, size - kTag, msg);
 }
 
 }  // namespace tether::common

@@ -17,9 +17,19 @@ std::string resolveLcmUrl(const std::string& cli_url) {
   return url;
 }
 
-LcmNode::LcmNode(const std::string& url, std::string prefix)
+std::string resolveAuthKeyFile(const std::string& cli_file) {
+  if (!cli_file.empty()) return cli_file;
+  const char* env = std::getenv("TETHER_AUTH_KEY");
+  return env ? env : "";
+}
+
+LcmNode::LcmNode(const std::string& url, std::string prefix, const std::string& auth_key_file)
     : url_(resolveLcmUrl(url)), prefix_(std::move(prefix)), lcm_(url_) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url_ + "'");
+  const std::string key = resolveAuthKeyFile(auth_key_file);
+  if (!key.empty()) {
+    auth_ = std::make_shared<const MessageAuthenticator>(MessageAuthenticator::fromKeyFile(key));
+  }
 }
 
 bool LcmNode::handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) >= 0; }
@@ -36,6 +46,7 @@ int64_t LcmNode::badMessageCount() const {
   int64_t n = 0;
   for (const auto& kv : decode_errors_) n += kv.second;
   for (const auto& kv : invalid_) n += kv.second;
+  for (const auto& kv : unauthenticated_) n += kv.second;
   return n;
 }
 

@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       "the robot turn to another of the view headings and look again (up to --max-views views "
       "at one stop). Publishes EXPLORER_POSE (with the odometry-only pose) and STATUS (state "
       "\"done\" at the end), and writes one line per stop to --out/localization_walk.csv."};
-  std::string out_dir, lcm_url, prefix, start_text, floor_plan;
+  std::string out_dir, lcm_url, prefix, auth_key, start_text, floor_plan;
   bool single_robot = false;
   MappingOptions mo;
   SingleRobotOptions so;
@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--prefix", prefix, "Channel name prefix");
+  app.add_option("--auth-key", auth_key,
+                 "Key file authenticating the command channels (default: $TETHER_AUTH_KEY)");
   auto* f_single = app.add_flag("--single-robot", single_robot,
                                 "Single-robot localization walk (see above) instead of mapping");
   const std::vector<CLI::Option*> single_only = addSingleRobotOptions(app, so);
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
       so.floor_plan = floor_plan;
       so.out_dir = out_dir;
       so.lcm_url = lcm_url;
+      so.auth_key = auth_key;
       so.prefix = prefix;
       runSingleRobot(so);
     } else {
@@ -152,6 +155,7 @@ int main(int argc, char** argv) {
       mo.floor_plan = floor_plan;
       mo.out_dir = out_dir;
       mo.lcm_url = lcm_url;
+      mo.auth_key = auth_key;
       mo.prefix = prefix;
       runMapping(mo);
     }

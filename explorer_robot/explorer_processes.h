@@ -13,7 +13,7 @@
 namespace tether::explorer_robot {
 
 struct MappingOptions {
-  std::string out_dir, lcm_url, prefix;
+  std::string out_dir, lcm_url, prefix, auth_key;
   std::string floor_plan;  // map-server YAML; empty: plan on the base's FLOOR_MAP grids
   common::Pose2 start;     // the operator's start pose
   double spacing = 0.4;
@@ -25,7 +25,7 @@ struct MappingOptions {
 void runMapping(const MappingOptions& o);
 
 struct SingleRobotOptions {
-  std::string out_dir, lcm_url, prefix;
+  std::string out_dir, lcm_url, prefix, auth_key;
   std::string floor_plan;  // map-server YAML: where the walk may go
   int walk_steps = 7;
   uint32_t seed = 1;

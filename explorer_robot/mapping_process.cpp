@@ -107,7 +107,7 @@ void runMapping(const MappingOptions& o) {
   if (!o.floor_plan.empty()) floor_plan = occupancy::loadMapServerFile(o.floor_plan);
   CaptureStore store(o.out_dir);
   MappingNode mapping(nodeParams(o), store.records(), floor_plan);
-  common::LcmNode node(o.lcm_url, o.prefix);
+  common::LcmNode node(o.lcm_url, o.prefix, o.auth_key);
   int64_t now = 0;
   std::map<std::string, int64_t> counters;
   std::optional<common::StationGrid> newest_grid;

@@ -154,7 +154,7 @@ tether::planner::StepAllowed walkAreaRule(const SingleRobotOptions& o, MapCache&
 class WalkProcess {
  public:
   WalkProcess(const SingleRobotOptions& o, LocalizationWalk& walk, std::string csv)
-      : o_(o), walk_(walk), csv_(std::move(csv)), node_(o.lcm_url, o.prefix) {}
+      : o_(o), walk_(walk), csv_(std::move(csv)), node_(o.lcm_url, o.prefix, o.auth_key) {}
 
   void subscribe() {
     node_.subscribe<tether::odometry_t>(

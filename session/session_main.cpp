@@ -145,6 +145,7 @@ struct Options {
   std::string sensors_off;
   bool free_clocks = false;
   std::string faults_file;
+  std::string auth_key;
 };
 
 // The world, the mode and each mode's own options; returns --single-robot for later exclusions.
@@ -248,6 +249,9 @@ void addRunOptions(CLI::App& app, Options& o, CLI::Option* f_single) {
       "(keys loss, burst_outage S@T, delay_ms, jitter_ms, duplicate, reorder, seed, channels; "
       "relay/README.md): the simulator runs on a bus of its own, tether-relay between");
   f_single->excludes(o_faults);
+  app.add_option("--auth-key", o.auth_key,
+                 "Key file authenticating the command channels of every process "
+                 "(common/message_auth.h; passed on as $TETHER_AUTH_KEY)");
 }
 
 // What the checks before the start found and the session needs.
@@ -306,6 +310,16 @@ std::optional<int> checkInputs(const Options& o, Inputs& in) {
       std::cerr << "tether-session: " << e.what() << "\n";
       return 2;
     }
+  }
+  if (!o.auth_key.empty()) {
+    try {
+      tether::common::MessageAuthenticator::fromKeyFile(o.auth_key);  // a bad key stops it here
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: " << e.what() << "\n";
+      return 2;
+    }
+    // Every process the launcher starts reads the key from there (LcmNode).
+    setenv("TETHER_AUTH_KEY", fs::absolute(o.auth_key).c_str(), 1);
   }
   if (fs::exists(o.out_dir) && !o.force) {
     std::cerr << "tether-session: output directory '" << o.out_dir

@@ -135,7 +135,7 @@ class Outbox {
 
 // Every option of the program, as parsed.
 struct Options {
-  std::string world_name = "two_rooms", lcm_url, prefix, snapshot, encoding_name = "png";
+  std::string world_name = "two_rooms", lcm_url, prefix, auth_key, snapshot, encoding_name = "png";
   std::string profile_name = "realistic";
   bool free_clocks = false;
   std::string scene = "mapped", chessboard_dir, chessboard_camera = "explorer";
@@ -159,6 +159,9 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_option("--lcm-url", o.lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or udpm default)");
   app.add_option("--prefix", o.prefix, "prefix of every channel name");
+  app.add_option("--auth-key", o.auth_key,
+                 "key file authenticating the command channels (default: $TETHER_AUTH_KEY; "
+                 "common/message_auth.h)");
   app.add_option("--snapshot", o.snapshot,
                  "write DIR/map.png, DIR/explorer_camera.png, DIR/base_camera.png and exit");
   app.add_option("--export-floor-plan", o.floor_plan_dir,
@@ -498,7 +501,7 @@ int main(int argc, char** argv) {
   tether::common::installShutdownHandlers();
   std::unique_ptr<tether::common::LcmNode> node;
   try {
-    node = std::make_unique<tether::common::LcmNode>(o.lcm_url, o.prefix);
+    node = std::make_unique<tether::common::LcmNode>(o.lcm_url, o.prefix, o.auth_key);
   } catch (const std::exception& e) {
     std::cerr << "tether-sim: " << e.what() << "\n";
     return 2;

@@ -1,6 +1,6 @@
 tether_test(test_common
   SOURCES test_pose2.cpp test_tracker_relation.cpp test_param_reader.cpp test_image_codec.cpp
-          test_lcm_log_reader.cpp
+          test_lcm_log_reader.cpp test_message_auth.cpp
           test_lcm_node.cpp test_lcm_decode.cpp test_waypoint_controller.cpp test_shell_quote.cpp
   DEPS tether_common)
 tether_program(tether-test-lcm-echo SOURCES lcm_echo_main.cpp DEPS tether_common)

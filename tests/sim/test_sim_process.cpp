@@ -3,6 +3,7 @@
 // counted, bad worlds fail before anything is published, and under the realistic profile the
 // drivers publish late and stamp with their robot's clock.
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -234,4 +236,54 @@ TEST_CASE("tether-sim --snapshot writes the map and both camera images", "[sim][
     std::ifstream in(dir + "/" + f, std::ios::binary);
     CHECK(in.good());
   }
+}
+
+TEST_CASE("with a key, tether-sim obeys tagged commands only and counts the rest",
+          "[sim][multiprocess][auth]") {
+  const std::string url = "udpm://239.255.76.67:17637?ttl=0";
+  const std::string key = (std::filesystem::temp_directory_path() / "tether_sim_auth.key").string();
+  std::ofstream(key) << "c0ffee00112233445566778899aabbccddeeff0011223344556677";
+  ::chmod(key.c_str(), 0600);
+  tether::common::LcmNode forger(url, "SIMA_");  // on the bus, without the key
+  tether::common::LcmNode owner(url, "SIMA_", key);
+  tether::truth_t truth;
+  tether::status_t status;
+  owner.subscribe<tether::truth_t>(
+      "TRUTH", [&](const tether::truth_t& m, const std::string&) { truth = m; });
+  owner.subscribe<tether::status_t>("STATUS", [&](const tether::status_t& m, const std::string&) {
+    if (m.process == "sim") status = m;
+  });
+  const pid_t pid = spawn({"--world", "tiny", "--speed", "4", "--seed", "3", "--profile", "ideal",
+                           "--lcm-url", url, "--prefix", "SIMA_", "--auth-key", key});
+  REQUIRE(pid > 0);
+  auto drive = [&](tether::common::LcmNode& from, double seconds) {
+    tether::velocity_cmd_t cmd{};
+    cmd.v = 0.3;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(seconds)) {
+      from.publish("EXPLORER_CMD", cmd);
+      owner.handle(25);
+      from.handle(0);
+    }
+    cmd.v = 0.0;
+    from.publish("EXPLORER_CMD", cmd);
+    for (int i = 0; i < 40; ++i) owner.handle(25);  // it stops and the truth catches up
+    return truth.poses.size() == 2 ? truth.poses[1].x : std::nan("");
+  };
+  for (int i = 0; i < 200 && truth.poses.size() != 2; ++i) owner.handle(25);
+  REQUIRE(truth.poses.size() == 2);
+  const double x0 = truth.poses[1].x;
+  const double x_forged = drive(forger, 2.0);
+  const double x_owned = drive(owner, 2.0);
+  for (int i = 0; i < 100 && status.utime <= truth.utime; ++i) owner.handle(25);
+  kill(pid, SIGTERM);
+  CHECK(waitExit(pid) == 0);
+  std::remove(key.c_str());
+
+  CHECK(std::abs(x_forged - x0) < 0.005);  // the forged commands moved nothing
+  CHECK(x_owned - x_forged > 0.3);         // 2 s at 0.3 m/s simulated 4x faster
+  std::map<std::string, int64_t> counters;
+  for (int i = 0; i < status.num_counters; ++i)
+    counters[status.counter_names[i]] = status.counter_values[i];
+  CHECK(counters["bad_messages"] > 10);
 }
