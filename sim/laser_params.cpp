@@ -14,8 +14,10 @@ LaserErrorParams laserDevicePreset(const std::string& device) {
   if (device == "accurange4000") {
     // The paper's scanner: "less than a centimetre variation regardless of the range"; at
     // 4096 samples per turn and 10 turns/s (41 kS/s, 12 m span) the AR4000 manual's table gives
-    // output steps of about 0.4 in. Modulated-beam ranging merges every surface in the
-    // footprint into one reading.
+    // output steps of about 0.4 in (AR4000 User's Manual LLL004001, section 11.2). Modulated-beam
+    // ranging times the whole footprint: every surface in it merges into one reading. No source
+    // gives the offset and per-beam bias, the footprint, dropouts or spurious returns: those
+    // values are assumed.
     e.bias_sigma = 0.002;
     e.beam_bias_sigma = 0.001;
     e.noise_sigma = 0.0025;
@@ -31,8 +33,13 @@ LaserErrorParams laserDevicePreset(const std::string& device) {
     return e;
   }
   if (device == "sick_lms1xx") {
-    // SICK LMS111/LMS151 datasheet: systematic error ±30 mm, statistical error 12 mm (1σ);
-    // beam 8 mm at the cover + 15 mrad; pulsed time of flight, 1 mm output resolution.
+    // SICK LMS111/LMS151, the successor of the LMS200/291 that recorded the CARMEN logs (same
+    // pulsed time of flight), common on research robots. SICK support note "Measurement errors
+    // LMSxxx": systematic error ±30 mm, statistical error 12 mm (1σ), typical; the systematic
+    // part is split as √(14² + 5²) ≈ 15 mm. Operating instructions 8012471, section 3.6.2: spot
+    // "distance × 0.015 rad + 8 mm". Telegrams carry millimetres. Assumed: echoes separate
+    // beyond 0.6 m (few-ns pulses overlap), the echo threshold, the angular jitter, dropouts and
+    // spurious returns.
     e.bias_sigma = 0.014;
     e.beam_bias_sigma = 0.005;
     e.noise_sigma = 0.012;

@@ -23,12 +23,14 @@ struct StreamTiming {
 };
 
 struct SensorTiming {
-  bool enabled = false;  // set by applySensorProfile
-  StreamTiming laser{0.020, 0.002};
-  StreamTiming odometry{0.010, 0.002};
-  StreamTiming camera{0.060, 0.010};
-  bool synchronised = true;      // the robots' clocks are kept together (e.g. by chrony)
-  double sync_error = 50e-6;     // s, std of the explorer clock's residual offset when they are
+  bool enabled = false;                 // set by applySensorProfile
+  StreamTiming laser{0.020, 0.002};     // a Hokuyo's urg_node time calibration reports ~21 ms
+  StreamTiming odometry{0.010, 0.002};  // assumed
+  StreamTiming camera{0.060, 0.010};    // assumed
+  bool synchronised = true;             // the robots' clocks are kept together (e.g. by chrony)
+  // s, std of the explorer clock's residual offset when they are (chrony's documentation: on a
+  // LAN, accuracy is typically in tens of microseconds)
+  double sync_error = 50e-6;
   double free_offset = 0.35;     // s, the explorer clock's offset when they are not
   double free_drift_ppm = 20.0;  // and its drift (a free-running PC crystal)
 };
