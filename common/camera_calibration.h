@@ -8,6 +8,11 @@
 // nr_of_frames), so that a calibration made with OpenCV's tools loads as it is; tether adds
 // `source` (what it was estimated from); other keys OpenCV's tools write are ignored. Distortion
 // is OpenCV's model: k1, k2, p1, p2, k3.
+//
+// The calibration travels in a file (and in the map learned from that camera's images), not in
+// image messages: image_t carries the driver's nominal pinhole intrinsics only, since distortion
+// fields would change the message type and break every recorded log, and a calibration belongs
+// to one camera unit and changes only when it is calibrated again.
 
 #include <array>
 #include <opencv2/core.hpp>

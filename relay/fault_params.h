@@ -22,7 +22,10 @@ struct FaultParams {
   double delay_ms = 0.0;   // mean delay
   double jitter_ms = 0.0;  // standard deviation of the delay (normal, clamped at 0)
   double duplicate = 0.0;  // probability that a message arrives twice
-  double reorder = 0.0;    // probability that a message is overtaken by the next one
+  // Probability that a message is overtaken by the next one: it is held until the next message
+  // has gone out (at most FaultyLink::kMaxHoldS when none follows). One message is held at a
+  // time, so the share of messages overtaken is reorder / (1 + reorder).
+  double reorder = 0.0;
   uint64_t seed = 1;
   std::string channels = ".*";  // channels that suffer the faults (ECMAScript regex, whole name)
 };
