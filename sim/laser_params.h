@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the simulated planar laser range finder on the base (paper 1.4.3): its beam
 // layout, the plain noise of the `ideal` profile, and the error sources of the `realistic`
-// profile (sim/README.md gives each magnitude and where it comes from).
+// profile (laserDevicePreset in laser_params.cpp gives each magnitude and where it comes from).
 
 #include <cstdint>
 #include <string>
@@ -43,8 +43,8 @@ struct LaserErrorParams {
   double resolution = 0.0;       // m, output step (ranges are rounded to it)
 };
 
-// The error magnitudes of a named device (see sim/README.md): "accurange4000" (the paper's
-// Acuity AccuRange 4000 LineScanner) or "sick_lms1xx" (SICK LMS111/LMS151). Throws
+// The error magnitudes of a named device (sources in laser_params.cpp): "accurange4000" (the
+// paper's Acuity AccuRange 4000 LineScanner) or "sick_lms1xx" (SICK LMS111/LMS151). Throws
 // std::invalid_argument naming the device otherwise. `enabled` is left false.
 LaserErrorParams laserDevicePreset(const std::string& device);
 std::vector<std::string> laserDeviceNames();

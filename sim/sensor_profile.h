@@ -2,7 +2,7 @@
 // Sensor profiles of the simulator: how imperfect its stand-in drivers are.
 //   ideal      the sensors as exact as the geometry tests need (today's noise only);
 //   realistic  every error source on, at the magnitudes of named real devices or published
-//              measurements (sim/README.md lists them with their sources).
+//              measurements (laser_params.cpp and sensor_timing.h give their sources).
 // Every figure a report or benchmark gives names the profile it was measured with.
 
 #include <string>

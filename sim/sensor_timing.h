@@ -5,8 +5,9 @@
 // so a message arrives `latency` (± jitter) after the measurement and its stamp is off by the
 // jitter. The base's clock is the reference; the explorer's differs from it by a residual
 // offset when the clocks are synchronised (chrony), else by an offset and a drift.
-// sim/README.md says what the system needs and how it copes. Disabled (the ideal profile):
-// every message is stamped with simulation time and published at once.
+// sim/README.md says how the system copes, docs/DRIVERS.md what real clocks must meet.
+// Disabled (the ideal profile): every message is stamped with simulation time and published at
+// once.
 
 #include <cstdint>
 #include <random>
