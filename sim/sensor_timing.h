@@ -5,8 +5,9 @@
 // so a message arrives `latency` (± jitter) after the measurement and its stamp is off by the
 // jitter. The base's clock is the reference; the explorer's differs from it by a residual
 // offset when the clocks are synchronised (chrony), else by an offset and a drift.
-// sim/README.md says what the system needs and how it copes. Disabled (the ideal profile):
-// every message is stamped with simulation time and published at once.
+// sim/README.md says how the system copes, docs/DRIVERS.md what real clocks must meet.
+// Disabled (the ideal profile): every message is stamped with simulation time and published at
+// once.
 
 #include <cstdint>
 #include <random>
@@ -23,12 +24,14 @@ struct StreamTiming {
 };
 
 struct SensorTiming {
-  bool enabled = false;  // set by applySensorProfile
-  StreamTiming laser{0.020, 0.002};
-  StreamTiming odometry{0.010, 0.002};
-  StreamTiming camera{0.060, 0.010};
-  bool synchronised = true;      // the robots' clocks are kept together (e.g. by chrony)
-  double sync_error = 50e-6;     // s, std of the explorer clock's residual offset when they are
+  bool enabled = false;                 // set by applySensorProfile
+  StreamTiming laser{0.020, 0.002};     // a Hokuyo's urg_node time calibration reports ~21 ms
+  StreamTiming odometry{0.010, 0.002};  // assumed
+  StreamTiming camera{0.060, 0.010};    // assumed
+  bool synchronised = true;             // the robots' clocks are kept together (e.g. by chrony)
+  // s, std of the explorer clock's residual offset when they are (chrony's documentation: on a
+  // LAN, accuracy is typically in tens of microseconds)
+  double sync_error = 50e-6;
   double free_offset = 0.35;     // s, the explorer clock's offset when they are not
   double free_drift_ppm = 20.0;  // and its drift (a free-running PC crystal)
 };
