@@ -68,6 +68,27 @@ nlohmann::json peerMetrics(const std::vector<PositionTrial>& trials, const PeerM
           {"learning_s", tether_learning_s}};
 }
 
+std::string peerSweepMarkdown(const std::vector<ThresholdPoint>& sweep, int min_inliers) {
+  std::string s =
+      "\n### The peer's acceptance threshold (inliers, rms at most the localizer's)\n\n"
+      "| min inliers | rejected | accepted | mean vs tracker | max |\n|---|---|---|---|---|\n";
+  char b[160];
+  for (const auto& p : sweep) {
+    const bool op = static_cast<int>(p.threshold) == min_inliers;
+    std::snprintf(b, sizeof b, "| %s%.0f%s | %d | %d | ", op ? "**" : "", p.threshold,
+                  op ? "**" : "", p.rejected, p.vs_tracker.n);
+    s += b;
+    if (p.vs_tracker.n) {
+      std::snprintf(b, sizeof b, "%.2f cm | %.1f cm |\n", p.vs_tracker.mean_cm,
+                    p.vs_tracker.max_cm);
+      s += b;
+    } else {
+      s += "– | – |\n";
+    }
+  }
+  return s;
+}
+
 std::string peerMarkdown(const nlohmann::json& m, const nlohmann::json& p) {
   auto num = [](const nlohmann::json& v, const char* fmt) {
     if (!v.is_number()) return std::string("–");

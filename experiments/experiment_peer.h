@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiments/experiment_positions.h"
+#include "experiments/experiment_threshold_sweep.h"
 #include "features/feature_localizer.h"
 #include "learning/training_set.h"
 
@@ -30,6 +31,10 @@ PeerMap buildPeerMap(const landmarks::TrainingSet& training, const landmarks::Ca
 // landmarks_map_mb / learning_s.
 nlohmann::json peerMetrics(const std::vector<PositionTrial>& trials, const PeerMap& peer,
                            double tether_map_mb, double tether_learning_s);
+
+// A markdown table of the peer's inlier threshold swept (sweepPeerInliers): rejected and the
+// accepted views' mean error by threshold, its operating point marked.
+std::string peerSweepMarkdown(const std::vector<ThresholdPoint>& sweep, int min_inliers);
 
 // A markdown table: tether and the peer side by side.
 std::string peerMarkdown(const nlohmann::json& metrics, const nlohmann::json& peer_metrics);

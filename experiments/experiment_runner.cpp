@@ -270,6 +270,11 @@ void evaluatePositions(const landmarks::MapLocalizer& localizer,
     const nlohmann::json pm =
         peerMetrics(trials, *peer, ec ? 0.0 : bytes / 1e6, env.seconds_learning);
     o->markdown += peerMarkdown(o->metrics, pm);
+    const features::FeatureLocalizerParams& lp = peer_localizer->params();
+    const auto peer_sweep =
+        sweepPeerInliers(trials, {6, 8, 10, 12, 15, 20, 25, 30, 40, 50, 70, 100}, lp.max_rms_px);
+    o->markdown += peerSweepMarkdown(peer_sweep, lp.min_inliers);
+    r["features_threshold_sweep"] = toJson(peer_sweep);
     o->metrics.update(pm);
     r["metrics"] = o->metrics;
   }

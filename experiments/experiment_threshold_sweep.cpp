@@ -26,6 +26,31 @@ std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>
   return out;
 }
 
+std::vector<ThresholdPoint> sweepPeerInliers(const std::vector<PositionTrial>& trials,
+                                             const std::vector<double>& min_inliers,
+                                             double max_rms_px) {
+  std::vector<ThresholdPoint> out;
+  for (double th : min_inliers) {
+    ThresholdPoint p;
+    p.threshold = th;
+    std::vector<common::Pose2> est, ref;
+    for (const auto& t : trials) {
+      if (!t.peer) continue;
+      const bool accepted =
+          t.peer->inliers > 0 && t.peer->inliers >= th && t.peer->rms_px <= max_rms_px;
+      if (!accepted) {
+        ++p.rejected;
+      } else if (t.tracker.explorer) {
+        est.push_back(t.peer->pose);
+        ref.push_back(t.tracker.explorer->pose);
+      }
+    }
+    p.vs_tracker = errorStats(est, ref);
+    out.push_back(p);
+  }
+  return out;
+}
+
 nlohmann::json toJson(const std::vector<ThresholdPoint>& sweep) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : sweep) {

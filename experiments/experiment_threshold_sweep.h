@@ -15,7 +15,7 @@
 namespace tether::session {
 
 struct ThresholdPoint {
-  double threshold = 0.0;  // on LocalizationResult::log_likelihood_ratio
+  double threshold = 0.0;  // on LocalizationResult::log_likelihood_ratio (the peer: inliers)
   int rejected = 0;        // of every position's view 0
   ErrorStats vs_tracker;   // accepted view-0 estimates, against the tracker's estimate
 };
@@ -24,6 +24,12 @@ struct ThresholdPoint {
 // least the threshold (LocalizationResult::passes_except_ratio).
 std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>& trials,
                                                 const std::vector<double>& thresholds);
+
+// The structure-based peer's threshold, swept the same way: its view 0 accepted iff it has at
+// least `threshold` inliers of rms at most max_rms_px (FeatureFix::inliers, rms_px).
+std::vector<ThresholdPoint> sweepPeerInliers(const std::vector<PositionTrial>& trials,
+                                             const std::vector<double>& min_inliers,
+                                             double max_rms_px);
 
 nlohmann::json toJson(const std::vector<ThresholdPoint>& sweep);
 

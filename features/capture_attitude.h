@@ -28,10 +28,10 @@ struct AttitudeParams {
 };
 
 struct AttitudeRefinement {
-  CameraPose camera;                                      // start, rotated about its centre
-  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();     // rad, camera frame (x right, y down)
-  double rms_before_px = 0.0, rms_after_px = 0.0;         // over the sightings in front
-  int sightings = 0;                                      // used
+  CameraPose camera;                                   // start, rotated about its centre
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();  // rad, camera frame (x right, y down)
+  double rms_before_px = 0.0, rms_after_px = 0.0;      // over the sightings in front
+  int sightings = 0;                                   // used
 };
 
 AttitudeRefinement refineCaptureAttitude(const CameraPose& start,

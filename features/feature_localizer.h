@@ -21,7 +21,7 @@ std::string solverName(Solver s);
 Solver parseSolver(const std::string& name);
 
 struct FeatureLocalizerParams {
-  Solver solver = Solver::kPlanar;
+  Solver solver = Solver::kPlanarAttitude;
   double ratio = 0.8;
   int ransac_iterations = 500;
   double inlier_px = 4.0;

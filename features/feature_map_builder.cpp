@@ -307,8 +307,8 @@ Detected detectAndMatch(const landmarks::TrainingSet& set, const std::vector<Cam
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < static_cast<int>(d.pairs.size()); ++k) {
     const Pair& q = d.pairs[k];
-    d.matches[k] = matchPair(d.feats[q.i], d.feats[q.j], desc[q.i], desc[q.j], cams[q.i],
-                             cams[q.j], camera, p, loosest);
+    d.matches[k] = matchPair(d.feats[q.i], d.feats[q.j], desc[q.i], desc[q.j], cams[q.i], cams[q.j],
+                             camera, p, loosest);
     tick.tick();
   }
   st->seconds_match = since(t_match);

@@ -75,10 +75,10 @@ int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
 
 void addFeatureOptions(CLI::App& app, FeatureLocalizeRun* run) {
   app.add_option("--solver", run->solver,
-                 "--method features: planar (3-DoF RANSAC, 2 points a hypothesis, the camera's "
-                 "height and tilt fixed), planar_attitude (the same, refined with the camera's "
-                 "pitch and roll free: a rocking robot) or p3p (6-DoF AP3P RANSAC read onto "
-                 "the plane)")
+                 "--method features: planar_attitude (the camera's height fixed, its pitch and "
+                 "roll free: a rocking robot; hypotheses from 2-point planar and AP3P RANSAC), "
+                 "planar (3-DoF RANSAC, 2 points a hypothesis, the camera's height and tilt "
+                 "fixed) or p3p (6-DoF AP3P RANSAC read onto the plane)")
       ->capture_default_str();
   app.add_option("--min-inliers", run->params.min_inliers,
                  "--method features: accept with at least this many inliers")

@@ -18,7 +18,7 @@ struct FeatureLocalizeRun {
   std::optional<double> heading_hint;
   bool lcm = false;
   std::string url, prefix;
-  std::string solver = "planar";
+  std::string solver = "planar_attitude";
   FeatureLocalizerParams params;
 };
 

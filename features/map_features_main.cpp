@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       "ORB) are matched between nearby captures looking the same way and triangulated with "
       "the captures' tethered poses (no structure from motion). Prints progress on stderr and "
       "one JSON object of statistics (images, keypoints, pairs, matches, tracks, points, "
-      "seconds, map_bytes) on stdout."};
+      "the attitude refinement's, seconds, map_bytes) on stdout."};
   std::string input, out;
   features::BuildParams p;
   std::string detector = "sift";
@@ -76,6 +76,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--min-angle-deg", min_angle_deg, "widest angle between a point's rays")
       ->capture_default_str();
+  app.add_option("--attitude-passes", p.attitude_passes,
+                 "rounds of refining each capture's camera rotation against the points (a "
+                 "rocking robot, a mount known to about 1 degree); 0: the tethered poses as given")
+      ->capture_default_str();
+  app.add_option("--loose-px", p.loose_px,
+                 "px, the first round's epipolar and outlier tests, narrowed to the final ones")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     p.detector.type = features::parseDetectorType(detector);
@@ -107,6 +114,10 @@ int main(int argc, char** argv) {
                         {"matches", st.matches},
                         {"tracks", st.tracks},
                         {"points", st.points},
+                        {"captures_refined", st.captures_refined},
+                        {"attitude_correction_deg", st.attitude_correction_deg},
+                        {"capture_rms_before_px", st.capture_rms_before_px},
+                        {"capture_rms_after_px", st.capture_rms_after_px},
                         {"seconds", map.build_seconds},
                         {"seconds_loading", load_s},
                         {"seconds_detect", st.seconds_detect},

@@ -164,6 +164,35 @@ std::vector<int> inliersOf(const Params& v, const std::vector<Correspondence>& c
   return in;
 }
 
+// Refined on the inliers, twice (a hypothesis is rough), then on the final inliers. With the
+// attitude estimated the first round takes twice the inlier distance (the hypothesis' attitude
+// is the mount's or a P3P's).
+PoseSolution refineSolution(Params v, const std::vector<Correspondence>& cs,
+                            const CameraMount& mount, const landmarks::CameraInfo& camera,
+                            const RansacParams& p) {
+  PoseSolution out;
+  const int n = p.estimate_attitude ? 5 : 3;
+  for (int round = 0; round < 2; ++round) {
+    const double px = p.estimate_attitude && round == 0 ? 2.0 * p.inlier_px : p.inlier_px;
+    const auto in = inliersOf(v, cs, mount, camera, px);
+    if (static_cast<int>(in.size()) < n) return out;
+    v = refine(v, n, cs, in, mount, camera, nullptr, nullptr);
+  }
+  out.inliers = inliersOf(v, cs, mount, camera, p.inlier_px);
+  if (static_cast<int>(out.inliers.size()) < n) return out;
+  v = refine(v, n, cs, out.inliers, mount, camera, &out.covariance, &out.rms_px);
+  out.pose = common::Pose2(v[0], v[1], v[2]);
+  if (p.estimate_attitude) {
+    PlanarReading a;
+    a.pose = out.pose;
+    a.tilt_error_rad = v[3];
+    a.roll_rad = -v[4];  // planarFromCamera's sign: the camera's right side up
+    out.six_dof = a;
+  }
+  out.ok = withinHint(out.pose, p);
+  return out;
+}
+
 }  // namespace
 
 common::Pose2 refinePlanar(const common::Pose2& start, const std::vector<Correspondence>& cs,
@@ -208,29 +237,19 @@ PoseSolution solvePlanarRansac(const std::vector<Correspondence>& cs, const Came
     if (cost < best_cost) best_cost = cost, best = hyp;
   }
   if (!std::isfinite(best_cost)) return out;
-  // Refine on the inliers, twice: the hypothesis' ranges are rough. With the attitude estimated
-  // the first round takes twice the inlier distance (the hypothesis assumed the mount's).
-  const int n = p.estimate_attitude ? 5 : 3;
-  Params v = paramsOf(best);
-  for (int round = 0; round < 2; ++round) {
-    const double px = p.estimate_attitude && round == 0 ? 2.0 * p.inlier_px : p.inlier_px;
-    const auto in = inliersOf(v, cs, mount, camera, px);
-    if (static_cast<int>(in.size()) < n) return out;
-    v = refine(v, n, cs, in, mount, camera, nullptr, nullptr);
-  }
-  out.inliers = inliersOf(v, cs, mount, camera, p.inlier_px);
-  if (static_cast<int>(out.inliers.size()) < n) return out;
-  v = refine(v, n, cs, out.inliers, mount, camera, &out.covariance, &out.rms_px);
-  out.pose = common::Pose2(v[0], v[1], v[2]);
-  if (p.estimate_attitude) {
-    PlanarReading a;
-    a.pose = out.pose;
-    a.tilt_error_rad = v[3];
-    a.roll_rad = -v[4];  // planarFromCamera's sign: the camera's right side up
-    out.six_dof = a;
-  }
-  out.ok = withinHint(out.pose, p);
-  return out;
+  if (!p.estimate_attitude) return refineSolution(paramsOf(best), cs, mount, camera, p);
+  // A rocking camera's rays miss the planar hypotheses' ranges and every pixel by its tilt, so
+  // the 6-DoF AP3P hypothesis competes (read onto the plane, its tilt and roll kept as start).
+  PoseSolution from_planar = refineSolution(paramsOf(best), cs, mount, camera, p);
+  const PoseSolution p3p = solveP3pRansac(cs, mount, camera, p);
+  if (!p3p.ok || !p3p.six_dof) return from_planar;
+  Params v = paramsOf(p3p.pose);
+  v[3] = p3p.six_dof->tilt_error_rad;
+  v[4] = -p3p.six_dof->roll_rad;
+  PoseSolution from_p3p = refineSolution(v, cs, mount, camera, p);
+  const bool p3p_better =
+      from_p3p.ok && (!from_planar.ok || from_p3p.inliers.size() > from_planar.inliers.size());
+  return p3p_better ? from_p3p : from_planar;
 }
 
 PoseSolution solveP3pRansac(const std::vector<Correspondence>& cs, const CameraMount& mount,

@@ -1,5 +1,6 @@
 tether_test(test_features
   SOURCES test_camera_geometry.cpp test_triangulation.cpp test_pose_solvers.cpp
+          test_capture_attitude.cpp
           test_feature_map_file.cpp
   DEPS tether_features tether_learning)
 # The peer on rendered captures of the tiny world (the tiny-map fixture's views).

@@ -18,6 +18,7 @@
 #include "features/feature_map_builder.h"
 #include "planner/world_floor_map.h"
 #include "sim/camera_renderer.h"
+#include "sim/sensor_profile.h"
 #include "sim/world.h"
 #include "tests/explorer_robot/tiny_map_fixture.h"
 
@@ -55,6 +56,53 @@ Views tinyViews(int n, uint64_t seed) {
     v.images.push_back(sim::renderCamera(world, pose, world.explorer_camera, {base}, fx, &rng));
   }
   return v;
+}
+
+// The tiny world with its camera rocking on the floor and mounted off by the realistic
+// profile's 1 cm and 1° (the photometric and lens sources off: no calibration needed).
+sim::World rockingTiny() {
+  sim::World world = sim::loadWorld("tiny");
+  sim::applySensorProfile(world, sim::SensorProfile::kRealistic);
+  sim::switchOffErrorSources(world, {"distortion", "principal_point_offset_px", "vignetting",
+                                     "auto_exposure", "jpeg_quality", "rolling_shutter_s"});
+  return world;
+}
+
+// Captures on a grid at the four headings, and random test views, of that camera.
+void rockingImages(landmarks::TrainingSet* set, Views* views) {
+  const sim::World world = rockingTiny();
+  const sim::CameraModel& cam = world.explorer_camera;
+  planner::FloorMap floor = planner::floorMapFromWorld(world);
+  floor.keep_out = {{world.base_start.translation(), world.base.radius}};
+  sim::RobotBody base;
+  base.pose = world.base_start;
+  base.radius = world.base.radius;
+  base.height = world.base.body_height;
+  sim::RenderEffects fx;
+  fx.noise_sigma = 2.0;
+  std::mt19937_64 rng(9);
+  set->camera = landmarks::CameraInfo::fromHfov(cam.width, cam.height, cam.hfov);
+  const auto [lo, hi] = floor.bounds();
+  for (int h = 0; h < 4; ++h)
+    for (double y = lo.y() + 0.25; y <= hi.y() - 0.25; y += 0.2)
+      for (double x = lo.x() + 0.25; x <= hi.x() - 0.25; x += 0.2) {
+        if (!floor.isFree({x, y}, 0.25)) continue;
+        landmarks::TrainingImage ti;
+        ti.pose = common::Pose2(x, y, h * common::kPi / 2);
+        ti.image = sim::renderCamera(world, ti.pose, cam, {base}, fx, &rng);
+        ti.heading_id = h;
+        set->images.push_back(std::move(ti));
+      }
+  std::uniform_real_distribution<double> ux(lo.x() + 0.3, hi.x() - 0.3),
+      uy(lo.y() + 0.3, hi.y() - 0.3), turn(-common::deg2rad(5), common::deg2rad(5));
+  std::uniform_int_distribution<int> heading(0, 3);
+  while (views->truth.size() < 16) {
+    const Eigen::Vector2d p(ux(rng), uy(rng));
+    if (!floor.isFree(p, 0.3)) continue;
+    const common::Pose2 pose(p.x(), p.y(), heading(rng) * common::kPi / 2 + turn(rng));
+    views->truth.push_back(pose);
+    views->images.push_back(sim::renderCamera(world, pose, cam, {base}, fx, &rng));
+  }
 }
 
 // The fixture's captures at 20 cm, rendered once for the test cases of this file.
@@ -184,4 +232,53 @@ TEST_CASE("tether-map-features and tether-localize --method features on an image
   const std::string msg((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
   CHECK_THAT(msg, Catch::Contains("poses.csv") && Catch::Contains("not a tether-feature-map"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("a rocking camera: each capture's attitude refined, the pitch and roll left free",
+          "[features]") {
+  landmarks::TrainingSet set;
+  Views views;
+  rockingImages(&set, &views);
+  features::BuildParams bp;
+  bp.attitude_passes = 0;
+  features::BuildStats level;
+  const features::FeatureMap as_tethered = features::buildFeatureMap(set, set.camera, bp, &level);
+  bp.attitude_passes = 3;
+  features::BuildStats refined;
+  const features::FeatureMap map = features::buildFeatureMap(set, set.camera, bp, &refined);
+  INFO(refined.images << " images; points " << level.points << " as tethered, " << refined.points
+                      << " refined; capture rms " << refined.capture_rms_before_px << " -> "
+                      << refined.capture_rms_after_px << " px, corrections "
+                      << refined.attitude_correction_deg << " deg rms");
+  // About 1° of rocking and 1° of mount error per axis: several pixels at 277 px focal length,
+  // taken out to about the features' own error.
+  CHECK(refined.capture_rms_before_px > 2.5);
+  CHECK(refined.capture_rms_after_px < 1.2);
+  CHECK(refined.attitude_correction_deg > 0.7);
+  CHECK(refined.attitude_correction_deg < 3.0);
+  CHECK(refined.points > level.points * 3 / 2);
+
+  features::FeatureLocalizerParams lp;  // planar_attitude
+  const features::FeatureLocalizer loc(map, lp);
+  int accepted = 0, far = 0;
+  double sum = 0.0;
+  for (size_t k = 0; k < views.truth.size(); ++k) {
+    const auto fix = loc.localize(views.images[k], views.truth[k].theta);
+    if (!fix.accepted) continue;
+    ++accepted;
+    const double err = common::poseError(fix.pose, views.truth[k]).head<2>().norm();
+    UNSCOPED_INFO("view " << k << ": " << fix.inliers << " inliers, " << 100 * err << " cm");
+    far += err >= 0.05;
+    sum += err < 0.05 ? err : 0.0;
+  }
+  CHECK(accepted >= 13);
+  CHECK(far <= 1);  // a view of a repeated texture may slide along it
+  if (accepted > far) CHECK(sum / (accepted - far) < 0.025);
+  // The planar solver, its attitude fixed at the mount's, cannot follow the rocking views.
+  lp.solver = features::Solver::kPlanar;
+  const features::FeatureLocalizer fixed(map, lp);
+  int fixed_accepted = 0;
+  for (size_t k = 0; k < views.truth.size(); ++k)
+    fixed_accepted += fixed.localize(views.images[k], views.truth[k].theta).accepted;
+  CHECK(fixed_accepted < accepted);
 }
