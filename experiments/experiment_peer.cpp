@@ -99,7 +99,7 @@ std::string peerMarkdown(const nlohmann::json& m, const nlohmann::json& p) {
   const nlohmann::json truth = m.value("truth", nlohmann::json::object());
   std::string s =
       "\n## The structure-based peer (features: SIFT map triangulated from the tethered "
-      "poses, planar RANSAC)\n\n"
+      "poses, planar RANSAC with the camera's pitch and roll free)\n\n"
       "| method | rejected | mean vs tracker | mean vs truth | ms per image (median) | map "
       "built in | map size |\n|---|---|---|---|---|---|---|\n";
   s += "| tether (landmarks) | " + num(m.value("rejected", nlohmann::json()), "%.0f") + " of " +

@@ -214,7 +214,7 @@ TEST_CASE("tether-map-features and tether-localize --method features on an image
   REQUIRE(std::getline(lines, line));
   const auto j = nlohmann::json::parse(line);
   CHECK(j["method"] == "features");
-  CHECK(j["solver"] == "planar");
+  CHECK(j["solver"] == "planar_attitude");
   CHECK(j["accepted"] == true);
   CHECK(j["covariance"].size() == 9);
   CHECK(j["inliers"].get<int>() >= 12);
@@ -272,7 +272,9 @@ TEST_CASE("a rocking camera: each capture's attitude refined, the pitch and roll
     sum += err < 0.05 ? err : 0.0;
   }
   CHECK(accepted >= 13);
-  CHECK(far <= 1);  // a view of a repeated texture may slide along it
+  // A close view of one flat, evenly textured wall can slide along it with many inliers
+  // (features/README.md); at most 2 of the 16 views here do.
+  CHECK(far <= 2);
   if (accepted > far) CHECK(sum / (accepted - far) < 0.025);
   // The planar solver, its attitude fixed at the mount's, cannot follow the rocking views.
   lp.solver = features::Solver::kPlanar;
