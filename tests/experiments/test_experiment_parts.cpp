@@ -13,6 +13,7 @@
 #include "experiments/experiment_mapping.h"
 #include "experiments/experiment_observer.h"
 #include "experiments/experiment_odometry_tour.h"
+#include "experiments/experiment_peer.h"
 #include "experiments/experiment_positions.h"
 #include "experiments/experiment_retrieval.h"
 #include "experiments/experiment_spec.h"
@@ -231,6 +232,41 @@ TEST_CASE("the threshold sweep rejects by ratio among estimates that pass the ot
   const auto j = toJson(sweep);
   CHECK(j[3]["mean_cm"].is_null());
   CHECK(j[1]["accepted"] == 2);
+}
+
+TEST_CASE("the peer's inlier sweep accepts by inliers and rms, views without a fix rejected",
+          "[experiment]") {
+  auto trial = [](int inliers, double rms, double err_x) {
+    PositionTrial t;
+    t.truth = common::Pose2(1.0, 1.0, 0.0);
+    common::PoseWithCovariance fix;
+    fix.pose = t.truth;
+    t.tracker.explorer = fix;
+    features::FeatureFix f;
+    f.pose = common::Pose2(1.0 + err_x, 1.0, 0.0);
+    f.inliers = inliers;
+    f.rms_px = rms;
+    t.peer = f;
+    return t;
+  };
+  // 8, 20 and 60 inliers (errors 30, 10, 2 cm); 90 inliers of too large an rms; one view with
+  // no pose at all (0 inliers); one trial the peer did not run on (not counted).
+  std::vector<PositionTrial> trials{trial(8, 1.0, 0.30), trial(20, 1.0, 0.10), trial(60, 0.8, 0.02),
+                                    trial(90, 2.5, 1.0), trial(0, 0.0, 0.0)};
+  trials.emplace_back();
+  const auto sweep = sweepPeerInliers(trials, {0.0, 12.0, 30.0, 100.0}, 2.0);
+  REQUIRE(sweep.size() == 4);
+  CHECK(sweep[0].rejected == 2);
+  CHECK(sweep[0].vs_tracker.mean_cm == Approx((30.0 + 10.0 + 2.0) / 3.0));
+  CHECK(sweep[1].rejected == 3);
+  CHECK(sweep[1].vs_tracker.mean_cm == Approx(6.0));
+  CHECK(sweep[2].rejected == 4);
+  CHECK(sweep[2].vs_tracker.mean_cm == Approx(2.0));
+  CHECK(sweep[3].rejected == 5);
+  CHECK(sweep[3].vs_tracker.n == 0);
+  const std::string md = peerSweepMarkdown(sweep, 12);
+  CHECK(md.find("| **12** | 3 | 2 | 6.00 cm | 10.0 cm |") != std::string::npos);
+  CHECK(md.find("| 100 | 5 | 0 | – | – |") != std::string::npos);
 }
 
 TEST_CASE("a recorded session of a world given by path is found again by its file",
