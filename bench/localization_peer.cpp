@@ -14,7 +14,7 @@
 
 namespace tether::bench {
 
-nlohmann::json peerLocalization(const landmarks::TrainingSet& set,
+nlohmann::json peerLocalization(const learning::TrainingSet& set,
                                 const landmarks::CameraInfo& camera,
                                 const std::vector<PeerTestView>& views, double (*thread_ms)()) {
   std::cerr << "localization: building the structure-based peer's map\n";

@@ -19,7 +19,7 @@ struct PeerTestView {
 
 // `thread_ms` measures the calling thread's CPU time in ms. When the training set was undistorted
 // (set.calibration), each view is undistorted the same way before it is localized.
-nlohmann::json peerLocalization(const landmarks::TrainingSet& set,
+nlohmann::json peerLocalization(const learning::TrainingSet& set,
                                 const landmarks::CameraInfo& camera,
                                 const std::vector<PeerTestView>& views, double (*thread_ms)());
 

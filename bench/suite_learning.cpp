@@ -20,7 +20,7 @@
 namespace tether::bench {
 namespace {
 
-using landmarks::LearnResult;
+using learning::LearnResult;
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -45,7 +45,7 @@ nlohmann::json runLearning(const BenchOptions& opt) {
   const double x0 = 0.7, y0 = 1.0, side = 2.0;
   const double headings[4] = {0.0, common::kPi / 2, common::kPi, -common::kPi / 2};
 
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   std::vector<common::Pose2> poses;
   for (int h = 0; h < 4; ++h)
     for (int iy = 0; iy < n; ++iy)
@@ -58,24 +58,24 @@ nlohmann::json runLearning(const BenchOptions& opt) {
 #pragma omp parallel for schedule(dynamic, 8)
   for (int i = 0; i < static_cast<int>(poses.size()); ++i) {
     std::mt19937_64 rng(opt.seed * 1000003ull + static_cast<uint64_t>(i));
-    landmarks::TrainingImage& ti = set.images[i];
+    learning::TrainingImage& ti = set.images[i];
     ti.image = sim::renderCamera(world, poses[i], model, {}, effects, &rng);
     ti.pose = poses[i];
     ti.heading_id = i / (n * n);
   }
   const double seconds_render = secondsSince(t0);
   const auto cam = landmarks::CameraInfo::fromHfov(model.width, model.height, model.hfov);
-  landmarks::LearnParams params;
+  learning::LearnParams params;
   params.seed = opt.seed;
-  const auto groups = landmarks::groupByHeading(set.images);
+  const auto groups = learning::groupByHeading(set.images);
 
   t0 = std::chrono::steady_clock::now();
-  const LearnResult one = landmarks::learnMap(set, groups, cam, params, {}, 0);
+  const LearnResult one = learning::learnMap(set, groups, cam, params, {}, 0);
   const double seconds_one = secondsSince(t0);
   std::cerr << "learning: one heading " << seconds_one << " s, kept " << one.map.landmarkCount()
             << "\n";
   t0 = std::chrono::steady_clock::now();
-  const LearnResult all = landmarks::learnMap(set, groups, cam, params, {});
+  const LearnResult all = learning::learnMap(set, groups, cam, params, {});
   const double seconds_all = secondsSince(t0);
   std::cerr << "learning: four headings " << seconds_all << " s, kept " << all.map.landmarkCount()
             << "\n";
@@ -100,10 +100,10 @@ nlohmann::json runLearning(const BenchOptions& opt) {
   out["stage_seconds_" + b] = stageSeconds(all);
   out["landmarks_kept"] = all.map.landmarkCount();
   out["landmarks_kept_" + a] = one.map.landmarkCount();
-  const double med = landmarks::medianCvErrorPx(all), med1 = landmarks::medianCvErrorPx(one);
+  const double med = learning::medianCvErrorPx(all), med1 = learning::medianCvErrorPx(one);
   out["median_cv_px"] = std::isfinite(med) ? nlohmann::json(med) : nlohmann::json(nullptr);
   out["median_cv_px_" + a] = std::isfinite(med1) ? nlohmann::json(med1) : nlohmann::json(nullptr);
-  const nlohmann::json summary = landmarks::learningSummary(all);
+  const nlohmann::json summary = learning::learningSummary(all);
   out["candidates"] = summary["candidates"];
   out["tracked"] = summary["tracked"];
   nlohmann::json per = nlohmann::json::array();

@@ -131,9 +131,9 @@ struct BenchArea {
 };
 
 // Training images on the area's grid, four headings (each with a small error), free poses only.
-landmarks::TrainingSet renderTrainingGrid(const sim::World& world, const BenchArea& a,
-                                          const landmarks::CameraInfo& cam, std::mt19937_64* rng) {
-  landmarks::TrainingSet set;
+learning::TrainingSet renderTrainingGrid(const sim::World& world, const BenchArea& a,
+                                         const landmarks::CameraInfo& cam, std::mt19937_64* rng) {
+  learning::TrainingSet set;
   set.camera = cam;
   std::uniform_real_distribution<double> jitter(-common::deg2rad(0.5), common::deg2rad(0.5));
   const int n = static_cast<int>(std::lround((a.x1 - a.x0) / a.spacing)) + 1;
@@ -142,7 +142,7 @@ landmarks::TrainingSet renderTrainingGrid(const sim::World& world, const BenchAr
       for (int ix = 0; ix < n; ++ix) {
         const double x = a.x0 + a.spacing * ix, y = a.y0 + a.spacing * iy;
         if (!a.free(world, x, y)) continue;
-        landmarks::TrainingImage ti;
+        learning::TrainingImage ti;
         ti.pose = common::Pose2(x, y, h * common::kPi / 2 + jitter(*rng));
         ti.image = render(world, ti.pose, rng);
         ti.heading_id = h;
@@ -184,7 +184,7 @@ void timeByLandmarkCount(const landmarks::LandmarkMap& full, const std::vector<T
   nlohmann::json by = nlohmann::json::object();
   double ms200 = 0.0, wall200 = 0.0, hinted200 = 0.0;
   for (int count : {25, 50, 100, 200}) {
-    const landmarks::MapLocalizer loc(subsetMap(full, count));
+    const localization::MapLocalizer loc(subsetMap(full, count));
     double cpu = 0.0, wall = 0.0, hinted = 0.0;
     for (const TestPosition& t : tests) {
       double fastest = std::numeric_limits<double>::infinity(), fastest_hinted = fastest;
@@ -196,7 +196,7 @@ void timeByLandmarkCount(const landmarks::LandmarkMap& full, const std::vector<T
         wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0)
                     .count();
         // With a heading hint (as the experiments): one group searched.
-        landmarks::LocalizeOptions o;
+        localization::LocalizeOptions o;
         o.heading_hint = common::kPi / 2;
         const double h0 = threadMs();
         loc.localize(t.views[0], o);
@@ -223,15 +223,15 @@ void timeByLandmarkCount(const landmarks::LandmarkMap& full, const std::vector<T
 }
 
 // Accuracy with the whole map: the north view alone (no hint), or the four views fused.
-nlohmann::json accuracy(const landmarks::MapLocalizer& loc, const std::vector<TestPosition>& tests,
-                        bool four) {
+nlohmann::json accuracy(const localization::MapLocalizer& loc,
+                        const std::vector<TestPosition>& tests, bool four) {
   double sum = 0.0, sx = 0.0, sy = 0.0, mx = 0.0, mn = 1e9, cpu = 0.0;
   int accepted = 0, rejected = 0;
   for (const TestPosition& t : tests) {
     const double c0 = threadMs();
-    landmarks::LocalizationResult r;
+    localization::LocalizationResult r;
     if (four) {
-      std::vector<landmarks::LocalizationView> v;
+      std::vector<localization::LocalizationView> v;
       for (int k = 0; k < 4; ++k) v.push_back({t.views[k], k * common::kPi / 2});
       r = loc.localizeViews(v);
     } else {
@@ -274,18 +274,18 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   BenchArea area;
   area.x0 = area.y0 = opt.quick ? 1.5 : 1.0;
   area.x1 = area.y1 = opt.quick ? 3.5 : 4.0;
-  landmarks::TrainingSet set = renderTrainingGrid(world, area, cam, &rng);
+  learning::TrainingSet set = renderTrainingGrid(world, area, cam, &rng);
   if (calibrate) {
-    landmarks::undistortTrainingSet(set, calibrateExplorerCamera(world, opt.seed, &camera_report));
+    learning::undistortTrainingSet(set, calibrateExplorerCamera(world, opt.seed, &camera_report));
     cam = set.camera;
   }
-  landmarks::LearnParams lp;
+  learning::LearnParams lp;
   lp.seed = opt.seed;
 
   std::cerr << "localization: learning a map from " << set.images.size() << " images\n";
   const auto t_learn = std::chrono::steady_clock::now();
   const landmarks::LandmarkMap full =
-      landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, lp).map;
+      learning::learnMap(set, learning::groupByHeading(set.images), cam, lp).map;
   const double learn_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_learn).count();
   const std::vector<TestPosition> tests =
@@ -308,7 +308,7 @@ nlohmann::json runLocalization(const BenchOptions& opt) {
   out["map"]["landmarks_per_heading"] = per_heading;
   timeByLandmarkCount(full, tests, opt.quick ? 1 : 3, &out);
 
-  const landmarks::MapLocalizer loc(full);
+  const localization::MapLocalizer loc(full);
   out["single_view"] = accuracy(loc, tests, false);
   out["four_view"] = accuracy(loc, tests, true);
   const double m1 = out["single_view"]["mean_cm"], m4 = out["four_view"]["mean_cm"];

@@ -17,6 +17,7 @@ tether_library(experiments
     experiment_plots.cpp
     experiment_report.cpp
     experiment_runner.cpp
+    demo_summary.cpp
   DEPS tether_session_lib tether_learning tether_localization tether_features tether_tracker
        tether_planner_world tether_planner tether_explorer_walk tether_fusion tether_sim
        tether_common nlohmann_json::nlohmann_json ${OpenCV_LIBS})

@@ -8,7 +8,7 @@
 
 #include "fusion/chi_square.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 ConsistencyStats consistencyStats(const std::vector<common::Pose2>& estimates,
                                   const std::vector<Eigen::Matrix3d>& covariances,
@@ -47,4 +47,4 @@ nlohmann::json toJson(const ConsistencyStats& s) {
           {"bound_95", s.bound_95}};
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -9,7 +9,7 @@
 
 #include "common/pose2.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct ConsistencyStats {
   int n = 0;
@@ -27,4 +27,4 @@ ConsistencyStats consistencyStats(const std::vector<common::Pose2>& estimates,
 
 nlohmann::json toJson(const ConsistencyStats& s);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

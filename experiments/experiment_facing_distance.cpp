@@ -8,7 +8,7 @@
 #include "experiments/experiment_positions.h"
 #include "sim/geometry2d.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 double facingDistance(const sim::World& world, const common::Pose2& camera) {
   const Eigen::Vector2d o(camera.x, camera.y);
@@ -78,4 +78,4 @@ nlohmann::json toJson(const std::vector<FacingDistanceBand>& bands) {
   return a;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

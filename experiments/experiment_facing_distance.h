@@ -11,7 +11,7 @@
 #include "experiments/experiment_stats.h"
 #include "sim/world.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct PositionTrial;
 
@@ -37,4 +37,4 @@ const std::vector<double>& facingDistanceEdges();
 
 nlohmann::json toJson(const std::vector<FacingDistanceBand>& bands);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -4,14 +4,16 @@
 // OUT/results.md (our numbers beside the paper's), OUT/results.json and the figures.
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
+#include "experiments/demo_summary.h"
 #include "experiments/experiment_runner.h"
 #include "experiments/experiment_spec.h"
 #include "localization/localizer_params_reader.h"
 
 int main(int argc, char** argv) {
-  using namespace tether::session;
+  using namespace tether::experiments;
   CLI::App app{
       "tether-experiment: reproduce the paper's experiments (sec. 1.6) in the simulator: a "
       "two-robot mapping session (tether-session), the learning stage, then localization at "
@@ -95,7 +97,7 @@ int main(int argc, char** argv) {
     o.map_file = map;
     o.learn_params_file = learn_params;
     if (!localize_params.empty()) {
-      o.spec.localizer = tether::landmarks::readLocalizerParams(localize_params);
+      o.spec.localizer = tether::localization::readLocalizerParams(localize_params);
       o.spec.localizer_params_file = localize_params;
     }
     o.log = [&](const std::string& s) {
@@ -103,6 +105,14 @@ int main(int argc, char** argv) {
     };
     o.log(o.spec.title + ", seed " + std::to_string(seed));
     const ExperimentOutcome r = runExperiment(o);
+    if (o.spec.kind == ExperimentKind::kDemo) {
+      // A person reads this one: a few lines, the tables and the JSON are in the files.
+      std::ifstream in(std::filesystem::path(session) / "summary.json");
+      nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+      if (!summary.is_object()) summary = nlohmann::json::object();
+      std::cout << demoSummary(summary, r.metrics, session, r.files);
+      return 0;
+    }
     std::cerr << "\n" << r.markdown << "\n";
     for (const auto& f : r.files)
       std::cerr << "tether-experiment " << name << ": wrote " << f << "\n";

@@ -19,7 +19,7 @@
 #include "learning/map_learner.h"
 #include "sim/scene_variants.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 namespace fs = std::filesystem;
 
@@ -52,7 +52,7 @@ std::string executableDir() {
   return ec ? std::string(".") : exe.parent_path().string();
 }
 
-bool regroupSingleHeading(landmarks::TrainingSet& set) {
+bool regroupSingleHeading(learning::TrainingSet& set) {
   std::set<int> ids;
   for (const auto& im : set.images) ids.insert(im.heading_id);
   if (ids.size() != 1) return false;
@@ -143,7 +143,7 @@ void loadTraining(const fs::path& dir, const MappingLog& say, MappedEnvironment*
     throw std::runtime_error("the mapping session '" + dir.string() + "' has no captures");
   }
   say("loading the training images of " + dir.string());
-  env->training = landmarks::loadSessionDir(dir.string());
+  env->training = learning::loadSessionDir(dir.string());
   if (env->training.images.empty()) {
     throw std::runtime_error("the mapping session '" + dir.string() + "' has no captures");
   }
@@ -156,10 +156,10 @@ void loadTraining(const fs::path& dir, const MappingLog& say, MappedEnvironment*
 }
 
 // The heading groups with enough images to learn.
-std::vector<landmarks::HeadingGroup> groupsToLearn(const landmarks::TrainingSet& training,
-                                                   int min_group_images, const MappingLog& say) {
-  std::vector<landmarks::HeadingGroup> groups;
-  for (auto& g : landmarks::groupByHeading(training.images, 4)) {
+std::vector<learning::HeadingGroup> groupsToLearn(const learning::TrainingSet& training,
+                                                  int min_group_images, const MappingLog& say) {
+  std::vector<learning::HeadingGroup> groups;
+  for (auto& g : learning::groupByHeading(training.images, 4)) {
     if (static_cast<int>(g.members.size()) >= min_group_images) {
       groups.push_back(std::move(g));
     } else {
@@ -176,28 +176,28 @@ std::vector<landmarks::HeadingGroup> groupsToLearn(const landmarks::TrainingSet&
 void learnAndSaveMap(const ExperimentSpec& spec, const MappingOptions& options,
                      const std::string& world_name, const std::string& bin, const MappingLog& say,
                      MappedEnvironment* env) {
-  const std::vector<landmarks::HeadingGroup> groups =
+  const std::vector<learning::HeadingGroup> groups =
       groupsToLearn(env->training, options.min_group_images, say);
   // The training set keeps the camera's own images for the retrieval baseline.
-  landmarks::TrainingSet learned_set = env->training;
+  learning::TrainingSet learned_set = env->training;
   const fs::path map_file(options.map_file);
   const auto calibration = calibrateExplorerCamera(spec, env->world, world_name, bin,
                                                    map_file.parent_path() / "calibration", say);
   if (calibration) {
-    landmarks::undistortTrainingSet(learned_set, *calibration);
+    learning::undistortTrainingSet(learned_set, *calibration);
     env->calibration_file = (map_file.parent_path() / "calibration" / "camera.yaml").string();
     say("training images undistorted with " + env->calibration_file);
   }
-  landmarks::LearnParams params;
+  learning::LearnParams params;
   if (!options.learn_params_file.empty()) {
-    params = landmarks::readLearnParams(options.learn_params_file);
+    params = learning::readLearnParams(options.learn_params_file);
   }
   params.seed = spec.seed;
   say("learning the map from " + std::to_string(env->training.images.size()) + " images in " +
       std::to_string(groups.size()) + " heading group(s)");
   const auto t0 = std::chrono::steady_clock::now();
   std::string last_stage;
-  const landmarks::LearnResult res = landmarks::learnMap(
+  const learning::LearnResult res = learning::learnMap(
       learned_set, groups, learned_set.camera, params,
       [&](const std::string& stage, size_t done, size_t total) {
         if (stage != last_stage || done == total) {
@@ -211,9 +211,9 @@ void learnAndSaveMap(const ExperimentSpec& spec, const MappingOptions& options,
   landmarks::saveMap(res.map, map_file.string());
   const fs::path report = map_file.parent_path() / (map_file.stem().string() + ".report");
   const auto files =
-      landmarks::writeLearningReport(res, learned_set, report.string(), map_file.string());
+      learning::writeLearningReport(res, learned_set, report.string(), map_file.string());
   for (const auto& w : files.warnings) say("learning report: " + w);
-  env->learning = landmarks::learningSummary(res);
+  env->learning = learning::learningSummary(res);
   env->map = res.map;
   say("map: " + std::to_string(env->map.landmarkCount()) + " landmarks in " +
       std::to_string(env->map.headings.size()) + " heading group(s), learned in " +
@@ -248,4 +248,4 @@ MappedEnvironment prepareMap(const ExperimentSpec& spec, const MappingOptions& o
   return env;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -27,7 +27,7 @@
 #include "learning/training_set.h"
 #include "sim/world.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct MappingOptions {
   std::string session_dir;        // where the session is (or is to be) recorded
@@ -42,7 +42,7 @@ struct MappingOptions {
 
 struct MappedEnvironment {
   sim::World world;
-  landmarks::TrainingSet training;
+  learning::TrainingSet training;
   landmarks::LandmarkMap map;
   std::vector<Eigen::Vector2d> training_positions;
   nlohmann::json session_summary;  // the session's summary.json (null if absent)
@@ -75,6 +75,6 @@ std::optional<common::CameraCalibration> calibrateExplorerCamera(
 
 // Regroups a single-heading training set (every heading_id equal) by world heading; returns
 // true if it did.
-bool regroupSingleHeading(landmarks::TrainingSet& set);
+bool regroupSingleHeading(learning::TrainingSet& set);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

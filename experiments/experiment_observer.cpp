@@ -9,7 +9,7 @@
 #include "sim/laser_model.h"
 #include "tracker/laser_scan.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 ExperimentObserver::ExperimentObserver(sim::World world, uint64_t seed,
                                        const ObserverOptions& options)
@@ -114,4 +114,4 @@ TrackerFix ExperimentObserver::trackerFromScans(const std::vector<std::vector<fl
   return fix;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

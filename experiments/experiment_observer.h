@@ -19,7 +19,7 @@
 #include "sim/world.h"
 #include "tracker/laser_target_tracker.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct TrackerFix {
   std::optional<common::PoseWithCovariance> explorer;  // eq. 1.1 with the base pose below
@@ -67,4 +67,4 @@ class ExperimentObserver {
   double scene_time_s_ = 0.0;
 };
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -6,7 +6,7 @@
 #include "common/angle.h"
 #include "sim/odometry_model.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 std::vector<common::Pose2> odometryTour(const std::vector<common::Pose2>& truth,
                                         const common::Pose2& start, const sim::RobotSpec& robot,
@@ -48,4 +48,4 @@ std::vector<common::Pose2> odometryTour(const std::vector<common::Pose2>& truth,
   return out;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -11,11 +11,11 @@
 #include "common/pose2.h"
 #include "sim/world.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 // Odometry estimates (world frame) at each of `truth` (the first equals `start`).
 std::vector<common::Pose2> odometryTour(const std::vector<common::Pose2>& truth,
                                         const common::Pose2& start, const sim::RobotSpec& robot,
                                         uint64_t seed);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -9,9 +9,9 @@
 #include "features/feature_map_builder.h"
 #include "features/feature_map_file.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
-PeerMap buildPeerMap(const landmarks::TrainingSet& training, const landmarks::CameraInfo& camera,
+PeerMap buildPeerMap(const learning::TrainingSet& training, const landmarks::CameraInfo& camera,
                      const std::string& file) {
   PeerMap p;
   const auto t0 = std::chrono::steady_clock::now();
@@ -116,4 +116,4 @@ std::string peerMarkdown(const nlohmann::json& m, const nlohmann::json& p) {
   return s;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

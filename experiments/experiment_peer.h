@@ -13,7 +13,7 @@
 #include "features/feature_localizer.h"
 #include "learning/training_set.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct PeerMap {
   features::FeatureMap map;
@@ -23,7 +23,7 @@ struct PeerMap {
 };
 
 // Builds the peer's map from `training` (camera: the images' pinhole) and saves it to `file`.
-PeerMap buildPeerMap(const landmarks::TrainingSet& training, const landmarks::CameraInfo& camera,
+PeerMap buildPeerMap(const learning::TrainingSet& training, const landmarks::CameraInfo& camera,
                      const std::string& file);
 
 // The peer's one-view figures over the trials that have a peer fix, with its map's cost and
@@ -39,4 +39,4 @@ std::string peerSweepMarkdown(const std::vector<ThresholdPoint>& sweep, int min_
 // A markdown table: tether and the peer side by side.
 std::string peerMarkdown(const nlohmann::json& metrics, const nlohmann::json& peer_metrics);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

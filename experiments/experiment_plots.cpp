@@ -10,7 +10,7 @@
 #include "session/gnuplot.h"
 #include "sim/top_down_map.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 namespace {
 
@@ -216,7 +216,7 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
   return withLegend(img, title, legend);
 }
 
-cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& localizer,
+cv::Mat drawMapCoverage(const sim::World& world, const localization::MapLocalizer& localizer,
                         double cell_m) {
   const sim::MapTransform t = figureTransform(world);
   sim::MapStyle style;
@@ -282,7 +282,7 @@ cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& 
 bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::string& png,
                           std::string* error) {
   auto cdf = [](std::vector<double> e, const std::string& name) {
-    Series s;
+    session::Series s;
     s.title = name;
     std::sort(e.begin(), e.end());
     for (size_t i = 0; i < e.size(); ++i) {
@@ -299,7 +299,7 @@ bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::s
     if (t.retrieval.index >= 0) n.push_back(positionErrorCm(t.retrieval.pose, t.truth));
     o.push_back(positionErrorCm(t.odometry, t.truth));
   }
-  Chart c;
+  session::Chart c;
   c.title = "Position error against the truth (accepted estimates)";
   c.xlabel = "error (cm)";
   c.ylabel = "fraction of positions";
@@ -307,15 +307,15 @@ bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::s
   if (!f.empty()) c.series.push_back(cdf(f, "vision, four views fused"));
   if (!n.empty()) c.series.push_back(cdf(n, "nearest-neighbour retrieval"));
   if (!o.empty()) c.series.push_back(cdf(o, "odometry only"));
-  return plotChart(c, png, error);
+  return session::plotChart(c, png, error);
 }
 
 bool plotWalkErrors(const WalkResult& walk, const std::string& png, std::string* error) {
-  Chart c;
+  session::Chart c;
   c.title = "Random walk: position error against the truth at each stop";
   c.xlabel = "stop (0 = start)";
   c.ylabel = "error (cm)";
-  Series o{"odometry", {}, "linespoints lw 2"}, v{"vision", {}, "linespoints lw 2"},
+  session::Series o{"odometry", {}, "linespoints lw 2"}, v{"vision", {}, "linespoints lw 2"},
       f{"vision + odometry (EKF)", {}, "linespoints lw 2"}, t{"robot tracker", {}, "linespoints"};
   for (size_t i = 0; i < walk.stops.size(); ++i) {
     const auto& s = walk.stops[i];
@@ -326,7 +326,7 @@ bool plotWalkErrors(const WalkResult& walk, const std::string& png, std::string*
     if (s.tracker) t.points.push_back({k, positionErrorCm(s.tracker->pose, s.truth)});
   }
   c.series = {o, v, f, t};
-  return plotChart(c, png, error);
+  return session::plotChart(c, png, error);
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -14,7 +14,7 @@
 #include "experiments/experiment_walk.h"
 #include "sim/world.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 // Fig. 1.9b / 1.12a. `four_view`: also the fused four-view estimates (squares, lighter lines).
 cv::Mat drawPositionsFigure(const sim::World& world, const std::vector<PositionTrial>& trials,
@@ -24,7 +24,7 @@ cv::Mat drawWalkFigure(const sim::World& world, const WalkResult& walk, const st
 // Where the map can localize: one top-down panel per viewing direction of the map, each floor
 // cell (cell_m) of the mapped area coloured by the landmarks the localizer expects in view there
 // (MapLocalizer::expectedInView; red under 5: a view there will be rejected), side by side.
-cv::Mat drawMapCoverage(const sim::World& world, const landmarks::MapLocalizer& localizer,
+cv::Mat drawMapCoverage(const sim::World& world, const localization::MapLocalizer& localizer,
                         double cell_m = 0.1);
 
 // Cumulative distribution of the position errors (cm) of each estimate against the truth.
@@ -34,4 +34,4 @@ bool plotPositionErrorCdf(const std::vector<PositionTrial>& trials, const std::s
 // Position error against the truth at each stop of the walk, per estimate.
 bool plotWalkErrors(const WalkResult& walk, const std::string& png, std::string* error);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -15,7 +15,7 @@
 #include "fusion/visual_fix_noise.h"
 #include "planner/random_poses.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 namespace {
 
@@ -75,7 +75,7 @@ std::vector<Eigen::Vector2d> randomTestPositions(const TestArea& area, int n, do
   return out;
 }
 
-std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
+std::vector<PositionTrial> runPositionTrials(const localization::MapLocalizer& localizer,
                                              const NearestImageRetrieval* retrieval,
                                              const features::FeatureLocalizer* peer,
                                              ExperimentObserver& observer, const TestArea& area,
@@ -110,7 +110,7 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
     if (!spec.views_dir.empty()) saveView(spec.views_dir, i, t.nominal_heading, image);
     t.tracker = observer.trackerFix(t.truth, station);
 
-    landmarks::LocalizeOptions opt;
+    localization::LocalizeOptions opt;
     opt.heading_hint = t.nominal_heading;
     const auto t0 = std::chrono::steady_clock::now();
     t.vision = localizer.localize(image, opt);
@@ -125,7 +125,7 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
       t.seconds_peer = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     if (spec.four_views) {
-      std::vector<landmarks::LocalizationView> views{{image, 0.0}};
+      std::vector<localization::LocalizationView> views{{image, 0.0}};
       std::vector<common::Pose2> truths{t.truth};
       for (int k = 1; k < 4; ++k) {
         const double off = k * common::kPi / 2;
@@ -148,7 +148,7 @@ std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& loca
       t.views_fused = static_cast<int>(views.size());
       t.four_view = localizer.localizeViews(views, opt);
       for (size_t k = 1; k < views.size(); ++k) {
-        landmarks::LocalizeOptions alone;
+        localization::LocalizeOptions alone;
         alone.heading_hint = common::wrapAngle(t.nominal_heading + views[k].heading_offset);
         t.other_views.push_back({views[k].heading_offset, truths[k],
                                  localizer.localize(views[k].image, alone),
@@ -191,8 +191,9 @@ struct DirectionTally {
 };
 
 // Counts one view of a trial into the tally of its direction (`heading`, nominal).
-void tallyView(double heading, const common::Pose2& truth, const landmarks::LocalizationResult& r,
-               int at_truth, const PositionTrial& t, std::vector<DirectionTally>* dirs) {
+void tallyView(double heading, const common::Pose2& truth,
+               const localization::LocalizationResult& r, int at_truth, const PositionTrial& t,
+               std::vector<DirectionTally>* dirs) {
   const long key = std::lround(common::rad2deg(common::wrapAngle(heading)));
   auto d = std::find_if(dirs->begin(), dirs->end(),
                         [&](const DirectionTally& q) { return q.key == key; });
@@ -242,7 +243,7 @@ std::vector<DirectionSummary> summarizeDirections(const std::vector<PositionTria
 void summarizeConsistency(const std::vector<PositionTrial>& trials, PositionSummary* s) {
   std::vector<common::Pose2> e, r;
   std::vector<Eigen::Matrix3d> raw, floored;
-  auto take = [&](const landmarks::LocalizationResult& v, const common::Pose2& truth) {
+  auto take = [&](const localization::LocalizationResult& v, const common::Pose2& truth) {
     if (!v.accepted) return;
     e.push_back(v.pose);
     r.push_back(truth);
@@ -353,7 +354,7 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
       j["tracker"] = nullptr;
       j["tracker_reason"] = t.tracker.reason;
     }
-    auto loc = [](const landmarks::LocalizationResult& r) {
+    auto loc = [](const localization::LocalizationResult& r) {
       return nlohmann::json{
           {"pose", poseJson(r.pose)},
           {"accepted", r.accepted},
@@ -409,4 +410,4 @@ nlohmann::json trialsJson(const std::vector<PositionTrial>& trials) {
   return a;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -25,27 +25,27 @@
 #include "localization/map_localizer.h"
 #include "planner/floor_map.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct PositionTrial {
   common::Pose2 truth;           // of view 0
   double nominal_heading = 0.0;  // the map heading the robot turned to (its heading hint)
   TrackerFix tracker;
-  landmarks::LocalizationResult vision;  // view 0 alone
+  localization::LocalizationResult vision;  // view 0 alone
   // Landmarks of the map expected in view 0 at its true pose (MapLocalizer::expectedInView):
   // under min_map_landmarks, the map has nothing to offer there.
   int landmarks_at_truth = 0;
   // From view 0's camera to the wall or box it faces (facingDistance), m.
   double facing_distance_m = 0.0;
   // The four views fused (those whose direction the map has learned; views_fused of them).
-  std::optional<landmarks::LocalizationResult> four_view;
+  std::optional<localization::LocalizationResult> four_view;
   int views_fused = 0;
   // Each of those other views localized alone (offset from view 0, rad): how the one-view
   // result depends on the direction the robot faces (the paper evaluated one direction).
   struct OtherView {
     double offset = 0.0;  // rad, from view 0
     common::Pose2 truth;
-    landmarks::LocalizationResult result;
+    localization::LocalizationResult result;
     int landmarks_at_truth = 0;
   };
   std::vector<OtherView> other_views;
@@ -82,7 +82,7 @@ using TrialProgress = std::function<void(int done, int total)>;
 // `retrieval` and `peer` (the structure-based peer, view 0 only) may be null. The odometry baseline
 // (experiment_odometry_tour.h) starts at the first position's tracker estimate (its truth if the
 // tracker missed it).
-std::vector<PositionTrial> runPositionTrials(const landmarks::MapLocalizer& localizer,
+std::vector<PositionTrial> runPositionTrials(const localization::MapLocalizer& localizer,
                                              const NearestImageRetrieval* retrieval,
                                              const features::FeatureLocalizer* peer,
                                              ExperimentObserver& observer, const TestArea& area,
@@ -124,4 +124,4 @@ nlohmann::json toJson(const PositionSummary& s);
 // One object per trial (truth, tracker, estimates, likelihoods) for results.json.
 nlohmann::json trialsJson(const std::vector<PositionTrial>& trials);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -6,7 +6,7 @@
 
 #include "localization/map_localizer.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 // A view with fewer landmarks of the map in view at its true pose is "unmapped": the map has
 // nothing there to localize it with (blank walls, a wall too near, the tracker's blind spots).
@@ -18,7 +18,7 @@ struct Rejections {
   int featureless = 0;  // of them, blank views (LocalizationResult::featureless)
 
   // Counts `r` if it was rejected; `at_truth`: the map's landmarks in view at the true pose.
-  void count(const landmarks::LocalizationResult& r, int at_truth) {
+  void count(const localization::LocalizationResult& r, int at_truth) {
     if (r.accepted) return;
     ++rejected;
     unmapped += at_truth < kMinMapLandmarks;
@@ -33,4 +33,4 @@ inline nlohmann::json toJson(const Rejections& r) {
           {"rejected_featureless", r.featureless}};
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -7,7 +7,7 @@
 #include "common/angle.h"
 #include "fusion/visual_fix_noise.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 namespace {
 
@@ -328,4 +328,4 @@ nlohmann::json walkMetrics(const WalkEnd& e) {
             {"tracker_end_cm", n(e.tracker_vs_truth)}}}};
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -12,7 +12,7 @@
 #include "experiments/experiment_threshold_sweep.h"
 #include "experiments/experiment_walk.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 // What the table says about how the map was made (session, learning, map size, warnings).
 struct ReportContext {
@@ -44,4 +44,4 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
 nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummary& s);
 nlohmann::json walkMetrics(const WalkEnd& end);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -7,9 +7,9 @@
 
 #include "common/angle.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
-NearestImageRetrieval::NearestImageRetrieval(const landmarks::TrainingSet& set,
+NearestImageRetrieval::NearestImageRetrieval(const learning::TrainingSet& set,
                                              const RetrievalParams& params)
     : params_(params) {
   if (set.images.empty()) throw std::invalid_argument("NearestImageRetrieval: no training images");
@@ -69,4 +69,4 @@ RetrievalResult NearestImageRetrieval::query(const cv::Mat& image,
   return best;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

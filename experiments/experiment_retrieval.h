@@ -12,7 +12,7 @@
 #include "common/pose2.h"
 #include "learning/training_set.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct RetrievalParams {
   int thumb_width = 80;           // px; height keeps the aspect ratio
@@ -28,7 +28,7 @@ struct RetrievalResult {
 class NearestImageRetrieval {
  public:
   // Throws std::invalid_argument for an empty set or images of different sizes.
-  explicit NearestImageRetrieval(const landmarks::TrainingSet& set,
+  explicit NearestImageRetrieval(const learning::TrainingSet& set,
                                  const RetrievalParams& params = {});
 
   // The most similar training image (within heading_window of the hint, when given). Throws
@@ -45,4 +45,4 @@ class NearestImageRetrieval {
   std::vector<common::Pose2> poses_;
 };
 
-}  // namespace tether::session
+}  // namespace tether::experiments

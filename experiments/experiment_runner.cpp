@@ -20,7 +20,7 @@
 #include "localization/map_localizer.h"
 #include "planner/world_floor_map.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 namespace fs = std::filesystem;
 
@@ -154,9 +154,10 @@ class Figures {
 using Say = std::function<void(const std::string&)>;
 
 // The walk experiment: the walk, its figures, metrics, results and report.
-void evaluateWalk(const landmarks::MapLocalizer& localizer, const NearestImageRetrieval& retrieval,
-                  const MappedEnvironment& env, const TestArea& area, const ExperimentSpec& spec,
-                  const Say& say, ReportContext* ctx, Figures* figures, ExperimentOutcome* o) {
+void evaluateWalk(const localization::MapLocalizer& localizer,
+                  const NearestImageRetrieval& retrieval, const MappedEnvironment& env,
+                  const TestArea& area, const ExperimentSpec& spec, const Say& say,
+                  ReportContext* ctx, Figures* figures, ExperimentOutcome* o) {
   say("random walk: " + std::to_string(spec.walk_steps) + " steps");
   const WalkResult walk = runRandomWalk(
       localizer, &retrieval, env.world, area, spec,
@@ -179,8 +180,8 @@ void evaluateWalk(const landmarks::MapLocalizer& localizer, const NearestImageRe
 // with the map's calibration, if any).
 PeerMap buildPeer(const MappedEnvironment& env, const fs::path& out, const Say& say) {
   say("building the structure-based peer's feature map");
-  landmarks::TrainingSet peer_set = env.training;
-  if (env.map.calibration) landmarks::undistortTrainingSet(peer_set, *env.map.calibration);
+  learning::TrainingSet peer_set = env.training;
+  if (env.map.calibration) learning::undistortTrainingSet(peer_set, *env.map.calibration);
   PeerMap peer = buildPeerMap(peer_set, peer_set.camera, (out / "features.tfm").string());
   say("  " + std::to_string(peer.map.points.size()) + " points in " + std::to_string(peer.build_s) +
       " s, " + std::to_string(peer.map_mb) + " MB");
@@ -199,7 +200,7 @@ double medianMsPerImage(const std::vector<PositionTrial>& trials) {
 // The figures of exp1/exp2 (positions, coverage, error CDF) and the acceptance threshold's
 // sweep with its chart.
 std::vector<ThresholdPoint> drawPositionFigures(const MappedEnvironment& env,
-                                                const landmarks::MapLocalizer& localizer,
+                                                const localization::MapLocalizer& localizer,
                                                 const ExperimentSpec& spec,
                                                 const std::vector<PositionTrial>& trials,
                                                 Figures* figures) {
@@ -229,7 +230,7 @@ std::vector<ThresholdPoint> drawPositionFigures(const MappedEnvironment& env,
 
 // exp1 / exp2: localization at random positions (and the peer beside it when asked), figures,
 // metrics, results and report.
-void evaluatePositions(const landmarks::MapLocalizer& localizer,
+void evaluatePositions(const localization::MapLocalizer& localizer,
                        const NearestImageRetrieval& retrieval, const MappedEnvironment& env,
                        const TestArea& area, const ExperimentSpec& spec, const fs::path& out,
                        const std::string& map_file, const Say& say, ReportContext* ctx,
@@ -295,7 +296,7 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
   ReportContext ctx = contextFor(env, session_dir, map_file);
   dropUnknownHeading(env.map, &spec, &ctx);
   say("preparing the localizer (" + std::to_string(env.map.landmarkCount()) + " landmarks)");
-  const landmarks::MapLocalizer localizer(env.map, spec.localizer);
+  const localization::MapLocalizer localizer(env.map, spec.localizer);
   const NearestImageRetrieval retrieval(env.training);
   const planner::FloorMap floor = planner::floorMapFromWorld(env.world);
   const TestArea area = testAreaOf(env, floor, spec);
@@ -338,4 +339,4 @@ ExperimentOutcome runExperiment(const ExperimentOptions& options) {
                             options.log);
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -11,7 +11,7 @@
 #include "experiments/experiment_mapping.h"
 #include "experiments/experiment_spec.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct ExperimentOptions {
   ExperimentSpec spec;
@@ -39,4 +39,4 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec, const MappedEnv
                                      const std::string& map_file,
                                      const std::function<void(const std::string&)>& log = {});
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -4,7 +4,7 @@
 
 #include "common/angle.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 ExperimentKind parseExperimentKind(const std::string& name) {
   if (name == "exp1") return ExperimentKind::kExp1;
@@ -103,4 +103,4 @@ ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed,
   return s;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -11,7 +11,7 @@
 #include "localization/localizer_params.h"
 #include "sim/sensor_profile.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 // kDemo: Experiment 2's evaluation, reduced, on any session (scripts/demo runs it after its own
 // mapping session).
@@ -54,7 +54,7 @@ struct ExperimentSpec {
   std::string scene = "mapped";
   std::string views_dir;  // write every test view here (empty: not written)
   // The localizer's parameters: the defaults unless read from localizer_params_file (reported).
-  landmarks::LocalizerParams localizer;
+  localization::LocalizerParams localizer;
   std::string localizer_params_file;
   bool quick = false;
   // Also build the structure-based peer's map (features/) and localize view 0 with it.
@@ -72,4 +72,4 @@ const PaperFigure* paperFigure(const ExperimentSpec& spec, const std::string& ke
 ExperimentSpec experimentSpec(ExperimentKind kind, bool quick, uint32_t seed = 1,
                               const std::string& world = "");
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -7,7 +7,7 @@
 
 #include "common/angle.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 double positionErrorCm(const common::Pose2& a, const common::Pose2& b) {
   return 100.0 * (a.translation() - b.translation()).norm();
@@ -59,4 +59,4 @@ nlohmann::json toJson(const ErrorStats& s) {
           {"mean_heading_deg", s.mean_heading_deg}};
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -7,7 +7,7 @@
 
 #include "common/pose2.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct ErrorStats {
   int n = 0;
@@ -30,4 +30,4 @@ double positionErrorCm(const common::Pose2& a, const common::Pose2& b);
 
 nlohmann::json toJson(const ErrorStats& s);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

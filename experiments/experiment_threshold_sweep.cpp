@@ -2,7 +2,7 @@
 
 #include "session/gnuplot.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>& trials,
                                                 const std::vector<double>& thresholds) {
@@ -66,15 +66,15 @@ nlohmann::json toJson(const std::vector<ThresholdPoint>& sweep) {
 
 bool plotThresholdSweep(const std::vector<ThresholdPoint>& sweep, int paper_rejected,
                         double paper_mean_cm, const std::string& png, std::string* error) {
-  Chart c;
+  session::Chart c;
   c.title = "Likelihood-ratio threshold: rejected vs mean error (one view)";
   c.xlabel = "rejected estimates";
   c.ylabel = "mean error against the tracker (cm)";
-  Series s{"this localizer, thresholds " +
-               std::to_string(static_cast<int>(sweep.front().threshold)) + " to " +
-               std::to_string(static_cast<int>(sweep.back().threshold)),
-           {},
-           "linespoints lw 2 pt 7 ps 0.7"};
+  session::Series s{"this localizer, thresholds " +
+                        std::to_string(static_cast<int>(sweep.front().threshold)) + " to " +
+                        std::to_string(static_cast<int>(sweep.back().threshold)),
+                    {},
+                    "linespoints lw 2 pt 7 ps 0.7"};
   for (const auto& p : sweep) {
     if (p.vs_tracker.n) s.points.push_back({static_cast<double>(p.rejected), p.vs_tracker.mean_cm});
   }
@@ -83,7 +83,7 @@ bool plotThresholdSweep(const std::vector<ThresholdPoint>& sweep, int paper_reje
     c.series.push_back(
         {"paper", {{static_cast<double>(paper_rejected), paper_mean_cm}}, "points pt 5 ps 2"});
   }
-  return plotChart(c, png, error);
+  return session::plotChart(c, png, error);
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

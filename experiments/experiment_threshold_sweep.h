@@ -12,7 +12,7 @@
 #include "experiments/experiment_positions.h"
 #include "experiments/experiment_stats.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct ThresholdPoint {
   double threshold = 0.0;  // on LocalizationResult::log_likelihood_ratio (the peer: inliers)
@@ -38,4 +38,4 @@ nlohmann::json toJson(const std::vector<ThresholdPoint>& sweep);
 bool plotThresholdSweep(const std::vector<ThresholdPoint>& sweep, int paper_rejected,
                         double paper_mean_cm, const std::string& png, std::string* error);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

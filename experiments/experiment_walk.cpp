@@ -12,7 +12,7 @@
 #include "planner/random_poses.h"
 #include "sim/simulation.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 namespace {
 
@@ -77,7 +77,7 @@ sim::SimulationOptions walkSimulationOptions(const ExperimentSpec& spec) {
 // localized, the retrieval baseline, the views looking again).
 class WalkRig {
  public:
-  WalkRig(const landmarks::MapLocalizer& localizer, const NearestImageRetrieval* retrieval,
+  WalkRig(const localization::MapLocalizer& localizer, const NearestImageRetrieval* retrieval,
           const sim::World& world, const ExperimentSpec& spec, const common::Pose2& start,
           const std::vector<double>& headings)
       : localizer_(localizer),
@@ -128,7 +128,7 @@ class WalkRig {
     const cv::Mat image = simu_.renderExplorerCamera();
     s.utime = simu_.utime();
     s.truth = simu_.truePose(kExp);
-    landmarks::LocalizeOptions o;
+    localization::LocalizeOptions o;
     o.heading_hint = view;
     s.vision = localizer_.localize(image, o);
     if (retrieval_) s.retrieval = retrieval_->query(image, view);
@@ -142,9 +142,9 @@ class WalkRig {
   // Beyond the paper, where the view is rejected: turned on the spot by 90, 180, 270 degrees
   // (small turn errors), rendered without moving the mission's robot so that the walk stays
   // the paper's; the views fused.
-  void lookAgain(const cv::Mat& image, const landmarks::LocalizeOptions& o, WalkStop* s) {
+  void lookAgain(const cv::Mat& image, const localization::LocalizeOptions& o, WalkStop* s) {
     s->look_again = s->vision;
-    std::vector<landmarks::LocalizationView> views{{image, 0.0}};
+    std::vector<localization::LocalizationView> views{{image, 0.0}};
     for (int k = 1; k < 4 && !s->look_again.accepted; ++k) {
       const double turn = k * common::kPi / 2, heading = s->nominal_heading + turn;
       const double known = explorer_robot::nearestViewHeading(headings_, heading);
@@ -157,7 +157,7 @@ class WalkRig {
     }
   }
 
-  const landmarks::MapLocalizer& localizer_;
+  const localization::MapLocalizer& localizer_;
   const NearestImageRetrieval* retrieval_;
   const std::vector<double>& headings_;
   ExperimentObserver observer_;
@@ -225,7 +225,7 @@ void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
       measured = rig.measure(mission.viewHeading(), mission.pose(),
                              first ? std::make_optional(start_fix) : std::nullopt);
       mission.imageArrived(*out.request_image, measured->utime);
-      const landmarks::LocalizationResult& v = measured->vision;
+      const localization::LocalizationResult& v = measured->vision;
       mission.visualFix(measured->utime, {v.pose, v.covariance}, v.accepted);
     }
     if (!out.stop) continue;
@@ -241,7 +241,7 @@ void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
 
 }  // namespace
 
-WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
+WalkResult runRandomWalk(const localization::MapLocalizer& localizer,
                          const NearestImageRetrieval* retrieval, const sim::World& world,
                          const TestArea& area, const ExperimentSpec& spec,
                          const std::function<void(int, int)>& progress) {
@@ -351,4 +351,4 @@ nlohmann::json walkJson(const WalkResult& walk) {
   return j;
 }
 
-}  // namespace tether::session
+}  // namespace tether::experiments

@@ -25,7 +25,7 @@
 #include "experiments/experiment_spec.h"
 #include "localization/map_localizer.h"
 
-namespace tether::session {
+namespace tether::experiments {
 
 struct WalkStop {
   int64_t utime = 0;
@@ -33,10 +33,10 @@ struct WalkStop {
   double nominal_heading = 0.0;  // map heading turned to (on the mission's estimate)
   std::optional<common::PoseWithCovariance> tracker;
   common::Pose2 odometry;  // odometry only, world frame
-  landmarks::LocalizationResult vision;
+  localization::LocalizationResult vision;
   // Beyond the paper: where `vision` is rejected, the robot looks again in the map's other
   // directions (as tether-explorer --max-views 4), the views fused; `vision` itself if accepted.
-  landmarks::LocalizationResult look_again;
+  localization::LocalizationResult look_again;
   int look_again_views = 1;
   RetrievalResult retrieval;  // nearest-neighbour baseline on the same image
   common::Pose2 fused;        // EKF after this stop's visual fix
@@ -65,7 +65,7 @@ struct WalkEnd {  // errors at the last stop, cm (NaN when the reference or esti
 
 // Runs the walk (spec: walk_steps, clearance, seed). Throws std::runtime_error if the start is
 // not seen by the tracker (the odometry needs it to start from). `retrieval` may be null.
-WalkResult runRandomWalk(const landmarks::MapLocalizer& localizer,
+WalkResult runRandomWalk(const localization::MapLocalizer& localizer,
                          const NearestImageRetrieval* retrieval, const sim::World& world,
                          const TestArea& area, const ExperimentSpec& spec,
                          const std::function<void(int, int)>& progress = {});
@@ -74,4 +74,4 @@ WalkEnd walkEnd(const WalkResult& walk);
 nlohmann::json toJson(const WalkEnd& e);
 nlohmann::json walkJson(const WalkResult& walk);
 
-}  // namespace tether::session
+}  // namespace tether::experiments

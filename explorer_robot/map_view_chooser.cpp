@@ -7,7 +7,7 @@
 
 namespace tether::explorer_robot {
 
-ViewChooser mapViewChooser(std::shared_ptr<const landmarks::MapLocalizer> localizer,
+ViewChooser mapViewChooser(std::shared_ptr<const localization::MapLocalizer> localizer,
                            int min_landmarks, int slack) {
   return [localizer, min_landmarks, slack](const common::Pose2& estimate,
                                            const std::vector<double>& view_headings,

@@ -15,7 +15,7 @@ namespace tether::explorer_robot {
 // The view heading with the most landmarks the localizer expects in view at the estimate
 // (MapLocalizer::expectedInView); among those within `slack` of the most, the nearest to the
 // goal's heading; the nearest to it when none has `min_landmarks`.
-ViewChooser mapViewChooser(std::shared_ptr<const landmarks::MapLocalizer> localizer,
+ViewChooser mapViewChooser(std::shared_ptr<const localization::MapLocalizer> localizer,
                            int min_landmarks = 5, int slack = 3);
 
 }  // namespace tether::explorer_robot

@@ -286,7 +286,8 @@ void runSingleRobot(const SingleRobotOptions& o) {
   LocalizationWalk walk(goals, views, start, params);
   if (!o.map_file.empty()) {
     // The map guides where to look: the direction with the most landmarks from the estimate.
-    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(maps.get(o.map_file));
+    auto localizer =
+        std::make_shared<const tether::localization::MapLocalizer>(maps.get(o.map_file));
     walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
     std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
               << localizer->map().landmarkCount() << " landmarks)\n";

@@ -46,7 +46,7 @@ struct Pair {
 };
 
 // Each image's nearest partners looking the same way, each pair once.
-std::vector<Pair> capturePairs(const landmarks::TrainingSet& set, const BuildParams& p) {
+std::vector<Pair> capturePairs(const learning::TrainingSet& set, const BuildParams& p) {
   const int n = static_cast<int>(set.images.size());
   std::vector<std::pair<int, int>> out;
   for (int i = 0; i < n; ++i) {
@@ -276,7 +276,7 @@ Tests roundTests(const BuildParams& p, int round) {
   return {widen(p.epipolar_px), widen(p.outlier_px), widen(p.max_reprojection_px)};
 }
 
-Detected detectAndMatch(const landmarks::TrainingSet& set, const std::vector<CameraPose>& cams,
+Detected detectAndMatch(const learning::TrainingSet& set, const std::vector<CameraPose>& cams,
                         const landmarks::CameraInfo& camera, const BuildParams& p,
                         const BuildProgress& progress, BuildStats* st) {
   const auto t0 = Clock::now();
@@ -315,7 +315,7 @@ Detected detectAndMatch(const landmarks::TrainingSet& set, const std::vector<Cam
   return d;
 }
 
-FeatureMap assembleMap(const landmarks::TrainingSet& set, const Detected& d, const Solved& s,
+FeatureMap assembleMap(const learning::TrainingSet& set, const Detected& d, const Solved& s,
                        const landmarks::CameraInfo& camera, const BuildParams& p) {
   FeatureMap map;
   map.camera = camera;
@@ -350,7 +350,7 @@ FeatureMap assembleMap(const landmarks::TrainingSet& set, const Detected& d, con
 
 }  // namespace
 
-FeatureMap buildFeatureMap(const landmarks::TrainingSet& set, const landmarks::CameraInfo& camera,
+FeatureMap buildFeatureMap(const learning::TrainingSet& set, const landmarks::CameraInfo& camera,
                            const BuildParams& p, BuildStats* stats_out,
                            const BuildProgress& progress) {
   std::vector<CameraPose> cams;
@@ -358,7 +358,7 @@ FeatureMap buildFeatureMap(const landmarks::TrainingSet& set, const landmarks::C
   return buildFeatureMapFrom(set, std::move(cams), camera, p, stats_out, progress);
 }
 
-FeatureMap buildFeatureMapFrom(const landmarks::TrainingSet& set, std::vector<CameraPose> cams,
+FeatureMap buildFeatureMapFrom(const learning::TrainingSet& set, std::vector<CameraPose> cams,
                                const landmarks::CameraInfo& camera, const BuildParams& p,
                                BuildStats* stats_out, const BuildProgress& progress) {
   if (set.images.empty()) throw std::invalid_argument("buildFeatureMap: no training images");

@@ -50,12 +50,12 @@ struct BuildStats {
 using BuildProgress = std::function<void(const std::string& stage, size_t done, size_t total)>;
 
 // `camera`: the images' valid intrinsics. Throws std::invalid_argument for an empty set.
-FeatureMap buildFeatureMap(const landmarks::TrainingSet& set, const landmarks::CameraInfo& camera,
+FeatureMap buildFeatureMap(const learning::TrainingSet& set, const landmarks::CameraInfo& camera,
                            const BuildParams& params, BuildStats* stats = nullptr,
                            const BuildProgress& progress = {});
 // The same from given camera poses, one per image (e.g. the true ones, to measure what the
 // poses cost); attitude_passes still refines them.
-FeatureMap buildFeatureMapFrom(const landmarks::TrainingSet& set, std::vector<CameraPose> cameras,
+FeatureMap buildFeatureMapFrom(const learning::TrainingSet& set, std::vector<CameraPose> cameras,
                                const landmarks::CameraInfo& camera, const BuildParams& params,
                                BuildStats* stats = nullptr, const BuildProgress& progress = {});
 

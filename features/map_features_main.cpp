@@ -16,14 +16,14 @@ using namespace tether;
 
 namespace {
 
-landmarks::TrainingSet loadCaptures(const std::string& dir) {
+learning::TrainingSet loadCaptures(const std::string& dir) {
   namespace fs = std::filesystem;
   auto progress = [](size_t d, size_t n) {
     if (d == n || d % 200 == 0) std::cerr << "\r  loading " << d << "/" << n << std::flush;
   };
-  landmarks::TrainingSet set = fs::exists(fs::path(dir) / "captures" / "index.csv")
-                                   ? landmarks::loadSessionDir(dir, progress)
-                                   : landmarks::loadImagesDir(dir, progress);
+  learning::TrainingSet set = fs::exists(fs::path(dir) / "captures" / "index.csv")
+                                  ? learning::loadSessionDir(dir, progress)
+                                  : learning::loadImagesDir(dir, progress);
   std::cerr << "\n";
   return set;
 }
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     p.pair_max_turn_rad = common::deg2rad(turn_deg);
     p.min_angle_rad = common::deg2rad(min_angle_deg);
     const auto t0 = std::chrono::steady_clock::now();
-    const landmarks::TrainingSet set = loadCaptures(input);
+    const learning::TrainingSet set = loadCaptures(input);
     if (set.images.empty()) throw std::runtime_error("'" + input + "' holds no captures");
     landmarks::CameraInfo camera = set.camera;
     if (!camera.valid())

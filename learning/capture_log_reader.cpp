@@ -10,7 +10,7 @@
 #include "common/lcm_log_reader.h"
 #include "tether/capture_t.hpp"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
                            CaptureLogStats* stats, const LoadProgress& progress) {
@@ -60,7 +60,8 @@ TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
     ti.utime = msg.utime;
     ti.source = file + " " + where + " (capture " + std::to_string(msg.capture_id) + ")";
     if (set.images.empty() && msg.image.fx > 0.0 && msg.image.fy > 0.0) {
-      set.camera = CameraInfo::of(ti.image.cols, ti.image.rows, common::intrinsicsOf(msg.image));
+      set.camera =
+          landmarks::CameraInfo::of(ti.image.cols, ti.image.rows, common::intrinsicsOf(msg.image));
     }
     set.images.push_back(std::move(ti));
     if (progress && total > 0) progress(static_cast<size_t>(log.position()), total);
@@ -78,4 +79,4 @@ TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
   return set;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

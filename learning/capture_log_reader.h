@@ -7,7 +7,7 @@
 
 #include "learning/training_set.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 struct CaptureLogStats {
   int events = 0;  // CAPTURE events seen
@@ -21,4 +21,4 @@ struct CaptureLogStats {
 TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
                            CaptureLogStats* stats, const LoadProgress& progress = {});
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

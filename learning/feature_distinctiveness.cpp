@@ -4,7 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 double selfSimilarity(const cv::Mat& gray, const Eigen::Vector2d& uv, int patch_half,
                       int exclusion_px) {
@@ -28,4 +28,4 @@ double selfSimilarity(const cv::Mat& gray, const Eigen::Vector2d& uv, int patch_
   return std::isfinite(best) && best > -1.5 ? best : -1.0;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 // The highest normalized correlation (TM_CCOEFF_NORMED) of the (2 patch_half + 1)^2 patch at
 // `uv` with the image anywhere at least `exclusion_px` (Chebyshev) from `uv`; -1 if the patch
@@ -16,4 +16,4 @@ namespace tether::landmarks {
 double selfSimilarity(const cv::Mat& gray, const Eigen::Vector2d& uv, int patch_half,
                       int exclusion_px);
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 namespace {
 
@@ -75,4 +75,4 @@ ImageAttitude fitImageAttitude(const std::vector<Eigen::Vector2d>& uv,
   return a;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

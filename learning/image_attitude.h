@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 struct ImageAttitude {
   Eigen::Vector2d shift_px = Eigen::Vector2d::Zero();  // common motion (tilt: v only)
@@ -30,4 +30,4 @@ ImageAttitude fitImageAttitude(const std::vector<Eigen::Vector2d>& uv,
                                const std::vector<Eigen::Vector2d>& residual,
                                const Eigen::Vector2d& centre, int min_support = 6);
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

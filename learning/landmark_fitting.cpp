@@ -9,7 +9,7 @@
 #include "common/angle.h"
 #include "landmarks/heading_warp.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 namespace {
 
 double median(std::vector<double> v) {
@@ -26,7 +26,7 @@ struct ModelInput {
 // The track's observations as model input: derotated to the group's heading when `derotate`,
 // and levelled by their image's attitude when `attitudes` is given (indexed by group image).
 ModelInput modelInput(const Track& t, const std::vector<int>& members, const TrainingSet& set,
-                      const CameraInfo& camera, double reference_theta, bool derotate,
+                      const landmarks::CameraInfo& camera, double reference_theta, bool derotate,
                       const std::vector<ImageAttitude>* attitudes = nullptr) {
   const Eigen::Vector2d centre(camera.cx, camera.cy);
   ModelInput in;
@@ -37,7 +37,7 @@ ModelInput modelInput(const Track& t, const std::vector<int>& members, const Tra
     Eigen::Vector2d uv = o.uv;
     if (derotate) {
       try {
-        uv = warpPixelByTurn(uv, common::angleDiff(reference_theta, pose.theta), camera);
+        uv = landmarks::warpPixelByTurn(uv, common::angleDiff(reference_theta, pose.theta), camera);
       } catch (const std::domain_error&) {
         continue;  // a heading far off the group's: the observation is not usable
       }
@@ -77,7 +77,8 @@ ModelInput subset(const ModelInput& in, const std::vector<char>& keep) {
 // its prediction); twice, the second round on levelled observations (image_attitude.h).
 std::vector<ImageAttitude> estimateAttitudes(const std::vector<Track>& tracks,
                                              const std::vector<int>& members,
-                                             const TrainingSet& set, const CameraInfo& camera,
+                                             const TrainingSet& set,
+                                             const landmarks::CameraInfo& camera,
                                              const HeadingGroup& g, const LearnParams& p,
                                              double spacing) {
   const int n = static_cast<int>(members.size());
@@ -91,7 +92,8 @@ std::vector<ImageAttitude> estimateAttitudes(const std::vector<Track>& tracks,
           modelInput(t, members, set, camera, g.reference_theta, p.derotate, &att);
       Eigen::MatrixXd E;
       try {
-        E = looResiduals(in.X, in.Z, p.attitude_sigma_spacings * spacing, p.attitude_lambda);
+        E = landmarks::looResiduals(in.X, in.Z, p.attitude_sigma_spacings * spacing,
+                                    p.attitude_lambda);
       } catch (const std::exception&) {
         continue;
       }
@@ -114,9 +116,10 @@ std::vector<ImageAttitude> estimateAttitudes(const std::vector<Track>& tracks,
 }  // namespace
 
 bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
-                      const TrainingSet& set, const CameraInfo& camera, const HeadingGroup& g,
-                      const LearnParams& p, const std::vector<ImageAttitude>& attitudes,
-                      double spacing, LandmarkModel* model, LandmarkDiagnostics* diag) {
+                      const TrainingSet& set, const landmarks::CameraInfo& camera,
+                      const HeadingGroup& g, const LearnParams& p,
+                      const std::vector<ImageAttitude>& attitudes, double spacing,
+                      landmarks::LandmarkModel* model, LandmarkDiagnostics* diag) {
   diag->id = id;
   diag->track_length = static_cast<int>(t.observations.size());
   ModelInput in = modelInput(t, members, set, camera, g.reference_theta, p.derotate,
@@ -127,13 +130,13 @@ bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
     return true;
   };
   if (tooFew(static_cast<int>(in.obs.size()))) return false;
-  HyperSearchParams hp = p.hyper;
+  landmarks::HyperSearchParams hp = p.hyper;
   hp.seed = p.seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(id + 1 + 1000 * g.heading_id));
-  HyperSearchResult hr;
+  landmarks::HyperSearchResult hr;
   Eigen::MatrixXd E;
   try {
-    hr = selectHyperParameters(in.X, in.Z, hp);
-    E = looResiduals(in.X, in.Z, hr.sigma, hr.lambda);
+    hr = landmarks::selectHyperParameters(in.X, in.Z, hp);
+    E = landmarks::looResiduals(in.X, in.Z, hr.sigma, hr.lambda);
     if (p.outlier_sigmas > 0.0) {
       std::vector<double> norms(E.rows());
       for (Eigen::Index r = 0; r < E.rows(); ++r) norms[r] = E.row(r).norm();
@@ -148,8 +151,8 @@ bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
         diag->outliers = out;
         in = subset(in, keep);
         if (tooFew(static_cast<int>(in.obs.size()))) return false;
-        hr = selectHyperParameters(in.X, in.Z, hp);
-        E = looResiduals(in.X, in.Z, hr.sigma, hr.lambda);
+        hr = landmarks::selectHyperParameters(in.X, in.Z, hp);
+        E = landmarks::looResiduals(in.X, in.Z, hr.sigma, hr.lambda);
       }
     }
   } catch (const std::exception& e) {
@@ -165,7 +168,7 @@ bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
   diag->cv_errors.resize(n);
   for (Eigen::Index r = 0; r < n; ++r) diag->cv_errors[r] = E.row(r).norm();
   try {
-    model->rbf = RbfModel::fit(in.X, in.Z, hr.sigma, hr.lambda);
+    model->rbf = landmarks::RbfModel::fit(in.X, in.Z, hr.sigma, hr.lambda);
   } catch (const std::exception& e) {
     diag->reason = std::string("final fit failed: ") + e.what();
     return false;
@@ -203,7 +206,7 @@ bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
     if (k > 0 && !(dist[next] > p.template_spacing * spacing)) break;  // all covered
     const TrackObservation& o = t.observations[in.obs[next]];
     const TrainingImage& im = set.images[members[o.image]];
-    LandmarkTemplate tp;
+    landmarks::LandmarkTemplate tp;
     tp.x = im.pose.x;
     tp.y = im.pose.y;
     tp.theta = im.pose.theta;
@@ -221,9 +224,9 @@ bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
 
 std::vector<ImageAttitude> levelGroupImages(const std::vector<Track>& tracks,
                                             const std::vector<int>& members, const TrainingSet& set,
-                                            const CameraInfo& camera, const HeadingGroup& g,
-                                            const LearnParams& p, double spacing,
-                                            HeadingStats* st) {
+                                            const landmarks::CameraInfo& camera,
+                                            const HeadingGroup& g, const LearnParams& p,
+                                            double spacing, HeadingStats* st) {
   std::vector<ImageAttitude> attitudes =
       estimateAttitudes(tracks, members, set, camera, g, p, spacing);
   std::vector<double> shift;
@@ -237,4 +240,4 @@ std::vector<ImageAttitude> levelGroupImages(const std::vector<Track>& tracks,
   return attitudes;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

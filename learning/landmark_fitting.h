@@ -13,7 +13,7 @@
 #include "learning/map_learner.h"
 #include "learning/training_set.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 // The attitudes to take out of the group's images (empty: a level camera, nothing to take
 // out); the median shift and the images levelled go into `st`. `members` are the group's
@@ -21,15 +21,17 @@ namespace tether::landmarks {
 // spacing of the group's poses (m).
 std::vector<ImageAttitude> levelGroupImages(const std::vector<Track>& tracks,
                                             const std::vector<int>& members, const TrainingSet& set,
-                                            const CameraInfo& camera, const HeadingGroup& g,
-                                            const LearnParams& p, double spacing, HeadingStats* st);
+                                            const landmarks::CameraInfo& camera,
+                                            const HeadingGroup& g, const LearnParams& p,
+                                            double spacing, HeadingStats* st);
 
 // Fits landmark `id` of group `g` from its track `t` into `model`; fills `diag` (with the
 // reason when dropped); returns false if the landmark is dropped. `attitudes` as from
 // levelGroupImages (empty: none taken out).
 bool fitLandmarkModel(const Track& t, int id, const std::vector<int>& members,
-                      const TrainingSet& set, const CameraInfo& camera, const HeadingGroup& g,
-                      const LearnParams& p, const std::vector<ImageAttitude>& attitudes,
-                      double spacing, LandmarkModel* model, LandmarkDiagnostics* diag);
+                      const TrainingSet& set, const landmarks::CameraInfo& camera,
+                      const HeadingGroup& g, const LearnParams& p,
+                      const std::vector<ImageAttitude>& attitudes, double spacing,
+                      landmarks::LandmarkModel* model, LandmarkDiagnostics* diag);
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

@@ -15,10 +15,10 @@
 #include "landmarks/correlation_peak.h"
 #include "landmarks/landmark_predictor.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 std::vector<std::vector<int>> poseNeighbours(const std::vector<Eigen::Vector2d>& poses,
-                                             const TrackingParams& p) {
+                                             const landmarks::TrackingParams& p) {
   const int n = static_cast<int>(poses.size());
   std::vector<double> nn;
   for (int i = 0; i < n; ++i) {
@@ -77,7 +77,7 @@ namespace {
 class EpipolarRay {
  public:
   EpipolarRay(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy_from, double theta_from,
-              const Eigen::Vector2d& xy_to, double theta_to, const CameraInfo& camera)
+              const Eigen::Vector2d& xy_to, double theta_to, const landmarks::CameraInfo& camera)
       : camera_(camera) {
     a_ = (uv.x() - camera.cx) / camera.fx;
     b_ = (uv.y() - camera.cy) / camera.fy;
@@ -93,7 +93,8 @@ class EpipolarRay {
     const double den = 1.0 - forward_ * w;
     if (!(den > 1e-3)) return false;
     double a2, b2;
-    if (!turnNormalised((a_ - right_ * w) / den, b_ / den, ct_, st_, &a2, &b2)) return false;
+    if (!landmarks::turnNormalised((a_ - right_ * w) / den, b_ / den, ct_, st_, &a2, &b2))
+      return false;
     *out = {camera_.cx + camera_.fx * a2, camera_.cy + camera_.fy * b2};
     return true;
   }
@@ -112,15 +113,16 @@ class EpipolarRay {
   }
 
  private:
-  const CameraInfo& camera_;
+  const landmarks::CameraInfo& camera_;
   double a_ = 0.0, b_ = 0.0, forward_ = 0.0, right_ = 0.0, ct_ = 1.0, st_ = 0.0;
 };
 
 }  // namespace
 
 bool epipolarSegment(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy_from, double theta_from,
-                     const Eigen::Vector2d& xy_to, double theta_to, const CameraInfo& camera,
-                     double min_depth_m, Eigen::Vector2d* far, Eigen::Vector2d* near) {
+                     const Eigen::Vector2d& xy_to, double theta_to,
+                     const landmarks::CameraInfo& camera, double min_depth_m, Eigen::Vector2d* far,
+                     Eigen::Vector2d* near) {
   const EpipolarRay ray(uv, xy_from, theta_from, xy_to, theta_to, camera);
   if (!ray.at(0.0, far)) return false;
   if (!ray.at(ray.maxInverseDepth(min_depth_m), near)) *near = *far;
@@ -199,7 +201,7 @@ Eigen::Vector2d predictUv(const std::vector<Eigen::Vector2d>& poses,
 class RayIntersection {
  public:
   void add(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy, double theta,
-           const CameraInfo& camera) {
+           const landmarks::CameraInfo& camera) {
     const double a = (uv.x() - camera.cx) / camera.fx, b = (uv.y() - camera.cy) / camera.fy;
     const double c = std::cos(theta), s = std::sin(theta);
     const Eigen::Vector3d d = Eigen::Vector3d(c + a * s, s - a * c, -b).normalized();
@@ -253,7 +255,7 @@ bool bestMatch(const cv::Mat& image, int x0, int y0, int x1, int y1, const cv::M
     }
   if (!(top > *best)) return false;
   *best = top;
-  const Eigen::Vector2d peak = subPixelPeak(score, at);
+  const Eigen::Vector2d peak = landmarks::subPixelPeak(score, at);
   *uv = {x0 + peak.x() + h, y0 + peak.y() + h};
   return true;
 }
@@ -353,7 +355,7 @@ class TrackGrower {
  public:
   TrackGrower(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
               const std::vector<std::vector<int>>& neighbours, int bootstrap,
-              const TrackingParams& p, const TrackingGeometry* geometry)
+              const landmarks::TrackingParams& p, const TrackingGeometry* geometry)
       : images_(images),
         poses_(poses),
         neighbours_(neighbours),
@@ -466,7 +468,7 @@ class TrackGrower {
   const std::vector<Eigen::Vector2d>& poses_;
   const std::vector<std::vector<int>>& neighbours_;
   const int bootstrap_;
-  const TrackingParams& p_;
+  const landmarks::TrackingParams& p_;
   const TrackingGeometry* geometry_;
   const bool rescale_;
   const cv::Size size_;
@@ -482,10 +484,10 @@ class TrackGrower {
 
 Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
                    const std::vector<std::vector<int>>& neighbours, int bootstrap,
-                   const Eigen::Vector2d& start_uv, const TrackingParams& p,
+                   const Eigen::Vector2d& start_uv, const landmarks::TrackingParams& p,
                    const TrackingGeometry* geometry) {
   checkTrackingInput(images, poses, neighbours, bootstrap, geometry);
   return TrackGrower(images, poses, neighbours, bootstrap, p, geometry).grow(start_uv);
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

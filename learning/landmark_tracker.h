@@ -24,7 +24,7 @@
 #include "landmarks/camera_info.h"
 #include "landmarks/tracking_params.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 struct TrackObservation {
   int image = -1;            // index into the group's images
@@ -41,7 +41,7 @@ struct Track {
 
 // The viewing geometry of a group's images, for the epipolar search.
 struct TrackingGeometry {
-  CameraInfo camera;             // valid intrinsics
+  landmarks::CameraInfo camera;  // valid intrinsics
   std::vector<double> headings;  // rad, world frame, one per image
   double min_depth_m = 0.3;      // nearest a landmark can be to the camera
   double band_px = 3.0;          // half-width of the searched band around the segment
@@ -52,13 +52,14 @@ struct TrackingGeometry {
 // theta_to): the segment between depth infinity (*far) and depth min_depth (*near), in px.
 // Returns false when the whole ray is behind the new camera.
 bool epipolarSegment(const Eigen::Vector2d& uv, const Eigen::Vector2d& xy_from, double theta_from,
-                     const Eigen::Vector2d& xy_to, double theta_to, const CameraInfo& camera,
-                     double min_depth_m, Eigen::Vector2d* far, Eigen::Vector2d* near);
+                     const Eigen::Vector2d& xy_to, double theta_to,
+                     const landmarks::CameraInfo& camera, double min_depth_m, Eigen::Vector2d* far,
+                     Eigen::Vector2d* near);
 
 // For each pose, every other pose within neighbour_radius median spacings (nearest first); the
 // first `neighbours` of them are its growth neighbours.
 std::vector<std::vector<int>> poseNeighbours(const std::vector<Eigen::Vector2d>& poses,
-                                             const TrackingParams& p);
+                                             const landmarks::TrackingParams& p);
 // The training image nearest the centroid of the training poses.
 int bootstrapIndex(const std::vector<Eigen::Vector2d>& poses);
 
@@ -77,7 +78,7 @@ cv::Mat scaledPatch(const cv::Mat& gray, const Eigen::Vector2d& uv, int half, do
 // scale; later steps take the ratio from the point where the matched rays intersect.
 Track trackFeature(const std::vector<cv::Mat>& images, const std::vector<Eigen::Vector2d>& poses,
                    const std::vector<std::vector<int>>& neighbours, int bootstrap,
-                   const Eigen::Vector2d& start_uv, const TrackingParams& p,
+                   const Eigen::Vector2d& start_uv, const landmarks::TrackingParams& p,
                    const TrackingGeometry* geometry = nullptr);
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

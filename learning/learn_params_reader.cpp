@@ -4,7 +4,7 @@
 
 #include "common/param_reader.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 LearnParams readLearnParams(const std::string& file, const LearnParams& defaults) {
   LearnParams p = defaults;
@@ -65,4 +65,4 @@ LearnParams readLearnParams(const std::string& file, const LearnParams& defaults
   return p;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

@@ -17,9 +17,9 @@
 
 #include "learning/map_learner.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 // Starts from `defaults` and overrides what the file sets.
 LearnParams readLearnParams(const std::string& file, const LearnParams& defaults = {});
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

@@ -15,7 +15,7 @@
 #include "learning/landmark_tracker.h"
 #include "localization/map_localizer.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 namespace {
 
 namespace fs = std::filesystem;
@@ -291,15 +291,15 @@ std::string plotErrorHistograms(const LearnResult& result, const std::string& di
 
 // The landmark model `lm` of group `hm`: predicted u and v over the pose space with the
 // observations on top; its data files, and its plot into `g`. Returns the picture's path.
-std::string plotLandmarkModel(const HeadingMap& hm, const LandmarkModel& lm, const std::string& dir,
-                              const std::string& term, std::ostream& g) {
+std::string plotLandmarkModel(const landmarks::HeadingMap& hm, const landmarks::LandmarkModel& lm,
+                              const std::string& dir, const std::string& term, std::ostream& g) {
   const std::string grid = (fs::path(dir) / "model_grid.dat").string();
   const std::string obs = (fs::path(dir) / "model_obs.dat").string();
   {
     std::ofstream o(grid);
     o << "# x y u v (model at the reference heading)\n";
     const int N = 60;
-    const PoseBounds& b = hm.bounds;
+    const landmarks::PoseBounds& b = hm.bounds;
     for (int iy = 0; iy < N; ++iy) {
       for (int ix = 0; ix < N; ++ix) {
         const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
@@ -332,20 +332,20 @@ std::string plotLandmarkModel(const HeadingMap& hm, const LandmarkModel& lm, con
 // Where the map can localize: per heading group with landmarks, the landmarks the localizer
 // expects in view over the group's training area (MapLocalizer::expectedInView); its data
 // file, and its plot into `g`. Returns the picture's path (empty: no group has landmarks).
-std::string plotCoverage(const LandmarkMap& map, const std::string& dir, const std::string& term,
-                         std::ostream& g) {
-  std::vector<const HeadingMap*> groups;
+std::string plotCoverage(const landmarks::LandmarkMap& map, const std::string& dir,
+                         const std::string& term, std::ostream& g) {
+  std::vector<const landmarks::HeadingMap*> groups;
   for (const auto& hm : map.headings)
     if (!hm.landmarks.empty()) groups.push_back(&hm);
   if (groups.empty()) return "";
-  const MapLocalizer localizer(map);
+  const localization::MapLocalizer localizer(map);
   const std::string cov = (fs::path(dir) / "coverage.dat").string();
   {
     std::ofstream o(cov);
     o << "# per heading group (one index each): x y landmarks expected in view\n";
     const int N = 40;
-    for (const HeadingMap* hm : groups) {
-      const PoseBounds& b = hm->bounds;
+    for (const landmarks::HeadingMap* hm : groups) {
+      const landmarks::PoseBounds& b = hm->bounds;
       for (int iy = 0; iy < N; ++iy) {
         for (int ix = 0; ix < N; ++ix) {
           const double x = b.x_min + (b.x_max - b.x_min) * ix / (N - 1);
@@ -387,8 +387,8 @@ void plotReport(const LearnResult& result, const ShownLandmark& shown, const std
   std::ofstream g(gp);
   files->images.push_back(plotErrorHistograms(result, dir, term, g));
   if (shown.heading >= 0 && shown.kept) {
-    const HeadingMap& hm = result.map.headings[shown.heading];
-    const LandmarkModel* lm = nullptr;
+    const landmarks::HeadingMap& hm = result.map.headings[shown.heading];
+    const landmarks::LandmarkModel* lm = nullptr;
     for (const auto& l : hm.landmarks)
       if (l.id == shown.id) lm = &l;
     if (lm) files->images.push_back(plotLandmarkModel(hm, *lm, dir, term, g));
@@ -428,4 +428,4 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
   return files;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

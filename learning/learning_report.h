@@ -15,7 +15,7 @@
 #include "learning/map_learner.h"
 #include "learning/training_set.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 // Counts and diagnostics as JSON (also what tether-bench reports).
 nlohmann::json learningSummary(const LearnResult& result);
@@ -47,4 +47,4 @@ ReportFiles writeLearningReport(const LearnResult& result, const TrainingSet& se
 // The PNG terminal gnuplot offers ("pngcairo" or "png"); empty if gnuplot is missing.
 std::string gnuplotPngTerminal();
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

@@ -12,7 +12,7 @@
 #include "learning/feature_distinctiveness.h"
 #include "learning/landmark_fitting.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -68,7 +68,7 @@ struct GroupImages {
 
 // The group's images; fills what the map and the stats say of the group itself (its heading,
 // its images and the bounds of their poses).
-GroupImages describeGroup(const TrainingSet& set, const HeadingGroup& g, HeadingMap* hm,
+GroupImages describeGroup(const TrainingSet& set, const HeadingGroup& g, landmarks::HeadingMap* hm,
                           HeadingStats* st) {
   const int n = static_cast<int>(g.members.size());
   st->heading_id = g.heading_id;
@@ -96,18 +96,16 @@ GroupImages describeGroup(const TrainingSet& set, const HeadingGroup& g, Heading
 }
 
 // Attention on every image (the bootstrap images' candidates become the prototypes).
-std::vector<std::vector<Candidate>> detectAllCandidates(const std::vector<cv::Mat>& images,
-                                                        const LearnParams& p,
-                                                        const LearnProgress& progress,
-                                                        const std::string& stage,
-                                                        HeadingStats* st) {
+std::vector<std::vector<landmarks::Candidate>> detectAllCandidates(
+    const std::vector<cv::Mat>& images, const LearnParams& p, const LearnProgress& progress,
+    const std::string& stage, HeadingStats* st) {
   const int n = static_cast<int>(images.size());
-  std::vector<std::vector<Candidate>> candidates(n);
+  std::vector<std::vector<landmarks::Candidate>> candidates(n);
   long long total_candidates = 0;
   ProgressSink sink(progress, stage, n);
 #pragma omp parallel for schedule(dynamic, 4) reduction(+ : total_candidates)
   for (int i = 0; i < n; ++i) {
-    candidates[i] = detectCandidates(images[i], p.attention);
+    candidates[i] = landmarks::detectCandidates(images[i], p.attention);
     total_candidates += static_cast<long long>(candidates[i].size());
     sink.tick();
   }
@@ -118,7 +116,8 @@ std::vector<std::vector<Candidate>> detectAllCandidates(const std::vector<cv::Ma
 // The camera geometry for epipolar search and template scaling (none without intrinsics or
 // when epipolar search is off).
 std::optional<TrackingGeometry> trackingGeometry(const TrainingSet& set, const HeadingGroup& g,
-                                                 const CameraInfo& camera, const LearnParams& p) {
+                                                 const landmarks::CameraInfo& camera,
+                                                 const LearnParams& p) {
   std::optional<TrackingGeometry> geometry;
   if (camera.valid() && p.epipolar_search) {
     geometry.emplace();
@@ -131,10 +130,9 @@ std::optional<TrackingGeometry> trackingGeometry(const TrainingSet& set, const H
 
 // The candidates of bootstrap image `boot` worth tracking: not followed by an earlier track
 // yet, and distinctive in the image (not a period of a repeated texture), strongest first.
-std::vector<Candidate> bootstrapPrototypes(const std::vector<Candidate>& cands,
-                                           const cv::Mat& image, int boot,
-                                           const std::vector<Track>& tracks, const LearnParams& p,
-                                           HeadingStats* st) {
+std::vector<landmarks::Candidate> bootstrapPrototypes(
+    const std::vector<landmarks::Candidate>& cands, const cv::Mat& image, int boot,
+    const std::vector<Track>& tracks, const LearnParams& p, HeadingStats* st) {
   // Where earlier tracks already follow a feature in this image.
   std::vector<Eigen::Vector2d> followed;
   for (const Track& t : tracks)
@@ -156,7 +154,7 @@ std::vector<Candidate> bootstrapPrototypes(const std::vector<Candidate>& cands,
             selfSimilarity(image, cands[k].uv, p.tracking.patch_half, 2 * p.tracking.patch_half);
     }
   }
-  std::vector<Candidate> protos;
+  std::vector<landmarks::Candidate> protos;
   for (size_t k = 0; k < cands.size(); ++k) {
     if (static_cast<int>(protos.size()) >= p.tracking.max_prototypes) break;
     if (!fresh_cand[k]) continue;
@@ -202,12 +200,10 @@ void recordCoverage(const std::vector<int>& coverage, const std::vector<int>& me
 }
 
 // Tracking over the pose space, from bootstrap images chosen where landmarks are missing.
-std::vector<Track> trackFromBootstraps(const GroupImages& gi,
-                                       const std::vector<std::vector<Candidate>>& candidates,
-                                       const std::optional<TrackingGeometry>& geometry,
-                                       const HeadingGroup& g, const LearnParams& p,
-                                       const LearnProgress& progress, const std::string& stage,
-                                       HeadingStats* st) {
+std::vector<Track> trackFromBootstraps(
+    const GroupImages& gi, const std::vector<std::vector<landmarks::Candidate>>& candidates,
+    const std::optional<TrackingGeometry>& geometry, const HeadingGroup& g, const LearnParams& p,
+    const LearnProgress& progress, const std::string& stage, HeadingStats* st) {
   const int n = static_cast<int>(gi.images.size());
   const auto neighbours = poseNeighbours(gi.poses, p.tracking);
   std::vector<Track> tracks;
@@ -220,7 +216,7 @@ std::vector<Track> trackFromBootstraps(const GroupImages& gi,
     used[boot] = 1;
     st->bootstraps.push_back(g.members[boot]);
     st->candidates_bootstrap += static_cast<int>(candidates[boot].size());
-    const std::vector<Candidate> protos =
+    const std::vector<landmarks::Candidate> protos =
         bootstrapPrototypes(candidates[boot], gi.images[boot], boot, tracks, p, st);
     std::vector<Track> fresh(protos.size());
 #pragma omp parallel for schedule(dynamic, 1)
@@ -272,10 +268,11 @@ void keepDistinctTracks(std::vector<Track> tracks, int n_images, const LearnPara
 
 // One model per track of st->tracks (in parallel) into `models`; ok[k] says whether model k
 // passed, st->landmarks[k] why not.
-std::vector<char> fitModels(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
-                            const LearnParams& p, const std::vector<ImageAttitude>& attitudes,
-                            double spacing, const LearnProgress& progress, const std::string& stage,
-                            std::vector<LandmarkModel>* models, HeadingStats* st) {
+std::vector<char> fitModels(const TrainingSet& set, const HeadingGroup& g,
+                            const landmarks::CameraInfo& camera, const LearnParams& p,
+                            const std::vector<ImageAttitude>& attitudes, double spacing,
+                            const LearnProgress& progress, const std::string& stage,
+                            std::vector<landmarks::LandmarkModel>* models, HeadingStats* st) {
   const int nt = static_cast<int>(st->tracks.size());
   models->assign(nt, {});
   std::vector<char> ok(nt, 0);
@@ -322,8 +319,8 @@ void dropDuplicateModels(int n_images, const LearnParams& p, std::vector<char>* 
   }
 }
 
-void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo& camera,
-                const LearnParams& p, const LearnProgress& progress, HeadingMap* hm,
+void learnGroup(const TrainingSet& set, const HeadingGroup& g, const landmarks::CameraInfo& camera,
+                const LearnParams& p, const LearnProgress& progress, landmarks::HeadingMap* hm,
                 HeadingStats* st) {
   const GroupImages gi = describeGroup(set, g, hm, st);
   const int n = static_cast<int>(gi.images.size());
@@ -340,11 +337,11 @@ void learnGroup(const TrainingSet& set, const HeadingGroup& g, const CameraInfo&
   st->seconds_tracking = secondsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const double spacing = medianSpacing(gi.poses);
+  const double spacing = landmarks::medianSpacing(gi.poses);
   const std::vector<ImageAttitude> attitudes =
       p.level_images ? levelGroupImages(st->tracks, g.members, set, camera, g, p, spacing, st)
                      : std::vector<ImageAttitude>();
-  std::vector<LandmarkModel> models;
+  std::vector<landmarks::LandmarkModel> models;
   std::vector<char> ok =
       fitModels(set, g, camera, p, attitudes, spacing, progress, tag + "models", &models, st);
   dropDuplicateModels(n, p, &ok, st);
@@ -383,7 +380,7 @@ void LearnParams::validate() const {
 }
 
 LearnResult learnMap(const TrainingSet& set, const std::vector<HeadingGroup>& groups,
-                     const CameraInfo& camera, const LearnParams& params,
+                     const landmarks::CameraInfo& camera, const LearnParams& params,
                      const LearnProgress& progress, int only_heading) {
   params.validate();
   if (set.images.empty()) throw std::invalid_argument("learnMap: no training images");
@@ -405,7 +402,7 @@ LearnResult learnMap(const TrainingSet& set, const std::vector<HeadingGroup>& gr
   for (const HeadingGroup& g : groups) {
     if (only_heading >= 0 && g.heading_id != only_heading) continue;
     found = true;
-    HeadingMap hm;
+    landmarks::HeadingMap hm;
     HeadingStats st;
     learnGroup(set, g, camera, params, progress, &hm, &st);
     res.map.headings.push_back(std::move(hm));
@@ -420,4 +417,4 @@ LearnResult learnMap(const TrainingSet& set, const std::vector<HeadingGroup>& gr
   return res;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

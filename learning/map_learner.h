@@ -30,19 +30,19 @@
 #include "learning/landmark_tracker.h"
 #include "learning/training_set.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 struct LearnParams {
   // The attention operator with t = 0 (maxima above the mean): twice the prototypes of t = 1
   // per bootstrap image on lab views (an image with one high-contrast texture otherwise keeps
   // only a handful).
-  AttentionParams attention = [] {
-    AttentionParams a;
+  landmarks::AttentionParams attention = [] {
+    landmarks::AttentionParams a;
     a.threshold_sigmas = 0.0;
     return a;
   }();
-  TrackingParams tracking;
-  HyperSearchParams hyper;
+  landmarks::TrackingParams tracking;
+  landmarks::HyperSearchParams hyper;
   int min_observations = 15;  // drop landmarks matched in fewer images
   // The a-priori utility: landmarks are dropped when sqrt(trace C) exceeds max_cv_rms_px, or
   // their LOO errors in pose units (|e_i| over how fast the landmark moves in the image at that
@@ -128,7 +128,7 @@ struct HeadingStats {
 };
 
 struct LearnResult {
-  LandmarkMap map;
+  landmarks::LandmarkMap map;
   std::vector<HeadingStats> stats;
 };
 
@@ -138,7 +138,7 @@ using LearnProgress = std::function<void(const std::string&, size_t, size_t)>;
 // Learns every group (or only group `only_heading` when >= 0). `camera` must be valid when
 // params.derotate is set. Throws std::invalid_argument on bad parameters or an unknown heading.
 LearnResult learnMap(const TrainingSet& set, const std::vector<HeadingGroup>& groups,
-                     const CameraInfo& camera, const LearnParams& params,
+                     const landmarks::CameraInfo& camera, const LearnParams& params,
                      const LearnProgress& progress = {}, int only_heading = -1);
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

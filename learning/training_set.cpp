@@ -9,7 +9,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 namespace {
 
 namespace fs = std::filesystem;
@@ -210,8 +210,8 @@ void undistortTrainingSet(TrainingSet& set, const common::CameraCalibration& cal
     }
     t.image = undistort(t.image);
   }
-  set.camera = CameraInfo::of(calibration.width, calibration.height, k);
+  set.camera = landmarks::CameraInfo::of(calibration.width, calibration.height, k);
   set.calibration = calibration;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

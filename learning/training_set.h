@@ -15,7 +15,7 @@
 #include "common/pose2.h"
 #include "landmarks/camera_info.h"
 
-namespace tether::landmarks {
+namespace tether::learning {
 
 class TrainingSetError : public std::runtime_error {
  public:
@@ -32,7 +32,7 @@ struct TrainingImage {
 
 struct TrainingSet {
   std::vector<TrainingImage> images;
-  CameraInfo camera;  // intrinsics when the input states them (fx = 0 otherwise)
+  landmarks::CameraInfo camera;  // intrinsics when the input states them (fx = 0 otherwise)
   // Set by undistortTrainingSet: the lens the images were undistorted with into `camera`
   // (learnMap records it in the map).
   std::optional<common::CameraCalibration> calibration;
@@ -66,4 +66,4 @@ struct HeadingGroup {
 std::vector<HeadingGroup> groupByHeading(const std::vector<TrainingImage>& images,
                                          int world_headings = 4);
 
-}  // namespace tether::landmarks
+}  // namespace tether::learning

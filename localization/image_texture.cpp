@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 double texturedFraction(const cv::Mat& edges, double min_gradient) {
   if (edges.empty() || edges.type() != CV_32FC1) {
@@ -17,4 +17,4 @@ double texturedFraction(const cv::Mat& edges, double min_gradient) {
   return static_cast<double>(on) / static_cast<double>(edges.total());
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -5,11 +5,11 @@
 
 #include <opencv2/core.hpp>
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // The share (0..1) of the pixels of `edges` (the attention operator's edge map: Sobel gradient
 // magnitude of the image scaled to [0, 1], landmarks/attention.h) that reach `min_gradient`.
 // Throws std::invalid_argument for an empty or non-CV_32F map or a negative threshold.
 double texturedFraction(const cv::Mat& edges, double min_gradient);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

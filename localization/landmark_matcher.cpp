@@ -9,7 +9,7 @@
 
 #include "landmarks/correlation_peak.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 constexpr int kMaxBlock = 16;  // widest block of correlation outputs (crossCorrelateBlock)
@@ -60,7 +60,8 @@ void crossCorrelateBlock(const float* a, size_t step, const float* t, int side, 
 
 }  // namespace
 
-LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const MatcherParams& p)
+LandmarkMatcher::LandmarkMatcher(const landmarks::HeadingMap& group, int patch_half,
+                                 const MatcherParams& p)
     : p_(p), half_(patch_half), landmark_count_(static_cast<int>(group.landmarks.size())) {
   p_.validate();
   if (half_ < 2) {
@@ -74,12 +75,13 @@ LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const 
   const int side = 2 * half_ + 1;
   const int dim = static_cast<int>(offsets_.size() * offsets_.size());
   int rows = 0;
-  for (const LandmarkModel& lm : group.landmarks) rows += static_cast<int>(lm.templates.size());
+  for (const landmarks::LandmarkModel& lm : group.landmarks)
+    rows += static_cast<int>(lm.templates.size());
   bank_.resize(rows, dim);
   int r = 0;
   for (int l = 0; l < landmark_count_; ++l) {
     first_row_.push_back(r);
-    for (const LandmarkTemplate& t : group.landmarks[l].templates) {
+    for (const landmarks::LandmarkTemplate& t : group.landmarks[l].templates) {
       if (t.patch.rows != side || t.patch.cols != side || t.patch.type() != CV_8UC1) {
         throw std::invalid_argument(
             "LandmarkMatcher: landmark " + std::to_string(group.landmarks[l].id) + " of heading " +
@@ -116,16 +118,17 @@ LandmarkMatcher::LandmarkMatcher(const HeadingMap& group, int patch_half, const 
   first_row_.push_back(r);
 }
 
-AttentionParams LandmarkMatcher::candidateAttention(const AttentionParams& map_attention,
-                                                    const MatcherParams& p) {
-  AttentionParams a = map_attention;
+landmarks::AttentionParams LandmarkMatcher::candidateAttention(
+    const landmarks::AttentionParams& map_attention, const MatcherParams& p) {
+  landmarks::AttentionParams a = map_attention;
   if (p.candidate_density_radius_px > 0.0) a.density_radius_px = p.candidate_density_radius_px;
   if (p.candidate_min_separation_px > 0.0) a.min_separation_px = p.candidate_min_separation_px;
   a.threshold_sigmas = p.candidate_threshold_sigmas;
   return a;
 }
 
-PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray, const AttentionParams& attention,
+PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray,
+                                       const landmarks::AttentionParams& attention,
                                        const MatcherParams& p) {
   PreparedImage im;
   im.gray = gray;
@@ -135,10 +138,10 @@ PreparedImage LandmarkMatcher::prepare(const cv::Mat& gray, const AttentionParam
   gray.convertTo(im.grayf, CV_32F);
   cv::integral(gray, im.sum, im.sqsum, CV_64F, CV_64F);
   im.blurred = blurFloat(gray, p.descriptor_blur_px);
-  const AttentionParams a = candidateAttention(attention, p);
+  const landmarks::AttentionParams a = candidateAttention(attention, p);
   a.validate();
-  im.edges = edgeMap(gray, a);
-  im.candidates = densityMaxima(densityOfEdges(im.edges, a), a);
+  im.edges = landmarks::edgeMap(gray, a);
+  im.candidates = landmarks::densityMaxima(landmarks::densityOfEdges(im.edges, a), a);
   return im;
 }
 
@@ -207,7 +210,7 @@ std::optional<LandmarkMatch> LandmarkMatcher::refine(const PreparedImage& image,
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
   if (!std::isfinite(best)) return std::nullopt;
-  const Eigen::Vector2d peak = subPixelPeak(score, at);
+  const Eigen::Vector2d peak = landmarks::subPixelPeak(score, at);
   LandmarkMatch m;
   m.landmark = owner_[t];
   m.uv = {x0 + h + peak.x(), y0 + h + peak.y()};
@@ -283,4 +286,4 @@ std::optional<LandmarkMatch> LandmarkMatcher::matchNear(const PreparedImage& ima
   return m;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

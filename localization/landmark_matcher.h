@@ -21,7 +21,7 @@
 #include "landmarks/landmark_map.h"
 #include "localization/localizer_params.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 struct LandmarkMatch {
   int landmark = -1;   // index into the heading group's landmarks
@@ -39,21 +39,21 @@ struct PreparedImage {
   cv::Mat sum, sqsum;  // CV_64F summed-area tables of gray and gray^2
   cv::Mat blurred;     // CV_32F, for the descriptors
   cv::Mat edges;       // CV_32F, the attention operator's edge map
-  std::vector<Candidate> candidates;
+  std::vector<landmarks::Candidate> candidates;
 };
 
 class LandmarkMatcher {
  public:
   // Precomputes the descriptors and templates of every landmark of `group`. `patch_half` is
   // the map's tracking.patch_half. Throws std::invalid_argument on a template of another size.
-  LandmarkMatcher(const HeadingMap& group, int patch_half, const MatcherParams& p);
+  LandmarkMatcher(const landmarks::HeadingMap& group, int patch_half, const MatcherParams& p);
 
   // Attention candidates (the map's operator with the matcher's candidate_* settings), the
   // edge map they come from and the blurred image.
-  static PreparedImage prepare(const cv::Mat& gray, const AttentionParams& attention,
+  static PreparedImage prepare(const cv::Mat& gray, const landmarks::AttentionParams& attention,
                                const MatcherParams& p);
-  static AttentionParams candidateAttention(const AttentionParams& map_attention,
-                                            const MatcherParams& p);
+  static landmarks::AttentionParams candidateAttention(
+      const landmarks::AttentionParams& map_attention, const MatcherParams& p);
 
   std::vector<LandmarkMatch> match(const PreparedImage& image) const {
     return match(image, p_.min_margin);
@@ -94,4 +94,4 @@ class LandmarkMatcher {
   std::vector<double> norms_;                  // ... and the norm of that
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 namespace {
 
@@ -24,7 +24,7 @@ bool normalizedPatch(const cv::Mat& patch, Eigen::VectorXf* out) {
 
 // The shift d, from the given start, with f(from + d) = uv at heading theta; false if the
 // model does not get there (behind the camera, flat, or too far off).
-bool solveShift(const LandmarkPredictor& f, const Eigen::Vector2d& from, double theta,
+bool solveShift(const landmarks::LandmarkPredictor& f, const Eigen::Vector2d& from, double theta,
                 const Eigen::Vector2d& uv, Eigen::Vector2d d, double max_residual_px,
                 Eigen::Vector2d* out) {
   for (int it = 0; it < 10; ++it) {
@@ -48,9 +48,9 @@ bool solveShift(const LandmarkPredictor& f, const Eigen::Vector2d& from, double 
 
 }  // namespace
 
-std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
-                                              const std::vector<LandmarkPredictor>& predictors,
-                                              const TwinParams& p) {
+std::vector<std::vector<TwinShift>> findTwins(
+    const landmarks::HeadingMap& group, const std::vector<landmarks::LandmarkPredictor>& predictors,
+    const TwinParams& p) {
   const int nl = static_cast<int>(group.landmarks.size());
   std::vector<std::vector<TwinShift>> out(nl);
   // Every usable template as a row of zero mean and unit norm: correlations are a product.
@@ -92,7 +92,7 @@ std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
   }
 #pragma omp parallel for schedule(dynamic)
   for (int l = 0; l < nl; ++l) {
-    const LandmarkModel& lm = group.landmarks[l];
+    const landmarks::LandmarkModel& lm = group.landmarks[l];
     for (int t = 0; t < nl; ++t) {
       std::vector<Pair>& cands = pairs[static_cast<size_t>(l) * nl + t];
       if (t == l || cands.empty()) continue;
@@ -102,8 +102,8 @@ std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
       // give it directly.
       std::sort(cands.begin(), cands.end(), [](const Pair& a, const Pair& b) { return a.c > b.c; });
       for (const Pair& c : cands) {
-        const LandmarkTemplate& mine = lm.templates[c.mine];
-        const LandmarkTemplate& theirs = group.landmarks[t].templates[c.theirs];
+        const landmarks::LandmarkTemplate& mine = lm.templates[c.mine];
+        const landmarks::LandmarkTemplate& theirs = group.landmarks[t].templates[c.theirs];
         const Eigen::Vector2d from(mine.x, mine.y);
         Eigen::Vector2d d;
         if (!solveShift(predictors[t], from, mine.theta, mine.uv,
@@ -151,4 +151,4 @@ std::vector<Eigen::Vector2d> consensusShifts(const std::vector<Eigen::Vector2d>&
   return out;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -15,7 +15,7 @@
 #include "landmarks/landmark_map.h"
 #include "landmarks/landmark_predictor.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 struct TwinParams {
   double min_correlation = 0.9;  // normalized correlation of two templates
@@ -32,13 +32,13 @@ struct TwinShift {
 // Per landmark of the group, its twins (at most one shift per twin: that of the best-correlated
 // template pair whose shift the twin's model reaches within its support). `predictors` are the
 // group's, in landmark order.
-std::vector<std::vector<TwinShift>> findTwins(const HeadingMap& group,
-                                              const std::vector<LandmarkPredictor>& predictors,
-                                              const TwinParams& params = {});
+std::vector<std::vector<TwinShift>> findTwins(
+    const landmarks::HeadingMap& group, const std::vector<landmarks::LandmarkPredictor>& predictors,
+    const TwinParams& params = {});
 
 // The shifts most of `shifts` agree on: greedy clusters of radius `radius_m`, largest first,
 // each with at least `min_votes` members (their mean). At most `max_shifts`.
 std::vector<Eigen::Vector2d> consensusShifts(const std::vector<Eigen::Vector2d>& shifts,
                                              double radius_m, int min_votes, int max_shifts);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -33,13 +33,13 @@
 #include "tether/visual_fix_t.hpp"
 
 using namespace tether;
-using landmarks::LocalizationResult;
+using localization::LocalizationResult;
 
 namespace {
 
 nlohmann::json sightingsJson(const LocalizationResult& r) {
   nlohmann::json a = nlohmann::json::array();
-  for (const landmarks::LandmarkSighting& s : r.sightings) {
+  for (const localization::LandmarkSighting& s : r.sightings) {
     nlohmann::json j = {{"view", s.view},
                         {"heading_id", s.heading_id},
                         {"landmark", s.landmark_id},
@@ -99,7 +99,7 @@ visual_fix_t toFix(const LocalizationResult& r, int64_t utime) {
   return m;
 }
 
-int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions& options,
+int runLcm(const localization::MapLocalizer& loc, const localization::LocalizeOptions& options,
            const std::string& url, const std::string& prefix, bool fuse_views) {
   common::installShutdownHandlers();
   common::LcmNode node(common::resolveLcmUrl(url), prefix);
@@ -110,7 +110,7 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
   // stays the image's, for the filter to fuse with its own), and its odometry pose tells which
   // earlier images were taken at the same place, to be fused.
   std::optional<pose_estimate_t> robot;
-  landmarks::SamePlaceViews same_place;
+  localization::SamePlaceViews same_place;
   node.subscribe<pose_estimate_t>(
       common::channels::kExplorerPose,
       [&](const pose_estimate_t& m, const std::string&) { robot = m; },
@@ -120,14 +120,14 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
         try {
           const cv::Mat gray = common::decodeImage(msg);
           loc.checkImage(gray, "image");
-          landmarks::LocalizeOptions o = options;
+          localization::LocalizeOptions o = options;
           constexpr int64_t kMaxPoseAgeUs = 1000000;
           const bool posed = robot && std::abs(msg.utime - robot->utime) <= kMaxPoseAgeUs;
           if (!o.heading_hint && posed) o.heading_hint = robot->pose.theta;
           // Where the robot believes it is: verified besides the search's
           // poses (verify_start), found even when bottom-up matching fails.
           if (!o.start && posed) o.start = common::fromLcm(robot->pose);
-          std::vector<landmarks::LocalizationView> views{{gray, 0.0}};
+          std::vector<localization::LocalizationView> views{{gray, 0.0}};
           if (posed && fuse_views) {
             views = same_place.add(msg.utime, gray, common::fromLcm(robot->odometry_pose));
           } else {
@@ -239,7 +239,7 @@ int runFeatures(Options& o) {
 }
 
 // The landmark localizer's options from the command line; throws on a bad combination.
-landmarks::LocalizeOptions localizeOptions(const Options& o) {
+localization::LocalizeOptions localizeOptions(const Options& o) {
   if (o.lcm_mode && (o.with_sightings || !o.draw_dir.empty()))
     throw std::invalid_argument("--sightings and --draw are for image files, not --lcm");
   if (!o.draw_dir.empty()) {
@@ -253,7 +253,7 @@ landmarks::LocalizeOptions localizeOptions(const Options& o) {
   if (o.prior_text.empty() != o.sigma_text.empty()) {
     throw std::invalid_argument("--prior and --prior-sigma go together");
   }
-  landmarks::LocalizeOptions options;
+  localization::LocalizeOptions options;
   options.heading_hint = o.heading_hint;
   if (!o.start_text.empty()) {
     const auto v = common::parseNumberList(o.start_text, 3, "--start");
@@ -265,7 +265,7 @@ landmarks::LocalizeOptions localizeOptions(const Options& o) {
     if (!(s[0] > 0.0 && s[1] > 0.0)) {
       throw std::invalid_argument("--prior-sigma '" + o.sigma_text + "': expected positive values");
     }
-    landmarks::PosePrior p;
+    localization::PosePrior p;
     p.mean = Eigen::Vector3d(m[0], m[1], m[2]);
     p.information =
         Eigen::Vector3d(1 / (s[0] * s[0]), 1 / (s[0] * s[0]), 1 / (s[1] * s[1])).asDiagonal();
@@ -277,8 +277,8 @@ landmarks::LocalizeOptions localizeOptions(const Options& o) {
 // Image files: one JSON object per image, or one for the views of one place (--fuse).
 class FileLocalization {
  public:
-  FileLocalization(const landmarks::MapLocalizer& loc, const Options& o,
-                   const landmarks::LocalizeOptions& options)
+  FileLocalization(const localization::MapLocalizer& loc, const Options& o,
+                   const localization::LocalizeOptions& options)
       : loc_(loc), o_(o), options_(options) {}
 
   int run() const { return o_.fuse_text.empty() ? eachImage() : fused(); }
@@ -287,12 +287,12 @@ class FileLocalization {
   cv::Mat readImage(const std::string& file) const {
     // Checked first: OpenCV would warn about a missing file on its own, unasked.
     if (!std::filesystem::is_regular_file(file))
-      throw landmarks::LocalizerInputError("image " + file + ": no such file");
+      throw localization::LocalizerInputError("image " + file + ": no such file");
     const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) {
-      throw landmarks::LocalizerInputError("image " + file +
-                                           ": cannot read it (missing, empty or not an image "
-                                           "format OpenCV reads)");
+      throw localization::LocalizerInputError("image " + file +
+                                              ": cannot read it (missing, empty or not an image "
+                                              "format OpenCV reads)");
     }
     loc_.checkImage(gray, "image " + file);
     return gray;
@@ -307,13 +307,13 @@ class FileLocalization {
                                (std::filesystem::path(files[k]).stem().string() + "_fix.png"))
                                   .string();
       if (!cv::imwrite(
-              out, landmarks::drawSightings(loc_.undistorted(views[k]), r, static_cast<int>(k))))
+              out, localization::drawSightings(loc_.undistorted(views[k]), r, static_cast<int>(k))))
         throw std::runtime_error("--draw: cannot write " + out);
     }
   }
   int fused() const {
     const auto deg = common::parseNumberList(o_.fuse_text, o_.images.size() - 1, "--fuse");
-    std::vector<landmarks::LocalizationView> views;
+    std::vector<localization::LocalizationView> views;
     std::vector<cv::Mat> grays;
     for (std::size_t k = 0; k < o_.images.size(); ++k) {
       grays.push_back(readImage(o_.images[k]));
@@ -337,7 +337,7 @@ class FileLocalization {
         const LocalizationResult r = loc_.localize(gray, options_);
         j.update(toJson(r));
         explain(r, {gray}, {file}, &j);
-      } catch (const landmarks::LocalizerInputError& e) {
+      } catch (const localization::LocalizerInputError& e) {
         const std::string msg = std::string(e.what()).rfind("image ", 0) == 0
                                     ? e.what()
                                     : "image " + file + ": " + e.what();
@@ -350,9 +350,9 @@ class FileLocalization {
     return failures ? 2 : 0;
   }
 
-  const landmarks::MapLocalizer& loc_;
+  const localization::MapLocalizer& loc_;
   const Options& o_;
-  const landmarks::LocalizeOptions& options_;
+  const localization::LocalizeOptions& options_;
 };
 
 }  // namespace
@@ -383,13 +383,13 @@ int main(int argc, char** argv) {
     }
     if (o.single_views && !o.lcm_mode) throw std::invalid_argument("--single-views needs --lcm");
     if (o.method == "features") return runFeatures(o);
-    const landmarks::LocalizeOptions options = localizeOptions(o);
-    const landmarks::LocalizerParams params = o.params_file.empty()
-                                                  ? landmarks::LocalizerParams{}
-                                                  : landmarks::readLocalizerParams(o.params_file);
+    const localization::LocalizeOptions options = localizeOptions(o);
+    const localization::LocalizerParams params =
+        o.params_file.empty() ? localization::LocalizerParams{}
+                              : localization::readLocalizerParams(o.params_file);
     landmarks::LandmarkMap map = landmarks::loadMap(o.map_file);
     if (!o.calibration_file.empty()) map.calibration = common::loadCalibration(o.calibration_file);
-    const landmarks::MapLocalizer loc(std::move(map), params);
+    const localization::MapLocalizer loc(std::move(map), params);
     if (o.lcm_mode) return runLcm(loc, options, o.url, o.prefix, !o.single_views);
     return FileLocalization(loc, o, options).run();
   } catch (const std::exception& e) {

@@ -8,7 +8,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 // Each acceptance test's failure ("" when it passes), in the order the reason reports them.
@@ -78,14 +78,14 @@ double bestRival(const SearchContext& ctx, const SearchState& state) {
 
 }  // namespace
 
-LocalizationResult rejectedResult(const LandmarkMap& map, const LocalizerParams& params,
+LocalizationResult rejectedResult(const landmarks::LandmarkMap& map, const LocalizerParams& params,
                                   const SearchGrid& grid,
                                   const std::vector<HeadingHypothesis>& hyps,
                                   const LocalizeOptions& options, const std::string& reason) {
   LocalizationResult r;
   r.accepted = false;
   r.reason = reason;
-  const HeadingMap* h = hyps.empty() ? nullptr : &map.headings[hyps[0].g0];
+  const landmarks::HeadingMap* h = hyps.empty() ? nullptr : &map.headings[hyps[0].g0];
   const double xa = grid.x0, xb = grid.x0 + grid.step * (grid.nx - 1), ya = grid.y0,
                yb = grid.y0 + grid.step * (grid.ny - 1);
   if (options.prior) {
@@ -145,4 +145,4 @@ LocalizationResult acceptBest(const SearchContext& ctx, SearchState state) {
   return res;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -10,11 +10,11 @@
 
 #include "localization/localizer_search.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // The result of a search that found nothing to verify: the prior's mean (or the centre of the
 // grid) with a covariance as wide as the prior or the searched poses, rejected for `reason`.
-LocalizationResult rejectedResult(const LandmarkMap& map, const LocalizerParams& params,
+LocalizationResult rejectedResult(const landmarks::LandmarkMap& map, const LocalizerParams& params,
                                   const SearchGrid& grid,
                                   const std::vector<HeadingHypothesis>& hyps,
                                   const LocalizeOptions& options, const std::string& reason);
@@ -22,4 +22,4 @@ LocalizationResult rejectedResult(const LandmarkMap& map, const LocalizerParams&
 // state.best (which must be a verified pose, h >= 0) as the result, accepted or not.
 LocalizationResult acceptBest(const SearchContext& ctx, SearchState state);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -7,7 +7,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -39,7 +39,7 @@ std::vector<GridTerm> gridTerms(const SearchContext& ctx, const BottomUpPosterio
 // start.
 void addObservation(const SearchContext& ctx, const BottomUpPosterior& b, size_t i,
                     const GridTerm& term, double theta, std::vector<double>* score) {
-  const CameraInfo& cam = ctx.map.camera;
+  const landmarks::CameraInfo& cam = ctx.map.camera;
   const int cells = ctx.grid.cells();
   const double log_out = std::log(ctx.eps / ctx.area);
   const LocalizerGroup& g = ctx.groups[b.sources[i].group];
@@ -75,7 +75,7 @@ void scoreHypothesis(const SearchContext& ctx, int h, std::vector<GridStart>* al
   const int cells = grid.cells();
   const int kt = static_cast<int>(
       std::floor(p.candidates.heading_search_deg / p.candidates.heading_step_deg + 1e-9));
-  const PoseBounds& bounds = ctx.map.headings[ctx.hyps[h].g0].bounds;
+  const landmarks::PoseBounds& bounds = ctx.map.headings[ctx.hyps[h].g0].bounds;
   const double m = p.candidates.bounds_margin_m + 1e-9;
   const int n = static_cast<int>(b.obs.size());
   const std::vector<GridTerm> terms = gridTerms(ctx, b);
@@ -147,4 +147,4 @@ std::vector<GridStart> gridStarts(const SearchContext& ctx) {
   return starts;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

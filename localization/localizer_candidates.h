@@ -8,7 +8,7 @@
 
 #include "localization/localizer_search.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // A grid cell and sampled heading of hypothesis h, with its approximate log posterior ratio.
 struct GridStart {
@@ -20,4 +20,4 @@ struct GridStart {
 // every better one, all within params.optimiser.start_gap of the best cell.
 std::vector<GridStart> gridStarts(const SearchContext& ctx);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

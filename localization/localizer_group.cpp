@@ -8,26 +8,26 @@
 
 #include "landmarks/map_area.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Median nearest-neighbour spacing of the training poses of a group, from the landmark whose
 // model has the most centres (the centres are the training poses that saw it).
-double trainingSpacing(const HeadingMap& g) {
-  const LandmarkModel* most = nullptr;
+double trainingSpacing(const landmarks::HeadingMap& g) {
+  const landmarks::LandmarkModel* most = nullptr;
   for (const auto& lm : g.landmarks)
     if (!most || lm.rbf.size() > most->rbf.size()) most = &lm;
   if (!most) return 0.0;
   const Eigen::MatrixXd& c = most->rbf.centres();
   std::vector<Eigen::Vector2d> poses;
   for (Eigen::Index i = 0; i < c.rows(); ++i) poses.emplace_back(c(i, 0), c(i, 1));
-  return medianSpacing(poses);
+  return landmarks::medianSpacing(poses);
 }
 
 // The guided search covers the model's own spread: 2.5 sigma of its larger axis.
-int guidedRadius(const LandmarkModel& lm, const LocalizerParams& p) {
+int guidedRadius(const landmarks::LandmarkModel& lm, const LocalizerParams& p) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(lm.cv_covariance);
   const double sd = std::sqrt(std::max(0.0, es.eigenvalues()(1)) +
                               p.likelihood.min_sigma_px * p.likelihood.min_sigma_px);
@@ -36,7 +36,7 @@ int guidedRadius(const LandmarkModel& lm, const LocalizerParams& p) {
 }
 
 // g.poses and g.seen from the models' centres.
-void collectTrainingPoses(const HeadingMap& h, LocalizerGroup* g) {
+void collectTrainingPoses(const landmarks::HeadingMap& h, LocalizerGroup* g) {
   const int nl = static_cast<int>(h.landmarks.size());
   std::vector<std::vector<int>> saw(nl);  // pose indices per landmark
   for (int l = 0; l < nl; ++l) {
@@ -83,7 +83,7 @@ void tabulateGrid(const SearchGrid& grid, LocalizerGroup* g) {
 
 }  // namespace
 
-SearchGrid SearchGrid::over(const LandmarkMap& map, const LocalizerParams& params) {
+SearchGrid SearchGrid::over(const landmarks::LandmarkMap& map, const LocalizerParams& params) {
   double xa = kInf, xb = -kInf, ya = kInf, yb = -kInf;
   for (const auto& h : map.headings) {
     if (h.landmarks.empty()) continue;
@@ -106,7 +106,8 @@ SearchGrid SearchGrid::over(const LandmarkMap& map, const LocalizerParams& param
   return grid;
 }
 
-LocalizerGroup LocalizerGroup::build(const HeadingMap& h, const LandmarkMap& map,
+LocalizerGroup LocalizerGroup::build(const landmarks::HeadingMap& h,
+                                     const landmarks::LandmarkMap& map,
                                      const LocalizerParams& params, const SearchGrid& grid) {
   LocalizerGroup g{LandmarkMatcher(h, map.tracking.patch_half, params.matcher),
                    {},
@@ -154,7 +155,8 @@ void LocalizerGroup::seenFractions(double x, double y, std::vector<double>* out)
 }
 
 std::optional<Eigen::Vector2d> LocalizerGroup::predictInImage(size_t l, double x, double y,
-                                                              double theta, const CameraInfo& cam,
+                                                              double theta,
+                                                              const landmarks::CameraInfo& cam,
                                                               int patch_half) const {
   if (!predictors[l].nearSupport(x, y, support)) return std::nullopt;
   Eigen::Vector2d uv;
@@ -167,4 +169,4 @@ std::optional<Eigen::Vector2d> LocalizerGroup::predictInImage(size_t l, double x
   return uv;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -13,7 +13,7 @@
 #include "localization/landmark_twins.h"
 #include "localization/localizer_params.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // One grid of positions over every group's bounds (the views of a multi-view fix share
 // (x, y)); cell c is at column c % nx, row c / nx.
@@ -22,7 +22,7 @@ struct SearchGrid {
   int nx = 1, ny = 1;
 
   // Over the map's pose bounds plus params.candidates.bounds_margin_m, centred on them.
-  static SearchGrid over(const LandmarkMap& map, const LocalizerParams& params);
+  static SearchGrid over(const landmarks::LandmarkMap& map, const LocalizerParams& params);
   int cells() const { return nx * ny; }
   double cellX(int c) const { return x0 + step * (c % nx); }
   double cellY(int c) const { return y0 + step * (c / nx); }
@@ -30,7 +30,7 @@ struct SearchGrid {
 
 struct LocalizerGroup {
   LandmarkMatcher matcher;
-  std::vector<LandmarkPredictor> predictors;
+  std::vector<landmarks::LandmarkPredictor> predictors;
   std::vector<int> radius;                    // guided search radius per landmark (px)
   std::vector<std::vector<TwinShift>> twins;  // per landmark (landmark_twins.h)
   double support = 0.3;                       // m
@@ -42,7 +42,7 @@ struct LocalizerGroup {
   std::vector<char> seen;
 
   // Everything above for heading group `h` of `map`.
-  static LocalizerGroup build(const HeadingMap& h, const LandmarkMap& map,
+  static LocalizerGroup build(const landmarks::HeadingMap& h, const landmarks::LandmarkMap& map,
                               const LocalizerParams& params, const SearchGrid& grid);
 
   // Fraction of the training poses within `support` of (x, y) that saw landmark l, for each
@@ -51,7 +51,8 @@ struct LocalizerGroup {
   // Landmark l's prediction at (x, y, theta) if it lies in the image (a patch's margin from
   // the border) and (x, y) is within its support.
   std::optional<Eigen::Vector2d> predictInImage(size_t l, double x, double y, double theta,
-                                                const CameraInfo& cam, int patch_half) const;
+                                                const landmarks::CameraInfo& cam,
+                                                int patch_half) const;
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -6,7 +6,7 @@
 #include <limits>
 #include <nlopt.hpp>
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 // The optimiser's objective: minus the log posterior, remembering the best point seen.
@@ -84,4 +84,4 @@ std::vector<Optimum> optimiseStarts(const SearchContext& ctx,
   return optima;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -10,7 +10,7 @@
 #include "localization/localizer_search.h"
 #include "localization/pose_posterior.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // The maximum of `post` (every sigma widened by extra_sigma_px) from x within [lo, hi], in at
 // most max_evaluations evaluations: the best point seen (NLopt may stop with a round-off error
@@ -22,4 +22,4 @@ Eigen::Vector3d optimisePose(const PosePosterior& post, const Eigen::Vector3d& x
 // Each start optimised within its hypothesis' bounds; the optima best first.
 std::vector<Optimum> optimiseStarts(const SearchContext& ctx, const std::vector<GridStart>& starts);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

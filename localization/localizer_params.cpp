@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 std::string number(double v) {
@@ -67,4 +67,4 @@ void RefinerParams::validate() const { visit(Validator("refiners")); }
 void AcceptanceParams::validate() const { visit(Validator("acceptance")); }
 void LocalizerParams::validate() const { visit(Validator("")); }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -11,7 +11,7 @@
 #include <limits>
 #include <string>
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // The values a numeric parameter may take: lo and hi, each end open or closed (an infinite end
 // is no bound); every value must also be finite. `lo_name` names another field that the lower
@@ -373,4 +373,4 @@ struct LocalizerParams : VisitedParams<LocalizerParams> {
   }
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -7,7 +7,7 @@
 
 #include "common/param_reader.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 // Reads every field the file sets (types and keys; the ranges are validate()'s, some relate
@@ -95,4 +95,4 @@ std::string localizerParamsYaml(const LocalizerParams& params) {
   return out.str();
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

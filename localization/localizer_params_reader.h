@@ -12,7 +12,7 @@
 
 #include "localization/localizer_params.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // Starts from `defaults` and overrides what the file sets.
 LocalizerParams readLocalizerParams(const std::string& file, const LocalizerParams& defaults = {});
@@ -21,4 +21,4 @@ LocalizerParams readLocalizerParams(const std::string& file, const LocalizerPara
 // comment with its doc and range.
 std::string localizerParamsYaml(const LocalizerParams& params);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -10,7 +10,7 @@
 #include "localization/localizer_optimiser.h"
 #include "localization/localizer_verification.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 // The hypothesis whose heading is nearest `theta`.
@@ -160,4 +160,4 @@ std::vector<std::unique_ptr<Refiner>> defaultRefiners() {
   return refiners;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

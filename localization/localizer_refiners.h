@@ -9,7 +9,7 @@
 
 #include "localization/localizer_search.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 class Refiner {
  public:
@@ -60,4 +60,4 @@ class RidgeRefiner : public Refiner {
 // Start, alias headings, twins, ridge: the order the localizer runs them in.
 std::vector<std::unique_ptr<Refiner>> defaultRefiners();
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -5,7 +5,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 // A heading hint without a prior is a soft prior on the heading (see heading_hint_sigma_deg):
@@ -23,7 +23,7 @@ std::optional<PosePrior> searchPrior(const LocalizeOptions& o, const LocalizerPa
 
 }  // namespace
 
-SearchContext::SearchContext(const LandmarkMap& map_in, const LocalizerParams& params_in,
+SearchContext::SearchContext(const landmarks::LandmarkMap& map_in, const LocalizerParams& params_in,
                              const std::vector<LocalizerGroup>& groups_in,
                              const SearchGrid& grid_in, const std::vector<double>& offsets_in,
                              const std::vector<HeadingHypothesis>& hyps_in,
@@ -71,7 +71,7 @@ bool SearchContext::anyMatch() const {
 }
 
 void SearchContext::boundsOf(int h, Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
-  const PoseBounds& b = map.headings[hyps[h].g0].bounds;
+  const landmarks::PoseBounds& b = map.headings[hyps[h].g0].bounds;
   const double m = params.candidates.bounds_margin_m;
   const double w = common::deg2rad(params.candidates.heading_search_deg) + 2.0 * step_t;
   *lo = {b.x_min - m, b.y_min - m, hyps[h].theta_center - w};
@@ -87,4 +87,4 @@ void SearchState::keepIfBetter(VerifiedPose v) {
   if (v.score > best.score) best = std::move(v);
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -20,7 +20,7 @@
 #include "localization/localizer_types.h"
 #include "localization/pose_posterior.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // One viewing direction searched: view 0 in heading group g0 around theta_center.
 struct HeadingHypothesis {
@@ -70,7 +70,7 @@ struct VerifiedPose {
 };
 
 struct SearchContext {
-  const LandmarkMap& map;
+  const landmarks::LandmarkMap& map;
   const LocalizerParams& params;
   const std::vector<LocalizerGroup>& groups;
   const SearchGrid& grid;
@@ -89,7 +89,7 @@ struct SearchContext {
   std::vector<BottomUpPosterior> bottom_up;  // per hypothesis
 
   // The context of a search over `matches[view][group]`, with every bottom-up posterior.
-  SearchContext(const LandmarkMap& map, const LocalizerParams& params,
+  SearchContext(const landmarks::LandmarkMap& map, const LocalizerParams& params,
                 const std::vector<LocalizerGroup>& groups, const SearchGrid& grid,
                 const std::vector<double>& offsets, const std::vector<HeadingHypothesis>& hyps,
                 const std::vector<std::vector<std::vector<LandmarkMatch>>>& matches,
@@ -116,4 +116,4 @@ struct SearchState {
   void keepIfBetter(VerifiedPose v);
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -14,7 +14,7 @@
 #include "localization/landmark_matcher.h"
 #include "localization/pose_posterior.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // Input that does not fit the map (wrong image size or type, empty image, bad options).
 class LocalizerInputError : public std::invalid_argument {
@@ -96,4 +96,4 @@ struct LocalizationResult {
   std::vector<LandmarkSighting> sightings;
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -8,10 +8,10 @@
 #include "common/angle.h"
 #include "localization/localizer_optimiser.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
-int nearestTemplateIndex(const LandmarkModel& lm, double x, double y) {
+int nearestTemplateIndex(const landmarks::LandmarkModel& lm, double x, double y) {
   int best = 0;
   double bd = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < lm.templates.size(); ++i) {
@@ -40,7 +40,7 @@ void searchView(const SearchContext& ctx, size_t k, const std::vector<ViewAttitu
   const double offset = ctx.offsets[k];
   const int g = ctx.hyps[v->h].view_group[k];
   const LocalizerGroup& grp = ctx.groups[g];
-  const HeadingMap& hm = ctx.map.headings[g];
+  const landmarks::HeadingMap& hm = ctx.map.headings[g];
   std::vector<double> seen;
   grp.seenFractions(v->x(0), v->x(1), &seen);
   ViewAttitude att;
@@ -171,4 +171,4 @@ void verifyOptima(const SearchContext& ctx, const std::vector<Optimum>& optima,
   }
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

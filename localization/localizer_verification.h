@@ -10,7 +10,7 @@
 
 #include "localization/localizer_search.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // `opt` verified in at least `rounds` rounds of search and refinement; a full verification
 // (rounds >= guided_rounds) goes on while a refinement still moves the pose, up to
@@ -21,4 +21,4 @@ VerifiedPose verifyPose(const SearchContext& ctx, const Optimum& opt, int rounds
 // fully verified and offered to `state`.
 void verifyOptima(const SearchContext& ctx, const std::vector<Optimum>& optima, SearchState* state);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -16,7 +16,7 @@
 #include "localization/localizer_refiners.h"
 #include "localization/localizer_verification.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 // A share as a percentage for messages: "1.3 %".
@@ -28,7 +28,7 @@ std::string percent(double share) {
 
 }  // namespace
 
-MapLocalizer::MapLocalizer(LandmarkMap map, const LocalizerParams& params)
+MapLocalizer::MapLocalizer(landmarks::LandmarkMap map, const LocalizerParams& params)
     : map_(std::move(map)), params_(params) {
   params_.validate();
   if (!map_.camera.valid()) {
@@ -59,7 +59,7 @@ ViewAttitudePrior MapLocalizer::attitudePrior() const {
 }
 
 int MapLocalizer::expectedInView(const common::Pose2& pose) const {
-  const HeadingMap* hm = map_.nearestHeading(pose.theta);
+  const landmarks::HeadingMap* hm = map_.nearestHeading(pose.theta);
   if (!hm) return 0;
   const size_t g = static_cast<size_t>(hm - map_.headings.data());
   const LocalizerGroup& grp = groups_[g];
@@ -113,7 +113,9 @@ void MapLocalizer::checkOptions(const LocalizeOptions& o) const {
 std::vector<HeadingHypothesis> MapLocalizer::hypotheses(const std::vector<double>& offsets,
                                                         const LocalizeOptions& o) const {
   std::vector<HeadingHypothesis> hyps;
-  auto indexOf = [&](const HeadingMap* h) { return static_cast<int>(h - map_.headings.data()); };
+  auto indexOf = [&](const landmarks::HeadingMap* h) {
+    return static_cast<int>(h - map_.headings.data());
+  };
   std::optional<double> centre = o.heading_hint;
   // A prior as wide as a quarter turn says nothing about the viewing direction.
   if (!centre && o.prior && o.prior->information(2, 2) > 1.0 / (0.5 * 0.5)) {
@@ -272,4 +274,4 @@ LocalizationResult MapLocalizer::solve(
   return acceptBest(ctx, std::move(state));
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -47,14 +47,14 @@
 #include "localization/localizer_types.h"
 #include "localization/pose_posterior.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 class MapLocalizer {
  public:
   // Precomputes templates, the landmark models' fast evaluators and their predictions on the
   // coarse grid. Throws std::invalid_argument for a map without landmarks or valid camera, or
   // bad parameters.
-  explicit MapLocalizer(LandmarkMap map, const LocalizerParams& params = {});
+  explicit MapLocalizer(landmarks::LandmarkMap map, const LocalizerParams& params = {});
 
   // Images are the camera's own: with a calibration in the map they are undistorted with it
   // into the map's pinhole camera first.
@@ -71,7 +71,7 @@ class MapLocalizer {
   // camera size; `what` names it in the message.
   void checkImage(const cv::Mat& image, const std::string& what = "image") const;
 
-  const LandmarkMap& map() const { return map_; }
+  const landmarks::LandmarkMap& map() const { return map_; }
   // An image of the map's camera as the localizer sees it (undistorted with the calibration).
   cv::Mat undistorted(const cv::Mat& image) const { return undistort_(image); }
   const LocalizerParams& params() const { return params_; }
@@ -84,7 +84,7 @@ class MapLocalizer {
   int expectedInView(const common::Pose2& pose) const;
   // LocalizerParams::tilt_sigma_deg and roll_sigma_deg in the map's camera.
   ViewAttitudePrior attitudePrior() const;
-  const LandmarkPredictor& predictor(int heading_index, int landmark) const {
+  const landmarks::LandmarkPredictor& predictor(int heading_index, int landmark) const {
     return groups_.at(heading_index).predictors.at(landmark);
   }
 
@@ -100,11 +100,11 @@ class MapLocalizer {
                            const LocalizeOptions& o) const;
   void checkOptions(const LocalizeOptions& o) const;
 
-  LandmarkMap map_;
+  landmarks::LandmarkMap map_;
   LocalizerParams params_;
   common::Undistorter undistort_;  // images of the map's lens into its pinhole camera
   std::vector<LocalizerGroup> groups_;
   SearchGrid grid_;
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

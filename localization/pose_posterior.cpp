@@ -8,7 +8,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 PosePosterior::PosePosterior(std::vector<PoseObservation> observations, double outlier_fraction,
                              double image_area_px2, double min_sigma_px, double support_radius_m,
@@ -207,4 +207,4 @@ PosteriorSummary PosePosterior::summarize(const Eigen::Vector3d& x) const {
   return s;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

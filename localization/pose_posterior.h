@@ -20,7 +20,7 @@
 
 #include "landmarks/landmark_predictor.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 struct PosePrior {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();         // x, y (m), theta (rad)
@@ -46,9 +46,9 @@ struct ViewAttitude {
 };
 
 struct PoseObservation {
-  const LandmarkPredictor* model = nullptr;     // not owned
-  Eigen::Vector2d z = Eigen::Vector2d::Zero();  // px
-  double heading_offset = 0.0;                  // rad: the view's heading is theta + offset
+  const landmarks::LandmarkPredictor* model = nullptr;  // not owned
+  Eigen::Vector2d z = Eigen::Vector2d::Zero();          // px
+  double heading_offset = 0.0;                          // rad: the view's heading is theta + offset
   // Where the match was searched for (px^2); 0: the whole image. A match found by searching a
   // small window around a prediction is, if wrong, spread over that window, not the image:
   // the outlier term and the ratio against "outlier" use this area.
@@ -116,4 +116,4 @@ class PosePosterior {
   ViewAttitudePrior attitude_;
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -6,7 +6,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 SamePlaceViews::SamePlaceViews(SamePlaceViewsParams p) : p_(p) {
   if (!(p_.max_shift_m >= 0.0) || !(p_.max_age_s > 0.0) || p_.max_views < 1 ||
@@ -51,4 +51,4 @@ std::vector<LocalizationView> SamePlaceViews::add(int64_t utime, const cv::Mat& 
   return views;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -15,7 +15,7 @@
 #include "common/pose2.h"
 #include "localization/map_localizer.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 struct SamePlaceViewsParams {
   double max_shift_m = 0.03;  // odometry moved at most this far since an earlier image ...
@@ -52,4 +52,4 @@ class SamePlaceViews {
   std::vector<Kept> kept_;  // oldest first
 };
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -8,7 +8,7 @@
 
 #include "common/angle.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 namespace {
 
 const cv::Scalar kWindow(0, 200, 255);  // BGR
@@ -69,4 +69,4 @@ cv::Mat drawSightings(const cv::Mat& image, const LocalizationResult& r, int vie
   return bgr;
 }
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -8,7 +8,7 @@
 
 #include "localization/map_localizer.h"
 
-namespace tether::landmarks {
+namespace tether::localization {
 
 // `image`: the 8-bit grey (or BGR) image of view `view` of r. Returns a BGR image `scale` times
 // as large: a yellow circle per search window, green dot and line from the prediction for a
@@ -17,4 +17,4 @@ namespace tether::landmarks {
 cv::Mat drawSightings(const cv::Mat& image, const LocalizationResult& r, int view = 0,
                       int scale = 2);
 
-}  // namespace tether::landmarks
+}  // namespace tether::localization

@@ -304,7 +304,7 @@ std::optional<int> checkInputs(const Options& o, Inputs& in) {
       if (o.map_file.empty())
         throw std::runtime_error("--single-robot needs --map MAP (tether-learn)");
       // Read here so that a bad file stops the session before anything starts.
-      if (!o.localize_params.empty()) tether::landmarks::readLocalizerParams(o.localize_params);
+      if (!o.localize_params.empty()) tether::localization::readLocalizerParams(o.localize_params);
       in.landmarks = tether::session::loadMapForWorld(o.map_file, in.world).landmarkCount();
     } catch (const std::exception& e) {
       std::cerr << "tether-session: " << e.what() << "\n";

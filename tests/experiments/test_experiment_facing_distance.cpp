@@ -9,7 +9,7 @@
 #include "sim/world.h"
 
 using namespace tether;
-using namespace tether::session;
+using namespace tether::experiments;
 using common::Pose2;
 
 namespace {

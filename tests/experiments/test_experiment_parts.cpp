@@ -23,7 +23,7 @@
 #include "sim/camera_renderer.h"
 
 using namespace tether;
-using namespace tether::session;
+using namespace tether::experiments;
 using common::Pose2;
 namespace fs = std::filesystem;
 
@@ -131,13 +131,13 @@ TEST_CASE("the observer's tracker estimate is the laser tracker's, close to the 
 
 TEST_CASE("retrieval returns the training image seen from the nearest pose", "[experiment]") {
   const sim::World world = sim::loadWorld("lab");
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   std::mt19937_64 rng(4);
   sim::RenderEffects fx;
   fx.noise_sigma = 2.0;
   for (int i = 0; i < 5; ++i) {
     for (int k = 0; k < 2; ++k) {
-      landmarks::TrainingImage ti;
+      learning::TrainingImage ti;
       ti.pose = Pose2(1.5 + 0.3 * i, 2.0, k == 0 ? common::kPi / 2 : 0.0);
       ti.image = sim::renderCamera(world, ti.pose, world.explorer_camera, {}, fx, &rng);
       set.images.push_back(ti);

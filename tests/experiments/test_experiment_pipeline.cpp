@@ -19,7 +19,7 @@
 #include "sim/world.h"
 
 using namespace tether;
-using namespace tether::session;
+using namespace tether::experiments;
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,7 +36,7 @@ const MappedEnvironment& renderedLab() {
     fx.noise_sigma = 2.0;
     for (int iy = 0; iy < 9; ++iy) {
       for (int ix = 0; ix < 9; ++ix) {
-        landmarks::TrainingImage ti;
+        learning::TrainingImage ti;
         ti.pose = common::Pose2(1.5 + 0.125 * ix, 1.5 + 0.125 * iy, common::kPi / 2 + jitter(rng));
         ti.image = sim::renderCamera(e.world, ti.pose, e.world.explorer_camera, {}, fx, &rng);
         ti.heading_id = 1;
@@ -44,8 +44,8 @@ const MappedEnvironment& renderedLab() {
         e.training_positions.push_back(ti.pose.translation());
       }
     }
-    e.map = landmarks::learnMap(e.training, landmarks::groupByHeading(e.training.images),
-                                e.training.camera, landmarks::LearnParams{})
+    e.map = learning::learnMap(e.training, learning::groupByHeading(e.training.images),
+                               e.training.camera, learning::LearnParams{})
                 .map;
     return e;
   }();
@@ -215,15 +215,15 @@ TEST_CASE("random walk on a rendered map: three estimates, odometry starts at th
 }
 
 TEST_CASE("a single-heading session is regrouped by world heading", "[experiment]") {
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   for (double th : {0.0, 0.02, 3.1, -3.1, 1.55}) {
-    landmarks::TrainingImage ti;
+    learning::TrainingImage ti;
     ti.pose = common::Pose2(0, 0, th);
     ti.heading_id = 0;
     set.images.push_back(ti);
   }
   REQUIRE(regroupSingleHeading(set));
-  const auto groups = landmarks::groupByHeading(set.images, 4);
+  const auto groups = learning::groupByHeading(set.images, 4);
   REQUIRE(groups.size() == 3);
   CHECK(groups[0].members.size() == 2);  // 0 rad
   CHECK(groups[1].members.size() == 1);  // pi/2

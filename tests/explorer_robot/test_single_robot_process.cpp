@@ -224,7 +224,7 @@ void stopErrors(const std::vector<Row>& rows, const WalkBus& bus, std::vector<do
 
 TEST_CASE("the map's view chooser turns to the direction the map sees most",
           "[explorer][single_robot]") {
-  auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(tinyMap().map);
+  auto localizer = std::make_shared<const tether::localization::MapLocalizer>(tinyMap().map);
   const auto choose = tether::explorer_robot::mapViewChooser(localizer);
   const std::vector<double> views{0.0, M_PI / 2, M_PI, -M_PI / 2};
   int decided_by_map = 0;
@@ -330,13 +330,13 @@ TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
   tether::sim::RenderEffects fx;
   fx.noise_sigma = 2.0;
   std::mt19937_64 rng(9);
-  const tether::landmarks::MapLocalizer full(tinyMap().map);
+  const tether::localization::MapLocalizer full(tinyMap().map);
   std::optional<Pose2> truth;
   cv::Mat image;
   for (double x : {1.0, 1.3, 1.6}) {
     const Pose2 p(x, 1.0, 0.0);
     image = tether::sim::renderCamera(world, p, world.explorer_camera, {base}, fx, &rng);
-    tether::landmarks::LocalizeOptions o;
+    tether::localization::LocalizeOptions o;
     o.heading_hint = p.theta;
     if (full.localize(image, o).accepted) {
       truth = p;

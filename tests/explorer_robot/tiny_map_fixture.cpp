@@ -13,7 +13,7 @@
 
 namespace tether::testing {
 
-landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
+learning::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
   const sim::World world = sim::loadWorld("tiny");
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
@@ -23,7 +23,7 @@ landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
   base.height = world.base.body_height;
 
   const sim::CameraModel& cam = world.explorer_camera;
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   set.camera = landmarks::CameraInfo::fromHfov(cam.width, cam.height, cam.hfov);
   std::mt19937_64 rng(o.seed);
   // The tracker's fixes put a mapping session's capture headings within a fraction of a degree.
@@ -36,7 +36,7 @@ landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
       for (double x = lo.x() + o.clearance_m; x <= hi.x() - o.clearance_m + 1e-9;
            x += o.spacing_m) {
         if (!floor.isFree({x, y}, o.clearance_m)) continue;
-        landmarks::TrainingImage ti;
+        learning::TrainingImage ti;
         ti.pose = common::Pose2(x, y, h * common::kPi / 2 + jitter(rng));
         ti.image = sim::renderCamera(world, ti.pose, cam, {base}, fx, &rng);
         ti.heading_id = h;
@@ -49,11 +49,11 @@ landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
 
 TinyMap learnTinyMap(const TinyMapOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const landmarks::TrainingSet set = renderTinyCaptures(o);
+  const learning::TrainingSet set = renderTinyCaptures(o);
   TinyMap out;
   out.images = static_cast<int>(set.images.size());
-  out.map = landmarks::learnMap(set, landmarks::groupByHeading(set.images), set.camera,
-                                landmarks::LearnParams{})
+  out.map = learning::learnMap(set, learning::groupByHeading(set.images), set.camera,
+                               learning::LearnParams{})
                 .map;
   out.landmarks = static_cast<int>(out.map.landmarkCount());
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -27,6 +27,6 @@ struct TinyMap {
 TinyMap learnTinyMap(const TinyMapOptions& options = {});
 
 // The rendered captures learnTinyMap learns from (poses, heading ids and the camera set).
-landmarks::TrainingSet renderTinyCaptures(const TinyMapOptions& options = {});
+learning::TrainingSet renderTinyCaptures(const TinyMapOptions& options = {});
 
 }  // namespace tether::testing

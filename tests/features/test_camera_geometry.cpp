@@ -39,8 +39,8 @@ TEST_CASE("the camera pose agrees with the landmark tracker's epipolar geometry"
   REQUIRE(ua);
   REQUIRE(ub);
   Eigen::Vector2d far, near;
-  REQUIRE(landmarks::epipolarSegment(*ua, a.translation(), a.theta, b.translation(), b.theta,
-                                     camera(), 0.3, &far, &near));
+  REQUIRE(learning::epipolarSegment(*ua, a.translation(), a.theta, b.translation(), b.theta,
+                                    camera(), 0.3, &far, &near));
   const Eigen::Vector2d d = (near - far).normalized();
   const Eigen::Vector2d r = *ub - far;
   CHECK(std::abs(d.x() * r.y() - d.y() * r.x()) < 1e-6);  // on the line

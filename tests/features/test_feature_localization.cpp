@@ -69,7 +69,7 @@ sim::World rockingTiny() {
 }
 
 // Captures on a grid at the four headings, and random test views, of that camera.
-void rockingImages(landmarks::TrainingSet* set, Views* views) {
+void rockingImages(learning::TrainingSet* set, Views* views) {
   const sim::World world = rockingTiny();
   const sim::CameraModel& cam = world.explorer_camera;
   planner::FloorMap floor = planner::floorMapFromWorld(world);
@@ -87,7 +87,7 @@ void rockingImages(landmarks::TrainingSet* set, Views* views) {
     for (double y = lo.y() + 0.25; y <= hi.y() - 0.25; y += 0.2)
       for (double x = lo.x() + 0.25; x <= hi.x() - 0.25; x += 0.2) {
         if (!floor.isFree({x, y}, 0.25)) continue;
-        landmarks::TrainingImage ti;
+        learning::TrainingImage ti;
         ti.pose = common::Pose2(x, y, h * common::kPi / 2);
         ti.image = sim::renderCamera(world, ti.pose, cam, {base}, fx, &rng);
         ti.heading_id = h;
@@ -106,8 +106,8 @@ void rockingImages(landmarks::TrainingSet* set, Views* views) {
 }
 
 // The fixture's captures at 20 cm, rendered once for the test cases of this file.
-const landmarks::TrainingSet& tinyCaptures() {
-  static const landmarks::TrainingSet set = [] {
+const learning::TrainingSet& tinyCaptures() {
+  static const learning::TrainingSet set = [] {
     testing::TinyMapOptions o;
     o.spacing_m = 0.2;
     return testing::renderTinyCaptures(o);
@@ -128,7 +128,7 @@ std::string run(const std::string& cmd, int* code) {
 }  // namespace
 
 TEST_CASE("the peer localizes views of the tiny world within 5 cm", "[features]") {
-  const landmarks::TrainingSet& set = tinyCaptures();
+  const learning::TrainingSet& set = tinyCaptures();
   features::BuildParams bp;
   features::BuildStats stats;
   const features::FeatureMap map = features::buildFeatureMap(set, set.camera, bp, &stats);
@@ -178,7 +178,7 @@ TEST_CASE("tether-map-features and tether-localize --method features on an image
   const fs::path dir = fs::temp_directory_path() / "tether_test_feature_programs";
   fs::remove_all(dir);
   fs::create_directories(dir / "images");
-  const landmarks::TrainingSet& set = tinyCaptures();
+  const learning::TrainingSet& set = tinyCaptures();
   {
     std::ofstream poses(dir / "images" / "poses.csv");
     poses << "file,x,y,theta,heading_id\n";
@@ -236,7 +236,7 @@ TEST_CASE("tether-map-features and tether-localize --method features on an image
 
 TEST_CASE("a rocking camera: each capture's attitude refined, the pitch and roll left free",
           "[features]") {
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   Views views;
   rockingImages(&set, &views);
   features::BuildParams bp;

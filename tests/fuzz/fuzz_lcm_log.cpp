@@ -14,9 +14,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string file =
       tether::fuzz::writeScratchFile("fuzz.lcmlog", tether::fuzz::asText(data, size));
   try {
-    tether::landmarks::CaptureLogStats stats;
-    tether::landmarks::loadCaptureLog(file, "CAPTURE", &stats);
-  } catch (const tether::landmarks::TrainingSetError&) {
+    tether::learning::CaptureLogStats stats;
+    tether::learning::loadCaptureLog(file, "CAPTURE", &stats);
+  } catch (const tether::learning::TrainingSetError&) {
   }
   tether::session::readSessionLog(file);
   tether::common::LcmLogReader reader(file);

@@ -7,7 +7,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string file =
       tether::fuzz::writeScratchFile("learn.yaml", tether::fuzz::asText(data, size));
   try {
-    tether::landmarks::readLearnParams(file);
+    tether::learning::readLearnParams(file);
   } catch (const tether::common::ParamError&) {
   }
   return 0;

@@ -8,7 +8,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string file =
       tether::fuzz::writeScratchFile("localizer.yaml", tether::fuzz::asText(data, size));
   try {
-    tether::landmarks::readLocalizerParams(file);
+    tether::localization::readLocalizerParams(file);
   } catch (const tether::common::ParamError&) {
   }
   return 0;

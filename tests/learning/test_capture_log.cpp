@@ -8,6 +8,7 @@
 #include "tether/capture_t.hpp"
 
 using namespace tether::landmarks;
+using namespace tether::learning;
 
 namespace {
 

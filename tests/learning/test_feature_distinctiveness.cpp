@@ -7,7 +7,7 @@
 
 #include "learning/feature_distinctiveness.h"
 
-using tether::landmarks::selfSimilarity;
+using tether::learning::selfSimilarity;
 
 namespace {
 

@@ -20,6 +20,7 @@
 #include "sim/world.h"
 
 using namespace tether::landmarks;
+using namespace tether::learning;
 using tether::common::Pose2;
 
 namespace {

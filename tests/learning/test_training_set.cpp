@@ -7,6 +7,7 @@
 #include "learning/training_set.h"
 
 using namespace tether::landmarks;
+using namespace tether::learning;
 namespace fs = std::filesystem;
 
 namespace {

@@ -6,6 +6,7 @@
 #include "localization/image_texture.h"
 
 using namespace tether::landmarks;
+using namespace tether::localization;
 
 namespace {
 

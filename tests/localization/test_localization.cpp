@@ -15,6 +15,7 @@
 #include "tests/numeric_jacobian.h"
 
 using namespace tether::landmarks;
+using namespace tether::localization;
 using tether::common::kPi;
 using tether::common::Pose2;
 using tether::testing::labMap;

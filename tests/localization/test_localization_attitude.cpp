@@ -14,6 +14,8 @@
 #include "tests/localization/test_localization_fixture.h"
 
 using namespace tether::landmarks;
+using namespace tether::localization;
+using namespace tether::learning;
 using tether::common::Pose2;
 
 TEST_CASE("an image's shift and roll are recovered from its residuals despite wrong matches",

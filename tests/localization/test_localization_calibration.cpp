@@ -34,7 +34,7 @@ TEST_CASE("a map with the lens's calibration localizes the lens's images as pinh
   landmarks::LandmarkMap calibrated = f.map;
   calibrated.calibration = sim::trueCalibration(lens);
   // Through the map file, as a learned map would come.
-  const landmarks::MapLocalizer with(
+  const localization::MapLocalizer with(
       landmarks::parseMap(landmarks::serializeMap(calibrated), "calibrated.tlm"));
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> ux(1.6, 2.4), uy(1.6, 2.4);
@@ -47,7 +47,8 @@ TEST_CASE("a map with the lens's calibration localizes the lens's images as pinh
     fx.noise_sigma = 2.0;
     const cv::Mat distorted = sim::renderCamera(f.world, truth, lens, {}, fx, &rng);
     const cv::Mat pinhole = testing::renderAt(f.world, truth, &rng);
-    auto score = [&](const landmarks::MapLocalizer& loc, const cv::Mat& img, double* sum, int* ok) {
+    auto score = [&](const localization::MapLocalizer& loc, const cv::Mat& img, double* sum,
+                     int* ok) {
       const auto r = loc.localize(img);
       if (!r.accepted) return;
       *sum += std::hypot(r.pose.x - truth.x, r.pose.y - truth.y);
@@ -76,13 +77,13 @@ TEST_CASE("training images are undistorted into the calibration's pinhole camera
   const auto& f = testing::labMap();
   const sim::CameraModel lens = lensCamera(f.world);
   const common::CameraCalibration cal = sim::trueCalibration(lens);
-  landmarks::TrainingSet set;
-  landmarks::TrainingImage ti;
+  learning::TrainingSet set;
+  learning::TrainingImage ti;
   ti.pose = Pose2(2.0, 2.0, f.theta);
   ti.image = sim::renderCamera(f.world, ti.pose, lens, {}, {}, nullptr);
   ti.source = "view";
   set.images.push_back(ti);
-  landmarks::undistortTrainingSet(set, cal);
+  learning::undistortTrainingSet(set, cal);
   REQUIRE(set.calibration);
   const common::CameraIntrinsics k = common::undistortedIntrinsics(cal);
   CHECK(set.camera.fx == k.fx);
@@ -99,5 +100,5 @@ TEST_CASE("training images are undistorted into the calibration's pinhole camera
   cv::Mat raw_d;
   cv::absdiff(ti.image, expected, raw_d);
   CHECK(cv::mean(raw_d)[0] > 3.0 * cv::mean(d)[0]);
-  CHECK_THROWS_AS(landmarks::undistortTrainingSet(set, cal), landmarks::TrainingSetError);
+  CHECK_THROWS_AS(learning::undistortTrainingSet(set, cal), learning::TrainingSetError);
 }

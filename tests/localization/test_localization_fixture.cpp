@@ -26,13 +26,13 @@ LabMapFixture build() {
   f.camera = cameraInfo(f.world.explorer_camera);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> jitter(-common::deg2rad(0.5), common::deg2rad(0.5));
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   set.camera = f.camera;
   const int n = 9;
   for (int heading = 0; heading < 2; ++heading) {
     for (int iy = 0; iy < n; ++iy) {
       for (int ix = 0; ix < n; ++ix) {
-        landmarks::TrainingImage ti;
+        learning::TrainingImage ti;
         ti.pose = common::Pose2(f.x_min + (f.x_max - f.x_min) * ix / (n - 1),
                                 f.y_min + (f.y_max - f.y_min) * iy / (n - 1),
                                 f.theta - heading * common::kPi / 2 + jitter(rng));
@@ -42,9 +42,9 @@ LabMapFixture build() {
       }
     }
   }
-  landmarks::LearnParams p;
-  f.map = landmarks::learnMap(set, landmarks::groupByHeading(set.images), f.camera, p).map;
-  f.localizer = std::make_unique<landmarks::MapLocalizer>(f.map);
+  learning::LearnParams p;
+  f.map = learning::learnMap(set, learning::groupByHeading(set.images), f.camera, p).map;
+  f.localizer = std::make_unique<localization::MapLocalizer>(f.map);
   return f;
 }
 

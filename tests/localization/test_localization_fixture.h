@@ -21,7 +21,7 @@ struct LabMapFixture {
   sim::World world;
   landmarks::CameraInfo camera;
   landmarks::LandmarkMap map;
-  std::unique_ptr<landmarks::MapLocalizer> localizer;
+  std::unique_ptr<localization::MapLocalizer> localizer;
   double x_min = 1.5, x_max = 2.5, y_min = 1.5, y_max = 2.5,
          theta = 1.5707963267948966;  // north; east is theta - pi/2
 };

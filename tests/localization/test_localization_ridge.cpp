@@ -10,6 +10,7 @@
 
 using namespace tether;
 using namespace tether::landmarks;
+using namespace tether::localization;
 
 namespace {
 

@@ -10,8 +10,8 @@
 
 using tether::common::kPi;
 using tether::common::Pose2;
-using tether::landmarks::SamePlaceViews;
-using tether::landmarks::SamePlaceViewsParams;
+using tether::localization::SamePlaceViews;
+using tether::localization::SamePlaceViewsParams;
 
 namespace {
 cv::Mat grey(int value) { return cv::Mat(24, 32, CV_8UC1, cv::Scalar(value)); }
@@ -82,7 +82,7 @@ TEST_CASE("the offsets from odometry give a multi-view fix of the right pose",
   const auto views =
       s.add(4'000'000, tether::testing::renderAt(f.world, at, &rng), {0.401, -0.2, 1.0 + kPi / 2});
   REQUIRE(views.size() == 2);
-  tether::landmarks::LocalizeOptions o;
+  tether::localization::LocalizeOptions o;
   o.heading_hint = f.theta;
   const auto r = f.localizer->localizeViews(views, o);
   INFO("estimate " << r.pose.x << ", " << r.pose.y << ", " << r.pose.theta << ": " << r.reason);

@@ -10,6 +10,7 @@
 #include "tests/localization/test_localization_fixture.h"
 
 using namespace tether::landmarks;
+using namespace tether::localization;
 using tether::common::Pose2;
 using tether::testing::labMap;
 using tether::testing::renderAt;

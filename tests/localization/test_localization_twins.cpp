@@ -25,18 +25,18 @@ landmarks::LandmarkMap gridMap(const sim::World& world, double x0, double y0, do
                                int ny, double theta, uint64_t seed) {
   const auto cam = cameraInfo(world.explorer_camera);
   std::mt19937_64 rng(seed);
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   set.camera = cam;
   for (int ix = 0; ix < nx; ++ix) {
     for (int iy = 0; iy < ny; ++iy) {
-      landmarks::TrainingImage ti;
+      learning::TrainingImage ti;
       ti.pose = common::Pose2(x0 + step * ix, y0 + step * iy, theta);
       ti.image = renderAt(world, ti.pose, &rng);
       ti.heading_id = 0;
       set.images.push_back(ti);
     }
   }
-  return landmarks::learnMap(set, landmarks::groupByHeading(set.images), cam, {}).map;
+  return learning::learnMap(set, learning::groupByHeading(set.images), cam, {}).map;
 }
 
 struct WestWallMap {
@@ -60,14 +60,14 @@ const WestWallMap& westWallMap() {
 TEST_CASE("consensus shifts: the largest clusters, each with enough votes", "[localizer][twins]") {
   const std::vector<Eigen::Vector2d> shifts{{0.0, 1.2}, {0.02, 1.19}, {-0.01, 1.21},
                                             {0.5, 0.0}, {0.52, 0.01}, {-0.9, 0.4}};
-  const auto two = landmarks::consensusShifts(shifts, 0.05, 2, 5);
+  const auto two = localization::consensusShifts(shifts, 0.05, 2, 5);
   REQUIRE(two.size() == 2);
   CHECK(two[0].x() == Approx(0.01 / 3).margin(1e-9));
   CHECK(two[0].y() == Approx(1.2).margin(1e-9));
   CHECK(two[1].x() == Approx(0.51).margin(1e-9));
-  CHECK(landmarks::consensusShifts(shifts, 0.05, 2, 1).size() == 1);
-  CHECK(landmarks::consensusShifts(shifts, 0.05, 4, 5).empty());
-  CHECK(landmarks::consensusShifts({}, 0.05, 1, 5).empty());
+  CHECK(localization::consensusShifts(shifts, 0.05, 2, 1).size() == 1);
+  CHECK(localization::consensusShifts(shifts, 0.05, 4, 5).empty());
+  CHECK(localization::consensusShifts({}, 0.05, 1, 5).empty());
 }
 
 TEST_CASE("landmarks of a tiled wall have twins a period apart", "[localizer][twins]") {
@@ -78,7 +78,7 @@ TEST_CASE("landmarks of a tiled wall have twins a period apart", "[localizer][tw
   REQUIRE(group.landmarks.size() >= 20);
   std::vector<landmarks::LandmarkPredictor> predictors;
   for (const auto& lm : group.landmarks) predictors.emplace_back(lm);
-  const auto twins = landmarks::findTwins(group, predictors);
+  const auto twins = localization::findTwins(group, predictors);
   REQUIRE(twins.size() == group.landmarks.size());
   int with = 0, at_period = 0, total = 0;
   for (size_t l = 0; l < twins.size(); ++l) {
@@ -112,7 +112,7 @@ TEST_CASE("twins are found when both copies of the picture share the best-matchi
   const auto& group = map.headings.front();
   std::vector<landmarks::LandmarkPredictor> predictors;
   for (const auto& lm : group.landmarks) predictors.emplace_back(lm);
-  const auto twins = landmarks::findTwins(group, predictors);
+  const auto twins = localization::findTwins(group, predictors);
   int with_period = 0, total = 0, at_period = 0;
   for (const auto& ts : twins) {
     bool any = false;
@@ -138,9 +138,9 @@ TEST_CASE("a view of a tiled wall is checked against the other period", "[locali
   // the other period scores higher (measured: 30-46 against 25): such a view is placed a period
   // off, twins or not. What the twins change is that the other place is looked at at all: a
   // rival for the ambiguity test, or the estimate where it scores higher.
-  auto run = [&](const landmarks::LocalizerParams& params, int* rivals, int* elsewhere) {
-    const landmarks::MapLocalizer localizer(w.map, params);
-    landmarks::LocalizeOptions o;
+  auto run = [&](const localization::LocalizerParams& params, int* rivals, int* elsewhere) {
+    const localization::MapLocalizer localizer(w.map, params);
+    localization::LocalizeOptions o;
     o.heading_hint = common::kPi;
     std::mt19937_64 rng(3);
     *rivals = *elsewhere = 0;
@@ -162,7 +162,7 @@ TEST_CASE("a view of a tiled wall is checked against the other period", "[locali
   run({}, &rivals, &elsewhere);
   CHECK(rivals >= 7);
   CHECK(elsewhere <= 4);
-  landmarks::LocalizerParams no_twins;
+  localization::LocalizerParams no_twins;
   no_twins.refiners.twin_min_votes = 0;
   run(no_twins, &rivals, &elsewhere);
   CHECK(rivals == 0);
@@ -178,10 +178,10 @@ TEST_CASE("a rejected view of a tiled box is tried again from its ambiguous matc
   const sim::World world = sim::loadWorld("lab");
   const auto map = gridMap(world, 3.2, 0.8, 0.1, 9, 8, 0.0, 4);
   std::mt19937_64 rng(5);
-  landmarks::LocalizerParams once;
+  localization::LocalizerParams once;
   once.verification.retry_ambiguous = false;
-  const landmarks::MapLocalizer first_only(map, once), with_retry(map);
-  landmarks::LocalizeOptions o;
+  const localization::MapLocalizer first_only(map, once), with_retry(map);
+  localization::LocalizeOptions o;
   o.heading_hint = 0.0;
   std::uniform_real_distribution<double> ux(3.3, 3.95), uy(0.9, 1.45);
   int rejected_once = 0, rescued = 0;

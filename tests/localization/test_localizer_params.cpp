@@ -14,6 +14,7 @@
 
 namespace fs = std::filesystem;
 using namespace tether::landmarks;
+using namespace tether::localization;
 using tether::common::Pose2;
 
 namespace {

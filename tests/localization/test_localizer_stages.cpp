@@ -18,6 +18,7 @@
 
 using namespace tether;
 using namespace tether::landmarks;
+using namespace tether::localization;
 
 namespace {
 

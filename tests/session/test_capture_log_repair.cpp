@@ -123,13 +123,13 @@ TEST_CASE("after the repair tether-learn reads the same images from the log and 
   const std::string dir = makeSession("tether_log_repair_learn", 10, {2, 3, 9});
   const std::string log = (fs::path(dir) / "session.lcmlog").string();
   tether::session::completeCaptureLog(log, dir);
-  const auto from_log = tether::landmarks::loadCaptureLog(log, "CAPTURE", nullptr);
-  const auto from_dir = tether::landmarks::loadSessionDir(dir);
+  const auto from_log = tether::learning::loadCaptureLog(log, "CAPTURE", nullptr);
+  const auto from_dir = tether::learning::loadSessionDir(dir);
   REQUIRE(from_log.images.size() == 10);
   REQUIRE(from_dir.images.size() == 10);
   // In the same order too (the learner's bootstrap choice goes by index).
   for (std::size_t i = 0; i < 10; ++i) CHECK(from_log.images[i].utime == from_dir.images[i].utime);
-  std::map<int64_t, const tether::landmarks::TrainingImage*> by_time;
+  std::map<int64_t, const tether::learning::TrainingImage*> by_time;
   for (const auto& ti : from_dir.images) by_time[ti.utime] = &ti;
   for (const auto& ti : from_log.images) {
     INFO(ti.source);
