@@ -214,11 +214,7 @@ class BaseProcess {
 
   void publishStatus(int64_t utime) {
     std::map<std::string, int64_t> counters = base_.counters();
-    if (node_) {
-      for (const auto& [k, v] : node_->decodeErrors()) counters["undecodable_" + k] = v;
-      for (const auto& [k, v] : node_->invalidMessages()) counters["invalid_" + k] = v;
-      for (const auto& [k, v] : node_->unauthenticated()) counters["unauthenticated_" + k] = v;
-    }
+    if (node_) counters.merge(common::rejectCounters(*node_));
     const auto d = counters.find("detections");
     publish(ch::kStatus,
             common::makeStatus(utime, "base", base_robot::stateName(base_.state()), base_.detail(),
@@ -359,7 +355,7 @@ int replayLog(BaseProcess& proc, const Options& o) {
         if (decode(ev, m) && !common::validate(m)) proc.onExplorerPose(m);
       } else if (name == ch::kRelocation) {
         tether::relocation_t m;
-        if (decode(ev, m)) proc.onRelocation(m);
+        if (decode(ev, m) && !common::validate(m)) proc.onRelocation(m);
       }
     }
     std::cerr << "tether-base: replayed " << proc.scans() << " scans from " << o.log_in << ", "
@@ -400,7 +396,8 @@ int runLive(BaseProcess& proc, base_robot::BaseTrackerNode& base, const Options&
       common::validateMessage<tether::pose_estimate_t>);
   node.subscribe<tether::relocation_t>(
       ch::kRelocation,
-      [&](const tether::relocation_t& m, const std::string&) { proc.onRelocation(m); });
+      [&](const tether::relocation_t& m, const std::string&) { proc.onRelocation(m); },
+      common::validateMessage<tether::relocation_t>);
   node.subscribe<tether::image_t>(
       ch::kBaseCamera, [&](const tether::image_t& m, const std::string&) { proc.onImage(m); },
       common::validateMessage<tether::image_t>);

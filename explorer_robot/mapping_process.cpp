@@ -130,24 +130,27 @@ void runMapping(const MappingOptions& o) {
                           {common::fromLcm(m.explorer_pose), common::covFromArray(m.explorer_cov)});
       },
       common::validateMessage<tether::tracker_t>);
-  node.subscribe<tether::relocation_t>(ch::kRelocation,
-                                       [&](const tether::relocation_t& m, const std::string&) {
-                                         try {
-                                           if (const auto a = common::baseAnnouncementFromLcm(m))
-                                             mapping.onBase(*a);
-                                         } catch (const std::invalid_argument&) {
-                                           ++counters["rejected_relocation"];
-                                         }
-                                       });
+  node.subscribe<tether::relocation_t>(
+      ch::kRelocation,
+      [&](const tether::relocation_t& m, const std::string&) {
+        try {
+          if (const auto a = common::baseAnnouncementFromLcm(m)) mapping.onBase(*a);
+        } catch (const std::invalid_argument&) {
+          ++counters["rejected_relocation"];
+        }
+      },
+      common::validateMessage<tether::relocation_t>);
   node.subscribe<tether::occupancy_grid_t>(
-      ch::kFloorMap, [&](const tether::occupancy_grid_t& m, const std::string&) {
+      ch::kFloorMap,
+      [&](const tether::occupancy_grid_t& m, const std::string&) {
         try {
           newest_grid = common::stationGridFromLcm(m);
           mapping.onFloorGrid(*newest_grid);
         } catch (const std::invalid_argument&) {
           ++counters["rejected_floor_map"];
         }
-      });
+      },
+      common::validateMessage<tether::occupancy_grid_t>);
   node.subscribe<tether::image_t>(
       ch::kExplorerCamera,
       [&](const tether::image_t& m, const std::string&) {
@@ -205,6 +208,7 @@ void runMapping(const MappingOptions& o) {
       c["captures_without_fresh_fix"] = mission.unfixedCaptures();
       c["stops_without_fresh_fix"] = mission.unfixedStops();
       c["bad_messages"] = node.badMessageCount();
+      c.merge(common::rejectCounters(node));
       c["captures_stored"] = static_cast<int64_t>(store.size());
       const std::string detail = "leg=" + std::to_string(mission.currentLeg()) + " " +
                                  mapping.phaseName() +

@@ -236,7 +236,7 @@ class WalkProcess {
 
   void publishStatus(int64_t utime) {
     const WalkCounters& c = walk_.counters();
-    const std::map<std::string, int64_t> counters = {
+    std::map<std::string, int64_t> counters = {
         {"fixes_used", c.fixes_used},
         {"fixes_gated", c.fixes_gated},
         {"fixes_rejected_by_localizer", c.fixes_rejected_by_localizer},
@@ -250,6 +250,7 @@ class WalkProcess {
         {"steps_blocked", c.steps_blocked},
         {"odometry_rejected", odometry_rejected_},
         {"bad_messages", node_.badMessageCount()}};
+    counters.merge(tether::common::rejectCounters(node_));
     const std::string detail = "single-robot step=" + std::to_string(walk_.stepsDone()) + "/" +
                                std::to_string(walk_.stepCount()) +
                                " seed=" + std::to_string(o_.seed);

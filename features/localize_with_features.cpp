@@ -56,7 +56,8 @@ int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
           std::cerr << "tether-localize: " << channel << " utime " << msg.utime << ": " << e.what()
                     << "\n";
         }
-      });
+      },
+      common::validateMessage<image_t>);
   std::cerr << "tether-localize (features): " << node.url() << ", listening on "
             << node.channel(common::channels::kExplorerCamera) << "\n";
   while (!common::shutdownRequested()) {

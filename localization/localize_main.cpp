@@ -3,9 +3,11 @@
 // EXPLORER_CAMERA and publishes VISUAL_FIX for every image, stamped with the image's utime
 // (the robot's EXPLORER_POSE heading, when recent, hints the viewing direction).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -22,6 +24,7 @@
 #include "common/message_validation.h"
 #include "common/number_list.h"
 #include "common/shutdown_signal.h"
+#include "common/status_message.h"
 #include "features/localize_with_features.h"
 #include "landmarks/map_file.h"
 #include "localization/localizer_params_reader.h"
@@ -110,6 +113,7 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
   // stays the image's, for the filter to fuse with its own), and its odometry pose tells which
   // earlier images were taken at the same place, to be fused.
   std::optional<pose_estimate_t> robot;
+  int64_t last_utime = 0;  // message time of the newest image, for STATUS
   landmarks::SamePlaceViews same_place;
   node.subscribe<pose_estimate_t>(
       common::channels::kExplorerPose,
@@ -147,17 +151,34 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
           std::cerr << "tether-localize: " << channel << " utime " << msg.utime << ": " << e.what()
                     << "\n";
         }
-      });
+        last_utime = std::max(last_utime, msg.utime);
+      },
+      common::validateMessage<image_t>);
   std::cerr << "tether-localize: " << node.url() << ", listening on "
             << node.channel(common::channels::kExplorerCamera) << ", publishing "
             << node.channel(common::channels::kVisualFix) << "\n";
+  auto publishStatus = [&] {
+    if (last_utime == 0) return;  // no message time yet
+    std::map<std::string, int64_t> counters = {
+        {"images", images}, {"accepted", accepted}, {"failed", failed}, {"fused", fused}};
+    counters.merge(common::rejectCounters(node));
+    node.publish(common::channels::kStatus,
+                 common::makeStatus(last_utime, "localizer", "listening", "", 0, 0, counters));
+  };
+  auto last_status = std::chrono::steady_clock::now();
   while (!common::shutdownRequested()) {
     if (!node.handle(200)) {
       if (common::shutdownRequested()) break;  // the signal interrupted the wait: not an error
       std::cerr << "tether-localize: LCM error: " << node.lastError() << "\n";
       return 1;
     }
+    // It runs on the wall clock: a heartbeat every second.
+    if (std::chrono::steady_clock::now() - last_status > std::chrono::seconds(1)) {
+      last_status = std::chrono::steady_clock::now();
+      publishStatus();
+    }
   }
+  publishStatus();
   std::cerr << "tether-localize: " << images << " images (" << fused
             << " fused with earlier ones of the same place), " << accepted << " accepted, "
             << failed << " failed, " << node.badMessageCount() << " bad messages\n";

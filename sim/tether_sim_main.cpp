@@ -428,7 +428,7 @@ class SimProcess {
     detail << "world " << sim_.world().name << " scene " << sim_.world().scene << " seed "
            << o_.seed << " speed " << o_.speed << " achieved "
            << (wall_s > 0 ? sim_.time() / wall_s : 0.0) << " profile " << o_.profile_name;
-    const std::map<std::string, int64_t> counters = {{"commands_accepted", c.commands_accepted},
+    std::map<std::string, int64_t> counters = {{"commands_accepted", c.commands_accepted},
                                                      {"commands_rejected", c.commands_rejected},
                                                      {"bad_messages", node_.badMessageCount()},
                                                      {"camera_requests_rejected", camera_rejected_},
@@ -439,6 +439,7 @@ class SimProcess {
                                                      {"scans", c.scans},
                                                      {"images", c.images},
                                                      {"messages", published_}};
+    counters.merge(tether::common::rejectCounters(node_));
     node_.publish(ch::kStatus, tether::common::makeStatus(now, "sim", "running", detail.str(),
                                                           static_cast<int>(sim_.time()),
                                                           static_cast<int>(o_.duration), counters));

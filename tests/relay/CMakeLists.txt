@@ -1,5 +1,5 @@
 tether_test(test_relay SOURCES test_faulty_link.cpp test_fault_params.cpp test_echo_filter.cpp
-  DEPS tether_relay)
+  test_hostile_traffic.cpp DEPS tether_relay)
 # tether-relay between two udpm buses: counts, loss statistics, no loops.
 tether_test(test_relay_process SOURCES test_relay_process.cpp DEPS tether_common
   nlohmann_json::nlohmann_json LABELS process)
