@@ -2,7 +2,8 @@
 // simulator on a bus of its own, tether-relay between it and the robots) at several loss rates,
 // and one with a 5 s outage (simulated time) of every channel in the middle of the session. Per
 // run: whether it completed, captures lost (planned but not taken, or not in the log) or
-// duplicated, the fused capture error, the explorer's recovery events, wall time.
+// duplicated, the fused capture error, the explorer's recovery events, wall time. And one with
+// a hostile host on the bus (tether-session --flood): what every process rejected.
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "bench/sibling_programs.h"
 #include "bench/suite_registry.h"
@@ -34,19 +37,18 @@ int64_t explorerCounter(const nlohmann::json& s, const std::string& name) {
   return p["explorer"]["counters"].value(name, int64_t{-1});
 }
 
-// One session over a link with the faults of `yaml`; its figures.
-nlohmann::json runOverLink(const BenchOptions& opt, const std::string& yaml,
-                           const std::string& tag) {
+// One session with these fault options (--faults FILE, --flood RATE); its figures. The
+// faults file, if any, is removed with the session when it completed.
+nlohmann::json runFaultySession(const BenchOptions& opt, const std::string& fault_args,
+                                const std::string& tag, const fs::path& faults = {}) {
   const std::string world = opt.world.empty() ? "tiny" : opt.world;
-  const fs::path dir = runsDir();
-  const fs::path out = dir / tag, faults = dir / (tag + ".yaml");
-  fs::create_directories(dir);
+  const fs::path out = runsDir() / tag;
+  fs::create_directories(runsDir());
   fs::remove_all(out);
-  std::ofstream(faults) << yaml;
   std::ostringstream cmd;
   cmd << programDir() << "/tether-session --world " << world << " --speed " << kSpeed << " --seed "
       << opt.seed << " --profile " << profileName(opt) << " --spacing 0.5"
-      << " --stall-timeout 60 --faults " << faults.string() << " --out " << out.string();
+      << " --stall-timeout 60 " << fault_args << " --out " << out.string();
   nlohmann::json r;
   const auto t0 = std::chrono::steady_clock::now();
   bool exited_ok = true;
@@ -80,11 +82,53 @@ nlohmann::json runOverLink(const BenchOptions& opt, const std::string& yaml,
       {"capture_retries", explorerCounter(s, "capture_retries")},
       {"lost_events", explorerCounter(s, "lost_events")},
       {"captures_without_fresh_fix", explorerCounter(s, "captures_without_fresh_fix")}};
-  r["radio_link"] = s.value("radio_link", nlohmann::json());
+  if (s.contains("radio_link")) r["radio_link"] = s["radio_link"];
   r["sim_s"] = s["sim_s"];
+  r["summary"] = s;              // for the parts' own figures; dropped by them
   if (r["completed"] == true) {  // a failed run is kept for a look
     fs::remove_all(out);
-    fs::remove(faults);
+    if (!faults.empty()) fs::remove(faults);
+  }
+  return r;
+}
+
+// One session over a link with the faults of `yaml`.
+nlohmann::json runOverLink(const BenchOptions& opt, const std::string& yaml,
+                           const std::string& tag) {
+  const fs::path faults = runsDir() / (tag + ".yaml");
+  fs::create_directories(runsDir());
+  std::ofstream(faults) << yaml;
+  nlohmann::json r = runFaultySession(opt, "--faults " + faults.string(), tag, faults);
+  r.erase("summary");
+  return r;
+}
+
+// A hostile host on the session's bus at the flooder's highest rate: what each process
+// rejected (all reasons and channels summed), and whether the session noticed.
+nlohmann::json runHostile(const BenchOptions& opt) {
+  constexpr double kRate = 2000.0;
+  std::cerr << "bench: faults: hostile bus, tether-flood at " << kRate << " Hz\n";
+  nlohmann::json r = runFaultySession(opt, "--flood " + std::to_string(kRate), "hostile");
+  r["flood_hz"] = kRate;
+  if (r.contains("summary")) {
+    const nlohmann::json& s = r["summary"];
+    const nlohmann::json rej = s.value("rejected", nlohmann::json::object());
+    const nlohmann::json by_process = rej.value("by_process", nlohmann::json::object());
+    nlohmann::json by = nlohmann::json::object();
+    for (const auto& [process, reasons] : by_process.items()) {
+      int64_t n = 0;
+      for (const auto& [reason, channels] : reasons.items())
+        for (const auto& [channel, count] : channels.items()) n += count.get<int64_t>();
+      by[process] = n;
+    }
+    r["rejected"] = {{"total", rej.value("total", int64_t{0})}, {"by_process", by}};
+    const nlohmann::json flood = s.value("flood", nlohmann::json::object());
+    r["flood_sent"] = flood.value("sent", int64_t{0});
+    r["flood_achieved_hz"] = flood.value("achieved_hz", 0.0);
+    r["flood_by_kind"] = flood.value("by_kind", nlohmann::json::object());
+    r["flood_10mb_strings"] =
+        flood.value("by_what", nlohmann::json::object()).value("string_10mb", int64_t{0});
+    r.erase("summary");
   }
   return r;
 }
@@ -96,31 +140,41 @@ std::string lossYaml(double loss, unsigned seed) {
 }
 
 nlohmann::json runFaultsSuite(const BenchOptions& opt) {
-  const std::vector<double> rates =
-      opt.quick ? std::vector<double>{0.0, 0.1} : std::vector<double>{0.0, 0.01, 0.05, 0.1, 0.2};
+  // Parts, as `tether-bench faults hostile` (none: all of them).
+  const std::set<std::string> parts(opt.args.begin(), opt.args.end());
+  for (const auto& p : parts) {
+    if (!std::set<std::string>{"loss", "outage", "delay", "hostile"}.count(p))
+      throw std::invalid_argument("faults: unknown part '" + p +
+                                  "' (loss, outage, delay, hostile)");
+  }
+  auto wanted = [&](const char* part) { return parts.empty() || parts.count(part) > 0; };
   nlohmann::json out;
   out["world"] = opt.world.empty() ? "tiny" : opt.world;
   out["speed"] = kSpeed;
+  if (wanted("hostile")) out["hostile"] = runHostile(opt);
+  const std::vector<double> rates =
+      opt.quick ? std::vector<double>{0.0, 0.1} : std::vector<double>{0.0, 0.01, 0.05, 0.1, 0.2};
   double clean_sim_s = 0.0;
-  for (double loss : rates) {
+  for (double loss : wanted("loss") ? rates : std::vector<double>{}) {
     std::cerr << "bench: faults: loss " << loss << "\n";
     nlohmann::json r = runOverLink(opt, lossYaml(loss, opt.seed), "loss" + std::to_string(loss));
     r["loss"] = loss;
     if (loss == 0.0 && r.contains("sim_s")) clean_sim_s = r["sim_s"];
     out["loss"].push_back(r);
   }
-  // Half way through the clean run's simulated time, when the explorer is on its legs; the
-  // session gives the relay its speed, so the outage lasts 5 s of the robots' time.
-  const int at = static_cast<int>(std::max(10.0, 0.5 * clean_sim_s));
-  std::ostringstream y;
-  y << "burst_outage: \"5@" << at << "\"\nchannels: \".*\"\nseed: " << opt.seed << "\n";
-  std::cerr << "bench: faults: outage 5 s at " << at << " s\n";
-  nlohmann::json o = runOverLink(opt, y.str(), "outage");
-  o["loss"] = 0.0;
-  o["burst_outage"] = "5@" + std::to_string(at);
-  out["outage"] = o;
-  const fs::path dir = runsDir();
-  if (!opt.quick) {
+  if (wanted("outage")) {
+    // Half way through the clean run's simulated time, when the explorer is on its legs; the
+    // session gives the relay its speed, so the outage lasts 5 s of the robots' time.
+    const int at = static_cast<int>(std::max(10.0, 0.5 * clean_sim_s));
+    std::ostringstream y;
+    y << "burst_outage: \"5@" << at << "\"\nchannels: \".*\"\nseed: " << opt.seed << "\n";
+    std::cerr << "bench: faults: outage 5 s at " << at << " s\n";
+    nlohmann::json o = runOverLink(opt, y.str(), "outage");
+    o["loss"] = 0.0;
+    o["burst_outage"] = "5@" + std::to_string(at);
+    out["outage"] = o;
+  }
+  if (!opt.quick && wanted("delay")) {
     // Beyond loss: latency (simulated ms each way, jitter a third of it), where the robots'
     // control loops meet it.
     for (int delay : {50, 150, 300, 600}) {
@@ -133,6 +187,7 @@ nlohmann::json runFaultsSuite(const BenchOptions& opt) {
       out["delay"].push_back(r);
     }
   }
+  const fs::path dir = runsDir();
   std::error_code ec;
   fs::remove(dir, ec);  // only when every run completed and left nothing
   return out;
@@ -141,7 +196,8 @@ nlohmann::json runFaultsSuite(const BenchOptions& opt) {
 const bool registered = registerSuite(
     "faults",
     "tiny sessions over a lossy radio link (tether-relay): 0-20 % loss and a 5 s outage; "
-    "completed, captures lost / duplicated, fused error, wall time",
+    "and with a hostile host on the bus (tether-flood at 2 kHz): completed, captures lost / "
+    "duplicated, fused error, messages rejected, wall time [args: loss outage delay hostile]",
     runFaultsSuite);
 
 }  // namespace

@@ -222,10 +222,10 @@ ValidationResult validate(const tether::occupancy_grid_t& m) {
 
 ValidationResult validate(const tether::relocation_t& m) {
   if (auto e = badTime("relocation", m.utime)) return e;
-  if (!plausiblePose(m.station_pose) || !plausiblePose(m.next_pose) ||
-      !plausibleVector(m.area_x) || !plausibleVector(m.area_y) ||
-      !plausibleVector(m.next_area_x) || !plausibleVector(m.next_area_y) ||
-      m.station > kMaxStations || m.next_station > kMaxStations) {
+  if (!plausiblePose(m.station_pose) || !plausiblePose(m.next_pose) || !plausibleVector(m.area_x) ||
+      !plausibleVector(m.area_y) || !plausibleVector(m.next_area_x) ||
+      !plausibleVector(m.next_area_y) || m.station > kMaxStations ||
+      m.next_station > kMaxStations) {
     return std::string("relocation: absurd station, pose or area");
   }
   auto sized = [](int32_t n, const std::vector<double>& x, const std::vector<double>& y) {

@@ -42,8 +42,7 @@ std::optional<std::pair<std::string, std::string>> parseRejectCounter(const std:
   const std::string head = kRejectedCounter;
   if (name.rfind(head, 0) != 0) return std::nullopt;
   const size_t dot = name.find('.', head.size());
-  if (dot == std::string::npos || dot == head.size() || dot + 1 == name.size())
-    return std::nullopt;
+  if (dot == std::string::npos || dot == head.size() || dot + 1 == name.size()) return std::nullopt;
   return std::make_pair(name.substr(head.size(), dot - head.size()), name.substr(dot + 1));
 }
 

@@ -41,7 +41,8 @@ int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
       [&](const pose_estimate_t& m, const std::string&) { robot = m; },
       common::validateMessage<pose_estimate_t>);
   node.subscribe<image_t>(
-      common::channels::kExplorerCamera, [&](const image_t& msg, const std::string& channel) {
+      common::channels::kExplorerCamera,
+      [&](const image_t& msg, const std::string& channel) {
         try {
           constexpr int64_t kMaxPoseAgeUs = 1000000;
           std::optional<double> hint = run.heading_hint;

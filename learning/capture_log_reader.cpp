@@ -8,6 +8,7 @@
 
 #include "common/image_codec.h"
 #include "common/lcm_log_reader.h"
+#include "common/message_validation.h"
 #include "tether/capture_t.hpp"
 
 namespace tether::landmarks {
@@ -37,6 +38,10 @@ TrainingSet loadCaptureLog(const std::string& file, const std::string& channel,
     tether::capture_t msg;
     if (msg.decode(ev->data, 0, ev->datalen) != ev->datalen) {
       bad(where + ": capture_t does not decode");
+      continue;
+    }
+    if (const auto e = common::validate(msg)) {  // a hostile host's, not the explorer's
+      bad(where + ": " + *e);
       continue;
     }
     TrainingImage ti;

@@ -120,7 +120,8 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
       [&](const pose_estimate_t& m, const std::string&) { robot = m; },
       common::validateMessage<pose_estimate_t>);
   node.subscribe<image_t>(
-      common::channels::kExplorerCamera, [&](const image_t& msg, const std::string& channel) {
+      common::channels::kExplorerCamera,
+      [&](const image_t& msg, const std::string& channel) {
         try {
           const cv::Mat gray = common::decodeImage(msg);
           loc.checkImage(gray, "image");

@@ -5,11 +5,10 @@ namespace tether::relay {
 const std::vector<std::string>& tetherChannels() {
   namespace ch = common::channels;
   static const std::vector<std::string> all{
-      ch::kTruth,    ch::kBaseLaser,      ch::kBaseCamera,    ch::kExplorerCamera,
-      ch::kBaseOdom, ch::kExplorerOdom,   ch::kBaseCmd,       ch::kExplorerCmd,
-      ch::kCameraRequest, ch::kTracker,   ch::kExplorerPose,  ch::kCapture,
-      ch::kPlan,     ch::kStatus,         ch::kVisualFix,     ch::kFloorMap,
-      ch::kRelocation};
+      ch::kTruth,        ch::kBaseLaser, ch::kBaseCamera,  ch::kExplorerCamera, ch::kBaseOdom,
+      ch::kExplorerOdom, ch::kBaseCmd,   ch::kExplorerCmd, ch::kCameraRequest,  ch::kTracker,
+      ch::kExplorerPose, ch::kCapture,   ch::kPlan,        ch::kStatus,         ch::kVisualFix,
+      ch::kFloorMap,     ch::kRelocation};
   return all;
 }
 

@@ -41,7 +41,7 @@ auto withChannelType(const std::string& channel, F&& f) {
   throw std::invalid_argument("'" + channel + "' is not a tether channel (common/channels.h)");
 }
 
-// The LCM type name on `channel` ("tether.laser_scan_t"); throws as withChannelType.
+// The LCM type name on `channel` ("laser_scan_t"); throws as withChannelType.
 std::string messageTypeOf(const std::string& channel);
 
 // What a subscriber of `channel` makes of these bytes.

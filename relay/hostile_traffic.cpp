@@ -311,8 +311,8 @@ void makeAbsurd(Rng& r, double huge_string_share, HostileMessage& out) {
     // The count of the last array, now the last 4 bytes, patched to negative or huge.
     out.bytes = encoded(counted);
     const bool negative = r() % 2;
-    const uint32_t count = negative ? 0xFFFFFFFFu - static_cast<uint32_t>(pick(r, 1000))
-                                    : 0x7FFFFFF0u;
+    const uint32_t count =
+        negative ? 0xFFFFFFFFu - static_cast<uint32_t>(pick(r, 1000)) : 0x7FFFFFF0u;
     putBigEndian32(out.bytes, out.bytes.size() - 4, count);
     out.what = negative ? "count_negative" : "count_huge";
     out.expected = Reception::kUndecodable;
@@ -416,8 +416,7 @@ HostileMessage HostileTraffic::make(const std::string& channel, HostileKind kind
 }
 
 std::vector<uint8_t> HostileTraffic::plausible(const std::string& channel) {
-  return withChannelType(channel,
-                         [&](auto m) { return encoded(plausibleOf<decltype(m)>(rng_)); });
+  return withChannelType(channel, [&](auto m) { return encoded(plausibleOf<decltype(m)>(rng_)); });
 }
 
 HostileMessage HostileTraffic::random(const std::string& channel) {

@@ -26,7 +26,7 @@ std::vector<HostileKind> parseHostileKinds(const std::string& text);
 struct HostileMessage {
   std::string channel;  // without a prefix
   HostileKind kind = HostileKind::kRandom;
-  std::string what;  // the variant: "random_bytes", "type:tether.odometry_t", "nan", ...
+  std::string what;  // the variant: "random_bytes", "type:odometry_t", "nan", ...
   Reception expected = Reception::kUndecodable;  // kUndecodable or kInvalid, never kAccepted
   std::vector<uint8_t> bytes;
 };
@@ -34,11 +34,11 @@ struct HostileMessage {
 struct HostileParams {
   uint64_t seed = 1;
   std::vector<std::string> channels = tetherChannels();  // without a prefix
-  std::vector<HostileKind> kinds{HostileKind::kRandom, HostileKind::kForeign,
-                                 HostileKind::kAbsurd};
-  // Share of absurd messages that carry a 10 MB string (where the type has a string): a
-  // handful per minute at 2 kHz, so that they do not fill every receive buffer.
-  double huge_string_share = 1.0 / 20000.0;
+  std::vector<HostileKind> kinds{HostileKind::kRandom, HostileKind::kForeign, HostileKind::kAbsurd};
+  // Share of absurd messages that carry a 10 MB string (where the type has a string): at
+  // 2 kHz on every channel about one a second, so that a short session meets a few and they
+  // do not fill every receive buffer.
+  double huge_string_share = 1.0 / 200.0;
 };
 
 // The tether channels whose whole name matches the ECMAScript regex; throws

@@ -12,6 +12,7 @@
 #include "common/image_codec.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_log_reader.h"
+#include "common/message_validation.h"
 #include "explorer_robot/capture_store.h"
 #include "tether/capture_t.hpp"
 
@@ -42,7 +43,7 @@ LoggedCaptures readLoggedCaptures(const std::string& log_path, const std::string
     } catch (const std::exception&) {
       ok = false;  // a damaged event counts as missing
     }
-    if (!ok) continue;
+    if (!ok || common::validate(m)) continue;  // forged by a hostile host: not a capture
     ++out.events_by_id[m.capture_id];
     if (!out.have_camera) {
       out.camera = m.image;

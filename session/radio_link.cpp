@@ -66,6 +66,11 @@ std::optional<nlohmann::json> relayCounts(const std::string& relay_log) {
   return last;
 }
 
+std::vector<std::string> floodCommand(const std::string& flood_exe, const std::string& url,
+                                      double rate, unsigned seed) {
+  return {flood_exe, "--lcm-url", url, "--rate", number(rate), "--seed", std::to_string(seed)};
+}
+
 nlohmann::json faultsJson(const std::string& file, const relay::FaultParams& p) {
   return {{"file", file},
           {"loss", p.loss},

@@ -14,6 +14,7 @@
 #include "common/channels.h"
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
+#include "common/status_message.h"
 #include "tether/status_t.hpp"
 
 namespace tether::session {
@@ -152,6 +153,10 @@ void SessionLauncher::printProgress(double wall) const {
 std::optional<ExplorerProgress> SessionLauncher::explorerProgress() const {
   if (!seen_) return std::nullopt;
   return ExplorerProgress{done_, total_, explorer_state_};
+}
+
+std::map<std::string, int64_t> SessionLauncher::rejects() const {
+  return common::rejectCounters(node_);
 }
 
 LaunchOutcome SessionLauncher::run() {

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -70,6 +71,8 @@ class SessionLauncher {
   void stopAll(bool expect_clean);
   // nullopt until the explorer's first STATUS.
   std::optional<ExplorerProgress> explorerProgress() const;
+  // What the launcher's own STATUS subscription rejected (common::rejectCounters).
+  std::map<std::string, int64_t> rejects() const;
 
  private:
   void onStatus(const std::string& process, int done, int total, const std::string& state,

@@ -10,14 +10,26 @@
 #include "common/lcm_convert.h"
 #include "common/lcm_log_check.h"
 #include "common/lcm_log_reader.h"
+#include "common/message_validation.h"
 #include "tether/truth_t.hpp"
 
 namespace tether::session {
 
 namespace {
+// The event as a subscriber takes it: decoded and validated, or counted in `s.rejected`.
 template <typename Msg>
-bool decode(const lcm::LogEvent* ev, Msg& m) {
-  return common::decodeEvent(*ev, m);
+bool take(const lcm::LogEvent* ev, const std::string& name, Msg& m, SessionLog& s) {
+  const char* reason = nullptr;
+  if (!common::decodeEvent(*ev, m)) {
+    reason = "undecodable";
+  } else if (common::validate(m)) {
+    reason = "invalid";
+  } else {
+    return true;
+  }
+  ++s.rejected[reason][name];
+  ++s.bad_events;
+  return false;
 }
 }  // namespace
 
@@ -29,10 +41,9 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
     ++s.events_by_channel[ev->channel];
     if (ev->channel.rfind(prefix, 0) != 0) continue;
     const std::string name = ev->channel.substr(prefix.size());
-    bool ok = true;
     if (name == ch::kTruth) {
       tether::truth_t m{};
-      if ((ok = decode(ev, m))) {
+      if (take(ev, name, m, s)) {
         for (int i = 0; i < m.num_robots; ++i) {
           const TimedPose tp{m.utime, common::fromLcm(m.poses[i])};
           if (m.names[i] == "explorer") s.truth_explorer.push_back(tp);
@@ -41,25 +52,24 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
       }
     } else if (name == ch::kExplorerPose) {
       tether::pose_estimate_t m{};
-      if ((ok = decode(ev, m))) s.explorer_poses.push_back(m);
+      if (take(ev, name, m, s)) s.explorer_poses.push_back(m);
     } else if (name == ch::kCapture) {
       tether::capture_t m{};
-      if ((ok = decode(ev, m))) {
+      if (take(ev, name, m, s)) {
         m.image.data.clear();
         m.image.size = 0;
         s.captures.push_back(std::move(m));
       }
     } else if (name == ch::kTracker) {
       tether::tracker_t m{};
-      if ((ok = decode(ev, m))) s.tracker.push_back(m);
+      if (take(ev, name, m, s)) s.tracker.push_back(m);
     } else if (name == ch::kPlan) {
       tether::plan_t m{};
-      if ((ok = decode(ev, m))) s.last_plan = std::move(m);
+      if (take(ev, name, m, s)) s.last_plan = std::move(m);
     } else if (name == ch::kStatus) {
       tether::status_t m{};
-      if ((ok = decode(ev, m))) s.last_status[m.process] = m;
+      if (take(ev, name, m, s)) s.last_status[m.process] = m;
     }
-    if (!ok) ++s.bad_events;
   }
   auto byTime = [](const TimedPose& a, const TimedPose& b) { return a.utime < b.utime; };
   std::stable_sort(s.truth_explorer.begin(), s.truth_explorer.end(), byTime);

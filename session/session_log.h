@@ -1,7 +1,7 @@
 #pragma once
 // The parts of a recorded session (an LCM log) that reports need, decoded once: true and
 // estimated trajectories, captures (poses only; images dropped), tracker fixes and the last
-// status of every process. Undecodable events are counted, not fatal.
+// status of every process. Events that do not decode or validate are counted, not used.
 
 #include <cstdint>
 #include <map>
@@ -30,7 +30,10 @@ struct SessionLog {
   std::map<std::string, tether::status_t> last_status;  // by process name
   tether::plan_t last_plan{};  // the explorer's last PLAN (num_waypoints 0: none)
   std::map<std::string, int64_t> events_by_channel;
-  int64_t bad_events = 0;
+  // Events of the channels read that did not decode or validate (a hostile host's, a damaged
+  // log's): by reason (undecodable, invalid), then channel. None of them is used.
+  std::map<std::string, std::map<std::string, int64_t>> rejected;
+  int64_t bad_events = 0;  // all of `rejected`
 };
 
 // Reads `path`; channel names carry `prefix`. Throws std::runtime_error if the file cannot be

@@ -121,7 +121,7 @@ nlohmann::json launcherFigures(const std::string& out_dir) {
   try {
     const nlohmann::json old = nlohmann::json::parse(in);
     for (const char* key : {"faults", "radio_link", "captures_missing_from_log_before_repair",
-                            "captures_appended_to_log"})
+                            "captures_appended_to_log", "flood", "launcher_rejected"})
       if (old.contains(key)) kept[key] = old[key];
   } catch (const nlohmann::json::exception&) {
     // a damaged summary is rewritten without them
@@ -145,6 +145,7 @@ struct Options {
   std::string sensors_off;
   bool free_clocks = false;
   std::string faults_file;
+  double flood_hz = 0.0;
   std::string auth_key;
 };
 
@@ -249,6 +250,13 @@ void addRunOptions(CLI::App& app, Options& o, CLI::Option* f_single) {
       "(keys loss, burst_outage S@T, delay_ms, jitter_ms, duplicate, reorder, seed, channels; "
       "relay/README.md): the simulator runs on a bus of its own, tether-relay between");
   f_single->excludes(o_faults);
+  // An option, not a faults-file key: the flood is no fault of the radio link (it needs no
+  // second bus) and one number says all of it.
+  app.add_option("--flood", o.flood_hz,
+                 "Mapping: a hostile host on the robots' bus for the whole run: tether-flood "
+                 "publishes RATE bad messages per second (at most 2000) on every channel")
+      ->check(CLI::Range(0.0, 2000.0))
+      ->excludes(f_single);
   app.add_option("--auth-key", o.auth_key,
                  "Key file authenticating the command channels of every process "
                  "(common/message_auth.h; passed on as $TETHER_AUTH_KEY)");
@@ -492,6 +500,12 @@ void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& i
   } else {
     startMappingRobots(launcher, o, in, bin, url, floor_plan);
   }
+  if (o.flood_hz > 0) {
+    auto& flood = launcher.start(
+        "tether-flood",
+        tether::session::floodCommand(bin + "/tether-flood", url, o.flood_hz, o.seed));
+    launcher.waitUntilLogged(flood, "flooding", 10.0);
+  }
   if (o.view) {
     launcher.start("tether-view", {bin + "/tether-view", "--world", o.world_name, "--lcm-url", url,
                                    "--record", (fs::path(o.out_dir) / "session.mp4").string()});
@@ -504,6 +518,12 @@ int report(const SessionLauncher& launcher, const Options& o, const Inputs& in,
   int rc = end.rc;
   nlohmann::json extra = nlohmann::json::object();
   if (in.faults) extra = radioLinkFigures(o.faults_file, *in.faults, o.out_dir);
+  extra["launcher_rejected"] = launcher.rejects();
+  if (o.flood_hz > 0) {
+    const auto sent =
+        tether::session::relayCounts((fs::path(o.out_dir) / "logs" / "tether-flood.log").string());
+    extra["flood"] = sent ? *sent : nlohmann::json();
+  }
   if (!o.single_robot && fs::exists(log_path)) {
     try {
       extra.update(completeTheLog(log_path, o.out_dir));

@@ -73,6 +73,7 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
   } else if (logged) {
     j["waypoints"] = {{"done", logged->done}, {"total", logged->total}};
   }
+  j["rejected"] = rejectedJson(log, extra.value("launcher_rejected", nlohmann::json::object()));
   j.update(extra);
   std::ofstream(fs::path(session_dir) / "summary.json") << j.dump(2) << "\n";
 
@@ -99,6 +100,9 @@ std::string writeSessionReport(const std::string& session_dir, const sim::World&
                 "%.1f cm mean / %.1f max",
                 s.captures, s.distance_m, 100 * s.fused.mean, 100 * s.fused.max,
                 100 * s.odometry.mean, 100 * s.odometry.max);
+  const int64_t rejected = j["rejected"]["total"];
+  if (rejected > 0)
+    return std::string(line) + "; " + std::to_string(rejected) + " bad messages rejected";
   return line;
 }
 

@@ -8,6 +8,7 @@
 
 #include "common/angle.h"
 #include "common/lcm_convert.h"
+#include "common/status_message.h"
 
 namespace tether::session {
 
@@ -76,6 +77,30 @@ nlohmann::json processesJson(const SessionLog& log) {
     j[process] = {{"state", st.state}, {"detail", st.detail}, {"counters", c}};
   }
   return j;
+}
+
+nlohmann::json rejectedJson(const SessionLog& log, const nlohmann::json& launcher) {
+  nlohmann::json by = nlohmann::json::object();
+  int64_t total = 0;
+  auto add = [&](const std::string& process, const std::string& name, int64_t n) {
+    const auto rc = common::parseRejectCounter(name);
+    if (!rc || n <= 0) return;
+    by[process][rc->first][rc->second] = n;
+    total += n;
+  };
+  for (const auto& [process, st] : log.last_status) {
+    for (int i = 0; i < st.num_counters; ++i)
+      add(process, st.counter_names[i], st.counter_values[i]);
+  }
+  for (const auto& [name, n] : launcher.items())
+    if (n.is_number_integer()) add("launcher", name, n.get<int64_t>());
+  for (const auto& [reason, by_channel] : log.rejected) {
+    for (const auto& [channel, n] : by_channel) {
+      by["session_log"][reason][channel] = n;
+      total += n;
+    }
+  }
+  return {{"total", total}, {"by_process", by}};
 }
 
 SessionSummary summarize(const SessionLog& log,

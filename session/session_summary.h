@@ -45,6 +45,13 @@ double headingErrorDeg(const common::Pose2& estimate, const common::Pose2& truth
 // Every process's last STATUS: {process: {state, detail, counters}} (rejections, bad messages).
 nlohmann::json processesJson(const SessionLog& log);
 
+// The messages rejected, from every process's last STATUS (its rejected.REASON.CHANNEL
+// counters, common/status_message.h), from the launcher's own counters of that form
+// (`launcher`: {name: n}) and from reading the log ("session_log"):
+// {total, by_process: {process: {reason: {channel: n}}}}.
+nlohmann::json rejectedJson(const SessionLog& log,
+                            const nlohmann::json& launcher = nlohmann::json::object());
+
 struct SessionSummary {
   double distance_m = 0.0;            // true path length of the explorer
   double rotation_rad = 0.0;          // total absolute turning of the explorer

@@ -429,16 +429,16 @@ class SimProcess {
            << o_.seed << " speed " << o_.speed << " achieved "
            << (wall_s > 0 ? sim_.time() / wall_s : 0.0) << " profile " << o_.profile_name;
     std::map<std::string, int64_t> counters = {{"commands_accepted", c.commands_accepted},
-                                                     {"commands_rejected", c.commands_rejected},
-                                                     {"bad_messages", node_.badMessageCount()},
-                                                     {"camera_requests_rejected", camera_rejected_},
-                                                     {"command_timeouts", c.command_timeouts},
-                                                     {"collisions_base", c.collisions[0]},
-                                                     {"collisions_explorer", c.collisions[1]},
-                                                     {"hazard_crossings", c.hazard_crossings},
-                                                     {"scans", c.scans},
-                                                     {"images", c.images},
-                                                     {"messages", published_}};
+                                               {"commands_rejected", c.commands_rejected},
+                                               {"bad_messages", node_.badMessageCount()},
+                                               {"camera_requests_rejected", camera_rejected_},
+                                               {"command_timeouts", c.command_timeouts},
+                                               {"collisions_base", c.collisions[0]},
+                                               {"collisions_explorer", c.collisions[1]},
+                                               {"hazard_crossings", c.hazard_crossings},
+                                               {"scans", c.scans},
+                                               {"images", c.images},
+                                               {"messages", published_}};
     counters.merge(tether::common::rejectCounters(node_));
     node_.publish(ch::kStatus, tether::common::makeStatus(now, "sim", "running", detail.str(),
                                                           static_cast<int>(sim_.time()),

@@ -10,8 +10,8 @@ using tether::relay::HostileKind;
 using tether::relay::HostileMessage;
 using tether::relay::HostileParams;
 using tether::relay::HostileTraffic;
-using tether::relay::Reception;
 using tether::relay::receiveOn;
+using tether::relay::Reception;
 using tether::relay::tetherChannels;
 
 namespace {
@@ -54,7 +54,7 @@ TEST_CASE("a foreign message is a whole message of another type, with its own fi
   for (int i = 0; i < 50; ++i) {
     const HostileMessage m = t.make("EXPLORER_ODOM", HostileKind::kForeign);
     REQUIRE(m.what.rfind("type:", 0) == 0);
-    CHECK(m.what != "type:tether.odometry_t");
+    CHECK(m.what != "type:odometry_t");
     // It is accepted on a channel of its own type.
     bool accepted_somewhere = false;
     for (const auto& ch : tetherChannels()) {
@@ -65,9 +65,10 @@ TEST_CASE("a foreign message is a whole message of another type, with its own fi
   }
 }
 
-TEST_CASE("an absurd message decodes but fails validation on every channel (or its patched "
-          "count does not decode)",
-          "[relay][flood]") {
+TEST_CASE(
+    "an absurd message decodes but fails validation on every channel (or its patched "
+    "count does not decode)",
+    "[relay][flood]") {
   HostileParams p;
   p.huge_string_share = 0.05;  // enough of them to see each string field refused
   HostileTraffic t(p);
@@ -92,8 +93,8 @@ TEST_CASE("an absurd message decodes but fails validation on every channel (or i
     CHECK(seen.count("time_future"));
     CHECK(seen.count("time_zero"));
   }
-  for (const char* w : {"nan", "inf", "-inf", "1e308", "-1e308", "time_negative",
-                        "count_negative", "count_huge", "string_10mb"}) {
+  for (const char* w : {"nan", "inf", "-inf", "1e308", "-1e308", "time_negative", "count_negative",
+                        "count_huge", "string_10mb"}) {
     INFO(w);
     CHECK(by_what[w] > 0);
   }

@@ -27,3 +27,8 @@ tether_test(test_session_single_robot SERIAL LABELS slow
        nlohmann_json::nlohmann_json)
 add_dependencies(test_session_single_robot tether-session tether-sim tether-explorer
                  tether-localize)
+# The flooder test: a hostile host (tether-flood) on a tiny session's bus.
+tether_test(test_session_flood SERIAL TIMEOUT 300 SOURCES test_session_flood.cpp session_runs.cpp
+  DEPS tether_session_lib nlohmann_json::nlohmann_json)
+add_dependencies(test_session_flood tether-session tether-sim tether-base tether-explorer
+                 tether-flood)
