@@ -1,9 +1,12 @@
 #include "explorer_robot/capture_store.h"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -38,21 +41,66 @@ double toDouble(const std::string& s, const char* column) {
   }
 }
 
-void writeAll(int fd, const std::string& text, const std::string& path) {
+bool isFull(int err) { return err == ENOSPC || err == EDQUOT || err == EFBIG; }
+
+// Throws StorageFull or std::runtime_error for errno `err` while writing `path`.
+[[noreturn]] void throwWriteError(int err, const std::string& path) {
+  const std::string what = "cannot write " + path + ": " + std::strerror(err);
+  if (isFull(err)) throw StorageFull(what);
+  throw std::runtime_error(what);
+}
+
+void writeAll(int fd, const char* data, std::size_t size, const std::string& path) {
   std::size_t off = 0;
-  while (off < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-    if (n < 0) throw std::runtime_error("cannot write " + path);
+  while (off < size) {
+    const ssize_t n = ::write(fd, data + off, size - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throwWriteError(errno, path);
     off += static_cast<std::size_t>(n);
   }
 }
 
+// Appends `text` and syncs it; on failure the file is cut back to what it held before, so that
+// a full disk never leaves a torn line.
 void appendDurably(const std::string& path, const std::string& text) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
   if (fd < 0) throw std::runtime_error("cannot open " + path + " for appending");
-  writeAll(fd, text, path);
-  ::fsync(fd);
+  const off_t before = ::lseek(fd, 0, SEEK_END);
+  try {
+    writeAll(fd, text.data(), text.size(), path);
+    if (::fsync(fd) != 0) throwWriteError(errno, path);
+  } catch (...) {
+    if (before >= 0 && ::ftruncate(fd, before) == 0) ::fsync(fd);
+    ::close(fd);
+    throw;
+  }
   ::close(fd);
+}
+
+// Writes `bytes` to `path` (created) and syncs it; removes it on failure.
+void writeFileDurably(const std::string& path, const std::vector<uchar>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throwWriteError(errno, path);
+  try {
+    writeAll(fd, reinterpret_cast<const char*>(bytes.data()), bytes.size(), path);
+    if (::fsync(fd) != 0) throwWriteError(errno, path);
+    if (::close(fd) != 0) {
+      const int err = errno;
+      ::unlink(path.c_str());
+      throwWriteError(err, path);
+    }
+  } catch (...) {
+    ::close(fd);  // harmless when already closed: fd is not reused in between
+    ::unlink(path.c_str());
+    throw;
+  }
+}
+
+// Free bytes for an unprivileged writer on the filesystem of `dir` (max when unknown).
+uint64_t freeBytes(const std::string& dir) {
+  struct statvfs st {};
+  if (::statvfs(dir.c_str(), &st) != 0) return UINT64_MAX;
+  return static_cast<uint64_t>(st.f_bavail) * st.f_frsize;
 }
 }  // namespace
 
@@ -102,7 +150,8 @@ CaptureRecord CaptureStore::parseLine(const std::string& line) {
   return r;
 }
 
-CaptureStore::CaptureStore(const std::string& session_dir) {
+CaptureStore::CaptureStore(const std::string& session_dir, uint64_t reserve_bytes)
+    : reserve_bytes_(reserve_bytes) {
   captures_dir_ = (fs::path(session_dir) / "captures").string();
   index_path_ = (fs::path(captures_dir_) / "index.csv").string();
   std::error_code ec;
@@ -160,16 +209,23 @@ CaptureRecord CaptureStore::append(CaptureRecord record, const cv::Mat& image) {
   record.file = name.str();
   const std::string final_path = (fs::path(captures_dir_) / record.file).string();
   const std::string tmp_path = final_path + ".tmp.png";
-  if (!cv::imwrite(tmp_path, image)) throw std::runtime_error("cannot write " + tmp_path);
-  {
-    const int fd = ::open(tmp_path.c_str(), O_RDONLY);
-    if (fd >= 0) {
-      ::fsync(fd);
-      ::close(fd);
-    }
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode " + final_path);
+  const uint64_t free = freeBytes(captures_dir_);
+  if (free < png.size() + reserve_bytes_) {
+    throw StorageFull("no room for " + final_path + ": " + std::to_string(free / 1000000) +
+                      " MB free, a capture needs " + std::to_string(png.size() / 1000) +
+                      " kB and " + std::to_string(reserve_bytes_ / 1000000) +
+                      " MB are kept in reserve");
   }
+  writeFileDurably(tmp_path, png);
   fs::rename(tmp_path, final_path);
-  appendDurably(index_path_, formatLine(record) + "\n");
+  try {
+    appendDurably(index_path_, formatLine(record) + "\n");
+  } catch (...) {
+    fs::remove(final_path);  // an image without its index line would be taken again anyway
+    throw;
+  }
   done_.insert({record.waypoint_id, record.heading_id});
   records_.push_back(record);
   ++next_id_;

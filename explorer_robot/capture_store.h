@@ -3,7 +3,9 @@
 // one line per capture. Each image is written to a temporary file and renamed, then its index
 // line is appended and flushed to disk, so a process that dies loses at most the capture in
 // progress and never leaves a half-written image or line behind. Opening an existing directory
-// resumes it: captures already indexed are known and are not taken again.
+// resumes it: captures already indexed are known and are not taken again. When the disk is full
+// (or keeps less than the reserve asked for) a capture is refused whole with StorageFull: no
+// image, no index line, the index as it was.
 //
 // index.csv columns (header line first):
 //   capture_id,utime,leg,waypoint_id,heading_id,file,x,y,theta,
@@ -16,6 +18,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,11 +41,18 @@ struct CaptureRecord {
   common::Pose2 tracker;
 };
 
+// The session directory's filesystem has no room for a capture: stop, free space, resume.
+struct StorageFull : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class CaptureStore {
  public:
   // Creates DIR/captures if needed and reads an existing index. Throws std::runtime_error
-  // naming the file and line if the index is malformed.
-  explicit CaptureStore(const std::string& session_dir);
+  // naming the file and line if the index is malformed. `reserve_bytes`: a capture is refused
+  // (StorageFull) when it would leave less than this free on the filesystem, so that the logs
+  // and reports written beside it still fit.
+  explicit CaptureStore(const std::string& session_dir, uint64_t reserve_bytes = 0);
 
   bool has(int waypoint_id, int heading_id) const {
     return done_.count({waypoint_id, heading_id}) > 0;
@@ -52,7 +62,9 @@ class CaptureStore {
   const std::vector<CaptureRecord>& records() const { return records_; }
   const std::string& indexPath() const { return index_path_; }
 
-  // Writes the image (PNG) and its index line; fills capture_id and file. Throws on I/O errors.
+  // Writes the image (PNG) and its index line; fills capture_id and file. Throws StorageFull
+  // when the filesystem is full (nothing of the capture is left behind), std::runtime_error on
+  // other I/O errors.
   CaptureRecord append(CaptureRecord record, const cv::Mat& image);
 
   static std::string header();
@@ -61,6 +73,7 @@ class CaptureStore {
   static CaptureRecord parseLine(const std::string& line);
 
  private:
+  uint64_t reserve_bytes_ = 0;
   std::string captures_dir_;
   std::string index_path_;
   std::vector<CaptureRecord> records_;

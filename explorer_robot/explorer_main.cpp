@@ -48,7 +48,13 @@ std::vector<CLI::Option*> addMappingOptions(CLI::App& app, MappingOptions& mo) {
                                    "radius and a margin)")
                         ->check(CLI::Range(0.0, 5.0))
                         ->capture_default_str();
-  return {spacing, headings, range, base, clearance};
+  auto* reserve = app.add_option("--reserve-mb", mo.reserve_mb,
+                                 "Mapping: MB kept free on the disk of --out; when a capture "
+                                 "would leave less, the explorer stops (exit code 3) with its "
+                                 "captures kept, to resume once there is room")
+                      ->check(CLI::Range(0.0, 1e9))
+                      ->capture_default_str();
+  return {spacing, headings, range, base, clearance, reserve};
 }
 
 // The options of the single-robot mode only.
@@ -157,7 +163,7 @@ int main(int argc, char** argv) {
       mo.lcm_url = lcm_url;
       mo.auth_key = auth_key;
       mo.prefix = prefix;
-      runMapping(mo);
+      return runMapping(mo);
     }
   } catch (const std::exception& e) {
     std::cerr << "tether-explorer: " << e.what() << "\n";

@@ -21,8 +21,14 @@ struct MappingOptions {
   double tracker_range = 12.0;  // m, the base laser's range
   double base_radius = 0.2;     // m
   double clearance = 0.3;       // m, the explorer's radius and a margin
+  double reserve_mb = 50.0;     // free space kept on the session's disk (CaptureStore)
 };
-void runMapping(const MappingOptions& o);
+// tether-explorer's exit code when its disk is full: the captures so far are kept and the
+// session resumes once there is room (the capture index is its record).
+constexpr int kExitStorageFull = 3;
+// Runs until the plan is done or a shutdown is asked for (0), or the disk is full
+// (kExitStorageFull).
+int runMapping(const MappingOptions& o);
 
 struct SingleRobotOptions {
   std::string out_dir, lcm_url, prefix, auth_key;

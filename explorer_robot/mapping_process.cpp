@@ -100,12 +100,27 @@ tether::pose_estimate_t poseMessage(const MappingNode& node, int64_t now) {
   return pe;
 }
 
+// The disk is full: the robot stands still, says so, and the process ends with the captures so
+// far kept (the session resumes from them once there is room).
+int stopForStorage(common::LcmNode& node, int64_t now, const std::string& why, size_t stored) {
+  node.publish(common::channels::kExplorerCmd, velocityMessage(now, {}));
+  node.publish(common::channels::kStatus,
+               common::makeStatus(now, "explorer", "disk_full", why.substr(0, 1000), 0, 0,
+                                  {{"captures_stored", static_cast<int64_t>(stored)}}));
+  std::cerr << "tether-explorer: stopping, the disk is full: " << why << "\n"
+            << "tether-explorer: " << stored
+            << " captures are kept; free space, then run the same command again (tether-session "
+               "--force on the same directory) to resume\n";
+  return kExitStorageFull;
+}
+
 }  // namespace
 
-void runMapping(const MappingOptions& o) {
+int runMapping(const MappingOptions& o) {
   std::optional<common::OccupancyGrid> floor_plan;
   if (!o.floor_plan.empty()) floor_plan = occupancy::loadMapServerFile(o.floor_plan);
-  CaptureStore store(o.out_dir);
+  CaptureStore store(o.out_dir, static_cast<uint64_t>(o.reserve_mb * 1e6));
+  std::string storage_full;  // why the last capture could not be stored
   MappingNode mapping(nodeParams(o), store.records(), floor_plan);
   common::LcmNode node(o.lcm_url, o.prefix, o.auth_key);
   int64_t now = 0;
@@ -162,7 +177,13 @@ void runMapping(const MappingOptions& o) {
           ++counters["images_bad"];
           return;  // the mission asks again after its timeout
         }
-        const CaptureRecord rec = store.append(mapping.captureRecord(m.utime), img);
+        CaptureRecord rec;
+        try {
+          rec = store.append(mapping.captureRecord(m.utime), img);
+        } catch (const StorageFull& e) {
+          storage_full = e.what();
+          return;
+        }
         node.publish(ch::kCapture, captureMessage(rec, m, mapping));
         mapping.captureStored();
       },
@@ -172,11 +193,12 @@ void runMapping(const MappingOptions& o) {
             << " heading(s), floor from "
             << (floor_plan ? "the floor plan " + o.floor_plan : std::string("the base's laser"))
             << (store.size() ? ", resuming " + std::to_string(store.size()) + " captures" : "")
-            << "\n";
+            << ", " << o.reserve_mb << " MB kept free on its disk\n";
 
   int64_t last_step = 0, last_pose_pub = 0, last_status_pub = 0, last_plan_pub = 0;
   while (!common::shutdownRequested()) {
     node.handleAll(50);
+    if (!storage_full.empty()) return stopForStorage(node, now, storage_full, store.size());
     if (now == 0 || now == last_step) continue;  // act on new message time only
     last_step = now;
     const MappingOutputs out = mapping.step(now);
@@ -218,6 +240,7 @@ void runMapping(const MappingOptions& o) {
                                       mission.waypointsDone(), mission.waypointCount(), c));
     }
   }
+  return 0;
 }
 
 }  // namespace tether::explorer_robot

@@ -15,6 +15,7 @@
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
 #include "common/status_message.h"
+#include "explorer_robot/explorer_processes.h"
 #include "tether/status_t.hpp"
 
 namespace tether::session {
@@ -174,6 +175,13 @@ LaunchOutcome SessionLauncher::run() {
     bool died = false;
     for (auto& c : children_) {
       if (auto how = c->poll()) {
+        // tether-explorer's exit code for a full disk: the explorer's own words on it.
+        if (c->name() == "tether-explorer" &&
+            *how == "exit " + std::to_string(explorer_robot::kExitStorageFull)) {
+          std::cerr << "\ntether-session: the explorer stopped, its disk is full:\n"
+                    << c->logTail(3);
+          return {"explorer's disk full", 1};
+        }
         std::cerr << "\ntether-session: " << c->name() << " ended unexpectedly (" << *how
                   << "); last lines of " << c->logPath() << ":\n"
                   << c->logTail();

@@ -147,6 +147,7 @@ struct Options {
   std::string faults_file;
   double flood_hz = 0.0;
   std::string auth_key;
+  double reserve_mb = 50.0;
 };
 
 // The world, the mode and each mode's own options; returns --single-robot for later exclusions.
@@ -208,7 +209,14 @@ CLI::Option* addSessionOptions(CLI::App& app, Options& o) {
                  "base's FLOOR_MAP; single-robot: the walk's free floor), or 'world': the "
                  "world's own floor exported (default: mapping uses the base's laser, "
                  "single-robot the world's floor)");
+  auto* o_reserve = app.add_option("--reserve-mb", o.reserve_mb,
+                                   "Mapping: MB kept free on the disk of --out; the explorer "
+                                   "stops there, its captures kept (resume: the same command "
+                                   "with --force once there is room)")
+                        ->check(CLI::Range(0.0, 1e9))
+                        ->capture_default_str();
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker)->excludes(o_stations);
+  f_single->excludes(o_reserve);
   return f_single;
 }
 
@@ -459,6 +467,8 @@ void startMappingRobots(SessionLauncher& launcher, const Options& o, const Input
                                     std::to_string(o.headings),
                                     "--out",
                                     o.out_dir,
+                                    "--reserve-mb",
+                                    std::to_string(o.reserve_mb),
                                     "--lcm-url",
                                     url};
   if (!floor_plan.empty()) {

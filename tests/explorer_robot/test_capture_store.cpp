@@ -1,4 +1,9 @@
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -88,4 +93,75 @@ TEST_CASE("a corrupt index line in the middle is an error naming file and line",
   }
   { std::ofstream(idx, std::ios::trunc) << text << "\nnot,a,line\n"; }
   CHECK_THROWS_WITH(CaptureStore(dir), Catch::Contains("index.csv:2"));
+}
+
+namespace {
+// Lines of the index and the files of DIR/captures (the index among them).
+std::pair<int, int> indexLinesAndFiles(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "captures" / "index.csv");
+  int lines = 0, files = 0;
+  for (std::string l; std::getline(in, l);) ++lines;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "captures"))
+    files += e.is_regular_file();
+  return {lines, files};
+}
+}  // namespace
+
+TEST_CASE("a capture that would eat into the reserve is refused whole", "[capture_store][disk]") {
+  const std::string dir = freshDir("tether_capture_store_reserve");
+  cv::Mat img(24, 32, CV_8UC1, cv::Scalar(77));
+  {
+    CaptureStore s(dir);
+    s.append(record(0, 0), img);
+  }
+  const auto before = indexLinesAndFiles(dir);
+  {
+    // More than any disk holds: every capture is refused.
+    CaptureStore s(dir, uint64_t{1} << 62);
+    CHECK_THROWS_AS(s.append(record(1, 0), img), StorageFull);
+    CHECK_THROWS_WITH(s.append(record(1, 0), img), Catch::Contains("MB free"));
+    CHECK(s.size() == 1);
+    CHECK_FALSE(s.has(1, 0));
+  }
+  CHECK(indexLinesAndFiles(dir) == before);  // header + 1 line; index + 1 image
+  // Once there is room the session resumes from the same index.
+  CaptureStore s(dir);
+  CHECK(s.size() == 1);
+  s.append(record(1, 0), img);
+  CHECK(s.size() == 2);
+}
+
+TEST_CASE("a write that fails for want of space leaves no image and no torn index line",
+          "[capture_store][disk]") {
+  const std::string dir = freshDir("tether_capture_store_fsize");
+  cv::Mat small(24, 32, CV_8UC1, cv::Scalar(77));
+  cv::Mat big(240, 320, CV_8UC1);
+  cv::randu(big, 0, 255);  // noise: its PNG is about 77 kB
+  { CaptureStore(dir).append(record(0, 0), small); }
+  const auto before = indexLinesAndFiles(dir);
+  // In a child: files may not grow beyond 20 kB (writes then fail with EFBIG, as with ENOSPC).
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit lim{20000, 20000};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    int code = 1;
+    try {
+      CaptureStore(dir).append(record(1, 0), big);
+    } catch (const StorageFull&) {
+      code = 0;
+    } catch (...) {
+      code = 2;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);  // StorageFull, not another error
+  CHECK(indexLinesAndFiles(dir) == before);
+  CaptureStore s(dir);
+  CHECK(s.size() == 1);
+  CHECK_FALSE(s.has(1, 0));
 }

@@ -32,3 +32,8 @@ tether_test(test_session_flood SERIAL TIMEOUT 300 SOURCES test_session_flood.cpp
   DEPS tether_session_lib nlohmann_json::nlohmann_json)
 add_dependencies(test_session_flood tether-session tether-sim tether-base tether-explorer
                  tether-flood)
+# The disk-full stop and the resume once there is room.
+tether_test(test_session_disk_full SERIAL TIMEOUT 600
+  SOURCES test_session_disk_full.cpp session_runs.cpp
+  DEPS tether_explorer_lib tether_session_lib nlohmann_json::nlohmann_json)
+add_dependencies(test_session_disk_full tether-session tether-sim tether-base tether-explorer)
