@@ -147,11 +147,7 @@ HelixTally runRange(const Scene& s, const tracker::HelixTracker& tracker, double
     if (!e) continue;
     const Pose2 truth = s.base.between(*e);  // base frame
     const double pan = std::atan2(truth.y, truth.x) + common::deg2rad(3.0) * n(rng);
-    sim::RobotBody b;
-    b.pose = *e;
-    b.helix_target = true;
-    b.radius = s.world.explorer.radius;
-    b.height = s.world.explorer.body_height;
+    const sim::RobotBody b = sim::robotBody(s.world.explorer, *e, true);
     const cv::Mat img = renderView(s, s.base.compose(Pose2(0, 0, pan)), {b}, rng);
     const auto t0 = Clock::now();
     const auto r = tracker.detect(img, s.k, pan);

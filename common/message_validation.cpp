@@ -31,7 +31,7 @@ bool plausiblePose(const tether::pose2_t& p) { return plausible({p.x, p.y, p.the
 bool plausibleCov(const double* c) { return plausibleArray(c, 9); }
 
 ValidationResult badTime(const char* what, int64_t utime) {
-  if (utime > 0 && utime <= kMaxUtime) return std::nullopt;
+  if (utime >= 0 && utime <= kMaxUtime) return std::nullopt;
   return std::string(what) + ": time " + std::to_string(utime) + " us";
 }
 
@@ -102,11 +102,12 @@ ValidationResult validate(const tether::tracker_t& m) {
   if (m.reason.size() > kMaxName) {
     return "tracker: reason of " + std::to_string(m.reason.size()) + " characters";
   }
-  if (!plausiblePose(m.base_pose) || !plausibleCov(m.base_cov))
-    return std::string("tracker: non-finite or absurd base pose");
   if (m.num_used != static_cast<int32_t>(m.used_beams.size()))
     return std::string("tracker: num_used disagrees");
+  // Without a target the poses are undefined (NaN, tracker_t.lcm): nobody reads them.
   if (!m.valid) return std::nullopt;
+  if (!plausiblePose(m.base_pose) || !plausibleCov(m.base_cov))
+    return std::string("tracker: non-finite or absurd base pose");
   if (!plausible({m.rho, m.phi, m.theta, m.quality}) || !plausibleCov(m.cov_rpt) ||
       !plausiblePose(m.explorer_pose) || !plausibleCov(m.explorer_cov)) {
     return std::string("tracker: non-finite or absurd value");

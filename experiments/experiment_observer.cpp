@@ -52,18 +52,9 @@ int ExperimentObserver::stationFor(const Eigen::Vector2d& p) const {
 cv::Mat ExperimentObserver::image(const common::Pose2& explorer, int station) {
   if (station < 0) station = stationFor(explorer.translation());
   std::vector<sim::RobotBody> bodies;
-  if (options_.draw_base) {
-    sim::RobotBody b;
-    b.pose = stationPose(station);
-    b.radius = world_.base.radius;
-    b.height = world_.base.body_height;
-    bodies.push_back(b);
-  }
-  std::normal_distribution<double> n(0.0, 1.0);
-  sim::RenderEffects fx;
-  fx.gain = std::clamp(1.0 + options_.gain_jitter * n(rng_camera_), 0.6, 1.4);
-  fx.offset = options_.offset_jitter * n(rng_camera_);
-  fx.noise_sigma = options_.image_noise;
+  if (options_.draw_base) bodies.push_back(sim::robotBody(world_.base, stationPose(station)));
+  sim::RenderEffects fx = sim::jitteredEffects(options_.gain_jitter, options_.offset_jitter,
+                                               options_.image_noise, rng_camera_);
   fx.time_s = scene_time_s_;
   scene_time_s_ += 4.0;  // s a robot takes to turn or drive to its next view
   return sim::renderCamera(world_, explorer, world_.explorer_camera, bodies, fx, &rng_camera_);

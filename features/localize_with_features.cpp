@@ -6,6 +6,7 @@
 
 #include "common/channels.h"
 #include "common/image_codec.h"
+#include "common/lcm_convert.h"
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
@@ -17,19 +18,6 @@
 
 namespace tether::features {
 namespace {
-
-visual_fix_t toFix(const FeatureFix& r, int64_t utime) {
-  visual_fix_t m{};
-  m.utime = utime;
-  m.pose.x = r.pose.x;
-  m.pose.y = r.pose.y;
-  m.pose.theta = r.pose.theta;
-  for (int i = 0; i < 9; ++i) m.cov[i] = r.covariance(i / 3, i % 3);
-  m.log_likelihood = 0.0;  // no likelihood: the fix is judged by inliers and reprojection
-  m.landmarks_matched = r.inliers;
-  m.accepted = r.accepted;
-  return m;
-}
 
 int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
   common::installShutdownHandlers();
@@ -49,7 +37,10 @@ int serveLcm(const FeatureLocalizer& loc, const FeatureLocalizeRun& run) {
           if (!hint && robot && std::abs(msg.utime - robot->utime) <= kMaxPoseAgeUs)
             hint = robot->pose.theta;
           const FeatureFix r = loc.localize(common::decodeImage(msg), hint);
-          node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
+          // No likelihood: the fix is judged by its inliers and reprojection error.
+          node.publish(
+              common::channels::kVisualFix,
+              common::visualFix(msg.utime, r.pose, r.covariance, 0.0, r.inliers, r.accepted));
           ++images;
           accepted += r.accepted;
         } catch (const std::exception& e) {

@@ -89,19 +89,6 @@ nlohmann::json toJson(const LocalizationResult& r) {
   return j;
 }
 
-visual_fix_t toFix(const LocalizationResult& r, int64_t utime) {
-  visual_fix_t m{};
-  m.utime = utime;
-  m.pose.x = r.pose.x;
-  m.pose.y = r.pose.y;
-  m.pose.theta = r.pose.theta;
-  for (int i = 0; i < 9; ++i) m.cov[i] = r.covariance(i / 3, i % 3);
-  m.log_likelihood = r.log_likelihood;
-  m.landmarks_matched = r.landmarks_matched;
-  m.accepted = r.accepted;
-  return m;
-}
-
 int runLcm(const localization::MapLocalizer& loc, const localization::LocalizeOptions& options,
            const std::string& url, const std::string& prefix, bool fuse_views) {
   common::installShutdownHandlers();
@@ -140,7 +127,9 @@ int runLcm(const localization::MapLocalizer& loc, const localization::LocalizeOp
           }
           const LocalizationResult r =
               views.size() > 1 ? loc.localizeViews(views, o) : loc.localize(gray, o);
-          node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
+          node.publish(common::channels::kVisualFix,
+                       common::visualFix(msg.utime, r.pose, r.covariance, r.log_likelihood,
+                                         r.landmarks_matched, r.accepted));
           // An accepted fix carries these images: none is used again.
           if (r.accepted) same_place.clear();
           ++images;

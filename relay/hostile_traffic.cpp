@@ -322,7 +322,7 @@ void makeAbsurd(Rng& r, double huge_string_share, HostileMessage& out) {
   numbers(m, n);
   const size_t slots = n.d.size() + n.f.size();
   if (choice < 5 || slots == 0) {
-    static const int64_t times[] = {0, -1, int64_t{1} << 62};
+    static const int64_t times[] = {-1, -(int64_t{1} << 40), int64_t{1} << 62};
     static const char* names[] = {"time_zero", "time_negative", "time_future"};
     const int t = pick(r, 3);
     m.utime = times[t];

@@ -4,7 +4,7 @@
 // - random: random bytes, or the channel type's fingerprint followed by a random body;
 // - foreign: a well-formed message of another type (its own valid fingerprint);
 // - absurd: a well-formed message of the channel's own type with one absurd value: a time of
-//   0, -1 or 2^62, a number NaN, ±inf or ±1e308, a 10 MB string (rare), or an array count
+//   -1, -2^40 or 2^62, a number NaN, ±inf or ±1e308, a 10 MB string (rare), or an array count
 //   patched in the encoded bytes to a negative or huge value.
 // Each message says what a subscriber must find when it checks it (relay/channel_types.h):
 // undecodable, or decodable and invalid.

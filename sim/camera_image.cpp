@@ -9,6 +9,25 @@
 
 namespace tether::sim {
 
+RobotBody robotBody(const RobotSpec& spec, const common::Pose2& pose, bool helix_target) {
+  RobotBody b;
+  b.pose = pose;
+  b.radius = spec.radius;
+  b.height = spec.body_height;
+  b.helix_target = helix_target;
+  return b;
+}
+
+RenderEffects jitteredEffects(double gain_jitter, double offset_jitter, double noise_sigma,
+                              std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  RenderEffects fx;
+  fx.gain = std::clamp(1.0 + gain_jitter * n(rng), 0.6, 1.4);
+  fx.offset = offset_jitter * n(rng);
+  fx.noise_sigma = noise_sigma;
+  return fx;
+}
+
 namespace {
 
 // Radiance (CV_32F) to the 8-bit image: motion blur, gain and offset, sensor noise, saturation.

@@ -49,6 +49,14 @@ struct RobotBody {
   double texture_scale = 0.5;        // m: height of one copy of the texture
 };
 
+// The body of a robot of `spec` at `pose`, with the helix target when asked.
+RobotBody robotBody(const RobotSpec& spec, const common::Pose2& pose, bool helix_target = false);
+
+// One frame's gain (1 + gain_jitter N(0, 1), within 0.6-1.4), offset (offset_jitter N(0, 1)
+// grey levels) and pixel noise (noise_sigma): a camera's automatic exposure from frame to frame.
+RenderEffects jitteredEffects(double gain_jitter, double offset_jitter, double noise_sigma,
+                              std::mt19937_64& rng);
+
 // The scene's radiance (CV_32F, nominally [0, 1]) in a level pinhole view, with the people of
 // the scene where they are at time_s. (camera_renderer.cpp; the camera functions below are in
 // camera_image.cpp.)

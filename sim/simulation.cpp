@@ -193,19 +193,12 @@ cv::Mat Simulation::render(const Pose2& camera, const CameraModel& model, RobotI
   std::vector<RobotBody> bodies;
   for (RobotId id : {RobotId::kBase, RobotId::kExplorer}) {
     if (id == viewer) continue;
-    RobotBody b;
-    b.pose = truePose(id);
-    b.radius = robot(id).spec.radius;
-    b.height = robot(id).spec.body_height;
-    b.helix_target = id == RobotId::kExplorer;
+    RobotBody b = robotBody(robot(id).spec, truePose(id), id == RobotId::kExplorer);
     b.three_plane_target = id == RobotId::kExplorer && world_.camera_sees_fins;
     bodies.push_back(b);
   }
-  std::normal_distribution<double> n(0.0, 1.0);
-  RenderEffects fx;
-  fx.gain = std::clamp(1.0 + options_.gain_jitter * n(rng_camera_), 0.6, 1.4);
-  fx.offset = options_.offset_jitter * n(rng_camera_);
-  fx.noise_sigma = options_.image_noise;
+  RenderEffects fx = jitteredEffects(options_.gain_jitter, options_.offset_jitter,
+                                     options_.image_noise, rng_camera_);
   // Rotation smears the image sideways by the angle turned during the exposure.
   const double omega = robot(viewer).drive.omega();
   fx.blur_px = std::abs(omega) * options_.exposure_s * model.intrinsics().fx;

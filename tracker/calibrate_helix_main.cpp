@@ -78,16 +78,8 @@ Pose2 clearBase(const sim::World& w, double reach, double spread) {
 }
 
 cv::Mat render(const Setup& s, const Pose2& explorer, std::mt19937_64& rng) {
-  sim::RobotBody b;
-  b.pose = explorer;
-  b.helix_target = true;
-  b.radius = s.world.explorer.radius;
-  b.height = s.world.explorer.body_height;
-  std::normal_distribution<double> n(0.0, 1.0);
-  sim::RenderEffects fx;
-  fx.gain = std::clamp(1.0 + s.gain_jitter * n(rng), 0.6, 1.4);
-  fx.offset = s.offset_jitter * n(rng);
-  fx.noise_sigma = s.noise;
+  const sim::RobotBody b = sim::robotBody(s.world.explorer, explorer, true);
+  const sim::RenderEffects fx = sim::jitteredEffects(s.gain_jitter, s.offset_jitter, s.noise, rng);
   return sim::renderCamera(s.world, s.base, s.world.base_camera, {b}, fx, &rng);
 }
 

@@ -29,12 +29,14 @@ tether::tracker_t tracker() {
 }
 }  // namespace
 
-TEST_CASE("a message time of 0, negative or beyond 2^53 us is invalid", "[lcm][validation]") {
+TEST_CASE("a negative message time or one beyond 2^53 us is invalid", "[lcm][validation]") {
   tether::odometry_t m = odometry();
   CHECK_FALSE(validate(m));
   m.utime = tether::common::kMaxUtime;
   CHECK_FALSE(validate(m));
-  for (int64_t t : {int64_t{0}, int64_t{-1}, kFuture, tether::common::kMaxUtime + 1}) {
+  m.utime = 0;  // a sender without a clock yet
+  CHECK_FALSE(validate(m));
+  for (int64_t t : {int64_t{-1}, kFuture, tether::common::kMaxUtime + 1}) {
     m.utime = t;
     INFO(t);
     REQUIRE(validate(m));
@@ -114,7 +116,7 @@ TEST_CASE("truth, captures and plans are validated before a report uses them",
   cap.fused_pose.theta = std::numeric_limits<double>::infinity();
   CHECK(validate(cap));
   cap.fused_pose.theta = 0.0;
-  cap.image.utime = 0;
+  cap.image.utime = -5;
   CHECK(validate(cap));
 
   tether::plan_t plan{};

@@ -323,10 +323,7 @@ TEST_CASE("tether-localize --lcm verifies the robot's pose as a start",
   const std::string map_file = freshDirWithTinyMap("tether_localize_start", &dir);
   // A view of tiny the full localizer places; rendered as the simulator's camera would.
   const tether::sim::World world = tether::sim::loadWorld("tiny");
-  tether::sim::RobotBody base;
-  base.pose = world.base_start;
-  base.radius = world.base.radius;
-  base.height = world.base.body_height;
+  const tether::sim::RobotBody base = tether::sim::robotBody(world.base, world.base_start);
   tether::sim::RenderEffects fx;
   fx.noise_sigma = 2.0;
   std::mt19937_64 rng(9);

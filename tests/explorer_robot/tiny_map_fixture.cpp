@@ -17,10 +17,7 @@ learning::TrainingSet renderTinyCaptures(const TinyMapOptions& o) {
   const sim::World world = sim::loadWorld("tiny");
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
-  sim::RobotBody base;
-  base.pose = world.base_start;
-  base.radius = world.base.radius;
-  base.height = world.base.body_height;
+  const sim::RobotBody base = sim::robotBody(world.base, world.base_start);
 
   const sim::CameraModel& cam = world.explorer_camera;
   learning::TrainingSet set;

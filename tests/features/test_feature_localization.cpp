@@ -36,10 +36,7 @@ Views tinyViews(int n, uint64_t seed) {
   const sim::World world = sim::loadWorld("tiny");
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
-  sim::RobotBody base;
-  base.pose = world.base_start;
-  base.radius = world.base.radius;
-  base.height = world.base.body_height;
+  const sim::RobotBody base = sim::robotBody(world.base, world.base_start);
   std::mt19937_64 rng(seed);
   const auto [lo, hi] = floor.bounds();
   std::uniform_real_distribution<double> ux(lo.x() + 0.3, hi.x() - 0.3),
@@ -74,10 +71,7 @@ void rockingImages(learning::TrainingSet* set, Views* views) {
   const sim::CameraModel& cam = world.explorer_camera;
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
-  sim::RobotBody base;
-  base.pose = world.base_start;
-  base.radius = world.base.radius;
-  base.height = world.base.body_height;
+  const sim::RobotBody base = sim::robotBody(world.base, world.base_start);
   sim::RenderEffects fx;
   fx.noise_sigma = 2.0;
   std::mt19937_64 rng(9);

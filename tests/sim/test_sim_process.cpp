@@ -155,8 +155,11 @@ TEST_CASE("a subscriber receives every channel of tether-sim over udpm", "[sim][
   std::map<std::string, int64_t> counters;
   for (int i = 0; i < last_status.num_counters; ++i)
     counters[last_status.counter_names[i]] = last_status.counter_values[i];
-  CHECK(counters["camera_requests_rejected"] == 1);
-  CHECK(counters["bad_messages"] + counters["commands_rejected"] == 2);
+  // The request for camera "nobody" fails validation; the NaN command too, or the simulator's
+  // own check refuses it, as it does the 40 m/s one.
+  CHECK(counters["rejected.invalid.CAMERA_REQUEST"] == 1);
+  CHECK(counters["camera_requests_rejected"] == 0);
+  CHECK(counters["bad_messages"] + counters["commands_rejected"] == 3);
   CHECK(counters["commands_rejected"] >= 1);
   CHECK(counters["commands_accepted"] > 10);
 

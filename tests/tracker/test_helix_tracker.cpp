@@ -44,14 +44,7 @@ const HelixTracker& shippedTracker() {
 cv::Mat view(const sim::World& w, const Pose2& camera, const std::vector<Pose2>& explorers,
              std::mt19937_64& rng) {
   std::vector<sim::RobotBody> bodies;
-  for (const auto& e : explorers) {
-    sim::RobotBody b;
-    b.pose = e;
-    b.helix_target = true;
-    b.radius = w.explorer.radius;
-    b.height = w.explorer.body_height;
-    bodies.push_back(b);
-  }
+  for (const auto& e : explorers) bodies.push_back(sim::robotBody(w.explorer, e, true));
   sim::RenderEffects fx;
   fx.noise_sigma = 2.0;
   fx.gain = 0.95;
