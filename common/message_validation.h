@@ -28,8 +28,8 @@ namespace tether::common {
 using ValidationResult = std::optional<std::string>;
 
 // Message times are microseconds after an epoch (simulation time, or a driver's clock; 0 where
-// a sender has none yet, as a default-made message): never negative, and beyond 2^53 us (the year 2255 of the Unix epoch) a time is no longer exact in
-// the doubles the processes compute with.
+// a sender has none yet, as a default-made message): never negative, and beyond 2^53 us (the year
+// 2255 of the Unix epoch) a time is no longer exact in the doubles the processes compute with.
 constexpr int64_t kMaxUtime = int64_t{1} << 53;
 // No measurement, pose or covariance of the system comes near a billion (m, rad, px, m/s, m²).
 constexpr double kMaxMagnitude = 1e9;

@@ -188,8 +188,7 @@ int main(int argc, char** argv) {
     const TrainingSet set = loadInput(o, bar, &kind);
     CameraInfo camera = set.camera;
     const int w = set.images.front().image.cols, h = set.images.front().image.rows;
-    if (!camera.valid())
-      camera = CameraInfo::fromHfov(w, h, tether::common::deg2rad(o.hfov_deg));
+    if (!camera.valid()) camera = CameraInfo::fromHfov(w, h, tether::common::deg2rad(o.hfov_deg));
     const auto groups = groupByHeading(set.images, o.world_headings);
     std::cerr << "tether-learn: " << set.images.size() << " images (" << w << "x" << h << ") from "
               << kind << " '" << o.input << "', " << groups.size() << " heading group(s); fx "
