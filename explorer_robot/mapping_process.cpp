@@ -100,6 +100,25 @@ tether::pose_estimate_t poseMessage(const MappingNode& node, int64_t now) {
   return pe;
 }
 
+// The explorer's STATUS: the mission's state and progress, and every counter.
+tether::status_t statusMessage(const MappingNode& mapping, const common::LcmNode& node,
+                               size_t stored, std::map<std::string, int64_t> c, int64_t now) {
+  const Mission& mission = mapping.mission();
+  for (const auto& [k, v] : mapping.counters()) c[k] = v;
+  c["lost_events"] = mission.lostEvents();
+  c["capture_retries"] = mission.captureRetries();
+  c["captures_without_fresh_fix"] = mission.unfixedCaptures();
+  c["stops_without_fresh_fix"] = mission.unfixedStops();
+  c["bad_messages"] = node.badMessageCount();
+  c.merge(common::rejectCounters(node));
+  c["captures_stored"] = static_cast<int64_t>(stored);
+  const std::string detail = "leg=" + std::to_string(mission.currentLeg()) + " " +
+                             mapping.phaseName() +
+                             " captures_pending=" + std::to_string(mission.capturesPending());
+  return common::makeStatus(now, "explorer", Mission::stateName(mission.state()), detail,
+                            mission.waypointsDone(), mission.waypointCount(), c);
+}
+
 // The disk is full: the robot stands still, says so, and the process ends with the captures so
 // far kept (the session resumes from them once there is room).
 int stopForStorage(common::LcmNode& node, int64_t now, const std::string& why, size_t stored) {
@@ -223,21 +242,7 @@ int runMapping(const MappingOptions& o) {
     const Mission& mission = mapping.mission();
     if (now - last_status_pub >= 500000 || mission.done()) {
       last_status_pub = now;
-      std::map<std::string, int64_t> c = counters;
-      for (const auto& [k, v] : mapping.counters()) c[k] = v;
-      c["lost_events"] = mission.lostEvents();
-      c["capture_retries"] = mission.captureRetries();
-      c["captures_without_fresh_fix"] = mission.unfixedCaptures();
-      c["stops_without_fresh_fix"] = mission.unfixedStops();
-      c["bad_messages"] = node.badMessageCount();
-      c.merge(common::rejectCounters(node));
-      c["captures_stored"] = static_cast<int64_t>(store.size());
-      const std::string detail = "leg=" + std::to_string(mission.currentLeg()) + " " +
-                                 mapping.phaseName() +
-                                 " captures_pending=" + std::to_string(mission.capturesPending());
-      node.publish(ch::kStatus,
-                   common::makeStatus(now, "explorer", Mission::stateName(mission.state()), detail,
-                                      mission.waypointsDone(), mission.waypointCount(), c));
+      node.publish(ch::kStatus, statusMessage(mapping, node, store.size(), counters, now));
     }
   }
   return 0;
