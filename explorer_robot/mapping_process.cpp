@@ -100,12 +100,46 @@ tether::pose_estimate_t poseMessage(const MappingNode& node, int64_t now) {
   return pe;
 }
 
+// The explorer's STATUS: the mission's state and progress, and every counter.
+tether::status_t statusMessage(const MappingNode& mapping, const common::LcmNode& node,
+                               size_t stored, std::map<std::string, int64_t> c, int64_t now) {
+  const Mission& mission = mapping.mission();
+  for (const auto& [k, v] : mapping.counters()) c[k] = v;
+  c["lost_events"] = mission.lostEvents();
+  c["capture_retries"] = mission.captureRetries();
+  c["captures_without_fresh_fix"] = mission.unfixedCaptures();
+  c["stops_without_fresh_fix"] = mission.unfixedStops();
+  c["bad_messages"] = node.badMessageCount();
+  c.merge(common::rejectCounters(node));
+  c["captures_stored"] = static_cast<int64_t>(stored);
+  const std::string detail = "leg=" + std::to_string(mission.currentLeg()) + " " +
+                             mapping.phaseName() +
+                             " captures_pending=" + std::to_string(mission.capturesPending());
+  return common::makeStatus(now, "explorer", Mission::stateName(mission.state()), detail,
+                            mission.waypointsDone(), mission.waypointCount(), c);
+}
+
+// The disk is full: the robot stands still, says so, and the process ends with the captures so
+// far kept (the session resumes from them once there is room).
+int stopForStorage(common::LcmNode& node, int64_t now, const std::string& why, size_t stored) {
+  node.publish(common::channels::kExplorerCmd, velocityMessage(now, {}));
+  node.publish(common::channels::kStatus,
+               common::makeStatus(now, "explorer", "disk_full", why.substr(0, 1000), 0, 0,
+                                  {{"captures_stored", static_cast<int64_t>(stored)}}));
+  std::cerr << "tether-explorer: stopping, the disk is full: " << why << "\n"
+            << "tether-explorer: " << stored
+            << " captures are kept; free space, then run the same command again (tether-session "
+               "--force on the same directory) to resume\n";
+  return kExitStorageFull;
+}
+
 }  // namespace
 
-void runMapping(const MappingOptions& o) {
+int runMapping(const MappingOptions& o) {
   std::optional<common::OccupancyGrid> floor_plan;
   if (!o.floor_plan.empty()) floor_plan = occupancy::loadMapServerFile(o.floor_plan);
-  CaptureStore store(o.out_dir);
+  CaptureStore store(o.out_dir, static_cast<uint64_t>(o.reserve_mb * 1e6));
+  std::string storage_full;  // why the last capture could not be stored
   MappingNode mapping(nodeParams(o), store.records(), floor_plan);
   common::LcmNode node(o.lcm_url, o.prefix, o.auth_key);
   int64_t now = 0;
@@ -130,24 +164,27 @@ void runMapping(const MappingOptions& o) {
                           {common::fromLcm(m.explorer_pose), common::covFromArray(m.explorer_cov)});
       },
       common::validateMessage<tether::tracker_t>);
-  node.subscribe<tether::relocation_t>(ch::kRelocation,
-                                       [&](const tether::relocation_t& m, const std::string&) {
-                                         try {
-                                           if (const auto a = common::baseAnnouncementFromLcm(m))
-                                             mapping.onBase(*a);
-                                         } catch (const std::invalid_argument&) {
-                                           ++counters["rejected_relocation"];
-                                         }
-                                       });
+  node.subscribe<tether::relocation_t>(
+      ch::kRelocation,
+      [&](const tether::relocation_t& m, const std::string&) {
+        try {
+          if (const auto a = common::baseAnnouncementFromLcm(m)) mapping.onBase(*a);
+        } catch (const std::invalid_argument&) {
+          ++counters["rejected_relocation"];
+        }
+      },
+      common::validateMessage<tether::relocation_t>);
   node.subscribe<tether::occupancy_grid_t>(
-      ch::kFloorMap, [&](const tether::occupancy_grid_t& m, const std::string&) {
+      ch::kFloorMap,
+      [&](const tether::occupancy_grid_t& m, const std::string&) {
         try {
           newest_grid = common::stationGridFromLcm(m);
           mapping.onFloorGrid(*newest_grid);
         } catch (const std::invalid_argument&) {
           ++counters["rejected_floor_map"];
         }
-      });
+      },
+      common::validateMessage<tether::occupancy_grid_t>);
   node.subscribe<tether::image_t>(
       ch::kExplorerCamera,
       [&](const tether::image_t& m, const std::string&) {
@@ -159,7 +196,13 @@ void runMapping(const MappingOptions& o) {
           ++counters["images_bad"];
           return;  // the mission asks again after its timeout
         }
-        const CaptureRecord rec = store.append(mapping.captureRecord(m.utime), img);
+        CaptureRecord rec;
+        try {
+          rec = store.append(mapping.captureRecord(m.utime), img);
+        } catch (const StorageFull& e) {
+          storage_full = e.what();
+          return;
+        }
         node.publish(ch::kCapture, captureMessage(rec, m, mapping));
         mapping.captureStored();
       },
@@ -169,11 +212,12 @@ void runMapping(const MappingOptions& o) {
             << " heading(s), floor from "
             << (floor_plan ? "the floor plan " + o.floor_plan : std::string("the base's laser"))
             << (store.size() ? ", resuming " + std::to_string(store.size()) + " captures" : "")
-            << "\n";
+            << ", " << o.reserve_mb << " MB kept free on its disk\n";
 
   int64_t last_step = 0, last_pose_pub = 0, last_status_pub = 0, last_plan_pub = 0;
   while (!common::shutdownRequested()) {
     node.handleAll(50);
+    if (!storage_full.empty()) return stopForStorage(node, now, storage_full, store.size());
     if (now == 0 || now == last_step) continue;  // act on new message time only
     last_step = now;
     const MappingOutputs out = mapping.step(now);
@@ -198,22 +242,10 @@ void runMapping(const MappingOptions& o) {
     const Mission& mission = mapping.mission();
     if (now - last_status_pub >= 500000 || mission.done()) {
       last_status_pub = now;
-      std::map<std::string, int64_t> c = counters;
-      for (const auto& [k, v] : mapping.counters()) c[k] = v;
-      c["lost_events"] = mission.lostEvents();
-      c["capture_retries"] = mission.captureRetries();
-      c["captures_without_fresh_fix"] = mission.unfixedCaptures();
-      c["stops_without_fresh_fix"] = mission.unfixedStops();
-      c["bad_messages"] = node.badMessageCount();
-      c["captures_stored"] = static_cast<int64_t>(store.size());
-      const std::string detail = "leg=" + std::to_string(mission.currentLeg()) + " " +
-                                 mapping.phaseName() +
-                                 " captures_pending=" + std::to_string(mission.capturesPending());
-      node.publish(ch::kStatus,
-                   common::makeStatus(now, "explorer", Mission::stateName(mission.state()), detail,
-                                      mission.waypointsDone(), mission.waypointCount(), c));
+      node.publish(ch::kStatus, statusMessage(mapping, node, store.size(), counters, now));
     }
   }
+  return 0;
 }
 
 }  // namespace tether::explorer_robot

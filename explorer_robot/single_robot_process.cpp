@@ -236,7 +236,7 @@ class WalkProcess {
 
   void publishStatus(int64_t utime) {
     const WalkCounters& c = walk_.counters();
-    const std::map<std::string, int64_t> counters = {
+    std::map<std::string, int64_t> counters = {
         {"fixes_used", c.fixes_used},
         {"fixes_gated", c.fixes_gated},
         {"fixes_rejected_by_localizer", c.fixes_rejected_by_localizer},
@@ -250,6 +250,7 @@ class WalkProcess {
         {"steps_blocked", c.steps_blocked},
         {"odometry_rejected", odometry_rejected_},
         {"bad_messages", node_.badMessageCount()}};
+    counters.merge(tether::common::rejectCounters(node_));
     const std::string detail = "single-robot step=" + std::to_string(walk_.stepsDone()) + "/" +
                                std::to_string(walk_.stepCount()) +
                                " seed=" + std::to_string(o_.seed);
@@ -286,7 +287,8 @@ void runSingleRobot(const SingleRobotOptions& o) {
   LocalizationWalk walk(goals, views, start, params);
   if (!o.map_file.empty()) {
     // The map guides where to look: the direction with the most landmarks from the estimate.
-    auto localizer = std::make_shared<const tether::landmarks::MapLocalizer>(maps.get(o.map_file));
+    auto localizer =
+        std::make_shared<const tether::localization::MapLocalizer>(maps.get(o.map_file));
     walk.setViewChooser(tether::explorer_robot::mapViewChooser(localizer));
     std::cerr << "tether-explorer: views chosen by the map " << o.map_file << " ("
               << localizer->map().landmarkCount() << " landmarks)\n";

@@ -27,6 +27,7 @@
 #endif
 
 namespace fs = std::filesystem;
+using namespace tether::learning;
 using namespace tether::landmarks;
 
 namespace {

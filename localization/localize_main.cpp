@@ -3,9 +3,11 @@
 // EXPLORER_CAMERA and publishes VISUAL_FIX for every image, stamped with the image's utime
 // (the robot's EXPLORER_POSE heading, when recent, hints the viewing direction).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -22,6 +24,7 @@
 #include "common/message_validation.h"
 #include "common/number_list.h"
 #include "common/shutdown_signal.h"
+#include "common/status_message.h"
 #include "features/localize_with_features.h"
 #include "landmarks/map_file.h"
 #include "localization/localizer_params_reader.h"
@@ -33,13 +36,13 @@
 #include "tether/visual_fix_t.hpp"
 
 using namespace tether;
-using landmarks::LocalizationResult;
+using localization::LocalizationResult;
 
 namespace {
 
 nlohmann::json sightingsJson(const LocalizationResult& r) {
   nlohmann::json a = nlohmann::json::array();
-  for (const landmarks::LandmarkSighting& s : r.sightings) {
+  for (const localization::LandmarkSighting& s : r.sightings) {
     nlohmann::json j = {{"view", s.view},
                         {"heading_id", s.heading_id},
                         {"landmark", s.landmark_id},
@@ -86,20 +89,7 @@ nlohmann::json toJson(const LocalizationResult& r) {
   return j;
 }
 
-visual_fix_t toFix(const LocalizationResult& r, int64_t utime) {
-  visual_fix_t m{};
-  m.utime = utime;
-  m.pose.x = r.pose.x;
-  m.pose.y = r.pose.y;
-  m.pose.theta = r.pose.theta;
-  for (int i = 0; i < 9; ++i) m.cov[i] = r.covariance(i / 3, i % 3);
-  m.log_likelihood = r.log_likelihood;
-  m.landmarks_matched = r.landmarks_matched;
-  m.accepted = r.accepted;
-  return m;
-}
-
-int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions& options,
+int runLcm(const localization::MapLocalizer& loc, const localization::LocalizeOptions& options,
            const std::string& url, const std::string& prefix, bool fuse_views) {
   common::installShutdownHandlers();
   common::LcmNode node(common::resolveLcmUrl(url), prefix);
@@ -110,24 +100,26 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
   // stays the image's, for the filter to fuse with its own), and its odometry pose tells which
   // earlier images were taken at the same place, to be fused.
   std::optional<pose_estimate_t> robot;
-  landmarks::SamePlaceViews same_place;
+  int64_t last_utime = 0;  // message time of the newest image, for STATUS
+  localization::SamePlaceViews same_place;
   node.subscribe<pose_estimate_t>(
       common::channels::kExplorerPose,
       [&](const pose_estimate_t& m, const std::string&) { robot = m; },
       common::validateMessage<pose_estimate_t>);
   node.subscribe<image_t>(
-      common::channels::kExplorerCamera, [&](const image_t& msg, const std::string& channel) {
+      common::channels::kExplorerCamera,
+      [&](const image_t& msg, const std::string& channel) {
         try {
           const cv::Mat gray = common::decodeImage(msg);
           loc.checkImage(gray, "image");
-          landmarks::LocalizeOptions o = options;
+          localization::LocalizeOptions o = options;
           constexpr int64_t kMaxPoseAgeUs = 1000000;
           const bool posed = robot && std::abs(msg.utime - robot->utime) <= kMaxPoseAgeUs;
           if (!o.heading_hint && posed) o.heading_hint = robot->pose.theta;
           // Where the robot believes it is: verified besides the search's
           // poses (verify_start), found even when bottom-up matching fails.
           if (!o.start && posed) o.start = common::fromLcm(robot->pose);
-          std::vector<landmarks::LocalizationView> views{{gray, 0.0}};
+          std::vector<localization::LocalizationView> views{{gray, 0.0}};
           if (posed && fuse_views) {
             views = same_place.add(msg.utime, gray, common::fromLcm(robot->odometry_pose));
           } else {
@@ -135,7 +127,9 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
           }
           const LocalizationResult r =
               views.size() > 1 ? loc.localizeViews(views, o) : loc.localize(gray, o);
-          node.publish(common::channels::kVisualFix, toFix(r, msg.utime));
+          node.publish(common::channels::kVisualFix,
+                       common::visualFix(msg.utime, r.pose, r.covariance, r.log_likelihood,
+                                         r.landmarks_matched, r.accepted));
           // An accepted fix carries these images: none is used again.
           if (r.accepted) same_place.clear();
           ++images;
@@ -147,17 +141,34 @@ int runLcm(const landmarks::MapLocalizer& loc, const landmarks::LocalizeOptions&
           std::cerr << "tether-localize: " << channel << " utime " << msg.utime << ": " << e.what()
                     << "\n";
         }
-      });
+        last_utime = std::max(last_utime, msg.utime);
+      },
+      common::validateMessage<image_t>);
   std::cerr << "tether-localize: " << node.url() << ", listening on "
             << node.channel(common::channels::kExplorerCamera) << ", publishing "
             << node.channel(common::channels::kVisualFix) << "\n";
+  auto publishStatus = [&] {
+    if (last_utime == 0) return;  // no message time yet
+    std::map<std::string, int64_t> counters = {
+        {"images", images}, {"accepted", accepted}, {"failed", failed}, {"fused", fused}};
+    counters.merge(common::rejectCounters(node));
+    node.publish(common::channels::kStatus,
+                 common::makeStatus(last_utime, "localizer", "listening", "", 0, 0, counters));
+  };
+  auto last_status = std::chrono::steady_clock::now();
   while (!common::shutdownRequested()) {
     if (!node.handle(200)) {
       if (common::shutdownRequested()) break;  // the signal interrupted the wait: not an error
       std::cerr << "tether-localize: LCM error: " << node.lastError() << "\n";
       return 1;
     }
+    // It runs on the wall clock: a heartbeat every second.
+    if (std::chrono::steady_clock::now() - last_status > std::chrono::seconds(1)) {
+      last_status = std::chrono::steady_clock::now();
+      publishStatus();
+    }
   }
+  publishStatus();
   std::cerr << "tether-localize: " << images << " images (" << fused
             << " fused with earlier ones of the same place), " << accepted << " accepted, "
             << failed << " failed, " << node.badMessageCount() << " bad messages\n";
@@ -239,7 +250,7 @@ int runFeatures(Options& o) {
 }
 
 // The landmark localizer's options from the command line; throws on a bad combination.
-landmarks::LocalizeOptions localizeOptions(const Options& o) {
+localization::LocalizeOptions localizeOptions(const Options& o) {
   if (o.lcm_mode && (o.with_sightings || !o.draw_dir.empty()))
     throw std::invalid_argument("--sightings and --draw are for image files, not --lcm");
   if (!o.draw_dir.empty()) {
@@ -253,7 +264,7 @@ landmarks::LocalizeOptions localizeOptions(const Options& o) {
   if (o.prior_text.empty() != o.sigma_text.empty()) {
     throw std::invalid_argument("--prior and --prior-sigma go together");
   }
-  landmarks::LocalizeOptions options;
+  localization::LocalizeOptions options;
   options.heading_hint = o.heading_hint;
   if (!o.start_text.empty()) {
     const auto v = common::parseNumberList(o.start_text, 3, "--start");
@@ -265,7 +276,7 @@ landmarks::LocalizeOptions localizeOptions(const Options& o) {
     if (!(s[0] > 0.0 && s[1] > 0.0)) {
       throw std::invalid_argument("--prior-sigma '" + o.sigma_text + "': expected positive values");
     }
-    landmarks::PosePrior p;
+    localization::PosePrior p;
     p.mean = Eigen::Vector3d(m[0], m[1], m[2]);
     p.information =
         Eigen::Vector3d(1 / (s[0] * s[0]), 1 / (s[0] * s[0]), 1 / (s[1] * s[1])).asDiagonal();
@@ -277,8 +288,8 @@ landmarks::LocalizeOptions localizeOptions(const Options& o) {
 // Image files: one JSON object per image, or one for the views of one place (--fuse).
 class FileLocalization {
  public:
-  FileLocalization(const landmarks::MapLocalizer& loc, const Options& o,
-                   const landmarks::LocalizeOptions& options)
+  FileLocalization(const localization::MapLocalizer& loc, const Options& o,
+                   const localization::LocalizeOptions& options)
       : loc_(loc), o_(o), options_(options) {}
 
   int run() const { return o_.fuse_text.empty() ? eachImage() : fused(); }
@@ -287,12 +298,12 @@ class FileLocalization {
   cv::Mat readImage(const std::string& file) const {
     // Checked first: OpenCV would warn about a missing file on its own, unasked.
     if (!std::filesystem::is_regular_file(file))
-      throw landmarks::LocalizerInputError("image " + file + ": no such file");
+      throw localization::LocalizerInputError("image " + file + ": no such file");
     const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) {
-      throw landmarks::LocalizerInputError("image " + file +
-                                           ": cannot read it (missing, empty or not an image "
-                                           "format OpenCV reads)");
+      throw localization::LocalizerInputError("image " + file +
+                                              ": cannot read it (missing, empty or not an image "
+                                              "format OpenCV reads)");
     }
     loc_.checkImage(gray, "image " + file);
     return gray;
@@ -307,13 +318,13 @@ class FileLocalization {
                                (std::filesystem::path(files[k]).stem().string() + "_fix.png"))
                                   .string();
       if (!cv::imwrite(
-              out, landmarks::drawSightings(loc_.undistorted(views[k]), r, static_cast<int>(k))))
+              out, localization::drawSightings(loc_.undistorted(views[k]), r, static_cast<int>(k))))
         throw std::runtime_error("--draw: cannot write " + out);
     }
   }
   int fused() const {
     const auto deg = common::parseNumberList(o_.fuse_text, o_.images.size() - 1, "--fuse");
-    std::vector<landmarks::LocalizationView> views;
+    std::vector<localization::LocalizationView> views;
     std::vector<cv::Mat> grays;
     for (std::size_t k = 0; k < o_.images.size(); ++k) {
       grays.push_back(readImage(o_.images[k]));
@@ -337,7 +348,7 @@ class FileLocalization {
         const LocalizationResult r = loc_.localize(gray, options_);
         j.update(toJson(r));
         explain(r, {gray}, {file}, &j);
-      } catch (const landmarks::LocalizerInputError& e) {
+      } catch (const localization::LocalizerInputError& e) {
         const std::string msg = std::string(e.what()).rfind("image ", 0) == 0
                                     ? e.what()
                                     : "image " + file + ": " + e.what();
@@ -350,9 +361,9 @@ class FileLocalization {
     return failures ? 2 : 0;
   }
 
-  const landmarks::MapLocalizer& loc_;
+  const localization::MapLocalizer& loc_;
   const Options& o_;
-  const landmarks::LocalizeOptions& options_;
+  const localization::LocalizeOptions& options_;
 };
 
 }  // namespace
@@ -383,13 +394,13 @@ int main(int argc, char** argv) {
     }
     if (o.single_views && !o.lcm_mode) throw std::invalid_argument("--single-views needs --lcm");
     if (o.method == "features") return runFeatures(o);
-    const landmarks::LocalizeOptions options = localizeOptions(o);
-    const landmarks::LocalizerParams params = o.params_file.empty()
-                                                  ? landmarks::LocalizerParams{}
-                                                  : landmarks::readLocalizerParams(o.params_file);
+    const localization::LocalizeOptions options = localizeOptions(o);
+    const localization::LocalizerParams params =
+        o.params_file.empty() ? localization::LocalizerParams{}
+                              : localization::readLocalizerParams(o.params_file);
     landmarks::LandmarkMap map = landmarks::loadMap(o.map_file);
     if (!o.calibration_file.empty()) map.calibration = common::loadCalibration(o.calibration_file);
-    const landmarks::MapLocalizer loc(std::move(map), params);
+    const localization::MapLocalizer loc(std::move(map), params);
     if (o.lcm_mode) return runLcm(loc, options, o.url, o.prefix, !o.single_views);
     return FileLocalization(loc, o, options).run();
   } catch (const std::exception& e) {

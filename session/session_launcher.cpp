@@ -14,6 +14,8 @@
 #include "common/channels.h"
 #include "common/message_validation.h"
 #include "common/shutdown_signal.h"
+#include "common/status_message.h"
+#include "explorer_robot/explorer_processes.h"
 #include "tether/status_t.hpp"
 
 namespace tether::session {
@@ -154,6 +156,10 @@ std::optional<ExplorerProgress> SessionLauncher::explorerProgress() const {
   return ExplorerProgress{done_, total_, explorer_state_};
 }
 
+std::map<std::string, int64_t> SessionLauncher::rejects() const {
+  return common::rejectCounters(node_);
+}
+
 LaunchOutcome SessionLauncher::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_print = wall0;
@@ -169,6 +175,13 @@ LaunchOutcome SessionLauncher::run() {
     bool died = false;
     for (auto& c : children_) {
       if (auto how = c->poll()) {
+        // tether-explorer's exit code for a full disk: the explorer's own words on it.
+        if (c->name() == "tether-explorer" &&
+            *how == "exit " + std::to_string(explorer_robot::kExitStorageFull)) {
+          std::cerr << "\ntether-session: the explorer stopped, its disk is full:\n"
+                    << c->logTail(3);
+          return {"explorer's disk full", 1};
+        }
         std::cerr << "\ntether-session: " << c->name() << " ended unexpectedly (" << *how
                   << "); last lines of " << c->logPath() << ":\n"
                   << c->logTail();

@@ -36,10 +36,7 @@ Views tinyViews(int n, uint64_t seed) {
   const sim::World world = sim::loadWorld("tiny");
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
-  sim::RobotBody base;
-  base.pose = world.base_start;
-  base.radius = world.base.radius;
-  base.height = world.base.body_height;
+  const sim::RobotBody base = sim::robotBody(world.base, world.base_start);
   std::mt19937_64 rng(seed);
   const auto [lo, hi] = floor.bounds();
   std::uniform_real_distribution<double> ux(lo.x() + 0.3, hi.x() - 0.3),
@@ -69,15 +66,12 @@ sim::World rockingTiny() {
 }
 
 // Captures on a grid at the four headings, and random test views, of that camera.
-void rockingImages(landmarks::TrainingSet* set, Views* views) {
+void rockingImages(learning::TrainingSet* set, Views* views) {
   const sim::World world = rockingTiny();
   const sim::CameraModel& cam = world.explorer_camera;
   planner::FloorMap floor = planner::floorMapFromWorld(world);
   floor.keep_out = {{world.base_start.translation(), world.base.radius}};
-  sim::RobotBody base;
-  base.pose = world.base_start;
-  base.radius = world.base.radius;
-  base.height = world.base.body_height;
+  const sim::RobotBody base = sim::robotBody(world.base, world.base_start);
   sim::RenderEffects fx;
   fx.noise_sigma = 2.0;
   std::mt19937_64 rng(9);
@@ -87,7 +81,7 @@ void rockingImages(landmarks::TrainingSet* set, Views* views) {
     for (double y = lo.y() + 0.25; y <= hi.y() - 0.25; y += 0.2)
       for (double x = lo.x() + 0.25; x <= hi.x() - 0.25; x += 0.2) {
         if (!floor.isFree({x, y}, 0.25)) continue;
-        landmarks::TrainingImage ti;
+        learning::TrainingImage ti;
         ti.pose = common::Pose2(x, y, h * common::kPi / 2);
         ti.image = sim::renderCamera(world, ti.pose, cam, {base}, fx, &rng);
         ti.heading_id = h;
@@ -106,8 +100,8 @@ void rockingImages(landmarks::TrainingSet* set, Views* views) {
 }
 
 // The fixture's captures at 20 cm, rendered once for the test cases of this file.
-const landmarks::TrainingSet& tinyCaptures() {
-  static const landmarks::TrainingSet set = [] {
+const learning::TrainingSet& tinyCaptures() {
+  static const learning::TrainingSet set = [] {
     testing::TinyMapOptions o;
     o.spacing_m = 0.2;
     return testing::renderTinyCaptures(o);
@@ -128,7 +122,7 @@ std::string run(const std::string& cmd, int* code) {
 }  // namespace
 
 TEST_CASE("the peer localizes views of the tiny world within 5 cm", "[features]") {
-  const landmarks::TrainingSet& set = tinyCaptures();
+  const learning::TrainingSet& set = tinyCaptures();
   features::BuildParams bp;
   features::BuildStats stats;
   const features::FeatureMap map = features::buildFeatureMap(set, set.camera, bp, &stats);
@@ -178,7 +172,7 @@ TEST_CASE("tether-map-features and tether-localize --method features on an image
   const fs::path dir = fs::temp_directory_path() / "tether_test_feature_programs";
   fs::remove_all(dir);
   fs::create_directories(dir / "images");
-  const landmarks::TrainingSet& set = tinyCaptures();
+  const learning::TrainingSet& set = tinyCaptures();
   {
     std::ofstream poses(dir / "images" / "poses.csv");
     poses << "file,x,y,theta,heading_id\n";
@@ -236,7 +230,7 @@ TEST_CASE("tether-map-features and tether-localize --method features on an image
 
 TEST_CASE("a rocking camera: each capture's attitude refined, the pitch and roll left free",
           "[features]") {
-  landmarks::TrainingSet set;
+  learning::TrainingSet set;
   Views views;
   rockingImages(&set, &views);
   features::BuildParams bp;
