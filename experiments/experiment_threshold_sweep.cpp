@@ -4,19 +4,25 @@
 
 namespace tether::experiments {
 
-std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>& trials,
-                                                const std::vector<double>& thresholds) {
+namespace {
+
+// At each threshold: the trials `accepted` takes, their `pose` against the tracker's; the others
+// of those that `counts` are rejected.
+template <class Counts, class Accepted, class PoseOf>
+std::vector<ThresholdPoint> sweep(const std::vector<PositionTrial>& trials,
+                                  const std::vector<double>& thresholds, Counts counts,
+                                  Accepted accepted, PoseOf pose) {
   std::vector<ThresholdPoint> out;
   for (double th : thresholds) {
     ThresholdPoint p;
     p.threshold = th;
     std::vector<common::Pose2> est, ref;
     for (const auto& t : trials) {
-      const bool accepted = t.vision.passes_except_ratio && t.vision.log_likelihood_ratio >= th;
-      if (!accepted) {
+      if (!counts(t)) continue;
+      if (!accepted(t, th)) {
         ++p.rejected;
       } else if (t.tracker.explorer) {
-        est.push_back(t.vision.pose);
+        est.push_back(pose(t));
         ref.push_back(t.tracker.explorer->pose);
       }
     }
@@ -26,29 +32,27 @@ std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>
   return out;
 }
 
+}  // namespace
+
+std::vector<ThresholdPoint> sweepRatioThreshold(const std::vector<PositionTrial>& trials,
+                                                const std::vector<double>& thresholds) {
+  return sweep(
+      trials, thresholds, [](const PositionTrial&) { return true; },
+      [](const PositionTrial& t, double th) {
+        return t.vision.passes_except_ratio && t.vision.log_likelihood_ratio >= th;
+      },
+      [](const PositionTrial& t) { return t.vision.pose; });
+}
+
 std::vector<ThresholdPoint> sweepPeerInliers(const std::vector<PositionTrial>& trials,
                                              const std::vector<double>& min_inliers,
                                              double max_rms_px) {
-  std::vector<ThresholdPoint> out;
-  for (double th : min_inliers) {
-    ThresholdPoint p;
-    p.threshold = th;
-    std::vector<common::Pose2> est, ref;
-    for (const auto& t : trials) {
-      if (!t.peer) continue;
-      const bool accepted =
-          t.peer->inliers > 0 && t.peer->inliers >= th && t.peer->rms_px <= max_rms_px;
-      if (!accepted) {
-        ++p.rejected;
-      } else if (t.tracker.explorer) {
-        est.push_back(t.peer->pose);
-        ref.push_back(t.tracker.explorer->pose);
-      }
-    }
-    p.vs_tracker = errorStats(est, ref);
-    out.push_back(p);
-  }
-  return out;
+  return sweep(
+      trials, min_inliers, [](const PositionTrial& t) { return t.peer.has_value(); },
+      [max_rms_px](const PositionTrial& t, double th) {
+        return t.peer->inliers > 0 && t.peer->inliers >= th && t.peer->rms_px <= max_rms_px;
+      },
+      [](const PositionTrial& t) { return t.peer->pose; });
 }
 
 nlohmann::json toJson(const std::vector<ThresholdPoint>& sweep) {
