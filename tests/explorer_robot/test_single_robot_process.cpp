@@ -302,7 +302,7 @@ TEST_CASE("single-robot mode over LCM keeps the fused error bounded where odomet
   INFO("fused: largest " << 100 * max_fused << " cm, mean " << 100 * mean_fused
                          << " cm, second half " << 100 * fused_late << " cm; odometry: second half "
                          << 100 * odo_late << " cm");
-  // Bounds from measurements, 30 steps (see explorer_robot/README.md): fused mean 0.4-2.3 cm,
+  // Bounds from measurements, 30 steps: fused mean 0.4-2.3 cm,
   // largest 1.2-12.7 cm (a fix the localizer got ~10 cm wrong can pass the gate), second half
   // 0.4-3.0 cm; odometry second half 5.8-9.9 cm, once 3.1 (the walk depends on the fresh map
   // and on when fixes arrive); 7-30 fixes used, the rest rejected by the localizer or gated

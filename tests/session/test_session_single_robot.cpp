@@ -70,7 +70,7 @@ TEST_CASE("a single-robot session localizes with the learned map and beats odome
   // Under the realistic profile (camera tilt on the uneven floor, lens and mounting errors) a
   // 20-stop walk's mean lands within about 1.5 cm of the walk target of 5 cm from run to run;
   // the bound leaves that room. A fix the
-  // localizer got ~10 cm wrong can pass the gate (explorer_robot/README.md), hence the room left
+  // localizer got ~10 cm wrong can pass the EKF's gate, hence the room left
   // on the largest error, which also bounds the final stop's (one sample, no bound of its own). The
   // odometry's drift differs from run to run (the controllers run on the wall clock), and so does
   // the share of views the localizer rejects: the fused mean has come out at 0.46-0.77 of the
