@@ -23,6 +23,7 @@
 #include <opencv2/core.hpp>
 #include <random>
 
+#include "bench/detection_tally.h"
 #include "bench/suite_registry.h"
 #include "common/angle.h"
 #include "common/tracker_relation.h"
@@ -36,67 +37,34 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using common::Pose2;
 
-struct HelixTally {
-  int frames = 0, detected = 0, false_detections = 0;
-  double se_pos = 0, se_head = 0, se_rho = 0, se_phi = 0, nees = 0;
-  double worst_pos = 0, worst_head = 0, seconds = 0;
-  std::map<std::string, int> missed_by_reason;
+// The helix tracker's tolerances and, beyond the common figures, its range and bearing
+// errors and the consistency of its covariance.
+struct HelixTally : DetectionTally {
+  double se_rho = 0, se_phi = 0, nees = 0;
 
   void add(const tracker::TrackerResult& r, const Pose2& truth, double secs) {
-    ++frames;
     seconds += secs;
-    if (!r) {
-      ++missed_by_reason[r.reason];
-      return;
-    }
+    if (!DetectionTally::add(r, truth, 0.15, common::deg2rad(10.0))) return;
     const auto& d = *r.detection;
-    const double ep = (d.target.translation() - truth.translation()).norm();
-    const double eh = std::abs(common::angleDiff(d.target.theta, truth.theta));
-    if (ep > 0.15 || eh > common::deg2rad(10.0)) {
-      ++false_detections;
-      return;
-    }
-    ++detected;
     const common::TrackerTriplet t = common::tripletBetween(Pose2(), truth);
     const Eigen::Vector3d e(d.triplet.rho - t.rho, common::angleDiff(d.triplet.phi, t.phi),
                             common::angleDiff(d.triplet.theta, t.theta));
-    se_pos += ep * ep;
-    se_head += eh * eh;
     se_rho += e(0) * e(0);
     se_phi += e(1) * e(1);
     nees += e.dot(d.cov.ldlt().solve(e));
-    worst_pos = std::max(worst_pos, ep);
-    worst_head = std::max(worst_head, eh);
   }
   void merge(const HelixTally& o) {
-    frames += o.frames;
-    detected += o.detected;
-    false_detections += o.false_detections;
-    se_pos += o.se_pos;
-    se_head += o.se_head;
+    DetectionTally::merge(o);
     se_rho += o.se_rho;
     se_phi += o.se_phi;
     nees += o.nees;
-    worst_pos = std::max(worst_pos, o.worst_pos);
-    worst_head = std::max(worst_head, o.worst_head);
-    seconds += o.seconds;
-    for (const auto& [k, v] : o.missed_by_reason) missed_by_reason[k] += v;
   }
   nlohmann::json json() const {
-    nlohmann::json j;
+    nlohmann::json j = DetectionTally::json("frames");
     const double n = std::max(detected, 1);
-    j["frames"] = frames;
-    j["detection_rate"] = frames ? double(detected) / frames : 0.0;
-    j["false_detections"] = false_detections;
-    j["position_rms_cm"] = 100.0 * std::sqrt(se_pos / n);
-    j["heading_rms_deg"] = common::rad2deg(std::sqrt(se_head / n));
     j["rho_rms_cm"] = 100.0 * std::sqrt(se_rho / n);
     j["phi_rms_deg"] = common::rad2deg(std::sqrt(se_phi / n));
-    j["position_max_cm"] = 100.0 * worst_pos;
-    j["heading_max_deg"] = common::rad2deg(worst_head);
     j["nees_mean"] = nees / n;  // 3 when the covariance is right
-    j["frames_per_s"] = seconds > 0 ? frames / seconds : 0.0;
-    j["missed_by_reason"] = missed_by_reason;
     return j;
   }
 };

@@ -15,6 +15,7 @@
 #include <map>
 #include <random>
 
+#include "bench/detection_tally.h"
 #include "bench/suite_registry.h"
 #include "bench/tracker_for_profile.h"
 #include "common/angle.h"
@@ -29,54 +30,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using common::Pose2;
 
-struct Tally {
-  int scans = 0, detected = 0, false_detections = 0;
-  double se_pos = 0, se_head = 0;
-  double worst_pos = 0, worst_head = 0;
-  double seconds = 0;
-  std::map<std::string, int> missed_by_reason;
+// The laser tracker's tolerances: beyond them a detection is a false one.
+struct Tally : DetectionTally {
   void add(const tracker::TrackerResult& r, const Pose2& truth) {
-    ++scans;
-    if (!r) {
-      ++missed_by_reason[r.reason];
-      return;
-    }
-    const double ep = (r.detection->target.translation() - truth.translation()).norm();
-    const double eh = std::abs(common::angleDiff(r.detection->target.theta, truth.theta));
-    if (ep > 0.05 || eh > common::deg2rad(5.0)) {
-      ++false_detections;
-      return;
-    }
-    ++detected;
-    se_pos += ep * ep;
-    se_head += eh * eh;
-    worst_pos = std::max(worst_pos, ep);
-    worst_head = std::max(worst_head, eh);
+    DetectionTally::add(r, truth, 0.05, common::deg2rad(5.0));
   }
-  void merge(const Tally& t) {
-    scans += t.scans;
-    detected += t.detected;
-    false_detections += t.false_detections;
-    se_pos += t.se_pos;
-    se_head += t.se_head;
-    worst_pos = std::max(worst_pos, t.worst_pos);
-    worst_head = std::max(worst_head, t.worst_head);
-    seconds += t.seconds;
-    for (const auto& [k, v] : t.missed_by_reason) missed_by_reason[k] += v;
-  }
-  nlohmann::json json() const {
-    nlohmann::json j;
-    j["scans"] = scans;
-    j["detection_rate"] = scans ? double(detected) / scans : 0.0;
-    j["false_detections"] = false_detections;
-    j["position_rms_cm"] = detected ? 100.0 * std::sqrt(se_pos / detected) : 0.0;
-    j["heading_rms_deg"] = detected ? common::rad2deg(std::sqrt(se_head / detected)) : 0.0;
-    j["position_max_cm"] = 100.0 * worst_pos;
-    j["heading_max_deg"] = common::rad2deg(worst_head);
-    j["scans_per_s"] = seconds > 0 ? scans / seconds : 0.0;
-    j["missed_by_reason"] = missed_by_reason;
-    return j;
-  }
+  nlohmann::json json() const { return DetectionTally::json("scans"); }
 };
 
 tracker::LaserScan toScan(std::vector<float> r, const sim::LaserParams& lp) {
@@ -154,7 +113,7 @@ nlohmann::json openFloorSweep(const BenchOptions& opt, const tracker::LaserTarge
       j["range_m"] = rho;
       per_range.push_back(j);
     }
-    std::cerr << "laser_tracker: sweep rho " << rho << " detected " << t.detected << "/" << t.scans
+    std::cerr << "laser_tracker: sweep rho " << rho << " detected " << t.detected << "/" << t.frames
               << "\n";
   }
   nlohmann::json out = all.json();
@@ -256,8 +215,8 @@ void clutter(const BenchOptions& opt, const tracker::LaserTargetTracker& tracker
   (*out)["clutter"] = c;
   (*out)["false_detections"] = (*out)["false_detections"].get<int>() + t.whole.false_detections +
                                t.gated.false_detections + t.empty_false;
-  (*out)["scans_per_s"] = t.gated.seconds > 0 ? t.gated.scans / t.gated.seconds : 0.0;
-  (*out)["scans_per_s_whole_scan"] = t.whole.seconds > 0 ? t.whole.scans / t.whole.seconds : 0.0;
+  (*out)["scans_per_s"] = t.gated.seconds > 0 ? t.gated.frames / t.gated.seconds : 0.0;
+  (*out)["scans_per_s_whole_scan"] = t.whole.seconds > 0 ? t.whole.frames / t.whole.seconds : 0.0;
   (*out)["scans_per_s_note"] =
       "scans_per_s: tracking mode (gated by a prediction, as tether-base runs); "
       "scans_per_s_whole_scan: no prediction, whole 4096-beam scan in the furnished world";
