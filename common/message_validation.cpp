@@ -213,12 +213,7 @@ ValidationResult validate(const tether::occupancy_grid_t& m) {
       m.station > kMaxStations || m.version < 0) {
     return std::string("occupancy grid: absurd station, version, resolution or origin");
   }
-  try {
-    stationGridFromLcm(m);
-  } catch (const std::invalid_argument& e) {
-    return std::string(e.what());
-  }
-  return std::nullopt;
+  return stationGridError(m);
 }
 
 ValidationResult validate(const tether::relocation_t& m) {

@@ -24,25 +24,28 @@ tether::occupancy_grid_t toLcm(const StationGrid& g) {
   return m;
 }
 
-StationGrid stationGridFromLcm(const tether::occupancy_grid_t& m) {
-  auto bad = [](const std::string& what) {
-    return std::invalid_argument("occupancy grid message: " + what);
-  };
+std::optional<std::string> stationGridError(const tether::occupancy_grid_t& m) {
+  auto bad = [](const std::string& what) { return "occupancy grid message: " + what; };
   constexpr int32_t kMaxSide = 4096;
   if (m.width <= 0 || m.height <= 0 || m.width > kMaxSide || m.height > kMaxSide)
-    throw bad("size " + std::to_string(m.width) + " x " + std::to_string(m.height));
+    return bad("size " + std::to_string(m.width) + " x " + std::to_string(m.height));
   if (static_cast<int64_t>(m.width) * m.height != m.num_cells ||
       m.cells.size() != static_cast<std::size_t>(m.num_cells))
-    throw bad("num_cells " + std::to_string(m.num_cells) + " for " + std::to_string(m.width) +
-              " x " + std::to_string(m.height));
+    return bad("num_cells " + std::to_string(m.num_cells) + " for " + std::to_string(m.width) +
+               " x " + std::to_string(m.height));
   if (!(m.resolution > 0.0) || !std::isfinite(m.resolution) || !std::isfinite(m.origin_x) ||
       !std::isfinite(m.origin_y))
-    throw bad("resolution or origin not a finite positive number");
+    return bad("resolution or origin not a finite positive number");
   if (!std::isfinite(m.station_pose.x) || !std::isfinite(m.station_pose.y) ||
       !std::isfinite(m.station_pose.theta) || m.station < 0)
-    throw bad("station " + std::to_string(m.station) + " or its pose");
+    return bad("station " + std::to_string(m.station) + " or its pose");
   for (int8_t c : m.cells)
-    if (c < -1 || c > 100) throw bad("cell value " + std::to_string(c));
+    if (c < -1 || c > 100) return bad("cell value " + std::to_string(c));
+  return std::nullopt;
+}
+
+StationGrid stationGridFromLcm(const tether::occupancy_grid_t& m) {
+  if (const auto e = stationGridError(m)) throw std::invalid_argument(*e);
   StationGrid g;
   g.utime = m.utime;
   g.station = m.station;

@@ -3,6 +3,8 @@
 // base mapped it from.
 
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include "common/occupancy_grid.h"
 #include "common/pose2.h"
@@ -19,9 +21,10 @@ struct StationGrid {
 };
 
 tether::occupancy_grid_t toLcm(const StationGrid& g);
-// Throws std::invalid_argument naming the field when the message is malformed (sizes that
-// disagree or exceed 4096 x 4096 cells, a non-positive resolution, non-finite numbers, cell
-// values outside -1..100).
+// What is malformed in the message, naming the field (sizes that disagree or exceed 4096 x 4096
+// cells, a non-positive resolution, non-finite numbers, cell values outside -1..100), or nothing.
+std::optional<std::string> stationGridError(const tether::occupancy_grid_t& m);
+// Throws std::invalid_argument with stationGridError's text when the message is malformed.
 StationGrid stationGridFromLcm(const tether::occupancy_grid_t& m);
 
 }  // namespace tether::common

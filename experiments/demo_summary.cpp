@@ -8,19 +8,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `j` at a dotted path, or null.
-const nlohmann::json& at(const nlohmann::json& j, const std::string& path) {
+// `j` at a JSON pointer ("/a/b"), or null.
+const nlohmann::json& at(const nlohmann::json& j, const std::string& pointer) {
   static const nlohmann::json kNull;
-  const nlohmann::json* p = &j;
-  size_t start = 0;
-  while (start <= path.size()) {
-    const size_t dot = std::min(path.find('.', start), path.size());
-    const std::string key = path.substr(start, dot - start);
-    if (!p->is_object() || !p->contains(key)) return kNull;
-    p = &(*p)[key];
-    start = dot + 1;
-  }
-  return *p;
+  const nlohmann::json::json_pointer p(pointer);
+  return j.contains(p) ? j.at(p) : kNull;
 }
 
 // A number with `fmt`, or "n/a".
@@ -33,32 +25,32 @@ std::string num(const nlohmann::json& v, const char* fmt) {
 
 std::string mappingLines(const nlohmann::json& s) {
   std::string out = "Mapped world '" + s.value("world", std::string("?")) + "' (sensor profile " +
-                    s.value("profile", std::string("?")) + "): " + num(at(s, "captures"), "%.0f") +
-                    " images captured of " + num(at(s, "captures_planned"), "%.0f") +
-                    " planned, in " + num(at(s, "sim_s"), "%.0f") + " s of robot time.\n";
+                    s.value("profile", std::string("?")) + "): " + num(at(s, "/captures"), "%.0f") +
+                    " images captured of " + num(at(s, "/captures_planned"), "%.0f") +
+                    " planned, in " + num(at(s, "/sim_s"), "%.0f") + " s of robot time.\n";
   out += "  Capture poses against the truth: the tether's " +
-         num(at(s, "capture_error.fused_cm.mean"), "%.2f") + " cm mean (" +
-         num(at(s, "capture_error.fused_cm.max"), "%.2f") + " cm max), odometry alone " +
-         num(at(s, "capture_error.odometry_cm.mean"), "%.1f") + " cm.\n";
+         num(at(s, "/capture_error/fused_cm/mean"), "%.2f") + " cm mean (" +
+         num(at(s, "/capture_error/fused_cm/max"), "%.2f") + " cm max), odometry alone " +
+         num(at(s, "/capture_error/odometry_cm/mean"), "%.1f") + " cm.\n";
   return out;
 }
 
 std::string localizationLines(const nlohmann::json& m) {
-  const nlohmann::json& views = at(m, "positions");
-  const nlohmann::json& rejected = at(m, "rejected");
+  const nlohmann::json& views = at(m, "/positions");
+  const nlohmann::json& rejected = at(m, "/rejected");
   std::string placed = "n/a";
   if (views.is_number() && rejected.is_number())
     placed = std::to_string(views.get<int>() - rejected.get<int>()) + " of " +
              std::to_string(views.get<int>());
   std::string out = "Single images at random poses: " + placed + " localized, " +
-                    num(at(m, "mean_cm"), "%.1f") + " cm mean error against the tracker (" +
-                    num(at(m, "truth.mean_cm"), "%.1f") +
+                    num(at(m, "/mean_cm"), "%.1f") + " cm mean error against the tracker (" +
+                    num(at(m, "/truth/mean_cm"), "%.1f") +
                     " cm against the truth; the paper's real robots: 17 cm);\n";
-  out += "  nearest-neighbour image retrieval " + num(at(m, "nn_retrieval_mean_cm"), "%.1f") +
-         " cm, odometry " + num(at(m, "odometry_mean_cm"), "%.1f") + " cm";
-  if (at(m, "features_views").is_number())
-    out += ", the structure-based peer " + num(at(m, "features_mean_cm"), "%.1f") + " cm with " +
-           num(at(m, "features_rejected"), "%.0f") + " rejected";
+  out += "  nearest-neighbour image retrieval " + num(at(m, "/nn_retrieval_mean_cm"), "%.1f") +
+         " cm, odometry " + num(at(m, "/odometry_mean_cm"), "%.1f") + " cm";
+  if (at(m, "/features_views").is_number())
+    out += ", the structure-based peer " + num(at(m, "/features_mean_cm"), "%.1f") + " cm with " +
+           num(at(m, "/features_rejected"), "%.0f") + " rejected";
   return out + ".\n";
 }
 

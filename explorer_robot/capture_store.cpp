@@ -83,16 +83,16 @@ void writeFileDurably(const std::string& path, const std::vector<uchar>& bytes) 
   if (fd < 0) throwWriteError(errno, path);
   try {
     writeAll(fd, reinterpret_cast<const char*>(bytes.data()), bytes.size(), path);
-    if (::fsync(fd) != 0) throwWriteError(errno, path);
-    if (::close(fd) != 0) {
-      const int err = errno;
-      ::unlink(path.c_str());
-      throwWriteError(err, path);
-    }
   } catch (...) {
-    ::close(fd);  // harmless when already closed: fd is not reused in between
+    ::close(fd);
     ::unlink(path.c_str());
     throw;
+  }
+  int err = ::fsync(fd) != 0 ? errno : 0;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    ::unlink(path.c_str());
+    throwWriteError(err, path);
   }
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "common/angle.h"
+#include "experiments/demo_summary.h"
 #include "experiments/experiment_consistency.h"
 #include "experiments/experiment_mapping.h"
 #include "experiments/experiment_observer.h"
@@ -286,4 +287,37 @@ TEST_CASE("a recorded session of a world given by path is found again by its fil
   o.reuse_session = true;
   // The world loads from the summary's file; what stops it is the missing captures.
   CHECK_THROWS_WITH(prepareMap(spec, o, {}), Catch::Contains("has no captures"));
+}
+
+TEST_CASE("the demo's summary says what was mapped, how well, and what to open",
+          "[experiment][demo]") {
+  const fs::path dir = fs::temp_directory_path() / "tether_demo_summary";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "trajectories.png") << "x";
+  const nlohmann::json session = {
+      {"world", "tiny"},
+      {"profile", "realistic"},
+      {"captures", 9},
+      {"captures_planned", 10},
+      {"sim_s", 120.0},
+      {"capture_error",
+       {{"fused_cm", {{"mean", 0.08}, {"max", 0.16}}}, {"odometry_cm", {{"mean", 3.6}}}}}};
+  const nlohmann::json metrics = {{"positions", 20},
+                                  {"rejected", 2},
+                                  {"mean_cm", 4.3},
+                                  {"truth", {{"mean_cm", 4.5}}},
+                                  {"odometry_mean_cm", 30.0}};
+  const std::string s =
+      demoSummary(session, metrics, dir.string(), {"out/error_cdf.png", "out/results.md"});
+  INFO(s);
+  CHECK_THAT(s, Catch::Contains("'tiny' (sensor profile realistic): 9 images captured of 10"));
+  CHECK_THAT(s, Catch::Contains("0.08 cm mean (0.16 cm max), odometry alone 3.6 cm"));
+  CHECK_THAT(s, Catch::Contains("18 of 20 localized, 4.3 cm mean error"));
+  CHECK_THAT(s, Catch::Contains("retrieval n/a cm"));  // a figure the run did not give
+  CHECK_THAT(s, !Catch::Contains("peer"));             // the peer did not run
+  CHECK_THAT(s, Catch::Contains((dir / "trajectories.png").string()));
+  CHECK_THAT(s, !Catch::Contains("odometry_error.png"));  // not written: not offered
+  CHECK_THAT(s, Catch::Contains("out/error_cdf.png"));
+  CHECK_THAT(s, Catch::Contains("Every figure: out/results.md"));
 }
