@@ -1,6 +1,8 @@
 #include "common/lcm_log_reader.h"
 
 #include <cstdio>
+#include <filesystem>
+#include <regex>
 #include <stdexcept>
 
 #include "common/lcm_log_check.h"
@@ -11,32 +13,70 @@ namespace {
 constexpr unsigned char kMagic[4] = {0xED, 0xA1, 0xDA, 0x01};  // LCM event sync word, big endian
 }
 
-LcmLogReader::LcmLogReader(const std::string& path)
-    : path_(path), log_(std::make_unique<lcm::LogFile>(path, "r")) {
-  if (!log_->good()) throw std::runtime_error("cannot read LCM log '" + path + "'");
+std::vector<std::string> logParts(const std::string& path) {
+  std::vector<std::string> parts{path};
+  std::error_code ec;
+  for (std::string next = nextLogPart(path); std::filesystem::exists(next, ec);
+       next = nextLogPart(next))
+    parts.push_back(next);
+  return parts;
+}
+
+std::string nextLogPart(const std::string& part) {
+  static const std::regex numbered(R"(^(.*)\.([0-9]+)\.lcmlog$)");
+  static const std::regex first(R"(^(.*)\.lcmlog$)");
+  static const std::regex bare_numbered(R"(^(.*)\.([0-9]+)$)");
+  std::smatch m;
+  if (std::regex_match(part, m, numbered))
+    return m[1].str() + "." + std::to_string(std::stoll(m[2].str()) + 1) + ".lcmlog";
+  if (std::regex_match(part, m, first)) return m[1].str() + ".1.lcmlog";
+  if (std::regex_match(part, m, bare_numbered))
+    return m[1].str() + "." + std::to_string(std::stoll(m[2].str()) + 1);
+  return part + ".1";
+}
+
+LcmLogReader::LcmLogReader(const std::string& path) : parts_(logParts(path)) {
+  for (const auto& p : parts_) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(p, ec);
+    if (!ec) size_ += static_cast<long>(bytes);
+  }
+  open(0);
+}
+
+void LcmLogReader::open(size_t index) {
+  auto log = std::make_unique<lcm::LogFile>(parts_[index], "r");
+  if (!log->good()) throw std::runtime_error("cannot read LCM log '" + parts_[index] + "'");
+  if (log_) before_part_ += part_size_;
+  log_ = std::move(log);
+  part_ = index;
   FILE* f = log_->getFilePtr();
   std::fseek(f, 0, SEEK_END);
-  size_ = std::ftell(f);
+  part_size_ = std::ftell(f);
   std::fseek(f, 0, SEEK_SET);
 }
 
-long LcmLogReader::position() const { return std::ftell(log_->getFilePtr()); }
+long LcmLogReader::position() const { return before_part_ + std::ftell(log_->getFilePtr()); }
 
 const lcm::LogEvent* LcmLogReader::next() {
-  FILE* f = log_->getFilePtr();
   while (true) {
+    FILE* f = log_->getFilePtr();
     const long before = std::ftell(f);
-    if (before < 0 || before >= size_) return nullptr;
+    if (before < 0 || before >= part_size_) {
+      if (part_ + 1 >= parts_.size()) return nullptr;
+      open(part_ + 1);
+      continue;
+    }
     if (common::nextLogEventFits(f)) {
       if (const lcm::LogEvent* ev = log_->readNextEvent()) return ev;
     }
     // LogFile gave up before the end: skip to the next header after the failed one.
     ++damaged_;
     const bool found = resync(before + 1);
-    last_damage_ = "damaged log data at byte " + std::to_string(before) +
+    last_damage_ = "damaged log data in '" + parts_[part_] + "' at byte " + std::to_string(before) +
                    (found ? ", resumed at byte " + std::to_string(std::ftell(f))
                           : ", nothing readable after it");
-    if (!found) return nullptr;
+    if (!found && part_ + 1 >= parts_.size()) return nullptr;
   }
 }
 
@@ -54,7 +94,7 @@ bool LcmLogReader::resync(long from) {
       matched = static_cast<unsigned char>(c) == kMagic[0] ? 1 : 0;
     }
   }
-  std::fseek(f, size_, SEEK_SET);
+  std::fseek(f, part_size_, SEEK_SET);
   return false;
 }
 

@@ -21,13 +21,14 @@ using namespace tether::explorer_robot;
 
 namespace {
 
-tether::common::Pose2 parseStart(const std::string& text) {
-  const auto v = tether::common::parseNumberList(text, 3, "--start");
+tether::common::Pose2 parseStart(const std::string& text, const std::string& option = "--start") {
+  const auto v = tether::common::parseNumberList(text, 3, option);
   return {v[0], v[1], tether::common::deg2rad(v[2])};
 }
 
 // The options of the mapping mode only.
-std::vector<CLI::Option*> addMappingOptions(CLI::App& app, MappingOptions& mo) {
+std::vector<CLI::Option*> addMappingOptions(CLI::App& app, MappingOptions& mo,
+                                            std::string& odometry_start_text) {
   auto* spacing = app.add_option("--spacing", mo.spacing, "Mapping: seed-spreader spacing, m")
                       ->check(CLI::Range(0.05, 5.0))
                       ->capture_default_str();
@@ -54,7 +55,11 @@ std::vector<CLI::Option*> addMappingOptions(CLI::App& app, MappingOptions& mo) {
                                  "captures kept, to resume once there is room")
                       ->check(CLI::Range(0.0, 1e9))
                       ->capture_default_str();
-  return {spacing, headings, range, base, clearance, reserve};
+  auto* odometry_start =
+      app.add_option("--odometry-start", odometry_start_text,
+                     "Mapping: X,Y,THETA_DEG where the odometry-only estimate goes on from (a "
+                     "resumed session's, from its log; default --start)");
+  return {spacing, headings, range, base, clearance, reserve, odometry_start};
 }
 
 // The options of the single-robot mode only.
@@ -127,7 +132,8 @@ int main(int argc, char** argv) {
                  "plan on it instead of the base's FLOOR_MAP. Single-robot: required, the free "
                  "floor of the walk")
       ->check(CLI::ExistingFile);
-  const std::vector<CLI::Option*> mapping_only = addMappingOptions(app, mo);
+  std::string odometry_start_text;
+  const std::vector<CLI::Option*> mapping_only = addMappingOptions(app, mo, odometry_start_text);
   app.add_option("--out", out_dir,
                  "Mapping: session directory (captures in OUT/captures). Single-robot: directory "
                  "of localization_walk.csv (replaced)")
@@ -158,6 +164,8 @@ int main(int argc, char** argv) {
       runSingleRobot(so);
     } else {
       mo.start = start;
+      if (!odometry_start_text.empty())
+        mo.odometry_start = parseStart(odometry_start_text, "--odometry-start");
       mo.floor_plan = floor_plan;
       mo.out_dir = out_dir;
       mo.lcm_url = lcm_url;

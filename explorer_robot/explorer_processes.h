@@ -3,6 +3,7 @@
 // (MappingNode, LocalizationWalk) from the bus and publish what it asks for.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "common/pose2.h"
@@ -16,6 +17,7 @@ struct MappingOptions {
   std::string out_dir, lcm_url, prefix, auth_key;
   std::string floor_plan;  // map-server YAML; empty: plan on the base's FLOOR_MAP grids
   common::Pose2 start;     // the operator's start pose
+  std::optional<common::Pose2> odometry_start;  // a resumed session's odometry-only pose
   double spacing = 0.4;
   int headings = 1;
   double tracker_range = 12.0;  // m, the base laser's range

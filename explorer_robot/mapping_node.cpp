@@ -69,7 +69,7 @@ void MappingNode::onFloorGrid(const common::StationGrid& g) {
 
 std::optional<Pose2> MappingNode::odometryPose() const {
   if (!first_odom_) return std::nullopt;
-  return p_.start.compose(first_odom_->between(*latest_odom_));
+  return p_.odometry_start.value_or(p_.start).compose(first_odom_->between(*latest_odom_));
 }
 
 bool MappingNode::wantsImage(int64_t request_id) const {
@@ -84,7 +84,7 @@ CaptureRecord MappingNode::captureRecord(int64_t utime) const {
   rec.heading_id = pending_capture_.heading_id;
   rec.fused = ekf_.pose();
   rec.fused_cov = ekf_.covariance();
-  rec.odometry = odometryPose().value_or(p_.start);
+  rec.odometry = odometryPose().value_or(p_.odometry_start.value_or(p_.start));
   rec.tracker_valid = last_fix_.has_value();
   if (last_fix_) rec.tracker = last_fix_->pose;
   return rec;

@@ -25,7 +25,9 @@
 namespace tether::explorer_robot {
 
 struct MappingNodeParams {
-  common::Pose2 start;               // the operator's start pose (the odometry-only estimate's)
+  common::Pose2 start;  // the operator's start pose (the odometry-only estimate's)
+  // A resumed session's odometry-only estimate goes on from here instead of `start`.
+  std::optional<common::Pose2> odometry_start;
   planner::CoverageParams coverage;  // spacing, headings, clearances, tracker range
   MissionParams mission;
   common::ControllerParams controller;

@@ -38,6 +38,7 @@ namespace {
 MappingNodeParams nodeParams(const MappingOptions& o) {
   MappingNodeParams p;
   p.start = o.start;
+  p.odometry_start = o.odometry_start;
   p.coverage.spacing = o.spacing;
   p.coverage.headings = o.headings;
   p.coverage.tracker_range = o.tracker_range;
@@ -128,8 +129,8 @@ int stopForStorage(common::LcmNode& node, int64_t now, const std::string& why, s
                                   {{"captures_stored", static_cast<int64_t>(stored)}}));
   std::cerr << "tether-explorer: stopping, the disk is full: " << why << "\n"
             << "tether-explorer: " << stored
-            << " captures are kept; free space, then run the same command again (tether-session "
-               "--force on the same directory) to resume\n";
+            << " captures are kept; free space, then run the same command again on the same "
+               "directory (tether-session --resume DIR) to resume\n";
   return kExitStorageFull;
 }
 

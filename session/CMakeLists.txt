@@ -2,7 +2,7 @@ tether_library(session_lib
   SOURCES child_process.cpp session_launcher.cpp session_log.cpp session_summary.cpp gnuplot.cpp
           trajectory_figure.cpp session_report.cpp walk_stops.cpp localization_summary.cpp
           localization_report.cpp map_check.cpp floor_coverage.cpp capture_log_repair.cpp
-          radio_link.cpp
+          radio_link.cpp session_options.cpp resume_point.cpp
   DEPS tether_common tether_sim tether_explorer_lib tether_learning tether_localization tether_relay
        nlohmann_json::nlohmann_json
        ${OpenCV_LIBS})

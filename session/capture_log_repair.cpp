@@ -110,8 +110,9 @@ CaptureLogCheck completeCaptureLog(const std::string& log_path, const std::strin
   const LoggedCaptures logged = readLoggedCaptures(log_path, channel);
   const CaptureLogCheck before = compare(logged, store.records());
   if (before.missing == 0) return before;
-  lcm::LogFile out(log_path, "a");
-  if (!out.good()) throw std::runtime_error("cannot append to LCM log " + log_path);
+  const std::string last_part = common::logParts(log_path).back();
+  lcm::LogFile out(last_part, "a");
+  if (!out.good()) throw std::runtime_error("cannot append to LCM log " + last_part);
   const std::set<int64_t> missing(before.missing_ids.begin(), before.missing_ids.end());
   for (const auto& r : store.records()) {
     if (!missing.count(r.capture_id)) continue;
@@ -124,7 +125,7 @@ CaptureLogCheck completeCaptureLog(const std::string& log_path, const std::strin
     ev.channel = channel;
     ev.datalen = static_cast<int32_t>(buf.size());
     ev.data = buf.data();
-    if (out.writeEvent(&ev) != 0) throw std::runtime_error("cannot append to LCM log " + log_path);
+    if (out.writeEvent(&ev) != 0) throw std::runtime_error("cannot append to LCM log " + last_part);
   }
   return before;
 }

@@ -26,9 +26,9 @@ struct CaptureLogCheck {
 CaptureLogCheck checkCaptureLog(const std::string& log_path, const std::string& session_dir,
                                 const std::string& prefix = "");
 
-// Appends a CAPTURE event for every capture of the index the log misses; returns the check from
-// before the repair. Throws std::runtime_error naming the file (log not writable, image
-// missing or unreadable).
+// Appends a CAPTURE event for every capture of the index the log misses (all of its parts read,
+// the last part appended to); returns the check from before the repair. Throws std::runtime_error
+// naming the file (log not writable, image missing or unreadable).
 CaptureLogCheck completeCaptureLog(const std::string& log_path, const std::string& session_dir,
                                    const std::string& prefix = "");
 

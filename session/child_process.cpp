@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std:
     : name_(std::move(name)), argv_(std::move(argv)), log_path_(std::move(log_path)) {
   const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (fd < 0) throw std::runtime_error("cannot open log file " + log_path_);
+  const pid_t launcher = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) {
     ::close(fd);
@@ -33,6 +35,10 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, std:
     // Its own process group: a terminal's Ctrl-C reaches the launcher only, which then ends
     // the children in order (the logger last, so that it records everything).
     ::setpgid(0, 0);
+    // A launcher killed outright (kill -9) takes its children with it, so that a resumed
+    // session never meets the processes of the run before.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != launcher) ::_exit(1);
     std::vector<char*> args;
     for (auto& a : argv_) args.push_back(a.data());
     args.push_back(nullptr);

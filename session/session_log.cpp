@@ -11,6 +11,8 @@
 #include "common/lcm_log_check.h"
 #include "common/lcm_log_reader.h"
 #include "common/message_validation.h"
+#include "common/relocation.h"
+#include "tether/odometry_t.hpp"
 #include "tether/truth_t.hpp"
 
 namespace tether::session {
@@ -31,6 +33,18 @@ bool take(const lcm::LogEvent* ev, const std::string& name, Msg& m, SessionLog& 
   ++s.bad_events;
   return false;
 }
+
+// A base announcement from a station it stands at (not one it drives to).
+void noteBaseStation(const tether::relocation_t& m, SessionLog& s) {
+  try {
+    const auto a = common::baseAnnouncementFromLcm(m);
+    if (a && (a->state == common::BaseState::kTracking || a->state == common::BaseState::kLost))
+      s.base_station = a->station;
+  } catch (const std::invalid_argument&) {
+    ++s.rejected["invalid"][common::channels::kRelocation];  // valid fields, no announcement
+    ++s.bad_events;
+  }
+}
 }  // namespace
 
 SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
@@ -50,6 +64,9 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
           if (m.names[i] == "base") s.truth_base.push_back(tp);
         }
       }
+    } else if (name == ch::kExplorerOdom) {
+      tether::odometry_t m{};
+      if (take(ev, name, m, s)) s.odometry_explorer.push_back({m.utime, common::fromLcm(m.pose)});
     } else if (name == ch::kExplorerPose) {
       tether::pose_estimate_t m{};
       if (take(ev, name, m, s)) s.explorer_poses.push_back(m);
@@ -66,6 +83,9 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
     } else if (name == ch::kPlan) {
       tether::plan_t m{};
       if (take(ev, name, m, s)) s.last_plan = std::move(m);
+    } else if (name == ch::kRelocation) {
+      tether::relocation_t m{};
+      if (take(ev, name, m, s)) noteBaseStation(m, s);
     } else if (name == ch::kStatus) {
       tether::status_t m{};
       if (take(ev, name, m, s)) s.last_status[m.process] = m;
@@ -74,6 +94,7 @@ SessionLog readSessionLog(const std::string& path, const std::string& prefix) {
   auto byTime = [](const TimedPose& a, const TimedPose& b) { return a.utime < b.utime; };
   std::stable_sort(s.truth_explorer.begin(), s.truth_explorer.end(), byTime);
   std::stable_sort(s.truth_base.begin(), s.truth_base.end(), byTime);
+  std::stable_sort(s.odometry_explorer.begin(), s.odometry_explorer.end(), byTime);
   return s;
 }
 

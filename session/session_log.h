@@ -24,11 +24,13 @@ struct TimedPose {
 
 struct SessionLog {
   std::vector<TimedPose> truth_explorer, truth_base;
+  std::vector<TimedPose> odometry_explorer;  // EXPLORER_ODOM in the wheel odometry's frame
   std::vector<tether::pose_estimate_t> explorer_poses;
   std::vector<tether::capture_t> captures;  // image payloads cleared
   std::vector<tether::tracker_t> tracker;
   std::map<std::string, tether::status_t> last_status;  // by process name
   tether::plan_t last_plan{};  // the explorer's last PLAN (num_waypoints 0: none)
+  int base_station = 0;        // the station the base last stood at (its RELOCATION)
   std::map<std::string, int64_t> events_by_channel;
   // Events of the channels read that did not decode or validate (a hostile host's, a damaged
   // log's): by reason (undecodable, invalid), then channel. None of them is used.

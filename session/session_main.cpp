@@ -12,12 +12,16 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "common/angle.h"
+#include "common/lcm_log_reader.h"
 #include "common/lcm_node.h"
+#include "explorer_robot/capture_store.h"
 #include "localization/localizer_params_reader.h"
 #include "occupancy/map_server_file.h"
 #include "planner/site_file.h"
@@ -25,11 +29,14 @@
 #include "session/localization_report.h"
 #include "session/map_check.h"
 #include "session/radio_link.h"
+#include "session/resume_point.h"
 #include "session/session_launcher.h"
+#include "session/session_options.h"
 #include "session/session_report.h"
 #include "session/walk_stops.h"
 #include "sim/floor_plan_export.h"
 #include "sim/sensor_profile.h"
+#include "sim/simulation.h"
 #include "sim/world.h"
 #include "tracker/helix_calibration.h"
 
@@ -65,7 +72,6 @@ nlohmann::json completeTheLog(const std::string& log_path, const std::string& ou
           {"captures_appended_to_log", before.missing}};
 }
 
-// A robot's start pose as its --start option: X,Y,THETA_DEG.
 // "a,b" -> {"a", "b"} (empty: none).
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> out;
@@ -74,13 +80,6 @@ std::vector<std::string> splitList(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
-}
-
-std::string startArg(const tether::common::Pose2& p) {
-  std::ostringstream o;
-  o.precision(10);
-  o << p.x << "," << p.y << "," << tether::common::rad2deg(p.theta);
-  return o.str();
 }
 
 // The world's rooms as the site file an operator would write: each room's base station and
@@ -121,7 +120,7 @@ nlohmann::json launcherFigures(const std::string& out_dir) {
   try {
     const nlohmann::json old = nlohmann::json::parse(in);
     for (const char* key : {"faults", "radio_link", "captures_missing_from_log_before_repair",
-                            "captures_appended_to_log", "flood", "launcher_rejected"})
+                            "captures_appended_to_log", "flood", "launcher_rejected", "log_parts"})
       if (old.contains(key)) kept[key] = old[key];
   } catch (const nlohmann::json::exception&) {
     // a damaged summary is rewritten without them
@@ -129,26 +128,7 @@ nlohmann::json launcherFigures(const std::string& out_dir) {
   return kept;
 }
 
-// Every option of the program, as parsed.
-struct Options {
-  std::string world_name = "tiny", tracker = "laser", out_dir, map_file;
-  double spacing = 0.4, speed = 20.0, stall_s = 60.0, max_sim_s = 0.0;
-  int headings = 1, walk_steps = 20;
-  unsigned seed = 1;
-  bool force = false, view = false, report_only = false, single_robot = false;
-  bool map_views = false;
-  int max_views = 4;
-  std::string localize_params;
-  bool roam = false;
-  std::string stations = "site", floor_plan;
-  std::string profile = "realistic";
-  std::string sensors_off;
-  bool free_clocks = false;
-  std::string faults_file;
-  double flood_hz = 0.0;
-  std::string auth_key;
-  double reserve_mb = 50.0;
-};
+using Options = tether::session::SessionOptions;
 
 // The world, the mode and each mode's own options; returns --single-robot for later exclusions.
 CLI::Option* addSessionOptions(CLI::App& app, Options& o) {
@@ -211,8 +191,8 @@ CLI::Option* addSessionOptions(CLI::App& app, Options& o) {
                  "single-robot the world's floor)");
   auto* o_reserve = app.add_option("--reserve-mb", o.reserve_mb,
                                    "Mapping: MB kept free on the disk of --out; the explorer "
-                                   "stops there, its captures kept (resume: the same command "
-                                   "with --force once there is room)")
+                                   "stops there, its captures kept (--resume DIR once there is "
+                                   "room)")
                         ->check(CLI::Range(0.0, 1e9))
                         ->capture_default_str();
   f_single->excludes(o_spacing)->excludes(o_headings)->excludes(o_tracker)->excludes(o_stations);
@@ -238,9 +218,20 @@ void addRunOptions(CLI::App& app, Options& o, CLI::Option* f_single) {
                  "tether-sim --sensor-off)");
   app.add_flag("--free-clocks", o.free_clocks,
                "realistic: the robots' clocks are left unsynchronised (tether-sim --free-clocks)");
-  app.add_option("--out", o.out_dir, "Session directory, e.g. runs/NAME")->required();
+  auto* o_out = app.add_option("--out", o.out_dir, "Session directory, e.g. runs/NAME");
+  auto* o_resume = app.add_option(
+      "--resume", o.resume_dir,
+      "Mapping: continue the session in DIR where it stopped (Ctrl-C, a process that died, a "
+      "full disk): the options it started with (DIR/session_options.json), the world and the "
+      "robots where the log left them, the captures it has; the log goes on in a part of its "
+      "own (session.N.lcmlog). Only --speed, --stall-timeout, --max-sim-s, --reserve-mb and "
+      "--view may be given anew");
+  o_out->excludes(o_resume);
+  f_single->excludes(o_resume);
   app.add_flag("--force", o.force,
-               "Write into an existing session directory (its log is replaced)");
+               "Write into an existing session directory that holds no captures (its log is "
+               "replaced); a session with captures is continued with --resume")
+      ->excludes(o_resume);
   app.add_flag("--view", o.view, "Also start tether-view on the session");
   app.add_flag("--report-only", o.report_only,
                "Only (re)write the report of the existing session in --out from its log (a "
@@ -275,6 +266,7 @@ struct Inputs {
   tether::sim::World world;
   std::optional<tether::relay::FaultParams> faults;
   int landmarks = 0;
+  std::optional<tether::session::ResumePoint> resume;  // --resume: where the session stood
 };
 
 // The world and the sensor switches; an exit code if they are wrong.
@@ -303,6 +295,103 @@ int reportOnly(const Options& o, const tether::sim::World& world) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 1;
   }
+}
+
+// How many captures DIR's capture index holds (0 when it has none).
+size_t storedCaptures(const std::string& dir) {
+  if (!fs::exists(fs::path(dir) / "captures" / "index.csv")) return 0;
+  return tether::explorer_robot::CaptureStore(dir).size();
+}
+
+// The session directory: a new one, an existing one with --force that holds no captures, or
+// the one --resume continues; an exit code if it is none of them or cannot be written.
+std::optional<int> checkSessionDir(const Options& o) {
+  const bool resuming = !o.resume_dir.empty();
+  if (fs::exists(o.out_dir) && !o.force && !resuming) {
+    std::cerr << "tether-session: output directory '" << o.out_dir << "' exists (--resume "
+              << o.out_dir << " continues its session, --force writes into it)\n";
+    return 2;
+  }
+  if (!resuming && !o.single_robot) {
+    try {
+      if (const size_t n = storedCaptures(o.out_dir)) {
+        std::cerr << "tether-session: '" << o.out_dir << "' holds " << n
+                  << " captures of an earlier session: --resume " << o.out_dir
+                  << " continues it (remove its captures/ to start again)\n";
+        return 2;
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(o.out_dir) / "logs", ec);
+  if (ec || access(o.out_dir.c_str(), W_OK) != 0) {
+    std::cerr << "tether-session: cannot write to output directory '" << o.out_dir << "'\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+// --resume DIR: the options DIR's session started with, and those of the command line that may
+// change (the pace, the limits, the viewer); an exit code when it cannot be resumed.
+std::optional<int> resumedOptions(const CLI::App& app, Options& o) {
+  static const std::set<std::string> anew{"--speed", "--stall-timeout", "--max-sim-s",
+                                          "--view",  "--reserve-mb",    "--resume"};
+  for (const CLI::Option* opt : app.get_options()) {
+    if (opt->count() > 0 && !anew.count(opt->get_name())) {
+      std::cerr << "tether-session: --resume takes the session's options from " << o.resume_dir
+                << "/" << tether::session::kOptionsFile << "; " << opt->get_name()
+                << " cannot be given anew\n";
+      return 2;
+    }
+  }
+  Options saved;
+  try {
+    saved = tether::session::loadSessionOptions(o.resume_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "tether-session: cannot resume: " << e.what() << "\n";
+    return 2;
+  }
+  if (saved.single_robot) {
+    std::cerr << "tether-session: " << o.resume_dir
+              << " is a single-robot walk; --resume continues mapping sessions (run the walk "
+                 "again)\n";
+    return 2;
+  }
+  if (app.count("--speed")) saved.speed = o.speed;
+  if (app.count("--stall-timeout")) saved.stall_s = o.stall_s;
+  if (app.count("--max-sim-s")) saved.max_sim_s = o.max_sim_s;
+  if (app.count("--reserve-mb")) saved.reserve_mb = o.reserve_mb;
+  saved.view = o.view;
+  saved.resume_dir = saved.out_dir = o.resume_dir;
+  o = saved;
+  return std::nullopt;
+}
+
+// --resume: where the session stood, from its log (every part of it).
+std::optional<int> readResumePoint(const Options& o, Inputs& in) {
+  const std::string log = (fs::path(o.out_dir) / "session.lcmlog").string();
+  if (tether::session::sessionFinished(o.out_dir)) {
+    std::cerr << "tether-session: " << o.out_dir << " is complete (its plan is done); nothing to "
+              << "resume\n";
+    return 0;
+  }
+  try {
+    if (!fs::exists(log)) throw std::runtime_error("no session.lcmlog in " + o.out_dir);
+    in.resume = tether::session::resumePoint(tether::session::readSessionLog(log));
+  } catch (const std::exception& e) {
+    std::cerr << "tether-session: cannot resume " << o.out_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  const auto& r = *in.resume;
+  std::ostringstream at;
+  at << std::fixed << std::setprecision(1)
+     << 1e-6 * static_cast<double>(r.sim_utime - tether::sim::SimulationOptions{}.start_utime);
+  std::cerr << "tether-session: resuming " << o.out_dir << " at " << at.str() << " s, station "
+            << r.station << ", " << storedCaptures(o.out_dir) << " captures stored\n";
+  return std::nullopt;
 }
 
 // The faults file, the map and the session directory; an exit code if any is wrong.
@@ -337,18 +426,7 @@ std::optional<int> checkInputs(const Options& o, Inputs& in) {
     // Every process the launcher starts reads the key from there (LcmNode).
     setenv("TETHER_AUTH_KEY", fs::absolute(o.auth_key).c_str(), 1);
   }
-  if (fs::exists(o.out_dir) && !o.force) {
-    std::cerr << "tether-session: output directory '" << o.out_dir
-              << "' exists (use --force to write into it)\n";
-    return 2;
-  }
-  std::error_code ec;
-  fs::create_directories(fs::path(o.out_dir) / "logs", ec);
-  if (ec || access(o.out_dir.c_str(), W_OK) != 0) {
-    std::cerr << "tether-session: cannot write to output directory '" << o.out_dir << "'\n";
-    return 2;
-  }
-  return std::nullopt;
+  return checkSessionDir(o);
 }
 
 // The launcher's settings for the mode; prints the first part of the banner line.
@@ -387,7 +465,7 @@ void startLocalizer(SessionLauncher& launcher, const Options& o, const std::stri
   launcher.waitUntilLogged(loc, "listening on", 60.0);
 }
 
-void startSim(SessionLauncher& launcher, const Options& o, const std::string& bin,
+void startSim(SessionLauncher& launcher, const Options& o, const Inputs& in, const std::string& bin,
               const std::string& sim_url) {
   std::vector<std::string> sim_args{bin + "/tether-sim",
                                     "--world",
@@ -401,6 +479,13 @@ void startSim(SessionLauncher& launcher, const Options& o, const std::string& bi
                                     "--lcm-url",
                                     sim_url};
   if (o.free_clocks) sim_args.push_back("--free-clocks");
+  if (in.resume) {
+    const auto& r = *in.resume;
+    sim_args.insert(sim_args.end(),
+                    {"--resume-at", std::to_string(r.sim_utime + tether::session::kResumeGapUs),
+                     "--base-start", tether::session::poseArg(r.base_truth), "--explorer-start",
+                     tether::session::poseArg(r.explorer_truth)});
+  }
   if (!o.sensors_off.empty()) {
     sim_args.push_back("--sensor-off");
     sim_args.push_back(o.sensors_off);
@@ -415,7 +500,7 @@ void startWalkingExplorer(SessionLauncher& launcher, const Options& o, const Inp
   std::vector<std::string> args{bin + "/tether-explorer",
                                 "--single-robot",
                                 "--start",
-                                startArg(in.world.explorer_start),
+                                tether::session::poseArg(in.world.explorer_start),
                                 "--floor-plan",
                                 floor_plan,
                                 "--walk-steps",
@@ -444,23 +529,30 @@ void startWalkingExplorer(SessionLauncher& launcher, const Options& o, const Inp
 void startMappingRobots(SessionLauncher& launcher, const Options& o, const Inputs& in,
                         const std::string& bin, const std::string& url,
                         const std::string& floor_plan) {
-  std::vector<std::string> base{bin + "/tether-base", "--start", startArg(in.world.base_start),
-                                "--tracker", o.tracker, "--lcm-url", url,
-                                // configured for the scanner the profile simulates
-                                "--laser-model", o.profile == "ideal" ? "exact" : "accurange4000",
-                                // and the helix table of the camera the profile simulates
-                                "--helix-calibration",
-                                o.profile == "ideal"
-                                    ? tether::tracker::HelixCalibration::defaultPath()
-                                    : tether::tracker::HelixCalibration::realisticPath()};
+  using tether::session::poseArg;
+  // Resumed: where the robots' own estimates left them (session/resume_point.h).
+  const auto& r = in.resume;
+  std::vector<std::string> base{
+      bin + "/tether-base", "--start", poseArg(r ? r->base_pose : in.world.base_start), "--tracker",
+      o.tracker, "--lcm-url", url,
+      // configured for the scanner the profile simulates
+      "--laser-model", o.profile == "ideal" ? "exact" : "accurange4000",
+      // and the helix table of the camera the profile simulates
+      "--helix-calibration",
+      o.profile == "ideal" ? tether::tracker::HelixCalibration::defaultPath()
+                           : tether::tracker::HelixCalibration::realisticPath()};
   if (o.stations == "site") {
     base.push_back("--site");
     base.push_back(writeSiteFile(in.world, o.out_dir));
   }
+  if (r) {
+    base.insert(base.end(), {"--base-sigma", tether::session::sigmaArg(r->base_cov), "--station",
+                             std::to_string(r->station)});
+  }
   launcher.start("tether-base", base);
   std::vector<std::string> explorer{bin + "/tether-explorer",
                                     "--start",
-                                    startArg(in.world.explorer_start),
+                                    poseArg(r ? r->explorer_pose : in.world.explorer_start),
                                     "--spacing",
                                     std::to_string(o.spacing),
                                     "--headings",
@@ -475,6 +567,7 @@ void startMappingRobots(SessionLauncher& launcher, const Options& o, const Input
     explorer.push_back("--floor-plan");
     explorer.push_back(floor_plan);
   }
+  if (r) explorer.insert(explorer.end(), {"--odometry-start", poseArg(r->explorer_odometry)});
   launcher.start("tether-explorer", explorer);
 }
 
@@ -494,7 +587,7 @@ void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& i
     launcher.waitUntilLogged(relay, " <-> ", 10.0);
   }
   if (o.single_robot) startLocalizer(launcher, o, bin, url);
-  startSim(launcher, o, bin, sim_url);
+  startSim(launcher, o, in, bin, sim_url);
   // What an operator tells the robots: start poses, stations, a floor plan if there is one.
   std::string floor_plan = o.floor_plan;
   if (o.single_robot && floor_plan.empty()) floor_plan = "world";
@@ -529,6 +622,7 @@ int report(const SessionLauncher& launcher, const Options& o, const Inputs& in,
   nlohmann::json extra = nlohmann::json::object();
   if (in.faults) extra = radioLinkFigures(o.faults_file, *in.faults, o.out_dir);
   extra["launcher_rejected"] = launcher.rejects();
+  extra["log_parts"] = tether::common::logParts(log_path).size();
   if (o.flood_hz > 0) {
     const auto sent =
         tether::session::relayCounts((fs::path(o.out_dir) / "logs" / "tether-flood.log").string());
@@ -556,17 +650,35 @@ int report(const SessionLauncher& launcher, const Options& o, const Inputs& in,
   return rc;
 }
 
+// The log part this run records into: a resumed session's next part; a new session's first,
+// with the parts of an earlier log in the directory removed.
+std::string logPartOfThisRun(const std::string& first_part, bool resuming) {
+  const auto parts = tether::common::logParts(first_part);
+  if (resuming) return tether::common::nextLogPart(parts.back());
+  std::error_code ec;
+  for (const auto& p : parts) fs::remove(p, ec);
+  return first_part;
+}
+
 int run(const Options& o, const Inputs& in) {
   const std::string log_path = (fs::path(o.out_dir) / "session.lcmlog").string();
-  std::error_code ec;
-  fs::remove(log_path, ec);
+  const std::string part = logPartOfThisRun(log_path, in.resume.has_value());
+  if (!in.resume && !o.single_robot) {
+    try {
+      tether::session::saveSessionOptions(o, o.out_dir);  // what --resume continues
+    } catch (const std::exception& e) {
+      std::cerr << "tether-session: " << e.what() << "\n";
+      return 2;
+    }
+  }
 
-  const LaunchOptions lo = launchOptions(o, in, log_path);
+  const LaunchOptions lo = launchOptions(o, in, part);
   const std::string& url = lo.url;
   // With a radio link the simulator has a bus of its own (another free port).
   std::string sim_url = url;
   while (in.faults && sim_url == url) sim_url = tether::session::freshSessionUrl();
   std::cerr << ", profile " << o.profile << ", speed x" << o.speed << ", seed " << o.seed
+            << (in.resume ? ", resumed into " + fs::path(part).filename().string() : "")
             << "\n  LCM " << url
             << (in.faults ? " (robots), " + sim_url + " (simulator), radio link " + o.faults_file
                           : "")
@@ -574,7 +686,7 @@ int run(const Options& o, const Inputs& in) {
 
   SessionLauncher launcher(lo);
   try {
-    startProcesses(launcher, o, in, url, sim_url, log_path);
+    startProcesses(launcher, o, in, url, sim_url, part);
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 1;
@@ -599,10 +711,21 @@ int main(int argc, char** argv) {
   addRunOptions(app, o, f_single);
   CLI11_PARSE(app, argc, argv);
 
+  if (o.out_dir.empty() && o.resume_dir.empty()) {
+    std::cerr << "tether-session: --out DIR is needed (or --resume DIR)\n" << app.help();
+    return 2;
+  }
+  if (!o.resume_dir.empty()) {
+    if (const auto rc = resumedOptions(app, o)) return *rc;
+  }
+
   // Everything that can be wrong with the input is checked before anything starts.
   Inputs in;
   if (const auto rc = loadWorld(o, in.world)) return *rc;
   if (o.report_only) return reportOnly(o, in.world);
   if (const auto rc = checkInputs(o, in)) return *rc;
+  if (!o.resume_dir.empty()) {
+    if (const auto rc = readResumePoint(o, in)) return *rc;
+  }
   return run(o, in);
 }

@@ -103,6 +103,27 @@ nlohmann::json rejectedJson(const SessionLog& log, const nlohmann::json& launche
   return {{"total", total}, {"by_process", by}};
 }
 
+namespace {
+// Captures taken again: a (waypoint, heading) repeated, or (a resumed session plans with new
+// waypoint ids) a capture at the place and heading of an earlier one.
+int duplicatedCaptures(const std::vector<explorer_robot::CaptureRecord>& captures) {
+  constexpr double kSamePlace = 0.03, kSameHeading = 0.17;  // m, rad
+  std::set<std::pair<int, int>> taken;
+  int duplicated = 0;
+  for (size_t i = 0; i < captures.size(); ++i) {
+    const auto& c = captures[i];
+    bool again = !taken.insert({c.waypoint_id, c.heading_id}).second;
+    for (size_t j = 0; j < i && !again; ++j) {
+      const auto& o = captures[j];
+      again = (o.fused.translation() - c.fused.translation()).norm() < kSamePlace &&
+              std::abs(common::angleDiff(o.fused.theta, c.fused.theta)) < kSameHeading;
+    }
+    duplicated += again ? 1 : 0;
+  }
+  return duplicated;
+}
+}  // namespace
+
 SessionSummary summarize(const SessionLog& log,
                          const std::vector<explorer_robot::CaptureRecord>& captures) {
   const TrueTrack track = measureTrack(log);
@@ -117,12 +138,16 @@ SessionSummary summarize(const SessionLog& log,
   std::map<int64_t, int> logged;
   for (const auto& c : log.captures) ++logged[c.capture_id];
   for (const auto& [id, n] : logged) s.capture_events_duplicated += n - 1;
-  std::set<std::pair<int, int>> taken;
-  for (const auto& c : captures) {
-    s.captures_logged += logged.count(c.capture_id) ? 1 : 0;
-    s.captures_duplicated += taken.insert({c.waypoint_id, c.heading_id}).second ? 0 : 1;
+  for (const auto& c : captures) s.captures_logged += logged.count(c.capture_id) ? 1 : 0;
+  s.captures_duplicated = duplicatedCaptures(captures);
+  // A resumed session's last plan holds the waypoints planned since it resumed; the captures of
+  // the waypoints planned before count as planned too.
+  std::set<int> in_plan;
+  for (const auto& w : log.last_plan.waypoints) {
+    s.captures_planned += w.num_headings;
+    in_plan.insert(w.id);
   }
-  for (const auto& w : log.last_plan.waypoints) s.captures_planned += w.num_headings;
+  for (const auto& c : captures) s.captures_planned += in_plan.count(c.waypoint_id) ? 0 : 1;
   for (const auto& c : captures) {
     const common::Pose2 truth = poseAt(tr, c.utime);
     s.fused.add(positionError(c.fused, truth));

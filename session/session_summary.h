@@ -59,8 +59,9 @@ struct SessionSummary {
   int captures = 0;                   // in the session's capture index
   int captures_logged = 0;            // captures of the index with a CAPTURE event in the log
   int capture_events_duplicated = 0;  // CAPTURE events repeating a capture id of the log
-  int captures_duplicated = 0;        // index lines repeating a (waypoint, heading) captured
-  int captures_planned = 0;           // waypoint headings of the explorer's last PLAN
+  int captures_duplicated = 0;  // captures repeating a (waypoint, heading) or a place and heading
+  int captures_planned = 0;     // waypoint headings of the explorer's last PLAN, and the captures
+                                // of waypoints planned before a resume
   int tracker_messages = 0, tracker_valid = 0;
   int fixes_used = 0, fixes_rejected = 0;  // by the explorer's filter (gate)
   int base_relocations = 0;

@@ -25,7 +25,7 @@ Simulation::Simulation(World world, const SimulationOptions& options)
     : world_(std::move(world)),
       options_(options),
       segments_(world_.blockingSegments()),
-      utime_(options.start_utime),
+      utime_(std::max(options.start_utime, options.resume_utime)),
       step_us_(static_cast<int64_t>(std::llround(1e6 / options.physics_rate_hz))),
       rng_drive_(stream(options.seed, 1)),
       rng_odom_(stream(options.seed, 2)),

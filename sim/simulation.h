@@ -31,6 +31,7 @@ struct SimulationOptions {
   double truth_rate_hz = 50.0;
   double command_timeout_s = 0.5;  // a robot stops when no command came for this long
   int64_t start_utime = 1000000;   // us: the fixed epoch of simulation time
+  int64_t resume_utime = 0;        // us: a resumed world's clock starts here (0: at the epoch)
   double exposure_s = 0.03;        // for motion blur
   double gain_jitter = 0.08;       // per-image gain ~ 1 + N(0, gain_jitter²)
   double offset_jitter = 6.0;      // grey levels, per-image offset ~ N(0, offset_jitter²)

@@ -19,11 +19,13 @@
 #include <sstream>
 #include <thread>
 
+#include "common/angle.h"
 #include "common/channels.h"
 #include "common/image_codec.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
+#include "common/number_list.h"
 #include "common/param_reader.h"
 #include "common/shutdown_signal.h"
 #include "common/status_message.h"
@@ -146,6 +148,9 @@ struct Options {
   std::string floor_plan_dir;
   double floor_plan_resolution = 0.05;
   std::vector<std::string> sensors_off;
+  // A resumed world (tether-session --resume): its clock and the robots' true poses.
+  int64_t resume_utime = 0;
+  std::string base_start, explorer_start;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -191,6 +196,16 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--duration", o.duration,
                  "end after this many simulation seconds (0: run until signalled)")
       ->check(CLI::Range(0.0, 1e9));
+  app.add_option("--resume-at", o.resume_utime,
+                 "continue the world of an interrupted session: its clock starts at this "
+                 "simulation time (us, from the session's log), the robots at --base-start and "
+                 "--explorer-start, the sensors' noise drawn afresh, the robots' clocks as they "
+                 "were")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 53));
+  app.add_option("--base-start", o.base_start,
+                 "X,Y,THETA_DEG: the base's true pose at the start (default: the world's)");
+  app.add_option("--explorer-start", o.explorer_start,
+                 "X,Y,THETA_DEG: the explorer's true pose at the start (default: the world's)");
   app.add_option("--image-encoding", o.encoding_name,
                  "gray8, png or jpeg (a camera that compresses itself always sends its JPEG)")
       ->capture_default_str();
@@ -215,6 +230,12 @@ void addOptions(CLI::App& app, Options& o) {
       ->delimiter(',');
 }
 
+// X,Y,THETA_DEG; throws std::invalid_argument naming the option.
+tether::common::Pose2 startPose(const std::string& text, const std::string& option) {
+  const auto v = tether::common::parseNumberList(text, 3, option);
+  return {v[0], v[1], tether::common::deg2rad(v[2])};
+}
+
 // The world with the profile, switches and scene the options ask for; throws on bad input.
 std::unique_ptr<Simulation> makeSimulation(const Options& o) {
   tether::sim::World world = tether::sim::loadWorld(o.world_name);
@@ -222,6 +243,9 @@ std::unique_ptr<Simulation> makeSimulation(const Options& o) {
   tether::sim::switchOffErrorSources(world, o.sensors_off);
   if (o.free_clocks) world.timing.synchronised = false;
   tether::sim::applyScene(world, o.scene);
+  if (!o.base_start.empty()) world.base_start = startPose(o.base_start, "--base-start");
+  if (!o.explorer_start.empty())
+    world.explorer_start = startPose(o.explorer_start, "--explorer-start");
   return std::make_unique<Simulation>(std::move(world), o.opt);
 }
 
@@ -264,7 +288,7 @@ class SimProcess {
         node_(node),
         o_(o),
         encoding_(encoding),
-        timing_(sim.world().timing, o.seed * 7919 + 5, sim.utime()) {}
+        timing_(sim.world().timing, o.seed * 7919 + 5, sim.options().start_utime) {}
 
   void printBanner() const {
     std::cerr << "tether-sim: world '" << sim_.world().name << "' (" << sim_.world().source
@@ -308,7 +332,7 @@ class SimProcess {
     int64_t next_camera = sim0 + camera_period;
     int64_t next_status = sim0;
     while (!tether::common::shutdownRequested()) {
-      if (o_.duration > 0 && sim_.time() >= o_.duration) break;
+      if (o_.duration > 0 && 1e-6 * static_cast<double>(sim_.utime() - sim0) >= o_.duration) break;
       const tether::sim::StepEvents ev = sim_.step();
       const int64_t now = sim_.utime();
       if (ev.truth_due) publishTruth(now);
@@ -485,7 +509,10 @@ int main(int argc, char** argv) {
   Options o;
   addOptions(app, o);
   CLI11_PARSE(app, argc, argv);
-  o.opt.seed = o.seed;
+  // A resumed world draws its noise afresh; the robots' clocks (DriverTiming) stay the same.
+  o.opt.seed =
+      o.resume_utime > 0 ? o.seed * 1000003 + static_cast<uint64_t>(o.resume_utime) : o.seed;
+  o.opt.resume_utime = o.resume_utime;
   o.opt.truth_rate_hz = o.opt.odom_rate_hz;
 
   int8_t encoding = 0;

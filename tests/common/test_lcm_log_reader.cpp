@@ -13,12 +13,12 @@ using tether::common::LcmLogReader;
 
 namespace {
 
-// A log of `n` odometry events, pose.x = 0, 1, ..., n-1.
-std::string writeLog(const std::string& name, int n) {
+// A log of `n` odometry events, pose.x = first, first + 1, ..., first + n - 1.
+std::string writeLog(const std::string& name, int n, int first = 0) {
   const std::string path = (fs::temp_directory_path() / name).string();
   lcm::LogFile out(path, "w");
   REQUIRE(out.good());
-  for (int i = 0; i < n; ++i) {
+  for (int i = first; i < first + n; ++i) {
     tether::odometry_t m{};
     m.utime = 1000 * i;
     m.pose.x = i;
@@ -82,4 +82,27 @@ TEST_CASE("a payload that does not decode is reported, not thrown", "[lcm_log]")
   CHECK_FALSE(tether::common::decodeEvent(ev, m));
   CHECK_THROWS_WITH(LcmLogReader("/nonexistent/tether.lcmlog"),
                     Catch::Contains("/nonexistent/tether.lcmlog"));
+}
+
+TEST_CASE("a session log recorded in parts reads as one log, from its first part", "[lcm_log]") {
+  using tether::common::logParts;
+  using tether::common::nextLogPart;
+  CHECK(nextLogPart("runs/a/session.lcmlog") == "runs/a/session.1.lcmlog");
+  CHECK(nextLogPart("runs/a/session.9.lcmlog") == "runs/a/session.10.lcmlog");
+  CHECK(nextLogPart("capture") == "capture.1");
+  CHECK(nextLogPart("capture.1") == "capture.2");
+
+  const std::string first = writeLog("tether_log_reader_parts.lcmlog", 3);
+  fs::remove(nextLogPart(nextLogPart(first)));  // no third part from an earlier run
+  const std::string second = writeLog("tether_log_reader_parts.1.lcmlog", 2, 3);
+  CHECK(logParts(first) == std::vector<std::string>{first, second});
+  LcmLogReader all(first);
+  CHECK(readX(all) == std::vector<double>{0, 1, 2, 3, 4});
+  CHECK(all.position() == all.size());
+  CHECK(all.size() == static_cast<long>(fs::file_size(first) + fs::file_size(second)));
+  LcmLogReader later(second);  // a later part's own path: that part on
+  CHECK(readX(later) == std::vector<double>{3, 4});
+  fs::remove(second);
+  LcmLogReader alone(first);
+  CHECK(readX(alone) == std::vector<double>{0, 1, 2});
 }

@@ -37,3 +37,8 @@ tether_test(test_session_disk_full SERIAL TIMEOUT 600
   SOURCES test_session_disk_full.cpp session_runs.cpp
   DEPS tether_explorer_lib tether_session_lib nlohmann_json::nlohmann_json)
 add_dependencies(test_session_disk_full tether-session tether-sim tether-base tether-explorer)
+# Crashes and resume: kill -9 of the explorer and of the launcher, then --resume.
+tether_test(test_session_resume SERIAL TIMEOUT 600
+  SOURCES test_session_resume.cpp session_runs.cpp
+  DEPS tether_explorer_lib tether_session_lib nlohmann_json::nlohmann_json)
+add_dependencies(test_session_resume tether-session tether-sim tether-base tether-explorer)

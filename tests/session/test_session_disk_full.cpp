@@ -1,5 +1,5 @@
 // The disk-full stop: a session whose explorer finds no room for its captures stops with a
-// clear message, its capture index consistent, and the same command with --force completes it
+// clear message, its capture index consistent, and `--resume DIR` completes it
 // once there is room. (--reserve-mb larger than the disk stands in for a full one; the write
 // path itself is tested in tests/explorer_robot/test_capture_store.cpp.)
 #include <catch2/catch.hpp>
@@ -32,9 +32,9 @@ TEST_CASE("a session stops when its disk is full and completes once there is roo
   CHECK(stopped["captures"] == 0);
   CHECK(tether::explorer_robot::CaptureStore(out).size() == 0);  // the index reads back
 
-  std::vector<std::string> again = args;
-  again.push_back("--force");
-  REQUIRE(runSessionProgram(again, out + ".again.log", 240.0) == 0);
+  // Room again (the reserve back to its default): the session goes on from its index.
+  REQUIRE(runSessionProgram({"--resume", out, "--reserve-mb", "50"}, out + ".again.log", 240.0) ==
+          0);
   const auto done = readSummary(out);
   INFO(done.dump(2).substr(0, 4000));
   CHECK(done["stopped_because"] == "plan done");
