@@ -23,4 +23,17 @@ double runProgram(const std::string& command, const std::string& what) {
   return wall;
 }
 
+std::string calibrateExplorerCamera(const std::string& dir, const std::string& world,
+                                    unsigned seed) {
+  const std::filesystem::path cal(dir);
+  const std::string bin = programDir();
+  runProgram(bin + "/tether-sim --world " + world + " --seed " + std::to_string(seed) +
+                 " --chessboard-images '" + (cal / "images").string() + "'",
+             "tether-sim (chessboard images)");
+  runProgram(bin + "/tether-calibrate-camera '" + (cal / "images").string() + "' --quiet --out '" +
+                 (cal / "camera.yaml").string() + "'",
+             "tether-calibrate-camera");
+  return " --calibration '" + (cal / "camera.yaml").string() + "'";
+}
+
 }  // namespace tether::bench

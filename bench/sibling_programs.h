@@ -13,4 +13,10 @@ std::string programDir();
 // returns the wall seconds it took. Throws std::runtime_error naming `what` on a non-zero exit.
 double runProgram(const std::string& command, const std::string& what);
 
+// The explorer camera of `world` calibrated as a user would, into DIR: chessboard images through
+// the simulated camera, tether-calibrate-camera. Returns tether-learn's option for it
+// (" --calibration 'DIR/camera.yaml'"). Throws as runProgram.
+std::string calibrateExplorerCamera(const std::string& dir, const std::string& world,
+                                    unsigned seed);
+
 }  // namespace tether::bench

@@ -1,9 +1,11 @@
-// Suite `faults`: tiny mapping sessions over a lossy radio link (tether-session --faults, the
-// simulator on a bus of its own, tether-relay between it and the robots) at several loss rates,
+// Suite `faults`: tiny mapping sessions over a lossy radio link (tether-session --faults: the
+// explorer on a bus of its own, tether-relay carrying what the robots say to each other) at
+// several loss rates,
 // and one with a 5 s outage (simulated time) of every channel in the middle of the session. Per
 // run: whether it completed, captures lost (planned but not taken, or not in the log) or
 // duplicated, the fused capture error, the explorer's recovery events, wall time. And one with
-// a hostile host on the bus (tether-session --flood): what every process rejected.
+// a hostile host on the bus (tether-session --flood): what every process rejected. And the kill
+// campaign (bench/fault_kills.h): processes killed outright, sessions resumed.
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/fault_kills.h"
 #include "bench/sibling_programs.h"
 #include "bench/suite_registry.h"
 
@@ -143,15 +146,16 @@ nlohmann::json runFaultsSuite(const BenchOptions& opt) {
   // Parts, as `tether-bench faults hostile` (none: all of them).
   const std::set<std::string> parts(opt.args.begin(), opt.args.end());
   for (const auto& p : parts) {
-    if (!std::set<std::string>{"loss", "outage", "delay", "hostile"}.count(p))
+    if (!std::set<std::string>{"loss", "outage", "delay", "hostile", "kills"}.count(p))
       throw std::invalid_argument("faults: unknown part '" + p +
-                                  "' (loss, outage, delay, hostile)");
+                                  "' (loss, outage, delay, hostile, kills)");
   }
   auto wanted = [&](const char* part) { return parts.empty() || parts.count(part) > 0; };
   nlohmann::json out;
   out["world"] = opt.world.empty() ? "tiny" : opt.world;
   out["speed"] = kSpeed;
   if (wanted("hostile")) out["hostile"] = runHostile(opt);
+  if (wanted("kills")) out["kills"] = runKillCampaign(opt);
   const std::vector<double> rates =
       opt.quick ? std::vector<double>{0.0, 0.1} : std::vector<double>{0.0, 0.01, 0.05, 0.1, 0.2};
   double clean_sim_s = 0.0;
@@ -197,7 +201,8 @@ const bool registered = registerSuite(
     "faults",
     "tiny sessions over a lossy radio link (tether-relay): 0-20 % loss and a 5 s outage; "
     "and with a hostile host on the bus (tether-flood at 2 kHz): completed, captures lost / "
-    "duplicated, fused error, messages rejected, wall time [args: loss outage delay hostile]",
+    "duplicated, fused error, messages rejected, wall time; and 20 seeded kill -9s of a session's "
+    "processes, each session resumed and its map scored [args: loss outage delay hostile kills]",
     runFaultsSuite);
 
 }  // namespace

@@ -84,17 +84,10 @@ nlohmann::json runSingleRobotSuite(const BenchOptions& opt) {
   const std::string map = (root / "map.tlm").string();
   // Under the realistic profile the camera is calibrated first, as a user would, and the map
   // learned from undistorted images (the localizer undistorts with the map's calibration).
-  std::string calibration;
-  if (opt.profile == sim::SensorProfile::kRealistic) {
-    const fs::path cal = root / "calibration";
-    runProgram(bin + "/tether-sim --world " + world + " --seed " + std::to_string(opt.seed) +
-                   " --chessboard-images '" + (cal / "images").string() + "'",
-               "tether-sim (chessboard images)");
-    runProgram(bin + "/tether-calibrate-camera '" + (cal / "images").string() +
-                   "' --quiet --out '" + (cal / "camera.yaml").string() + "'",
-               "tether-calibrate-camera");
-    calibration = " --calibration '" + (cal / "camera.yaml").string() + "'";
-  }
+  const std::string calibration =
+      opt.profile == sim::SensorProfile::kRealistic
+          ? calibrateExplorerCamera((root / "calibration").string(), world, opt.seed)
+          : "";
   runProgram(bin + "/tether-learn '" + session.string() + "' --out '" + map + "'" + calibration +
                  " --quiet",
              "tether-learn");

@@ -1,8 +1,8 @@
-// tether-relay: the radio link between two LCM buses. Every message published on bus A is
-// republished on bus B and every message on B on A, through one FaultyLink per direction (loss,
-// a burst outage, delay and jitter, duplicates, reordering). Its own publications come back to
-// it on multicast; an EchoFilter per bus keeps them from crossing back. At exit (SIGINT,
-// SIGTERM) it prints what it did as one JSON line on stdout.
+// tether-relay: the radio link between two LCM buses. Every message published on bus A on a
+// channel it carries (--carry) is republished on bus B and every such message on B on A, through
+// one FaultyLink per direction (loss, a burst outage, delay and jitter, duplicates, reordering).
+// Its own publications come back to it on multicast; an EchoFilter per bus keeps them from crossing
+// back. At exit (SIGINT, SIGTERM) it prints what it did as one JSON line on stdout.
 #include <sys/select.h>
 
 #include <CLI/CLI.hpp>
@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "common/lcm_node.h"
 #include "common/shutdown_signal.h"
@@ -27,19 +29,28 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// One bus as the relay sees it: what arrives goes into `out` (the link towards the other bus)
-// unless it is the relay's own publication coming back.
+// One bus as the relay sees it: what arrives on a carried channel goes into `out` (the link
+// towards the other bus) unless it is the relay's own publication coming back.
 struct BusSide {
   lcm::LCM lcm;
   EchoFilter echoes;
   FaultyLink* out = nullptr;
   std::chrono::steady_clock::time_point t0;
+  const std::regex* carry = nullptr;
+  std::map<std::string, bool> carried;  // carry's verdict by channel, once per channel
   int64_t echoes_skipped = 0;
 
-  BusSide(const std::string& url, FaultyLink* link, std::chrono::steady_clock::time_point start)
-      : lcm(url), out(link), t0(start) {}
+  BusSide(const std::string& url, FaultyLink* link, std::chrono::steady_clock::time_point start,
+          const std::regex* carried_channels)
+      : lcm(url), out(link), t0(start), carry(carried_channels) {}
+  bool carries(const std::string& channel) {
+    auto it = carried.find(channel);
+    if (it == carried.end()) it = carried.emplace(channel, std::regex_match(channel, *carry)).first;
+    return it->second;
+  }
   void onMessage(const lcm::ReceiveBuffer* rb, const std::string& channel) {
     if (channel == "LCM_SELF_TEST") return;  // each bus's own start-up check, not traffic
+    if (!carries(channel)) return;
     const auto* d = static_cast<const uint8_t*>(rb->data);
     const double now = secondsSince(t0);
     if (echoes.isEcho(channel, d, rb->data_size, now)) {
@@ -110,10 +121,14 @@ int main(int argc, char** argv) {
       "that match --channels: whole messages lost at random or in a burst outage, delayed with "
       "jitter, duplicated, reordered. At exit (Ctrl-C, SIGTERM) prints its counts per "
       "direction as one JSON line on stdout."};
-  std::string url_a, url_b, outage;
+  std::string url_a, url_b, outage, carry_text = ".*";
   tether::relay::FaultParams p;
   app.add_option("--from", url_a, "LCM URL of bus A")->required();
   app.add_option("--to", url_b, "LCM URL of bus B")->required();
+  app.add_option("--carry", carry_text,
+                 "Channels the link carries at all (ECMAScript regex over the whole name); the "
+                 "others stay on their bus")
+      ->capture_default_str();
   app.add_option("--channels", p.channels,
                  "Channels that suffer the faults (ECMAScript regex over the whole name); the "
                  "others cross unharmed")
@@ -147,6 +162,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::unique_ptr<FaultyLink> a_to_b, b_to_a;
+  std::regex carry;
+  try {
+    carry = std::regex(carry_text);
+  } catch (const std::regex_error& e) {
+    std::cerr << "tether-relay: --carry '" << carry_text << "' is no regex: " << e.what() << "\n";
+    return 2;
+  }
   try {
     if (!outage.empty()) p.outage = tether::relay::parseBurstOutage(outage);
     const tether::relay::FaultParams wall = tether::relay::onWallClock(p, time_scale);
@@ -159,8 +181,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  BusSide a(tether::common::resolveLcmUrl(url_a), a_to_b.get(), t0);
-  BusSide b(tether::common::resolveLcmUrl(url_b), b_to_a.get(), t0);
+  BusSide a(tether::common::resolveLcmUrl(url_a), a_to_b.get(), t0, &carry);
+  BusSide b(tether::common::resolveLcmUrl(url_b), b_to_a.get(), t0, &carry);
   if (!a.lcm.good() || !b.lcm.good()) {
     std::cerr << "tether-relay: LCM cannot start on " << (a.lcm.good() ? url_b : url_a) << "\n";
     return 2;
@@ -172,6 +194,7 @@ int main(int argc, char** argv) {
             << (p.outage.active() ? ", outage " + tether::relay::formatBurstOutage(p.outage) : "")
             << ", delay " << p.delay_ms << " ms +- " << p.jitter_ms << ", duplicate " << p.duplicate
             << ", reorder " << p.reorder << ", seed " << p.seed << ", channels " << p.channels
+            << (carry_text != ".*" ? ", carrying " + carry_text : "")
             << (time_scale != 1.0
                     ? ", times x1/" + std::to_string(time_scale) + " on the wall clock"
                     : "")

@@ -20,14 +20,16 @@ relay::FaultParams readSessionFaults(const std::string& path) {
   return relay::readFaultsFile(path, defaults);
 }
 
-std::vector<std::string> relayCommand(const std::string& relay_exe, const std::string& robots_url,
-                                      const std::string& sim_url, const relay::FaultParams& p,
+std::vector<std::string> relayCommand(const std::string& relay_exe, const std::string& base_url,
+                                      const std::string& explorer_url, const relay::FaultParams& p,
                                       double speed) {
   std::vector<std::string> args{relay_exe,
                                 "--from",
-                                robots_url,
+                                base_url,
                                 "--to",
-                                sim_url,
+                                explorer_url,
+                                "--carry",
+                                kRadioCarried,
                                 "--loss",
                                 number(p.loss),
                                 "--delay-ms",
@@ -49,6 +51,23 @@ std::vector<std::string> relayCommand(const std::string& relay_exe, const std::s
     args.push_back(relay::formatBurstOutage(p.outage));
   }
   return args;
+}
+
+std::vector<std::string> wiringCommand(const std::string& relay_exe, const std::string& base_url,
+                                       const std::string& explorer_url, double speed) {
+  return {relay_exe,
+          "--from",
+          base_url,
+          "--to",
+          explorer_url,
+          "--carry",
+          std::string("(") + kExplorerWiring + ")",
+          "--loss",
+          "0",
+          "--seed",
+          "1",
+          "--time-scale",
+          number(speed)};
 }
 
 std::optional<nlohmann::json> relayCounts(const std::string& relay_log) {

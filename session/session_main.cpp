@@ -245,9 +245,10 @@ void addRunOptions(CLI::App& app, Options& o, CLI::Option* f_single) {
       ->capture_default_str();
   auto* o_faults = app.add_option(
       "--faults", o.faults_file,
-      "Mapping: a radio link between the robots and the simulator, with the faults of FILE.yaml "
-      "(keys loss, burst_outage S@T, delay_ms, jitter_ms, duplicate, reorder, seed, channels; "
-      "relay/README.md): the simulator runs on a bus of its own, tether-relay between");
+      "Mapping: a radio link between the robots, with the faults of FILE.yaml (keys loss, "
+      "burst_outage S@T, delay_ms, jitter_ms, duplicate, reorder, seed, channels; "
+      "relay/README.md): the explorer on a bus of its own, wired to its simulated hardware, "
+      "tether-relay carrying what the robots say to each other");
   f_single->excludes(o_faults);
   // An option, not a faults-file key: the flood is no fault of the radio link (it needs no
   // second bus) and one number says all of it.
@@ -466,7 +467,7 @@ void startLocalizer(SessionLauncher& launcher, const Options& o, const std::stri
 }
 
 void startSim(SessionLauncher& launcher, const Options& o, const Inputs& in, const std::string& bin,
-              const std::string& sim_url) {
+              const std::string& url) {
   std::vector<std::string> sim_args{bin + "/tether-sim",
                                     "--world",
                                     o.world_name,
@@ -477,7 +478,7 @@ void startSim(SessionLauncher& launcher, const Options& o, const Inputs& in, con
                                     "--profile",
                                     o.profile,
                                     "--lcm-url",
-                                    sim_url};
+                                    url};
   if (o.free_clocks) sim_args.push_back("--free-clocks");
   if (in.resume) {
     const auto& r = *in.resume;
@@ -528,7 +529,7 @@ void startWalkingExplorer(SessionLauncher& launcher, const Options& o, const Inp
 
 void startMappingRobots(SessionLauncher& launcher, const Options& o, const Inputs& in,
                         const std::string& bin, const std::string& url,
-                        const std::string& floor_plan) {
+                        const std::string& explorer_url, const std::string& floor_plan) {
   using tether::session::poseArg;
   // Resumed: where the robots' own estimates left them (session/resume_point.h).
   const auto& r = in.resume;
@@ -562,7 +563,7 @@ void startMappingRobots(SessionLauncher& launcher, const Options& o, const Input
                                     "--reserve-mb",
                                     std::to_string(o.reserve_mb),
                                     "--lcm-url",
-                                    url};
+                                    explorer_url};
   if (!floor_plan.empty()) {
     explorer.push_back("--floor-plan");
     explorer.push_back(floor_plan);
@@ -573,7 +574,7 @@ void startMappingRobots(SessionLauncher& launcher, const Options& o, const Input
 
 // Every process of the session, in the order they must listen; throws when one fails to start.
 void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& in,
-                    const std::string& url, const std::string& sim_url,
+                    const std::string& url, const std::string& explorer_url,
                     const std::string& log_path) {
   const std::string bin = tether::session::programDir();
   // The logger gets the large receive buffer too: it records every image.
@@ -581,13 +582,18 @@ void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& i
                                 "--flush-interval=200", "-f", log_path});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
   if (in.faults) {
-    auto& relay = launcher.start(
+    // The explorer's own hardware is wired to it; between the robots is the radio.
+    const std::string relay = bin + "/tether-relay";
+    auto& wire = launcher.start("explorer-wiring",
+                                tether::session::wiringCommand(relay, url, explorer_url, o.speed));
+    launcher.waitUntilLogged(wire, " <-> ", 10.0);
+    auto& radio = launcher.start(
         "tether-relay",
-        tether::session::relayCommand(bin + "/tether-relay", url, sim_url, *in.faults, o.speed));
-    launcher.waitUntilLogged(relay, " <-> ", 10.0);
+        tether::session::relayCommand(relay, url, explorer_url, *in.faults, o.speed));
+    launcher.waitUntilLogged(radio, " <-> ", 10.0);
   }
   if (o.single_robot) startLocalizer(launcher, o, bin, url);
-  startSim(launcher, o, in, bin, sim_url);
+  startSim(launcher, o, in, bin, url);
   // What an operator tells the robots: start poses, stations, a floor plan if there is one.
   std::string floor_plan = o.floor_plan;
   if (o.single_robot && floor_plan.empty()) floor_plan = "world";
@@ -601,7 +607,7 @@ void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& i
   if (o.single_robot) {
     startWalkingExplorer(launcher, o, in, bin, url, floor_plan);
   } else {
-    startMappingRobots(launcher, o, in, bin, url, floor_plan);
+    startMappingRobots(launcher, o, in, bin, url, explorer_url, floor_plan);
   }
   if (o.flood_hz > 0) {
     auto& flood = launcher.start(
@@ -674,19 +680,20 @@ int run(const Options& o, const Inputs& in) {
 
   const LaunchOptions lo = launchOptions(o, in, part);
   const std::string& url = lo.url;
-  // With a radio link the simulator has a bus of its own (another free port).
-  std::string sim_url = url;
-  while (in.faults && sim_url == url) sim_url = tether::session::freshSessionUrl();
+  // With a radio link the explorer has a bus of its own (another free port).
+  std::string explorer_url = url;
+  while (in.faults && explorer_url == url) explorer_url = tether::session::freshSessionUrl();
   std::cerr << ", profile " << o.profile << ", speed x" << o.speed << ", seed " << o.seed
             << (in.resume ? ", resumed into " + fs::path(part).filename().string() : "")
             << "\n  LCM " << url
-            << (in.faults ? " (robots), " + sim_url + " (simulator), radio link " + o.faults_file
+            << (in.faults ? " (simulator, base), " + explorer_url + " (explorer), radio link " +
+                                o.faults_file
                           : "")
             << "\n  session " << o.out_dir << "\n";
 
   SessionLauncher launcher(lo);
   try {
-    startProcesses(launcher, o, in, url, sim_url, part);
+    startProcesses(launcher, o, in, url, explorer_url, part);
   } catch (const std::exception& e) {
     std::cerr << "tether-session: " << e.what() << "\n";
     return 1;

@@ -20,8 +20,8 @@ std::string absoluteIfFile(const std::string& name) {
 
 void saveSessionOptions(const SessionOptions& o, const std::string& dir) {
   SessionOptions kept = o;
-  for (std::string* f : {&kept.world_name, &kept.map_file, &kept.localize_params,
-                         &kept.floor_plan, &kept.faults_file, &kept.auth_key})
+  for (std::string* f : {&kept.world_name, &kept.map_file, &kept.localize_params, &kept.floor_plan,
+                         &kept.faults_file, &kept.auth_key})
     *f = absoluteIfFile(*f);
   const fs::path path = fs::path(dir) / kOptionsFile;
   std::ofstream out(path);

@@ -31,11 +31,10 @@ struct SessionOptions {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SessionOptions, world_name, tracker, out_dir,
                                                 map_file, spacing, speed, stall_s, max_sim_s,
-                                                headings, walk_steps, seed, single_robot,
-                                                map_views, max_views, localize_params, roam,
-                                                stations, floor_plan, profile, sensors_off,
-                                                free_clocks, faults_file, flood_hz, auth_key,
-                                                reserve_mb)
+                                                headings, walk_steps, seed, single_robot, map_views,
+                                                max_views, localize_params, roam, stations,
+                                                floor_plan, profile, sensors_off, free_clocks,
+                                                faults_file, flood_hz, auth_key, reserve_mb)
 
 // The session directory's record of its options.
 constexpr const char* kOptionsFile = "session_options.json";

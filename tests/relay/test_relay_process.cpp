@@ -144,3 +144,27 @@ TEST_CASE("tether-relay delays by the mean asked for, in both directions",
   CHECK(j["b_to_a"]["mean_delay_ms"].get<double>() == Approx(50.0).margin(1.5));
   CHECK(on_b.n == n);  // B saw its own only
 }
+
+TEST_CASE("tether-relay carries only the channels of --carry", "[relay][multiprocess]") {
+  lcm::LCM a(tether::common::resolveLcmUrl(kUrlA)), b(tether::common::resolveLcmUrl(kUrlB));
+  Counter ping_on_b, pong_on_b;
+  b.subscribe("PING", &Counter::onMessage, &ping_on_b);
+  b.subscribe("PONG", &Counter::onMessage, &pong_on_b);
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "tether_relay_carry.json").string();
+  const pid_t pid = spawnRelay({"--carry", "PING"}, out);
+  pump(a, b, 1.0);
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    const int64_t t = nowUs();
+    a.publish("PING", &t, sizeof t);
+    a.publish("PONG", &t, sizeof t);
+    pump(a, b, 0.001);
+  }
+  pump(a, b, 0.5);
+  const auto j = stopRelay(pid, out);
+  INFO(j.dump(2));
+  CHECK(ping_on_b.n == n);
+  CHECK(pong_on_b.n == 0);
+  CHECK(j["a_to_b"]["offered"] == n);  // PONG was never offered to the link
+}

@@ -84,12 +84,20 @@ TEST_CASE("a tiny session over a 10 % lossy radio link completes with no capture
   for (const char* dir : {"a_to_b", "b_to_a"}) {
     const auto& c = s["radio_link"][dir];
     const double faulty = c["offered"].get<double>() - c["passed"].get<double>();
-    REQUIRE(faulty > 1000);
+    REQUIRE(faulty > 500);
     const double share = c["lost"].get<double>() / faulty;
     INFO(dir);
     CHECK(std::abs(share - 0.1) < 4 * std::sqrt(0.09 / faulty) + 0.002);
   }
-  CHECK(s["radio_link"]["b_to_a"]["passed"].get<int>() > 0);  // TRUTH crossed unharmed
+  // The radio carries what the robots say to each other; the explorer's drivers are wired to it.
+  const auto& from_explorer = s["radio_link"]["b_to_a"]["offered_by_channel"];
+  CHECK(from_explorer.contains("EXPLORER_POSE"));
+  CHECK(s["radio_link"]["a_to_b"]["offered_by_channel"].contains("TRACKER"));
+  for (const char* wired : {"EXPLORER_ODOM", "EXPLORER_CAMERA", "TRUTH", "BASE_LASER"}) {
+    INFO(wired);
+    CHECK_FALSE(from_explorer.contains(wired));
+    CHECK_FALSE(s["radio_link"]["a_to_b"]["offered_by_channel"].contains(wired));
+  }
   // The tracker still corrects the explorer.
   CHECK(s["capture_error"]["fused_cm"]["rms"].get<double>() <= 2.0);
   // Written again from the log, the report keeps what only the launcher knew.
@@ -147,10 +155,16 @@ TEST_CASE("a tiny session through a 5 s outage of every channel completes with n
   INFO(s.dump(2));
   CHECK(s["stopped_because"] == "plan done");
   CHECK(s["faults"]["burst_outage"] == "5@40");
-  // Nothing crossed from the simulator for 5 s: at 30x, about 5 / 30 s of its messages.
-  const auto& from_sim = s["radio_link"]["b_to_a"];
-  CHECK(from_sim["lost_in_outage"].get<int>() > 100);
-  CHECK(from_sim["lost"] == 0);
+  // Nothing crossed for 5 s of the robots' time, either way (how much that is depends on what
+  // the robots were doing: the explorer says little while it stands and waits).
+  int in_outage = 0;
+  for (const char* dir : {"a_to_b", "b_to_a"}) {
+    INFO(dir);
+    CHECK(s["radio_link"][dir]["lost_in_outage"].get<int>() > 0);
+    CHECK(s["radio_link"][dir]["lost"] == 0);
+    in_outage += s["radio_link"][dir]["lost_in_outage"].get<int>();
+  }
+  CHECK(in_outage > 10);
   CHECK(s["captures"].get<int>() >= 6);
   CHECK(s["captures"] == s["captures_planned"]);
   CHECK(s["captures_duplicated"] == 0);

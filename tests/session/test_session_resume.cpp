@@ -28,8 +28,8 @@ using tether::testing::waitExit;
 
 namespace {
 
-const std::vector<std::string> kArgs{"--world", "tiny", "--speed", "30", "--seed", "5",
-                                     "--spacing", "0.5"};
+const std::vector<std::string> kArgs{"--world", "tiny", "--speed",   "30",
+                                     "--seed",  "5",    "--spacing", "0.5"};
 
 std::vector<std::string> sessionArgs(const std::string& out) {
   std::vector<std::string> a = kArgs;
