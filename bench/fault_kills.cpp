@@ -99,7 +99,8 @@ nlohmann::json scoreSession(const BenchOptions& opt, const fs::path& out,
                  map.string() + "' --out '" + (out / "loc").string() + "'",
              "tether-experiment demo");
   const nlohmann::json s = readJson(out / "summary.json");
-  const nlohmann::json m = readJson(out / "loc" / "results.json").value("metrics", nlohmann::json());
+  const nlohmann::json m =
+      readJson(out / "loc" / "results.json").value("metrics", nlohmann::json());
   nlohmann::json r;
   r["completed"] = s.value("stopped_because", "") == "plan done";
   const int captures = s.value("captures", 0), planned = s.value("captures_planned", 0);
@@ -116,8 +117,7 @@ nlohmann::json scoreSession(const BenchOptions& opt, const fs::path& out,
 }
 
 // Mean, min and max of runs[i][key] / reference[key].
-nlohmann::json ratio(const nlohmann::json& runs, const nlohmann::json& reference,
-                     const char* key) {
+nlohmann::json ratio(const nlohmann::json& runs, const nlohmann::json& reference, const char* key) {
   const double ref = reference[key].get<double>();
   double sum = 0, lo = 1e300, hi = -1e300;
   int n = 0;
@@ -161,8 +161,8 @@ nlohmann::json runKillCampaign(const BenchOptions& opt, int runs) {
     const std::string target = kTargets[rng() % kTargets.size()];
     const double at = when(rng) * reference_wall_s;
     const fs::path out = root / ("kill" + std::to_string(i));
-    std::cerr << "bench: faults: kill " << i + 1 << "/" << runs << ": " << target << " after "
-              << at << " s\n";
+    std::cerr << "bench: faults: kill " << i + 1 << "/" << runs << ": " << target << " after " << at
+              << " s\n";
     nlohmann::json r = killSession(opt, out, target, at);
     try {
       runProgram(programDir() + "/tether-session --resume '" + out.string() + "'",
@@ -196,8 +196,8 @@ nlohmann::json runKillCampaign(const BenchOptions& opt, int runs) {
   out["captures_duplicated"] = duplicated;
   out["map_landmarks_ratio"] = ratio(all, reference, "map_landmarks");
   out["exp_error_ratio"] = ratio(all, reference, "exp_mean_cm");
-  out["repeat_landmarks_ratio"] =
-      repeat["map_landmarks"].get<double>() / std::max(1.0, reference["map_landmarks"].get<double>());
+  out["repeat_landmarks_ratio"] = repeat["map_landmarks"].get<double>() /
+                                  std::max(1.0, reference["map_landmarks"].get<double>());
   out["repeat_error_ratio"] =
       repeat["exp_mean_cm"].get<double>() / std::max(1e-9, reference["exp_mean_cm"].get<double>());
   out["by_process"] = by;

@@ -262,7 +262,7 @@ Leg planLeg(const FloorMap& map, const LegSpec& spec, const CoverageParams& p,
     const Router start_router(leg_map, spec.base_station, p,
                               [&](const Vector2d& q) { return leg_map.isFree(q, p.clearance); });
     std::vector<Waypoint> vias;
-    for (const Vector2d& v : start_router.way(*spec.start, leg.waypoints.front().position)
+    for (const Vector2d& v : start_router.wayFromStand(*spec.start, leg.waypoints.front().position)
                                  .value_or(std::vector<Vector2d>{})) {
       vias.push_back({0, spec.index, v, {}});
     }

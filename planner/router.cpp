@@ -11,6 +11,8 @@ using Eigen::Vector2d;
 
 namespace {
 
+constexpr double kStandReach = 1.0;  // m: where the explorer stands, its way out reaches this far
+
 // Free-space grid of one room for via-point paths (8-connected A*).
 struct RouteGrid {
   Vector2d origin;
@@ -162,6 +164,15 @@ bool Router::trackedMove(const Vector2d& a, const Vector2d& b) const {
   return true;
 }
 
+bool Router::seenFree(const Vector2d& a, const Vector2d& b) const {
+  if (!map_.lineOfSight(a, b)) return false;
+  if (!map_.grid) return true;
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.025)));
+  for (int k = 1; k <= n; ++k)
+    if (!map_.grid->free(a + (b - a) * (double(k) / n))) return false;
+  return true;
+}
+
 PointTest Router::reachableFrom(const Vector2d& a) const {
   // A fine grid of its own: narrow passages (between the base and a wall) must not vanish.
   const auto [lo, hi] = map_.bounds();
@@ -173,20 +184,12 @@ PointTest Router::reachableFrom(const Vector2d& a) const {
   std::vector<int> open;
   int ai = 0, aj = 0;
   g->cell(a, ai, aj);
-  const int reach = static_cast<int>(std::ceil(1.0 / g->res));
-  auto seenFree = [&](const Vector2d& b) {
-    if (!map_.lineOfSight(a, b)) return false;
-    if (!map_.grid) return true;
-    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.025)));
-    for (int k = 1; k <= n; ++k)
-      if (!map_.grid->free(a + (b - a) * (double(k) / n))) return false;
-    return true;
-  };
+  const int reach = static_cast<int>(std::ceil(kStandReach / g->res));
   for (int dj = -reach; dj <= reach; ++dj) {
     for (int di = -reach; di <= reach; ++di) {
       const int i = ai + di, j = aj + dj;
       if (i < 0 || j < 0 || i >= g->nx || j >= g->ny || !g->free[g->index(i, j)]) continue;
-      if ((g->center(i, j) - a).norm() > 1.0 || !seenFree(g->center(i, j))) continue;
+      if ((g->center(i, j) - a).norm() > kStandReach || !seenFree(a, g->center(i, j))) continue;
       (*comp)[g->index(i, j)] = 1;
       open.push_back(g->index(i, j));
     }
@@ -224,6 +227,34 @@ std::optional<std::vector<Vector2d>> Router::way(const Vector2d& a, const Vector
   auto f =
       viaPath(*free_, a, b, [&](const Vector2d& u, const Vector2d& v) { return freeMove(u, v); });
   if (!f.empty()) return f;
+  return std::nullopt;
+}
+
+std::optional<std::vector<Vector2d>> Router::wayFromStand(const Vector2d& a,
+                                                          const Vector2d& b) const {
+  if (auto w = way(a, b)) return w;
+  // Free cells within reach, nearest first, that a can leave for straight.
+  const RouteGrid& g = *free_;
+  std::vector<std::pair<double, Vector2d>> exits;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const Vector2d c = g.center(i, j);
+      const double d = (c - a).norm();
+      if (g.free[g.index(i, j)] && d <= kStandReach) exits.push_back({d, c});
+    }
+  }
+  std::sort(exits.begin(), exits.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  constexpr int kTries = 12;  // the nearest exits seen free; a farther one is no better start
+  int tried = 0;
+  for (const auto& [d, c] : exits) {
+    if (!seenFree(a, c)) continue;
+    if (auto w = way(c, b)) {
+      w->insert(w->begin(), c);
+      return w;
+    }
+    if (++tried == kTries) break;
+  }
   return std::nullopt;
 }
 

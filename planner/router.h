@@ -35,10 +35,18 @@ class Router {
   // Via-points from a to b (excluding both); nullopt when no free way exists.
   std::optional<std::vector<Eigen::Vector2d>> way(const Eigen::Vector2d& a,
                                                   const Eigen::Vector2d& b) const;
+  // The way from where the explorer stands (a) to b. Its own target hides the floor around it
+  // from the laser, so `a` itself may lie within the clearance of unknown floor, where way()
+  // finds none: then the first move goes straight over floor seen free to the nearest free
+  // point within a metre (as reachableFrom seeds), from which way() goes on.
+  std::optional<std::vector<Eigen::Vector2d>> wayFromStand(const Eigen::Vector2d& a,
+                                                           const Eigen::Vector2d& b) const;
 
  private:
   struct Grid;
   bool visible(const Eigen::Vector2d& q) const;
+  // A straight move from a to b over floor seen free (line of sight, every grid sample free).
+  bool seenFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
 
   const FloorMap& map_;
   common::Pose2 station_;

@@ -68,3 +68,40 @@ TEST_CASE("a leg on the base's grid stays on seen free floor and covers it",
   }
   CHECK(checked > 20);
 }
+
+// Distance from c to the segment a-b.
+static double segmentDistance(const Vector2d& a, const Vector2d& b, const Vector2d& c) {
+  const Vector2d ab = b - a;
+  const double t =
+      ab.squaredNorm() > 0 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - c).norm();
+}
+
+TEST_CASE("a leg that starts where the explorer stands in its own shadow goes round the base",
+          "[occupancy][planner]") {
+  // A resumed session: the base maps the floor afresh while the explorer stands near it, so the
+  // floor around the explorer is unknown, and what is left to cover lies beyond the base.
+  const sim::World world = sim::loadWorld("tiny");
+  const common::Pose2 explorer(1.03, 1.08, 1.59);
+  const common::OccupancyGrid g = testing::baseGridOf(world, 10, explorer);
+  planner::FloorMap map;
+  map.grid = std::make_shared<planner::GridFloor>(g);
+  planner::CoverageParams p;
+  p.spacing = 0.2;
+  p.headings = 4;
+  p.base_radius = 0.2;
+  planner::LegSpec spec;
+  spec.base_station = world.base_start;
+  spec.start = explorer.translation();
+  spec.excluded = [](const Vector2d& q) { return q.y() > 0.65 || q.x() > 1.0; };
+  const planner::Leg leg = planner::planLeg(map, spec, p, nullptr);
+  REQUIRE(leg.waypoints.size() >= 2);
+  Vector2d at = explorer.translation();
+  for (const auto& w : leg.waypoints) {
+    INFO("move " << at.transpose() << " -> " << w.position.transpose());
+    // The bodies never touch (the simulator's collision), with a margin for the controller.
+    CHECK(segmentDistance(at, w.position, world.base_start.translation()) >=
+          world.base.radius + world.explorer.radius + 0.03);
+    at = w.position;
+  }
+}
