@@ -21,6 +21,7 @@ bool DetectionTally::add(const tracker::TrackerResult& r, const common::Pose2& t
     return false;
   }
   ++detected;
+  qualities.push_back(r.detection->quality);
   se_pos += ep * ep;
   se_head += eh * eh;
   worst_pos = std::max(worst_pos, ep);
@@ -38,6 +39,7 @@ void DetectionTally::merge(const DetectionTally& o) {
   worst_head = std::max(worst_head, o.worst_head);
   seconds += o.seconds;
   for (const auto& [k, v] : o.missed_by_reason) missed_by_reason[k] += v;
+  qualities.insert(qualities.end(), o.qualities.begin(), o.qualities.end());
 }
 
 nlohmann::json DetectionTally::json(const std::string& unit) const {
@@ -52,6 +54,12 @@ nlohmann::json DetectionTally::json(const std::string& unit) const {
   j["heading_max_deg"] = common::rad2deg(worst_head);
   j[unit + "_per_s"] = seconds > 0 ? frames / seconds : 0.0;
   j["missed_by_reason"] = missed_by_reason;
+  // How low a correct detection's quality goes: what a threshold on it would cost.
+  std::vector<double> q = qualities;
+  std::sort(q.begin(), q.end());
+  auto at = [&](double f) { return q.empty() ? 0.0 : q[static_cast<size_t>(f * (q.size() - 1))]; };
+  j["quality_quantiles"] = {
+      {"min", at(0.0)}, {"p01", at(0.01)}, {"p05", at(0.05)}, {"p50", at(0.5)}};
   return j;
 }
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "common/pose2.h"
 #include "tracker/tracker_detection.h"
@@ -17,6 +18,7 @@ struct DetectionTally {
   double se_pos = 0, se_head = 0, worst_pos = 0, worst_head = 0;
   double seconds = 0;  // the tracker's, added by the caller
   std::map<std::string, int> missed_by_reason;
+  std::vector<double> qualities;  // of the correct detections
 
   // Counts one frame; true when it is a detection within max_pos_m and max_head_rad of truth.
   bool add(const tracker::TrackerResult& r, const common::Pose2& truth, double max_pos_m,

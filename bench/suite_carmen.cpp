@@ -11,6 +11,7 @@
 #include "bench/shared_data_dir.h"
 #include "bench/suite_registry.h"
 #include "bench/tracker_for_profile.h"
+#include "common/angle.h"
 #include "datasets/carmen_log.h"
 #include "datasets/scan_statistics.h"
 #include "tracker/laser_target_tracker.h"
@@ -31,12 +32,21 @@ nlohmann::json runCarmen(const BenchOptions& opt) {
     const int limit = opt.quick ? std::min<int>(200, log.scans.size()) : log.scans.size();
     int64_t det = 0;
     std::map<std::string, int64_t> reasons;
+    nlohmann::json found = nlohmann::json::array();  // every false detection, for a look
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < limit; ++k) {
       const auto& s = log.scans[k];
       const auto res = tracker.detect(datasets::laserScanOf(s));
       if (res) {
         ++det;
+        const auto& d = *res.detection;
+        found.push_back({{"scan", k},
+                         {"range_m", d.triplet.rho},
+                         {"bearing_deg", common::rad2deg(d.triplet.phi)},
+                         {"visible_fins", d.visible_fins},
+                         {"beams", d.used_beams.size()},
+                         {"residual_rms_cm", 100.0 * d.residual_rms},
+                         {"quality", d.quality}});
       } else {
         ++reasons[res.reason];
       }
@@ -49,6 +59,7 @@ nlohmann::json runCarmen(const BenchOptions& opt) {
     j["detections"] = det;
     j["false_detections_per_1000"] = limit ? 1000.0 * det / limit : 0.0;
     j["rejections_by_reason"] = reasons;
+    j["false_detections"] = found;
     j["scans_per_s"] = dt > 0 ? limit / dt : 0.0;
     per_log.push_back(j);
     std::cerr << "carmen: " << path << ": " << det << " detections in " << limit << " scans\n";

@@ -75,6 +75,7 @@ void LaserTrackerParams::read(common::ParamReader& r) {
   r.read("max_hidden_fraction", max_hidden_fraction, 0.0, 1.0);
   r.read("ambiguity_distance", ambiguity_distance, 0.0, 10.0);
   r.read("ambiguity_cost", ambiguity_cost, 0.0, 1e6);
+  r.read("min_acquisition_quality", min_acquisition_quality, 0.0, 1.0);
   r.read("fit_iterations", fit_iterations, 1, 100);
   r.read("max_hypotheses", max_hypotheses, 1, 100000);
   r.read("scan_period", scan_period, 0.0, 10.0);
@@ -564,7 +565,12 @@ TrackerResult LaserTargetTracker::detect(const LaserScan& input,
     res.reason = "ambiguous";
     return res;
   }
-  res.detection = detectionFrom(accepted[0], scan);
+  TrackerDetection d = detectionFrom(accepted[0], scan);
+  if (!prediction && d.quality < p_.min_acquisition_quality) {
+    res.reason = "low_quality";
+    return res;
+  }
+  res.detection = std::move(d);
   return res;
 }
 

@@ -65,6 +65,11 @@ struct LaserTrackerParams {
   double ambiguity_distance = 0.10;      // m, accepted fits farther apart: ambiguous
   double ambiguity_cost = 100.0;         // accepted fits at one place but turned: the best one
                                          // stands only if its robust cost is lower by this
+  // Without a prediction no gate keeps clutter out: a detection is taken only at this quality
+  // (TrackerDetection::quality) or better. The highest value that loses none of the
+  // simulator's whole-scan detections of tests/tracker's range and heading sweep; tracking
+  // detections (gated) go lower but rarely (laser_tracker bench: quality_quantiles).
+  double min_acquisition_quality = 0.65;
   int fit_iterations = 10;
   int max_hypotheses = 64;
   // s, one turn of the scanner's mirror: beam i is taken (angle_i - angle_0) / 2π of it after
@@ -118,7 +123,8 @@ class LaserTargetTracker {
   // Reasons when there is no detection: "no_points" (no valid beam examined), "no_fin_pair"
   // (no two segments form a fin pair), "ambiguous", or the reject reason of the best
   // hypothesis: "too_few_points", "one_fin", "residual", "free_space", "missing_returns",
-  // "continuation", "scan_edge", "hidden", "out_of_gate".
+  // "continuation", "scan_edge", "hidden", "out_of_gate"; without a prediction also
+  // "low_quality" (min_acquisition_quality).
   TrackerResult detect(const LaserScan& scan,
                        const std::optional<LaserPrediction>& prediction = std::nullopt) const;
 
