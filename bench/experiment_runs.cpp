@@ -31,6 +31,16 @@ void peerFigures(const nlohmann::json& m, nlohmann::json* out) {
     (*out)[k] = pick(m, k);
 }
 
+void walkPeerFigures(const nlohmann::json& m, nlohmann::json* out) {
+  for (const char* k : {"stops", "vision_accepted_stops", "fixes_used", "tether_ms_per_image"})
+    (*out)[k] = pick(m, k);
+  if (!m.contains("features_fused_end_cm")) return;  // the walk ran without the peer
+  for (const char* k :
+       {"features_vision_end_cm", "features_fused_end_cm", "features_vision_end_accepted",
+        "features_accepted_stops", "features_fixes_used", "features_ms_per_image"})
+    (*out)[k] = pick(m, k);
+}
+
 nlohmann::json exp2Figures(const nlohmann::json& r, double wall_s) {
   const auto& m = r["metrics"];
   nlohmann::json e;

@@ -22,6 +22,10 @@ nlohmann::json pick(const nlohmann::json& m, const char* key);
 // beside them) from an experiment's metrics into *out; nothing when it ran without the peer.
 void peerFigures(const nlohmann::json& metrics, nlohmann::json* out);
 
+// The walk's peer figures (the same EKF fed by the peer: features_fused_end_cm, ...) and
+// both localizers' tallies over its stops into *out; the tallies only without the peer.
+void walkPeerFigures(const nlohmann::json& metrics, nlohmann::json* out);
+
 // Experiment 2's headline figures from its results.json (one view, four views, baselines).
 nlohmann::json exp2Figures(const nlohmann::json& results, double wall_s);
 

@@ -102,6 +102,7 @@ nlohmann::json runExperimentsSuite(const BenchOptions& opt) {
                      {"vision_look_again_views", pick(m, "vision_look_again_views")},
                      {"truth", m["truth"]},
                      {"wall_s", wall}};
+      walkPeerFigures(m, &out["walk"]);
       out["nn_retrieval"]["walk_end_cm"] = pick(m, "nn_retrieval_end_cm");
       note("walk", r);
     });

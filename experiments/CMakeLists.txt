@@ -12,6 +12,7 @@ tether_library(experiments
     experiment_peer.cpp
     experiment_facing_distance.cpp
     experiment_threshold_sweep.cpp
+    experiment_walk_filter.cpp
     experiment_walk.cpp
     experiment_mapping.cpp
     experiment_plots.cpp

@@ -75,8 +75,8 @@ int main(int argc, char** argv) {
                "heading): to see what a rejected estimate looked at");
   bool no_peer = false;
   app.add_flag("--no-peer", no_peer,
-               "exp1/exp2: do not build and run the structure-based peer (features/) beside "
-               "tether (OUT/features.tfm, the features_* keys)");
+               "do not build and run the structure-based peer (features/) beside tether "
+               "(OUT/features.tfm, the features_* keys; in the walk, the EKF fed by its fixes)");
   CLI11_PARSE(app, argc, argv);
 
   try {

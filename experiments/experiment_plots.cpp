@@ -317,6 +317,7 @@ bool plotWalkErrors(const WalkResult& walk, const std::string& png, std::string*
   c.ylabel = "error (cm)";
   session::Series o{"odometry", {}, "linespoints lw 2"}, v{"vision", {}, "linespoints lw 2"},
       f{"vision + odometry (EKF)", {}, "linespoints lw 2"}, t{"robot tracker", {}, "linespoints"};
+  session::Series pf{"peer (features) + odometry (the same EKF)", {}, "linespoints lw 2 dt 2"};
   for (size_t i = 0; i < walk.stops.size(); ++i) {
     const auto& s = walk.stops[i];
     const double k = static_cast<double>(i);
@@ -324,8 +325,10 @@ bool plotWalkErrors(const WalkResult& walk, const std::string& png, std::string*
     v.points.push_back({k, positionErrorCm(s.vision.pose, s.truth)});
     f.points.push_back({k, positionErrorCm(s.fused, s.truth)});
     if (s.tracker) t.points.push_back({k, positionErrorCm(s.tracker->pose, s.truth)});
+    if (s.peer) pf.points.push_back({k, positionErrorCm(s.peer->fused, s.truth)});
   }
   c.series = {o, v, f, t};
+  if (!pf.points.empty()) c.series.push_back(pf);
   return session::plotChart(c, png, error);
 }
 

@@ -226,6 +226,13 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
      << "map's other directions where a view was rejected (beyond the paper; the EKF does not "
      << "take these) placed " << again << " of the " << walk.stops.size() - accepted
      << " others.\n";
+  const WalkTally peer = peerTally(walk);
+  if (peer.stops > 0) {
+    md << "\nThe structure-based peer (features/) localized the same images: accepted at "
+       << peer.accepted << " of " << peer.stops
+       << " stops; the same EKF, fed by its fixes over the "
+       << "same odometry, took " << peer.fixes_used << " (the robot drives on tether's EKF).\n";
+  }
   if (!walk.warning.empty()) md << "\n**warning:** " << walk.warning << "\n";
   md << "\n## End of the walk\n\n"
      << "| estimate | paper, vs tracker (cm) | vs tracker (cm) | vs truth (cm) |\n"
@@ -241,13 +248,20 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
      << num(e.look_again_vs_truth) << " |\n";
   md << "| vision + odometry (EKF) | – | " << num(e.fused_vs_tracker) << " | "
      << num(e.fused_vs_truth) << " |\n";
+  if (e.has_peer) {
+    md << "| peer (features), one view" << (e.peer_accepted ? "" : " (rejected)") << " | – | "
+       << num(e.peer_vs_tracker) << " | " << num(e.peer_vs_truth) << " |\n";
+    md << "| peer (features) + odometry (the same EKF) | – | " << num(e.peer_fused_vs_tracker)
+       << " | " << num(e.peer_fused_vs_truth) << " |\n";
+  }
   md << "| baseline: nearest-neighbour retrieval | – | " << num(e.retrieval_vs_tracker) << " | "
      << num(e.retrieval_vs_truth) << " |\n";
   md << "| the tracker's estimate | – | – | " << num(e.tracker_vs_truth) << " |\n";
 
   md << "\n## Every stop (errors against the truth, cm)\n\n"
-     << "| stop | truth x, y (m) | odometry | vision | EKF | NN retrieval | tracker |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << "| stop | truth x, y (m) | odometry | vision | EKF | NN retrieval | tracker |"
+     << (e.has_peer ? " peer | peer EKF |" : "") << "\n|---|---|---|---|---|---|---|"
+     << (e.has_peer ? "---|---|" : "") << "\n";
   for (size_t i = 0; i < walk.stops.size(); ++i) {
     const auto& s = walk.stops[i];
     md << "| " << i << " | " << num(s.truth.x, 2) << ", " << num(s.truth.y, 2) << " | "
@@ -255,7 +269,15 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
        << num(positionErrorCm(s.vision.pose, s.truth)) << (s.vision.accepted ? "" : " (rej.)")
        << " | " << num(positionErrorCm(s.fused, s.truth)) << " | "
        << (s.retrieval.index >= 0 ? num(positionErrorCm(s.retrieval.pose, s.truth)) : "–") << " | "
-       << (s.tracker ? num(positionErrorCm(s.tracker->pose, s.truth)) : "–") << " |\n";
+       << (s.tracker ? num(positionErrorCm(s.tracker->pose, s.truth)) : "–") << " |";
+    if (s.peer) {
+      md << " " << num(positionErrorCm(s.peer->fix.pose, s.truth))
+         << (s.peer->fix.accepted ? "" : " (rej.)") << " | "
+         << num(positionErrorCm(s.peer->fused, s.truth)) << " |";
+    } else if (e.has_peer) {
+      md << " – | – |";
+    }
+    md << "\n";
   }
   if (!ctx.figures.empty()) {
     md << "\n## Figures\n\n";
@@ -310,22 +332,36 @@ nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummar
   return m;
 }
 
-nlohmann::json walkMetrics(const WalkEnd& e) {
+nlohmann::json walkMetrics(const WalkEnd& e, const WalkTally& tether, const WalkTally& peer) {
   auto n = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  return {{"vision_end_cm", n(e.vision_vs_tracker)},
-          {"odometry_end_cm", n(e.odometry_vs_tracker)},
-          {"fused_end_cm", n(e.fused_vs_tracker)},
-          {"nn_retrieval_end_cm", n(e.retrieval_vs_tracker)},
-          {"vision_end_accepted", e.vision_accepted},
-          {"vision_look_again_end_cm", n(e.look_again_vs_tracker)},
-          {"vision_look_again_views", e.look_again_views},
-          {"truth",
-           {{"vision_end_cm", n(e.vision_vs_truth)},
-            {"vision_look_again_end_cm", n(e.look_again_vs_truth)},
-            {"odometry_end_cm", n(e.odometry_vs_truth)},
-            {"fused_end_cm", n(e.fused_vs_truth)},
-            {"nn_retrieval_end_cm", n(e.retrieval_vs_truth)},
-            {"tracker_end_cm", n(e.tracker_vs_truth)}}}};
+  nlohmann::json m = {{"vision_end_cm", n(e.vision_vs_tracker)},
+                      {"odometry_end_cm", n(e.odometry_vs_tracker)},
+                      {"fused_end_cm", n(e.fused_vs_tracker)},
+                      {"nn_retrieval_end_cm", n(e.retrieval_vs_tracker)},
+                      {"vision_end_accepted", e.vision_accepted},
+                      {"vision_look_again_end_cm", n(e.look_again_vs_tracker)},
+                      {"vision_look_again_views", e.look_again_views},
+                      {"truth",
+                       {{"vision_end_cm", n(e.vision_vs_truth)},
+                        {"vision_look_again_end_cm", n(e.look_again_vs_truth)},
+                        {"odometry_end_cm", n(e.odometry_vs_truth)},
+                        {"fused_end_cm", n(e.fused_vs_truth)},
+                        {"nn_retrieval_end_cm", n(e.retrieval_vs_truth)},
+                        {"tracker_end_cm", n(e.tracker_vs_truth)}}},
+                      {"stops", tether.stops},
+                      {"vision_accepted_stops", tether.accepted},
+                      {"fixes_used", tether.fixes_used},
+                      {"tether_ms_per_image", tether.ms_per_image}};
+  if (!e.has_peer || peer.stops == 0) return m;
+  m["features_vision_end_cm"] = n(e.peer_vs_tracker);
+  m["features_fused_end_cm"] = n(e.peer_fused_vs_tracker);
+  m["features_vision_end_accepted"] = e.peer_accepted;
+  m["features_accepted_stops"] = peer.accepted;
+  m["features_fixes_used"] = peer.fixes_used;
+  m["features_ms_per_image"] = peer.ms_per_image;
+  m["truth"]["features_vision_end_cm"] = n(e.peer_vs_truth);
+  m["truth"]["features_fused_end_cm"] = n(e.peer_fused_vs_truth);
+  return m;
 }
 
 }  // namespace tether::experiments

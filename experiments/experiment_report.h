@@ -40,8 +40,9 @@ std::string walkMarkdown(const ExperimentSpec& spec, const ReportContext& ctx,
 // Headline numbers. exp1: mean_cm; exp2: mean_cm, mean_x_cm, mean_y_cm, min_cm, max_cm,
 // rejected, four_view_mean_cm, nn_retrieval_mean_cm, odometry_mean_cm (all against the tracker's
 // estimate) and the same against the truth under "truth"; walk: vision_end_cm, odometry_end_cm,
-// fused_end_cm, nn_retrieval_end_cm (against the tracker) and "truth".
+// fused_end_cm, nn_retrieval_end_cm (against the tracker) and "truth"; with the peer
+// (peer.stops > 0) the same as features_vision_end_cm, features_fused_end_cm; both tallies.
 nlohmann::json positionsMetrics(const ExperimentSpec& spec, const PositionSummary& s);
-nlohmann::json walkMetrics(const WalkEnd& end);
+nlohmann::json walkMetrics(const WalkEnd& end, const WalkTally& tether, const WalkTally& peer);
 
 }  // namespace tether::experiments

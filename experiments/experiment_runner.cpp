@@ -153,29 +153,6 @@ class Figures {
 
 using Say = std::function<void(const std::string&)>;
 
-// The walk experiment: the walk, its figures, metrics, results and report.
-void evaluateWalk(const localization::MapLocalizer& localizer,
-                  const NearestImageRetrieval& retrieval, const MappedEnvironment& env,
-                  const TestArea& area, const ExperimentSpec& spec, const Say& say,
-                  ReportContext* ctx, Figures* figures, ExperimentOutcome* o) {
-  say("random walk: " + std::to_string(spec.walk_steps) + " steps");
-  const WalkResult walk = runRandomWalk(
-      localizer, &retrieval, env.world, area, spec,
-      [&](int d, int n) { say("  step " + std::to_string(d) + "/" + std::to_string(n)); });
-  const WalkEnd end = walkEnd(walk);
-  figures->image("fig_1_12b_walk.png",
-                 drawWalkFigure(env.world, walk, "Fig. 1.12b: random walk, " + env.world.name));
-  std::string err;
-  const bool ok = plotWalkErrors(walk, figures->path("walk_errors.png"), &err);
-  figures->chart("walk_errors.png", ok, err);
-  nlohmann::json& r = o->results;
-  o->metrics = walkMetrics(end);
-  r["walk"] = walkJson(walk);
-  r["end"] = toJson(end);
-  r["metrics"] = o->metrics;
-  o->markdown = walkMarkdown(spec, *ctx, walk, end);
-}
-
 // The structure-based peer's feature map, from the images tether learned from (undistorted
 // with the map's calibration, if any).
 PeerMap buildPeer(const MappedEnvironment& env, const fs::path& out, const Say& say) {
@@ -186,6 +163,41 @@ PeerMap buildPeer(const MappedEnvironment& env, const fs::path& out, const Say& 
   say("  " + std::to_string(peer.map.points.size()) + " points in " + std::to_string(peer.build_s) +
       " s, " + std::to_string(peer.map_mb) + " MB");
   return peer;
+}
+
+// The walk experiment: the walk (the peer beside tether when asked), its figures, metrics,
+// results and report.
+void evaluateWalk(const localization::MapLocalizer& localizer,
+                  const NearestImageRetrieval& retrieval, const MappedEnvironment& env,
+                  const TestArea& area, const ExperimentSpec& spec, const fs::path& out,
+                  const Say& say, ReportContext* ctx, Figures* figures, ExperimentOutcome* o) {
+  std::optional<PeerMap> peer;
+  std::optional<features::FeatureLocalizer> peer_localizer;
+  if (spec.peer) {
+    peer = buildPeer(env, out, say);
+    peer_localizer.emplace(peer->map);
+  }
+  say("random walk: " + std::to_string(spec.walk_steps) + " steps");
+  const WalkResult walk = runRandomWalk(
+      localizer, &retrieval, peer_localizer ? &*peer_localizer : nullptr, env.world, area, spec,
+      [&](int d, int n) { say("  step " + std::to_string(d) + "/" + std::to_string(n)); });
+  const WalkEnd end = walkEnd(walk);
+  figures->image("fig_1_12b_walk.png",
+                 drawWalkFigure(env.world, walk, "Fig. 1.12b: random walk, " + env.world.name));
+  std::string err;
+  const bool ok = plotWalkErrors(walk, figures->path("walk_errors.png"), &err);
+  figures->chart("walk_errors.png", ok, err);
+  nlohmann::json& r = o->results;
+  o->metrics = walkMetrics(end, tetherTally(walk), peerTally(walk));
+  if (peer) {
+    o->metrics["features_map_build_s"] = peer->build_s;
+    o->metrics["features_map_mb"] = peer->map_mb;
+    o->metrics["features_map_points"] = peer->map.points.size();
+  }
+  r["walk"] = walkJson(walk);
+  r["end"] = toJson(end);
+  r["metrics"] = o->metrics;
+  o->markdown = walkMarkdown(spec, *ctx, walk, end);
 }
 
 // The median one-view localization time of the trials, ms (0 without trials).
@@ -305,7 +317,7 @@ ExperimentOutcome evaluateExperiment(const ExperimentSpec& spec_in, const Mapped
   o.results = experimentHeader(spec, env, session_dir, map_file);
   Figures figures(out, &ctx, &o);
   if (spec.kind == ExperimentKind::kWalk) {
-    evaluateWalk(localizer, retrieval, env, area, spec, say, &ctx, &figures, &o);
+    evaluateWalk(localizer, retrieval, env, area, spec, out, say, &ctx, &figures, &o);
   } else {
     evaluatePositions(localizer, retrieval, env, area, spec, out, map_file, say, &ctx, &figures,
                       &o);

@@ -1,6 +1,8 @@
 #include "experiments/experiment_walk.h"
 
+#include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -8,6 +10,7 @@
 
 #include "common/angle.h"
 #include "experiments/experiment_stats.h"
+#include "experiments/experiment_walk_filter.h"
 #include "explorer_robot/localization_walk.h"
 #include "planner/random_poses.h"
 #include "sim/simulation.h"
@@ -19,6 +22,27 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json poseJson(const common::Pose2& p) { return {p.x, p.y, p.theta}; }
+
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The peer's errors at the last stop `s` into *e (NaN where it was rejected or has no
+// reference).
+void peerEnd(const WalkStop& s, WalkEnd* e) {
+  e->has_peer = s.peer.has_value();
+  e->peer_vs_tracker = e->peer_vs_truth = e->peer_fused_vs_tracker = e->peer_fused_vs_truth = kNaN;
+  if (!s.peer) return;
+  const WalkPeerStop& p = *s.peer;
+  e->peer_accepted = p.fix.accepted;
+  e->peer_fused_vs_truth = positionErrorCm(p.fused, s.truth);
+  if (s.tracker) e->peer_fused_vs_tracker = positionErrorCm(p.fused, s.tracker->pose);
+  if (!p.fix.accepted) return;
+  e->peer_vs_truth = positionErrorCm(p.fix.pose, s.truth);
+  if (s.tracker) e->peer_vs_tracker = positionErrorCm(p.fix.pose, s.tracker->pose);
+}
 
 // The map's viewing directions a walk can look in: those with 5 landmarks or more.
 std::vector<double> walkHeadings(const landmarks::LandmarkMap& map) {
@@ -74,14 +98,16 @@ sim::SimulationOptions walkSimulationOptions(const ExperimentSpec& spec) {
 
 // The simulated robots of the walk: the explorer's body and odometry, the base's laser from
 // one station, and what the experiment measures at a stop (the tracker's estimate, the image
-// localized, the retrieval baseline, the views looking again).
+// localized, the retrieval baseline, the peer, the views looking again).
 class WalkRig {
  public:
   WalkRig(const localization::MapLocalizer& localizer, const NearestImageRetrieval* retrieval,
-          const sim::World& world, const ExperimentSpec& spec, const common::Pose2& start,
+          const features::FeatureLocalizer* peer, const sim::World& world,
+          const ExperimentSpec& spec, const common::Pose2& start,
           const std::vector<double>& headings)
       : localizer_(localizer),
         retrieval_(retrieval),
+        peer_(peer),
         headings_(headings),
         observer_(world, spec.seed + 3000),
         rng_(spec.seed + 5000),
@@ -119,7 +145,7 @@ class WalkRig {
 
   // One stop, the robot facing `view` (its estimate `estimate`): the tracker's fix (`tracker`
   // when given), one view localized (looking again in the other directions when it is
-  // rejected) and the retrieval baseline.
+  // rejected), the retrieval baseline and the peer's fix of the same view.
   WalkStop measure(double view, const common::Pose2& estimate,
                    const std::optional<common::PoseWithCovariance>& tracker) {
     WalkStop s;
@@ -130,14 +156,26 @@ class WalkRig {
     s.truth = simu_.truePose(kExp);
     localization::LocalizeOptions o;
     o.heading_hint = view;
+    const auto t0 = std::chrono::steady_clock::now();
     s.vision = localizer_.localize(image, o);
+    s.seconds_vision = secondsSince(t0);
     if (retrieval_) s.retrieval = retrieval_->query(image, view);
+    if (peer_) {
+      s.peer.emplace();
+      const auto t1 = std::chrono::steady_clock::now();
+      s.peer->fix = peer_->localize(localizer_.undistorted(image), view);
+      s.peer->seconds = secondsSince(t1);
+    }
     lookAgain(image, o, &s);
     return s;
   }
 
  private:
   static constexpr sim::RobotId kExp = sim::RobotId::kExplorer;
+
+  static double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 
   // Beyond the paper, where the view is rejected: turned on the spot by 90, 180, 270 degrees
   // (small turn errors), rendered without moving the mission's robot so that the walk stays
@@ -159,6 +197,7 @@ class WalkRig {
 
   const localization::MapLocalizer& localizer_;
   const NearestImageRetrieval* retrieval_;
+  const features::FeatureLocalizer* peer_;
   const std::vector<double>& headings_;
   ExperimentObserver observer_;
   std::mt19937_64 rng_;
@@ -198,10 +237,23 @@ WalkStop reportedStop(WalkStop measured, const explorer_robot::WalkStopRecord& r
   return measured;
 }
 
+// The peer's fix of the stop's image into the peer's EKF, its outcome and estimate on the stop.
+void followPeer(FollowingWalkFilter& filter, WalkStop* s) {
+  if (!s->peer) return;
+  WalkPeerStop& p = *s->peer;
+  const explorer_robot::FixOutcome outcome =
+      filter.visualFix(s->utime, {p.fix.pose, p.fix.covariance}, p.fix.accepted);
+  p.fix_used = outcome == explorer_robot::FixOutcome::kUsed;
+  p.fix_outcome = explorer_robot::fixOutcomeName(outcome);
+  p.fused = filter.ekf().pose();
+  p.fused_cov = filter.ekf().covariance();
+}
+
 // Runs the mission to its end on the rig: odometry in, commands out, each image it asks for
-// rendered, measured and its fix handed back at once (the localizer runs in-process).
-void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
-                const common::PoseWithCovariance& start_fix, WalkResult* walk,
+// rendered, measured and its fix handed back at once (the localizer runs in-process). The
+// peer's EKF follows: the same odometry, the peer's fixes.
+void runMission(explorer_robot::LocalizationWalk& mission, FollowingWalkFilter& peer_filter,
+                WalkRig& rig, const common::PoseWithCovariance& start_fix, WalkResult* walk,
                 const std::function<void(int, int)>& progress) {
   // Each stop is bounded by the mission's own timeouts; this only guards against a mission
   // that never ends.
@@ -217,6 +269,7 @@ void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
     const std::optional<sim::OdometrySample> odom = rig.advance(cmd);
     if (!odom) continue;
     mission.addOdometry(odom->utime, odom->pose);
+    peer_filter.addOdometry(odom->utime, odom->pose);
     const explorer_robot::WalkOutputs out = mission.step(odom->utime);
     cmd = out.cmd;
     if (out.request_image) {
@@ -227,6 +280,7 @@ void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
       mission.imageArrived(*out.request_image, measured->utime);
       const localization::LocalizationResult& v = measured->vision;
       mission.visualFix(measured->utime, {v.pose, v.covariance}, v.accepted);
+      followPeer(peer_filter, &*measured);
     }
     if (!out.stop) continue;
     assert(measured && "every stop of the in-process mission has its image");
@@ -242,7 +296,8 @@ void runMission(explorer_robot::LocalizationWalk& mission, WalkRig& rig,
 }  // namespace
 
 WalkResult runRandomWalk(const localization::MapLocalizer& localizer,
-                         const NearestImageRetrieval* retrieval, const sim::World& world,
+                         const NearestImageRetrieval* retrieval,
+                         const features::FeatureLocalizer* peer, const sim::World& world,
                          const TestArea& area, const ExperimentSpec& spec,
                          const std::function<void(int, int)>& progress) {
   if (!area.floor) throw std::invalid_argument("runRandomWalk: no floor map");
@@ -253,7 +308,7 @@ WalkResult runRandomWalk(const localization::MapLocalizer& localizer,
   walk.start = common::Pose2(p0.x(), p0.y(), h0);
   planWalk(area, spec, &walk);
 
-  WalkRig rig(localizer, retrieval, world, spec, walk.start, headings);
+  WalkRig rig(localizer, retrieval, peer, world, spec, walk.start, headings);
   const sim::OdometrySample odom = rig.settle(0.5);
   const std::optional<common::PoseWithCovariance> start_fix =
       rig.trackerFix(odom.pose.translation());
@@ -262,10 +317,13 @@ WalkResult runRandomWalk(const localization::MapLocalizer& localizer,
                              std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ")");
   }
   // The mission as tether-explorer --single-robot runs it, one view per stop (the paper's).
+  const explorer_robot::LocalizationWalkParams params;
   explorer_robot::LocalizationWalk mission(missionGoals(start_fix->pose, h0, walk.planned),
-                                           headings, startBelief(*start_fix));
+                                           headings, startBelief(*start_fix), params);
+  FollowingWalkFilter peer_filter(params, startBelief(*start_fix));
   mission.addOdometry(odom.utime, odom.pose);
-  runMission(mission, rig, *start_fix, &walk, progress);
+  peer_filter.addOdometry(odom.utime, odom.pose);
+  runMission(mission, peer_filter, rig, *start_fix, &walk, progress);
   return walk;
 }
 
@@ -298,7 +356,35 @@ WalkEnd walkEnd(const WalkResult& walk) {
   // A rejected estimate is the search's centre, not a position: it has no error to report.
   if (!e.vision_accepted) e.vision_vs_truth = e.vision_vs_tracker = nan;
   if (!e.look_again_accepted) e.look_again_vs_truth = e.look_again_vs_tracker = nan;
+  peerEnd(s, &e);
   return e;
+}
+
+WalkTally tetherTally(const WalkResult& walk) {
+  WalkTally t;
+  std::vector<double> ms;
+  for (const auto& s : walk.stops) {
+    ++t.stops;
+    t.accepted += s.vision.accepted;
+    t.fixes_used += s.fix_used;
+    ms.push_back(1000.0 * s.seconds_vision);
+  }
+  t.ms_per_image = medianOf(ms);
+  return t;
+}
+
+WalkTally peerTally(const WalkResult& walk) {
+  WalkTally t;
+  std::vector<double> ms;
+  for (const auto& s : walk.stops) {
+    if (!s.peer) continue;
+    ++t.stops;
+    t.accepted += s.peer->fix.accepted;
+    t.fixes_used += s.peer->fix_used;
+    ms.push_back(1000.0 * s.peer->seconds);
+  }
+  t.ms_per_image = medianOf(ms);
+  return t;
 }
 
 nlohmann::json toJson(const WalkEnd& e) {
@@ -316,7 +402,12 @@ nlohmann::json toJson(const WalkEnd& e) {
           {"look_again_vs_tracker_cm", num(e.look_again_vs_tracker)},
           {"look_again_vs_truth_cm", num(e.look_again_vs_truth)},
           {"look_again_accepted", e.look_again_accepted},
-          {"look_again_views", e.look_again_views}};
+          {"look_again_views", e.look_again_views},
+          {"features_vs_tracker_cm", num(e.peer_vs_tracker)},
+          {"features_vs_truth_cm", num(e.peer_vs_truth)},
+          {"features_fused_vs_tracker_cm", num(e.peer_fused_vs_tracker)},
+          {"features_fused_vs_truth_cm", num(e.peer_fused_vs_truth)},
+          {"features_accepted", e.has_peer ? nlohmann::json(e.peer_accepted) : nlohmann::json()}};
 }
 
 nlohmann::json walkJson(const WalkResult& walk) {
@@ -344,7 +435,16 @@ nlohmann::json walkJson(const WalkResult& walk) {
     if (s.retrieval.index >= 0) o["nn_retrieval"] = poseJson(s.retrieval.pose);
     o["fix_used"] = s.fix_used;
     o["fix_outcome"] = s.fix_outcome;
+    o["vision_ms"] = 1000.0 * s.seconds_vision;
     o["reached"] = s.reached;
+    if (s.peer) {
+      const WalkPeerStop& p = *s.peer;
+      o["features"] = {{"pose", poseJson(p.fix.pose)}, {"accepted", p.fix.accepted},
+                       {"reason", p.fix.reason},       {"inliers", p.fix.inliers},
+                       {"rms_px", p.fix.rms_px},       {"ms", 1000.0 * p.seconds},
+                       {"fused", poseJson(p.fused)},   {"fix_used", p.fix_used},
+                       {"fix_outcome", p.fix_outcome}};
+    }
     j["stops"].push_back(o);
   }
   if (!walk.warning.empty()) j["warning"] = walk.warning;

@@ -161,7 +161,7 @@ TEST_CASE("positions experiment on a rendered map: vision beats retrieval, files
   fs::remove_all(out);
 }
 
-TEST_CASE("random walk on a rendered map: three estimates, odometry starts at the tracker",
+TEST_CASE("random walk on a rendered map: the estimates, odometry starts at the tracker",
           "[experiment]") {
   const MappedEnvironment& env = renderedLab();
   ExperimentSpec spec = experimentSpec(ExperimentKind::kWalk, true, 3);
@@ -205,6 +205,27 @@ TEST_CASE("random walk on a rendered map: three estimates, odometry starts at th
   }
   CHECK(accepted >= 3);
   CHECK(o.metrics.contains("vision_look_again_end_cm"));
+  // The peer on the same images, and the same EKF fed by its fixes: near the truth too.
+  int peer_accepted = 0;
+  for (const auto& s : stops) {
+    REQUIRE(s.contains("features"));
+    const auto& f = s["features"];
+    const common::Pose2 truth(s["truth"][0], s["truth"][1], s["truth"][2]);
+    const common::Pose2 fused(f["fused"][0], f["fused"][1], f["fused"][2]);
+    CHECK(positionErrorCm(fused, truth) < 5.0);
+    CHECK(f["fix_used"].get<bool>() == (f["fix_outcome"] == "used"));
+    if (!f["accepted"].get<bool>()) continue;
+    ++peer_accepted;
+    const common::Pose2 fix(f["pose"][0], f["pose"][1], f["pose"][2]);
+    CHECK(positionErrorCm(fix, truth) < 5.0);
+  }
+  CHECK(peer_accepted >= 3);
+  CHECK(o.metrics["features_accepted_stops"] == peer_accepted);
+  CHECK(o.metrics["stops"] == 4);
+  REQUIRE(o.metrics["features_fused_end_cm"].is_number());
+  CHECK(o.metrics["truth"]["features_fused_end_cm"].get<double>() < 5.0);
+  CHECK(o.metrics["features_ms_per_image"].get<double>() > 0.0);
+  CHECK(o.markdown.find("| peer (features) + odometry (the same EKF) |") != std::string::npos);
   const auto& m = o.metrics;
   REQUIRE(m["odometry_end_cm"].is_number());
   REQUIRE(m["fused_end_cm"].is_number());
