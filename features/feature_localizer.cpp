@@ -3,6 +3,8 @@
 #include <opencv2/features2d.hpp>
 #include <stdexcept>
 
+#include "common/heap_retention.h"
+
 namespace tether::features {
 
 std::string solverName(Solver s) {
@@ -29,6 +31,7 @@ struct FeatureLocalizer::Index {
 
 FeatureLocalizer::FeatureLocalizer(FeatureMap map, const FeatureLocalizerParams& params)
     : map_(std::move(map)), params_(params), index_(std::make_unique<Index>()) {
+  common::retainFreedHeap();  // as tether's localizer: each image's buffers are reused
   if (map_.points.size() < 4) {
     throw std::invalid_argument("FeatureLocalizer: the map has " +
                                 std::to_string(map_.points.size()) + " points, needs 4 or more");

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "common/angle.h"
+#include "common/heap_retention.h"
 #include "localization/image_texture.h"
 #include "localization/localizer_acceptance.h"
 #include "localization/localizer_candidates.h"
@@ -30,6 +31,7 @@ std::string percent(double share) {
 
 MapLocalizer::MapLocalizer(landmarks::LandmarkMap map, const LocalizerParams& params)
     : map_(std::move(map)), params_(params) {
+  common::retainFreedHeap();  // each image's buffers are reused, not faulted in again
   params_.validate();
   if (!map_.camera.valid()) {
     throw std::invalid_argument(
