@@ -44,8 +44,8 @@ void addObservation(const SearchContext& ctx, const BottomUpPosterior& b, size_t
   const double log_out = std::log(ctx.eps / ctx.area);
   const LocalizerGroup& g = ctx.groups[b.sources[i].group];
   const size_t off = static_cast<size_t>(b.sources[i].landmark) * cells;
-  const float* U = g.u.data() + off;
-  const float* V = g.v.data() + off;
+  const double* A = g.ray_a.data() + off;
+  const double* B = g.ray_b.data() + off;
   const float* LV = g.logv.data() + off;
   // The turn from the observation's reference heading to its view's heading.
   const double d = common::angleDiff(theta + b.obs[i].heading_offset, b.sources[i].ref_theta);
@@ -54,7 +54,7 @@ void addObservation(const SearchContext& ctx, const BottomUpPosterior& b, size_t
   const double s00 = 0.5 * term.si(0, 0), s01 = term.si(0, 1), s11 = 0.5 * term.si(1, 1);
   const double ln = term.lnorm;
   for (int c = 0; c < cells; ++c) {
-    const double a = (U[c] - cam.cx) / cam.fx, bb = (V[c] - cam.cy) / cam.fy;
+    const double a = A[c], bb = B[c];
     const double den = cs - a * sn;
     double lg = log_out;
     if (den > 1e-3) {
@@ -66,8 +66,9 @@ void addObservation(const SearchContext& ctx, const BottomUpPosterior& b, size_t
   }
 }
 
-// Every cell within hypothesis h's bounds at every sampled heading, scored, appended to `all`.
-void scoreHypothesis(const SearchContext& ctx, int h, std::vector<GridStart>* all) {
+// Every cell within hypothesis h's bounds at every sampled heading, scored, appended to `all`
+// unless already start_gap under the best score so far, *top (which it raises).
+void scoreHypothesis(const SearchContext& ctx, int h, std::vector<GridStart>* all, double* top) {
   const LocalizerParams& p = ctx.params;
   const SearchGrid& grid = ctx.grid;
   const BottomUpPosterior& b = ctx.bottom_up[h];
@@ -104,7 +105,8 @@ void scoreHypothesis(const SearchContext& ctx, int h, std::vector<GridStart>* al
       // Hypotheses hold different matches: they are compared by the ratio against "all
       // matches are outliers" (each match's density times the image area, the n log(area)
       // above), not by the raw density.
-      all->push_back({sc, h, cx, cy, t});
+      *top = std::max(*top, sc);
+      if (sc >= *top - p.optimiser.start_gap) all->push_back({sc, h, cx, cy, t});
     }
   }
 }
@@ -114,11 +116,11 @@ void scoreHypothesis(const SearchContext& ctx, int h, std::vector<GridStart>* al
 std::vector<GridStart> gridStarts(const SearchContext& ctx) {
   const LocalizerParams& p = ctx.params;
   std::vector<GridStart> all;
-  for (size_t h = 0; h < ctx.hyps.size(); ++h) scoreHypothesis(ctx, static_cast<int>(h), &all);
+  double top = -kInf;
+  for (size_t h = 0; h < ctx.hyps.size(); ++h)
+    scoreHypothesis(ctx, static_cast<int>(h), &all, &top);
   // Only the cells within start_gap of the best can start an optimisation.
   if (!all.empty()) {
-    double top = -kInf;
-    for (const GridStart& a : all) top = std::max(top, a.score);
     all.erase(
         std::remove_if(all.begin(), all.end(),
                        [&](const GridStart& a) { return a.score < top - p.optimiser.start_gap; }),

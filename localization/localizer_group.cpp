@@ -58,13 +58,14 @@ void collectTrainingPoses(const landmarks::HeadingMap& h, LocalizerGroup* g) {
     for (int i : saw[l]) g->seen[static_cast<size_t>(l) * g->poses.size() + i] = 1;
 }
 
-// g.u, g.v and g.logv: every landmark's prediction and log visibility on every grid cell.
-void tabulateGrid(const SearchGrid& grid, LocalizerGroup* g) {
+// g.ray_a, g.ray_b and g.logv: every landmark's prediction and log visibility on every grid
+// cell. The grid's scores divide by nothing but the turn's denominator then.
+void tabulateGrid(const SearchGrid& grid, const landmarks::CameraInfo& cam, LocalizerGroup* g) {
   const int nl = static_cast<int>(g->predictors.size());
   const int cells = grid.cells();
-  g->u.resize(static_cast<size_t>(nl) * cells);
-  g->v.resize(g->u.size());
-  g->logv.resize(g->u.size());
+  g->ray_a.resize(static_cast<size_t>(nl) * cells);
+  g->ray_b.resize(g->ray_a.size());
+  g->logv.resize(g->ray_a.size());
 #pragma omp parallel for schedule(dynamic)
   for (int l = 0; l < nl; ++l) {
     for (int c = 0; c < cells; ++c) {
@@ -74,8 +75,8 @@ void tabulateGrid(const SearchGrid& grid, LocalizerGroup* g) {
       const double d = std::sqrt(nearest.first);
       const double t = d > g->support ? (d - g->support) / g->support : 0.0;
       const size_t k = static_cast<size_t>(l) * cells + c;
-      g->u[k] = static_cast<float>(uv.x());
-      g->v[k] = static_cast<float>(uv.y());
+      g->ray_a[k] = (static_cast<float>(uv.x()) - cam.cx) / cam.fx;
+      g->ray_b[k] = (static_cast<float>(uv.y()) - cam.cy) / cam.fy;
       g->logv[k] = static_cast<float>(-0.5 * t * t);
     }
   }
@@ -136,7 +137,7 @@ LocalizerGroup LocalizerGroup::build(const landmarks::HeadingMap& h,
     g.support = s > 0.0 ? 1.5 * s : 0.3;
   }
   collectTrainingPoses(h, &g);
-  tabulateGrid(grid, &g);
+  tabulateGrid(grid, map.camera, &g);
   return g;
 }
 

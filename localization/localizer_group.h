@@ -34,8 +34,10 @@ struct LocalizerGroup {
   std::vector<int> radius;                    // guided search radius per landmark (px)
   std::vector<std::vector<TwinShift>> twins;  // per landmark (landmark_twins.h)
   double support = 0.3;                       // m
-  // Per landmark, per grid cell: (u, v) at the reference heading and log visibility.
-  std::vector<float> u, v, logv;
+  // Per landmark, per grid cell: the prediction at the reference heading as a normalised ray
+  // ((u - cx) / fx, (v - cy) / fy, of float-precision pixels) and the log visibility.
+  std::vector<double> ray_a, ray_b;
+  std::vector<float> logv;
   // The training poses that saw any landmark (the models' centres), and which landmark each
   // saw (seen[l * poses + i]): how often a landmark was seen from near a pose.
   std::vector<Eigen::Vector2d> poses;
