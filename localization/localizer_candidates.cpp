@@ -53,16 +53,19 @@ void addObservation(const SearchContext& ctx, const BottomUpPosterior& b, size_t
   const double zx = b.obs[i].z.x(), zy = b.obs[i].z.y();
   const double s00 = 0.5 * term.si(0, 0), s01 = term.si(0, 1), s11 = 0.5 * term.si(1, 1);
   const double ln = term.lnorm;
+  const double cx = cam.cx, cy = cam.cy, fx = cam.fx, fy = cam.fy;
+  double* sc = score->data();
+  // Branch-free (a point behind the camera selects log_out), so that the loop vectorizes.
   for (int c = 0; c < cells; ++c) {
     const double a = A[c], bb = B[c];
     const double den = cs - a * sn;
-    double lg = log_out;
-    if (den > 1e-3) {
-      const double ex = zx - (cam.cx + cam.fx * (a * cs + sn) / den);
-      const double ey = zy - (cam.cy + cam.fy * bb / den);
-      lg = ln + LV[c] - (s00 * ex * ex + s01 * ex * ey + s11 * ey * ey);
-    }
-    (*score)[c] += std::max(lg, log_out);
+    const bool front = den > 1e-3;
+    const double dd = front ? den : 1.0;
+    const double ex = zx - (cx + fx * (a * cs + sn) / dd);
+    const double ey = zy - (cy + fy * bb / dd);
+    const double in = ln + LV[c] - (s00 * ex * ex + s01 * ex * ey + s11 * ey * ey);
+    const double lg = (front & (in > log_out)) ? in : log_out;
+    sc[c] += lg;
   }
 }
 
