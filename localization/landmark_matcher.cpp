@@ -58,6 +58,57 @@ void crossCorrelateBlock(const float* a, size_t step, const float* t, int side, 
   std::memcpy(out, acc, sizeof acc);
 }
 
+// One output row of `cols` correlations into out[0, cols), in register blocks of 16, 12, 8 or 4
+// outputs (a plain loop over the row, loading and storing its sums at every tap, took twice as
+// long).
+void crossCorrelateRow(const float* a, size_t step, const float* t, int side, int cols,
+                       float* out) {
+  int x0 = 0;
+  for (; cols - x0 > 12; x0 += 16) crossCorrelateBlock<4>(a + x0, step, t, side, out + x0);
+  if (cols - x0 > 8)
+    crossCorrelateBlock<3>(a + x0, step, t, side, out + x0);
+  else if (cols - x0 > 4)
+    crossCorrelateBlock<2>(a + x0, step, t, side, out + x0);
+  else if (cols - x0 > 0)
+    crossCorrelateBlock<1>(a + x0, step, t, side, out + x0);
+}
+
+#if defined(__x86_64__)
+// The same row with 8-wide AVX registers where the processor has them: each output sums the
+// same products in the same order (no fused multiply-add), so the scores are the same.
+typedef float Float8 __attribute__((vector_size(32)));
+
+__attribute__((target("avx"))) void crossCorrelateRowAvx(const float* a0, size_t step,
+                                                         const float* t0, int side, int cols,
+                                                         float* out) {
+  for (int x0 = 0; x0 < cols; x0 += 16) {
+    const float* a = a0 + x0;
+    const float* t = t0;
+    Float8 lo = {}, hi = {};
+    for (int i = 0; i < side; ++i, a += step, t += side) {
+      for (int j = 0; j < side; ++j) {
+        const float w = t[j];
+        Float8 v0, v1;
+        std::memcpy(&v0, a + j, sizeof v0);  // unaligned loads
+        std::memcpy(&v1, a + j + 8, sizeof v1);
+        lo += w * v0;
+        hi += w * v1;
+      }
+    }
+    std::memcpy(out + x0, &lo, sizeof lo);
+    std::memcpy(out + x0 + 8, &hi, sizeof hi);
+  }
+}
+#endif
+
+void correlateRow(const float* a, size_t step, const float* t, int side, int cols, float* out) {
+#if defined(__x86_64__)
+  static const bool avx = __builtin_cpu_supports("avx");
+  if (avx) return crossCorrelateRowAvx(a, step, t, side, cols, out);
+#endif
+  crossCorrelateRow(a, step, t, side, cols, out);
+}
+
 }  // namespace
 
 LandmarkMatcher::LandmarkMatcher(const landmarks::HeadingMap& group, int patch_half,
@@ -170,17 +221,7 @@ void LandmarkMatcher::correlate(const PreparedImage& image, const cv::Rect& r, i
   std::vector<float> acc(static_cast<size_t>(cols) + kMaxBlock);
   const size_t step = image.grayf.step1();
   for (int y = 0; y < rows; ++y) {
-    // Cross-correlation of this output row, in register blocks of 16, 12, 8 or 4 outputs (a
-    // plain loop over the row, loading and storing its sums at every tap, took twice as long).
-    const float* a = image.grayf.ptr<float>(r.y + y) + r.x;
-    int x0 = 0;
-    for (; cols - x0 > 12; x0 += 16) crossCorrelateBlock<4>(a + x0, step, z.data(), side, &acc[x0]);
-    if (cols - x0 > 8)
-      crossCorrelateBlock<3>(a + x0, step, z.data(), side, &acc[x0]);
-    else if (cols - x0 > 4)
-      crossCorrelateBlock<2>(a + x0, step, z.data(), side, &acc[x0]);
-    else if (cols - x0 > 0)
-      crossCorrelateBlock<1>(a + x0, step, z.data(), side, &acc[x0]);
+    correlateRow(image.grayf.ptr<float>(r.y + y) + r.x, step, z.data(), side, cols, acc.data());
     for (int x = 0; x < cols; ++x) {
       const int gy = r.y + y, gx = r.x + x;
       auto box = [&](const cv::Mat& m) {
