@@ -17,6 +17,7 @@
 #include "base_robot/base_tracker_node.h"
 #include "common/channels.h"
 #include "common/image_codec.h"
+#include "common/laser_scan_lcm.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_log_reader.h"
 #include "common/lcm_node.h"
@@ -51,7 +52,9 @@ std::vector<double> parseList(const std::string& text, size_t n, const std::stri
   }
 }
 
-tether::tracker_t toMessage(const base_robot::TrackerReport& r) {
+// `with_beams`: the laser beams on the target too (tether-base --debug-beams); a list of a few
+// hundred indices per scan, most of TRACKER's bytes, that only a person debugging looks at.
+tether::tracker_t toMessage(const base_robot::TrackerReport& r, bool with_beams) {
   tether::tracker_t m{};
   m.utime = r.utime;
   m.method = r.method == base_robot::TrackerMethod::kHelix ? tether::tracker_t::HELIX
@@ -69,7 +72,7 @@ tether::tracker_t toMessage(const base_robot::TrackerReport& r) {
     m.quality = d.quality;
     m.explorer_pose = common::toLcm(r.explorer.pose);
     common::covToArray(r.explorer.cov, m.explorer_cov);
-    m.used_beams = d.used_beams;
+    if (with_beams) m.used_beams = d.used_beams;
   } else {
     common::covToArray(Eigen::Matrix3d::Zero(), m.cov_rpt);
     common::covToArray(Eigen::Matrix3d::Zero(), m.explorer_cov);
@@ -86,6 +89,7 @@ struct Options {
   std::string helix_calibration = tracker::HelixCalibration::realisticPath(), helix_params_file;
   std::string laser_model = "accurange4000";
   int status_every = 10;
+  bool debug_beams = false;
   base_robot::BaseNodeParams params;
 };
 
@@ -137,6 +141,9 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_option("--status-every", o.status_every, "publish STATUS every N laser scans")
       ->capture_default_str();
+  app.add_flag("--debug-beams", o.debug_beams,
+               "publish TRACKER's used_beams, the laser beams found on the target (tether-view "
+               "highlights them); off, TRACKER is a fifth of the size");
   app.add_option("--log", o.log_in,
                  "read BASE_LASER, BASE_ODOM, BASE_CAMERA, EXPLORER_POSE and RELOCATION from "
                  "this LCM log "
@@ -237,12 +244,13 @@ class BaseProcess {
     }
     const auto r =
         base_.onCameraImage(m.utime, gray, {m.fx, m.fy, m.cx, m.cy}, m.pan, m.request_id);
-    if (r) publish(ch::kTracker, toMessage(*r));
+    if (r) publish(ch::kTracker, toMessage(*r, o_.debug_beams));
     if (base_.takeStateChanged()) publishStatus(m.utime);
     requestCamera(m.utime);
   }
 
-  void onScan(const tether::laser_scan_t& m) {
+  // A scan of either laser type (common/laser_scan_lcm.h): older logs hold float ranges.
+  void onScan(const common::LaserScanMetres& m) {
     last_utime_ = std::max(last_utime_, m.utime);
     tracker::LaserScan scan;
     try {
@@ -254,7 +262,7 @@ class BaseProcess {
     }
     ++scans_;
     if (base_.laserActive()) {
-      publish(ch::kTracker, toMessage(base_.onLaserScan(m.utime, scan)));
+      publish(ch::kTracker, toMessage(base_.onLaserScan(m.utime, scan), o_.debug_beams));
     } else {
       base_.count("scans_unused_helix_mode");
     }
@@ -343,7 +351,12 @@ int replayLog(BaseProcess& proc, const Options& o) {
       const std::string name = ev->channel.substr(o.prefix.size());
       if (name == ch::kBaseLaser) {
         tether::laser_scan_t m;
-        if (decode(ev, m) && !common::validate(m)) proc.onScan(m);
+        tether::laser_scan_f32_t old;
+        if (common::decodeEvent(*ev, m)) {
+          if (!common::validate(m)) proc.onScan(common::scanInMetres(m));
+        } else if (decode(ev, old) && !common::validate(old)) {
+          proc.onScan(common::scanInMetres(old));
+        }
       } else if (name == ch::kBaseCamera) {
         tether::image_t m;
         if (decode(ev, m) && !common::validate(m)) proc.onImage(m);
@@ -411,7 +424,7 @@ int runLive(BaseProcess& proc, base_robot::BaseTrackerNode& base, const Options&
   while (!common::shutdownRequested()) {
     const int handled = node.handleAll(100);
     if (pending_scan) {
-      proc.onScan(*pending_scan);
+      proc.onScan(common::scanInMetres(*pending_scan));
       pending_scan.reset();
     }
     if (handled < 0) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/laser_scan_lcm.h"
 #include "common/occupancy_grid_lcm.h"
 #include "common/relocation.h"
 
@@ -38,18 +39,34 @@ ValidationResult badTime(const char* what, int64_t utime) {
 // Names and states are identifiers; anything longer than this is not one.
 constexpr size_t kMaxName = 64;
 constexpr int kMaxStations = 10000;
-}  // namespace
 
-ValidationResult validate(const tether::laser_scan_t& m) {
+// The fields both laser types share.
+template <typename Scan>
+ValidationResult badScanLimits(const Scan& m, size_t ranges) {
   if (auto e = badTime("laser scan", m.utime)) return e;
-  if (m.num_ranges <= 0 || m.num_ranges != static_cast<int32_t>(m.ranges.size())) {
+  if (m.num_ranges <= 0 || m.num_ranges != static_cast<int32_t>(ranges)) {
     return "laser scan: num_ranges " + std::to_string(m.num_ranges) + " but " +
-           std::to_string(m.ranges.size()) + " ranges";
+           std::to_string(ranges) + " ranges";
   }
   if (!plausible({m.angle_min, m.angle_increment, m.range_max, m.range_min}) ||
       m.angle_increment == 0.0f || m.range_max <= 0.0f) {
     return std::string("laser scan: bad angle or range limits");
   }
+  return std::nullopt;
+}
+}  // namespace
+
+ValidationResult validate(const tether::laser_scan_t& m) {
+  if (auto e = badScanLimits(m, m.ranges_mm.size())) return e;
+  // Every stored range is a millimetre count; a limit beyond the largest one is no scan of this
+  // type (compared as a float: 65.535 is no float).
+  if (m.range_max > static_cast<float>(kMaxLaserRange))
+    return "laser scan: range_max " + std::to_string(m.range_max) + " m beyond 65.535";
+  return std::nullopt;
+}
+
+ValidationResult validate(const tether::laser_scan_f32_t& m) {
+  if (auto e = badScanLimits(m, m.ranges.size())) return e;
   for (float r : m.ranges) {
     if (!plausible(r) || r < 0.0f) return "laser scan: range " + std::to_string(r);
   }

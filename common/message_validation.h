@@ -11,6 +11,7 @@
 #include "tether/camera_request_t.hpp"
 #include "tether/capture_t.hpp"
 #include "tether/image_t.hpp"
+#include "tether/laser_scan_f32_t.hpp"
 #include "tether/laser_scan_t.hpp"
 #include "tether/occupancy_grid_t.hpp"
 #include "tether/odometry_t.hpp"
@@ -35,6 +36,8 @@ constexpr int64_t kMaxUtime = int64_t{1} << 53;
 constexpr double kMaxMagnitude = 1e9;
 
 ValidationResult validate(const tether::laser_scan_t& m);
+// The laser scan of older logs (read, never published).
+ValidationResult validate(const tether::laser_scan_f32_t& m);
 ValidationResult validate(const tether::image_t& m);
 ValidationResult validate(const tether::odometry_t& m);
 ValidationResult validate(const tether::velocity_cmd_t& m);

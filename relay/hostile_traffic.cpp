@@ -37,7 +37,7 @@ void fill(tether::laser_scan_t& m, Rng& r) {
   m.angle_increment = 3.0f / 64;
   m.range_min = 0.1f;
   m.range_max = 20.0f;
-  for (int i = 0; i < 64; ++i) m.ranges.push_back(static_cast<float>(uniform(r, 0.5, 8.0)));
+  for (int i = 0; i < 64; ++i) m.ranges_mm.push_back(static_cast<int16_t>(uniform(r, 500, 8000)));
   m.num_ranges = 64;
 }
 void fill(tether::image_t& m, Rng& r) {
@@ -158,8 +158,8 @@ void numbers(tether::truth_t& m, Numbers& n) {
   for (auto& p : m.poses) n.pose(p);
 }
 void numbers(tether::laser_scan_t& m, Numbers& n) {
+  // Every millimetre count is a range: only the limits can be absurd.
   n.f.insert(n.f.end(), {&m.angle_min, &m.angle_increment, &m.range_min, &m.range_max});
-  for (auto& x : m.ranges) n.f.push_back(&x);
 }
 void numbers(tether::image_t& m, Numbers& n) {
   n.d.insert(n.d.end(), {&m.pan, &m.fx, &m.fy, &m.cx, &m.cy});
@@ -242,7 +242,7 @@ bool countLast(tether::truth_t& m) {
 }
 bool countLast(tether::laser_scan_t& m) {
   m.num_ranges = 0;
-  m.ranges.clear();
+  m.ranges_mm.clear();
   return true;
 }
 bool countLast(tether::image_t& m) {

@@ -483,9 +483,14 @@ void startProcesses(SessionLauncher& launcher, const Options& o, const Inputs& i
                     const std::string& url, const std::string& sim_url,
                     const std::string& log_path) {
   const std::string bin = tether::session::programDir();
-  // The logger gets the large receive buffer too: it records every image.
-  launcher.start("lcm-logger", {"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url),
-                                "--flush-interval=200", "-f", log_path});
+  // The logger gets the large receive buffer too: it records every image. Mapping, every image
+  // the explorer's camera sends is a capture, and CAPTURE carries it: the logger leaves out the
+  // camera's copy (lcmtypes/README.md).
+  std::vector<std::string> logger{"lcm-logger", "--lcm-url=" + tether::common::resolveLcmUrl(url),
+                                  "--flush-interval=200", "-f"};
+  if (!o.single_robot) logger.insert(logger.end(), {"-v", "-c", "EXPLORER_CAMERA"});
+  logger.push_back(log_path);
+  launcher.start("lcm-logger", logger);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger sees everything
   if (in.faults) {
     auto& relay = launcher.start(

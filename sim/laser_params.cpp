@@ -140,7 +140,7 @@ void readLaserParams(common::ParamReader& r, LaserParams& l) {
   double fov_deg = common::rad2deg(l.fov);
   r.read("fov_deg", fov_deg, 1.0, 360.0);
   l.fov = common::deg2rad(fov_deg);
-  r.read("range_max", l.range_max, 0.1, 1000.0);
+  r.read("range_max", l.range_max, 0.1, 65.535);  // BASE_LASER carries millimetres in 16 bits
   r.read("range_min", l.range_min, 0.0, 10.0);
   r.read("sigma", l.sigma, 0.0, 1.0);
   r.read("rate_hz", l.rate_hz, 0.1, 1000.0);

@@ -21,6 +21,7 @@
 
 #include "common/channels.h"
 #include "common/image_codec.h"
+#include "common/laser_scan_lcm.h"
 #include "common/lcm_convert.h"
 #include "common/lcm_node.h"
 #include "common/message_validation.h"
@@ -411,14 +412,15 @@ class SimProcess {
   void queueLaser(int64_t now) {
     // Stamped with beam 0's time; published once the last beam is in.
     const auto d = timing_.deliver(Stream::kBaseLaser, sim_.laserScanStartUtime(), now);
-    auto m = std::make_shared<tether::laser_scan_t>();
-    m->utime = d.stamp;
-    m->angle_min = static_cast<float>(tether::sim::laserAngleMin(sim_.world().laser));
-    m->angle_increment = static_cast<float>(tether::sim::laserIncrement(sim_.world().laser));
-    m->range_min = static_cast<float>(sim_.world().laser.range_min);
-    m->range_max = static_cast<float>(sim_.world().laser.range_max);
-    m->ranges = sim_.laserScan();
-    m->num_ranges = static_cast<int32_t>(m->ranges.size());
+    const auto& laser = sim_.world().laser;
+    tether::common::LaserScanMetres scan;
+    scan.utime = d.stamp;
+    scan.angle_min = static_cast<float>(tether::sim::laserAngleMin(laser));
+    scan.angle_increment = static_cast<float>(tether::sim::laserIncrement(laser));
+    scan.range_min = static_cast<float>(laser.range_min);
+    scan.range_max = static_cast<float>(laser.range_max);
+    scan.ranges = sim_.laserScan();
+    auto m = std::make_shared<tether::laser_scan_t>(tether::common::laserScanMessage(scan));
     outbox_.add(d.publish_utime, [&node = node_, m] { node.publish(ch::kBaseLaser, *m); });
   }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/laser_scan_lcm.h"
 #include "common/lcm_convert.h"
 #include "sim/top_down_map.h"
 #include "viewer/draw_style.h"
@@ -170,11 +171,11 @@ void drawScan(cv::Mat& img, const MapTransform& t, const ViewState& s) {
   if (!scan || !base) return;
   auto beamPoint = [&](int i) {
     const double a = scan->angle_min + i * static_cast<double>(scan->angle_increment);
-    const double r = scan->ranges[i];
+    const double r = common::rangeFromMillimetres(scan->ranges_mm[i]);
     return base->pose.transformPoint({r * std::cos(a), r * std::sin(a)});
   };
   for (int i = 0; i < scan->num_ranges; ++i) {
-    if (scan->ranges[i] <= 0.0f) continue;  // no return
+    if (scan->ranges_mm[i] == 0) continue;  // no return
     const cv::Point p = t.toPoint(beamPoint(i));
     if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows) {
       cv::circle(img, p, 1, style::kLaser, cv::FILLED);
@@ -182,7 +183,7 @@ void drawScan(cv::Mat& img, const MapTransform& t, const ViewState& s) {
   }
   if (matches && s.tracker()) {
     for (int i : s.tracker()->used_beams) {
-      if (i < 0 || i >= scan->num_ranges || scan->ranges[i] <= 0.0f) continue;
+      if (i < 0 || i >= scan->num_ranges || scan->ranges_mm[i] == 0) continue;
       cv::circle(img, t.toPoint(beamPoint(i)), 3, style::kLaserUsed, cv::FILLED, cv::LINE_AA);
     }
   }
@@ -250,7 +251,7 @@ MetricBounds MapRenderer::contentBounds(const ViewState& s, bool with_laser) {
     const auto base = s.basePose();
     if (scan && base) {
       for (int i = 0; i < scan->num_ranges; ++i) {
-        const double r = scan->ranges[i];
+        const double r = common::rangeFromMillimetres(scan->ranges_mm[i]);
         if (r <= 0.0) continue;
         const double a = scan->angle_min + i * static_cast<double>(scan->angle_increment);
         b.extend(base->pose.transformPoint({r * std::cos(a), r * std::sin(a)}));

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/laser_scan_lcm.h"
+#include "common/lcm_decode.h"
 #include "tether/capture_t.hpp"
 #include "tether/image_t.hpp"
 #include "tether/laser_scan_t.hpp"
@@ -155,8 +157,13 @@ Viewer::Outcome Viewer::onEncoded(const std::string& name, const void* data, int
       return decodeAndApply<tether::pose_estimate_t>(*this, *channel, name, data, size);
     case Channel::kTracker:
       return decodeAndApply<tether::tracker_t>(*this, *channel, name, data, size);
-    case Channel::kBaseLaser:
+    case Channel::kBaseLaser: {
+      // A log recorded before the ranges became millimetres holds the float scan.
+      tether::laser_scan_f32_t old;
+      if (size >= 0 && common::decodeMessage(data, static_cast<size_t>(size), old))
+        return onMessage(*channel, common::upgradeLaserScan(old));
       return decodeAndApply<tether::laser_scan_t>(*this, *channel, name, data, size);
+    }
     case Channel::kPlan:
       return decodeAndApply<tether::plan_t>(*this, *channel, name, data, size);
     case Channel::kCapture:

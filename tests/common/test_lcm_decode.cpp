@@ -27,19 +27,19 @@ void putBigEndian32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
 
 TEST_CASE("a decoder refuses a count above the bytes that follow before allocating", "[lcm]") {
   tether::laser_scan_t scan{};
-  scan.ranges = {1.0f, 2.0f};
+  scan.ranges_mm = {1000, 2000};
   scan.num_ranges = 2;
   std::vector<uint8_t> b = encoded(scan);
-  REQUIRE(b.size() == 8 + 8 + 4 * 4 + 4 + 2 * 4);
-  putBigEndian32(b, b.size() - 12, 1000000);  // num_ranges; 8 bytes follow, not 4 MB
+  REQUIRE(b.size() == 8 + 8 + 4 * 4 + 4 + 2 * 2);
+  putBigEndian32(b, b.size() - 8, 1000000);  // num_ranges; 4 bytes follow, not 2 MB
   tether::laser_scan_t out;
   CHECK(out.decode(b.data(), 0, static_cast<int>(b.size())) < 0);
-  CHECK(out.ranges.capacity() == 0);
+  CHECK(out.ranges_mm.capacity() == 0);
   CHECK_FALSE(decodeMessage(b.data(), b.size(), out));
 
-  putBigEndian32(b, b.size() - 12, 2);
+  putBigEndian32(b, b.size() - 8, 2);
   REQUIRE(decodeMessage(b.data(), b.size(), out));
-  CHECK(out.ranges == scan.ranges);
+  CHECK(out.ranges_mm == scan.ranges_mm);
 }
 
 TEST_CASE("a string of length 0 on the wire is undecodable, not an exception", "[lcm]") {

@@ -1,14 +1,15 @@
 // The input path of every message type a tether process receives: decoding (common/
 // lcm_decode.h, as LcmNode and the log readers do) and then the checks the receiving process
 // applies before acting on it (common/message_validation.h, the relocation handshake, the
-// floor grid, image decoding, the laser scan the base's tracker is given). The input is one
-// encoded message of any type, as it would arrive on a channel: each type's decoder is tried,
-// and only the one whose fingerprint matches gets past its first eight bytes. Expected errors:
-// a message that does not decode or validate, std::invalid_argument from the converters that
-// document it, common::ImageCodecError.
+// floor grid, image decoding, the laser scan the base's tracker is given, of either laser type).
+// The input is one encoded message of any type, as it would arrive on a channel: each type's
+// decoder is tried, and only the one whose fingerprint matches gets past its first eight bytes.
+// Expected errors: a message that does not decode or validate, std::invalid_argument from the
+// converters that document it, common::ImageCodecError.
 #include <stdexcept>
 
 #include "common/image_codec.h"
+#include "common/laser_scan_lcm.h"
 #include "common/lcm_decode.h"
 #include "common/message_validation.h"
 #include "common/occupancy_grid_lcm.h"
@@ -46,12 +47,18 @@ void image(const image_t& m) {
 }
 
 // tether-base: the scan its laser tracker is given.
-void laserScan(const laser_scan_t& m) {
-  if (common::validate(m)) return;
+void laserScan(const common::LaserScanMetres& m) {
   try {
     tracker::LaserScan::uniform(m.ranges, m.angle_min, m.angle_increment, m.range_min, m.range_max);
   } catch (const std::invalid_argument&) {
   }
+}
+void laserScan(const laser_scan_t& m) {
+  if (!common::validate(m)) laserScan(common::scanInMetres(m));
+}
+// The float scan of older logs, as tether-base --log reads it.
+void oldLaserScan(const laser_scan_f32_t& m) {
+  if (!common::validate(m)) laserScan(common::scanInMetres(m));
 }
 
 // tether-base reads the explorer's requests, tether-explorer the base's announcements.
@@ -76,7 +83,8 @@ void floorMap(const occupancy_grid_t& m) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  receive<laser_scan_t>(data, size, laserScan);
+  receive<laser_scan_t>(data, size, [](const laser_scan_t& m) { laserScan(m); });
+  receive<laser_scan_f32_t>(data, size, oldLaserScan);
   receive<image_t>(data, size, image);
   receive<relocation_t>(data, size, relocation);
   receive<occupancy_grid_t>(data, size, floorMap);

@@ -13,7 +13,7 @@ endfunction()
 tether_fuzz_module(common
   SOURCES camera_calibration.cpp image_codec.cpp message_validation.cpp occupancy_grid.cpp
           occupancy_grid_lcm.cpp param_reader.cpp pose2.cpp relocation.cpp shell_quote.cpp
-          lcm_log_check.cpp lcm_log_reader.cpp message_auth.cpp
+          lcm_log_check.cpp lcm_log_reader.cpp message_auth.cpp laser_scan_lcm.cpp
   DEPS Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp OpenSSL::Crypto tether_lcmtypes)
 target_include_directories(tether_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 

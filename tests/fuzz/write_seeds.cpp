@@ -26,6 +26,7 @@
 #include "tests/fuzz/fuzz_input.h"
 #include "tether/camera_request_t.hpp"
 #include "tether/capture_t.hpp"
+#include "tether/laser_scan_f32_t.hpp"
 #include "tether/laser_scan_t.hpp"
 #include "tether/odometry_t.hpp"
 #include "tether/plan_t.hpp"
@@ -176,9 +177,18 @@ void messageSeeds(const cv::Mat& img) {
   s.angle_increment = 0.5236f;
   s.range_min = 0.02f;
   s.range_max = 30.0f;
-  s.ranges = {1.2f, 1.3f, 0.0f, 2.5f, 2.4f, 3.1f, 1.0f};
-  s.num_ranges = static_cast<int32_t>(s.ranges.size());
+  s.ranges_mm = {1200, 1300, 0, 2500, 2400, 3100, 1000};
+  s.num_ranges = static_cast<int32_t>(s.ranges_mm.size());
   message("laser_scan", s);
+  laser_scan_f32_t old{};  // as older logs hold it
+  old.utime = s.utime;
+  old.angle_min = s.angle_min;
+  old.angle_increment = s.angle_increment;
+  old.range_min = s.range_min;
+  old.range_max = s.range_max;
+  old.ranges = {1.2f, 1.3f, 0.0f, 2.5f, 2.4f, 3.1f, 1.0f};
+  old.num_ranges = static_cast<int32_t>(old.ranges.size());
+  message("laser_scan_f32", old);
   message("image_png", common::encodeImage(img, image_t::PNG, 1000000, {30, 30, 15.5, 11.5}));
   message("image_gray8", common::encodeImage(img, image_t::GRAY8, 1000000, {30, 30, 15.5, 11.5}));
   odometry_t o{};

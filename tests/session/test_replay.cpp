@@ -1,6 +1,7 @@
-// Replays of the sample session log in logs/: the base's trackers re-run on the recorded raw
-// sensor channels reproduce the recorded TRACKER messages, reading the log directly and when
-// lcm-logplayer publishes it to a live tether-base.
+// Replays of the sample session logs in logs/: the base's trackers re-run on the recorded raw
+// sensor channels reproduce the recorded TRACKER messages, reading the log directly (today's log
+// and one recorded with the float laser scans of before) and when lcm-logplayer publishes it to a
+// live tether-base.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 const std::string kSample = std::string(TETHER_SOURCE_DIR) + "/logs/sample_tiny.lcmlog";
+const std::string kOldSample =
+    std::string(TETHER_SOURCE_DIR) + "/logs/sample_tiny_laser_f32.lcmlog";
 const std::string kBin = std::string(TETHER_BINARY_DIR) + "/bin";
 
 std::map<int64_t, tether::tracker_t> trackerMessages(const std::string& path) {
@@ -59,16 +62,18 @@ void checkSame(const std::map<int64_t, tether::tracker_t>& recorded,
 }
 }  // namespace
 
-TEST_CASE("re-running the base on the sample log reproduces its TRACKER messages", "[replay]") {
-  REQUIRE(fs::exists(kSample));
-  const auto recorded = trackerMessages(kSample);
+TEST_CASE("re-running the base on the sample logs reproduces their TRACKER messages", "[replay]") {
+  const std::string sample = GENERATE(kSample, kOldSample);
+  INFO(sample);
+  REQUIRE(fs::exists(sample));
+  const auto recorded = trackerMessages(sample);
   REQUIRE(recorded.size() > 150);
   const std::string out1 = (fs::temp_directory_path() / "tether_replay_1.lcmlog").string();
   const std::string out2 = (fs::temp_directory_path() / "tether_replay_2.lcmlog").string();
   for (const auto& out : {out1, out2}) {
     // The sample log was recorded with the simulator's ideal sensors.
     const std::string cmd = kBin + "/tether-base --start 0.4,1.0,0 --laser-model exact --log " +
-                            kSample + " --write " + out;
+                            sample + " --write " + out;
     REQUIRE(std::system(cmd.c_str()) == 0);
   }
   const auto a = trackerMessages(out1), b = trackerMessages(out2);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/image_codec.h"
+#include "common/laser_scan_lcm.h"
 #include "common/lcm_node.h"
 #include "sim/simulation.h"
 #include "tether/camera_request_t.hpp"
@@ -172,7 +173,10 @@ TEST_CASE("a subscriber receives every channel of tether-sim over udpm", "[sim][
     if (sim.step().laser_due) scan = sim.laserScan();
   }
   CHECK(sim.utime() == first_scan.utime);
-  CHECK(scan == first_scan.ranges);
+  // Sent in whole millimetres.
+  REQUIRE(scan.size() == first_scan.ranges_mm.size());
+  for (size_t i = 0; i < scan.size(); ++i)
+    CHECK(first_scan.ranges_mm[i] == tether::common::rangeToMillimetres(scan[i]));
 }
 
 TEST_CASE("realistic tether-sim: scans stamped at beam 0 arrive after the turn, clocks differ",

@@ -14,6 +14,7 @@
 
 #include "common/angle.h"
 #include "common/image_codec.h"
+#include "common/laser_scan_lcm.h"
 #include "common/lcm_convert.h"
 #include "viewer/draw_style.h"
 
@@ -108,10 +109,11 @@ tether::laser_scan_t makeScan(int64_t utime, double f) {
   m.range_min = 0.05f;
   m.range_max = 8.0f;
   m.num_ranges = kLaserBeams;
-  m.ranges.assign(kLaserBeams, static_cast<float>(kLaserRingRange));
+  m.ranges_mm.assign(kLaserBeams, common::rangeToMillimetres(static_cast<float>(kLaserRingRange)));
   const double dist = (explorerTruth(f).translation() - baseEstimate().translation()).norm();
-  for (int i : beamsOnExplorer(f)) m.ranges[i] = static_cast<float>(dist - 0.1);
-  m.ranges[10] = 0.0f;  // a beam with no return
+  for (int i : beamsOnExplorer(f))
+    m.ranges_mm[i] = common::rangeToMillimetres(static_cast<float>(dist - 0.1));
+  m.ranges_mm[10] = 0;  // a beam with no return
   return m;
 }
 
@@ -235,7 +237,8 @@ void checkSessionFrame(const cv::Mat& frame, const MapTransform& t, int tol) {
   auto beam = [&](int i) {
     const double a = scan.angle_min + i * static_cast<double>(scan.angle_increment);
     return t.toPoint(baseEstimate().transformPoint(
-        {scan.ranges[i] * std::cos(a), scan.ranges[i] * std::sin(a)}));
+        {common::rangeFromMillimetres(scan.ranges_mm[i]) * std::cos(a),
+         common::rangeFromMillimetres(scan.ranges_mm[i]) * std::sin(a)}));
   };
   CHECK(colorIs(frame, beam(0), style::kLaser, tol));
   CHECK(colorIs(frame, beam(90), style::kLaser, tol));

@@ -76,7 +76,7 @@ TEST_CASE("messages that cannot be drawn are counted, not applied", "[viewer][st
   CHECK_FALSE(s.apply(truth));
 
   auto scan = makeScan(kT0, 0.5);
-  scan.ranges[5] = -1.0f;
+  scan.range_max = 100.0f;  // beyond what millimetres in 16 bits carry
   CHECK_FALSE(s.apply(scan));
 
   tether::image_t bad_png =
