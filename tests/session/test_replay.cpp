@@ -84,6 +84,26 @@ TEST_CASE("re-running the base on the sample logs reproduces their TRACKER messa
   checkSame(recorded, a, 0.95);
 }
 
+TEST_CASE("tether-base sends TRACKER's beam list only with --debug-beams", "[replay]") {
+  const std::string out = (fs::temp_directory_path() / "tether_replay_beams.lcmlog").string();
+  auto beamsOfValid = [&](const std::string& flag) {
+    const std::string cmd = kBin + "/tether-base --start 0.4,1.0,0 --laser-model exact --log " +
+                            kSample + " --write " + out + flag;
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    int valid = 0, with_beams = 0;
+    for (const auto& [t, m] : trackerMessages(out)) {
+      if (!m.valid) continue;
+      ++valid;
+      with_beams += m.num_used >= 8 && m.num_used == static_cast<int>(m.used_beams.size());
+    }
+    REQUIRE(valid > 100);
+    return static_cast<double>(with_beams) / valid;
+  };
+  CHECK(beamsOfValid("") == 0.0);
+  CHECK(beamsOfValid(" --debug-beams") == 1.0);  // the tracker needs at least 8 beams
+  fs::remove(out);
+}
+
 TEST_CASE("lcm-logplayer replays the sample log's sensors into a live tether-base",
           "[replay][multiprocess]") {
   REQUIRE(fs::exists(kSample));
