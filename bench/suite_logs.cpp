@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,7 +22,9 @@ namespace fs = std::filesystem;
 struct LoggedSession {
   nlohmann::json summary;
   logtool::LogSummary log;  // after the launcher's repair (which appends missed captures)
-  double info_s = 0.0;      // tether-log info's pass over the log
+  double info_s = 0.0;      // tether-log info's pass over the log, wall clock
+  double info_cpu_s = 0.0;  // and processor time (a loaded host stretches the wall clock)
+  double load = 0.0;        // the host's load average over the last minute, after the session
 };
 
 LoggedSession runLoggedSession(const BenchOptions& opt, double speed) {
@@ -37,8 +41,12 @@ LoggedSession runLoggedSession(const BenchOptions& opt, double speed) {
   LoggedSession r;
   std::ifstream in(out / "summary.json");
   r.summary = nlohmann::json::parse(in);
+  double load[1] = {0.0};
+  if (::getloadavg(load, 1) == 1) r.load = load[0];
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   r.log = logtool::summarizeLog((out / "session.lcmlog").string());
+  r.info_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   r.info_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fs::remove_all(out);
   return r;
@@ -62,7 +70,8 @@ nlohmann::json drops(const LoggedSession& r) {
           {"captures", r.summary.value("captures", -1)},
           {"laser_scans_expected", expected},
           {"laser_scans_logged", logged},
-          {"laser_scans_lost", std::max<int64_t>(0, expected - logged)}};
+          {"laser_scans_lost", std::max<int64_t>(0, expected - logged)},
+          {"host_load_1min", r.load}};
 }
 
 nlohmann::json runLogsSuite(const BenchOptions& opt) {
@@ -87,6 +96,7 @@ nlohmann::json runLogsSuite(const BenchOptions& opt) {
     out["bytes_per_sim_s_total"] = static_cast<double>(r.log.file_bytes) / sim_s;
     out["info_s"] = r.info_s;
     out["info_s_per_gb"] = r.info_s / (1e-9 * static_cast<double>(r.log.file_bytes));
+    out["info_cpu_s_per_gb"] = r.info_cpu_s / (1e-9 * static_cast<double>(r.log.file_bytes));
     out["info_note"] = "tether-log info's pass over the 30x log, read from the page cache";
   }
   out["lab_log_mb"] = nullptr;
