@@ -270,8 +270,12 @@ TEST_CASE("tether-view follows a live session over udpm and finishes on SIGTERM"
   fs::remove_all(dir);
 }
 
-TEST_CASE("tether-view renders the sample session log", "[viewer][program][sample]") {
-  const std::string log = std::string(TETHER_SOURCE_DIR) + "/logs/sample_tiny.lcmlog";
+TEST_CASE("tether-view renders the sample session logs", "[viewer][program][sample]") {
+  // Today's, and one with the float laser scans of before (read as well, none of them bad).
+  const std::string log =
+      std::string(TETHER_SOURCE_DIR) + "/logs/" +
+      GENERATE(as<std::string>{}, "sample_tiny.lcmlog", "sample_tiny_laser_f32.lcmlog");
+  INFO(log);
   if (!fs::exists(log)) {
     WARN("SKIPPED: " << log << " is not there yet");
     return;
