@@ -1,8 +1,8 @@
 #include "common/lcm_log_reader.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <stdexcept>
 
 #include "common/lcm_log_check.h"
@@ -23,16 +23,19 @@ std::vector<std::string> logParts(const std::string& path) {
 }
 
 std::string nextLogPart(const std::string& part) {
-  static const std::regex numbered(R"(^(.*)\.([0-9]+)\.lcmlog$)");
-  static const std::regex first(R"(^(.*)\.lcmlog$)");
-  static const std::regex bare_numbered(R"(^(.*)\.([0-9]+)$)");
-  std::smatch m;
-  if (std::regex_match(part, m, numbered))
-    return m[1].str() + "." + std::to_string(std::stoll(m[2].str()) + 1) + ".lcmlog";
-  if (std::regex_match(part, m, first)) return m[1].str() + ".1.lcmlog";
-  if (std::regex_match(part, m, bare_numbered))
-    return m[1].str() + "." + std::to_string(std::stoll(m[2].str()) + 1);
-  return part + ".1";
+  // NAME.K -> NAME.(K+1); NAME -> NAME.1 (K: digits after the last dot).
+  auto next = [](const std::string& name) {
+    const size_t dot = name.rfind('.');
+    const std::string k = dot == std::string::npos ? "" : name.substr(dot + 1);
+    const bool numbered =
+        !k.empty() && k.size() < 10 &&
+        std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; });
+    return numbered ? name.substr(0, dot + 1) + std::to_string(std::stol(k) + 1) : name + ".1";
+  };
+  const std::string ext = ".lcmlog";
+  const bool lcmlog =
+      part.size() > ext.size() && part.compare(part.size() - ext.size(), ext.size(), ext) == 0;
+  return lcmlog ? next(part.substr(0, part.size() - ext.size())) + ext : next(part);
 }
 
 LcmLogReader::LcmLogReader(const std::string& path) : parts_(logParts(path)) {
