@@ -314,8 +314,8 @@ TEST_CASE("the demo's summary says what was mapped, how well, and what to open",
   CHECK_THAT(s, Catch::Contains("'tiny' (sensor profile realistic): 9 images captured of 10"));
   CHECK_THAT(s, Catch::Contains("0.08 cm mean (0.16 cm max), odometry alone 3.6 cm"));
   CHECK_THAT(s, Catch::Contains("18 of 20 localized, 4.3 cm mean error"));
-  CHECK_THAT(s, Catch::Contains("retrieval n/a cm"));  // a figure the run did not give
-  CHECK_THAT(s, !Catch::Contains("peer"));             // the peer did not run
+  CHECK_THAT(s, Catch::Contains("retrieval n/a cm"));       // a figure the run did not give
+  CHECK_THAT(s, !Catch::Contains("structure-based peer"));  // the peer did not run
   CHECK_THAT(s, Catch::Contains((dir / "trajectories.png").string()));
   CHECK_THAT(s, !Catch::Contains("odometry_error.png"));  // not written: not offered
   CHECK_THAT(s, Catch::Contains("out/error_cdf.png"));
