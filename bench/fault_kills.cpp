@@ -23,13 +23,15 @@ constexpr const char* kWorld = "tiny";
 const std::vector<std::string> kTargets{"tether-sim", "tether-base", "tether-explorer",
                                         "lcm-logger", "launcher"};
 
+// The file's JSON object; an empty object when it is missing or no object.
 nlohmann::json readJson(const fs::path& p) {
   std::ifstream in(p);
-  if (!in) return nullptr;
+  if (!in) return nlohmann::json::object();
   try {
-    return nlohmann::json::parse(in);
+    nlohmann::json j = nlohmann::json::parse(in);
+    return j.is_object() ? j : nlohmann::json::object();
   } catch (const nlohmann::json::exception&) {
-    return nullptr;
+    return nlohmann::json::object();
   }
 }
 
@@ -91,17 +93,22 @@ nlohmann::json scoreSession(const BenchOptions& opt, const fs::path& out,
                             const std::string& calibration) {
   const std::string bin = programDir();
   const fs::path map = out / "map.tlm";
-  runProgram(bin + "/tether-learn '" + out.string() + "' --out '" + map.string() + "'" +
-                 calibration + " --quiet",
-             "tether-learn");
-  runProgram(bin + "/tether-experiment demo --quick --no-peer --seed " + std::to_string(opt.seed) +
-                 " --profile " + profileName(opt) + " --session '" + out.string() + "' --map '" +
-                 map.string() + "' --out '" + (out / "loc").string() + "'",
-             "tether-experiment demo");
-  const nlohmann::json s = readJson(out / "summary.json");
-  const nlohmann::json m =
-      readJson(out / "loc" / "results.json").value("metrics", nlohmann::json());
   nlohmann::json r;
+  try {  // a map that cannot be scored is a figure (null), not the end of the campaign
+    runProgram(bin + "/tether-learn '" + out.string() + "' --out '" + map.string() + "'" +
+                   calibration + " --quiet",
+               "tether-learn");
+    runProgram(bin + "/tether-experiment demo --quick --no-peer --seed " +
+                   std::to_string(opt.seed) + " --profile " + profileName(opt) + " --session '" +
+                   out.string() + "' --map '" + map.string() + "' --out '" +
+                   (out / "loc").string() + "'",
+               "tether-experiment demo");
+  } catch (const std::exception& e) {
+    r["score_error"] = e.what();
+  }
+  const nlohmann::json s = readJson(out / "summary.json");
+  nlohmann::json m = readJson(out / "loc" / "results.json").value("metrics", nlohmann::json());
+  if (!m.is_object()) m = nlohmann::json::object();
   r["completed"] = s.value("stopped_because", "") == "plan done";
   const int captures = s.value("captures", 0), planned = s.value("captures_planned", 0);
   r["captures"] = captures;
@@ -109,16 +116,18 @@ nlohmann::json scoreSession(const BenchOptions& opt, const fs::path& out,
   r["captures_duplicated"] =
       s.value("captures_duplicated", 0) + s.value("capture_events_duplicated_in_log", 0);
   r["log_parts"] = s.value("log_parts", 1);
-  r["fused_rms_cm"] = s["capture_error"]["fused_cm"]["rms"];
-  r["map_landmarks"] = readJson(out / "map.report" / "report.json").value("kept", -1);
-  r["exp_mean_cm"] = m.value("truth", nlohmann::json::object()).value("mean_cm", -1.0);
-  r["exp_rejected"] = m.value("rejected", -1);
+  r["fused_rms_cm"] = s.value("/capture_error/fused_cm/rms"_json_pointer, -1.0);
+  r["map_landmarks"] = readJson(out / "map.report" / "report.json").value("kept", 0);
+  if (m.contains("/truth/mean_cm"_json_pointer)) {
+    r["exp_mean_cm"] = m["/truth/mean_cm"_json_pointer];
+    r["exp_rejected"] = m.value("rejected", -1);
+  }
   return r;
 }
 
 // Mean, min and max of runs[i][key] / reference[key].
 nlohmann::json ratio(const nlohmann::json& runs, const nlohmann::json& reference, const char* key) {
-  const double ref = reference[key].get<double>();
+  const double ref = reference.value(key, 0.0);
   double sum = 0, lo = 1e300, hi = -1e300;
   int n = 0;
   for (const auto& r : runs) {
@@ -187,6 +196,7 @@ nlohmann::json runKillCampaign(const BenchOptions& opt, int runs) {
     lost += r.value("captures_lost", 0);
     duplicated += r.value("captures_duplicated", 0);
     auto& b = by[r["process"].get<std::string>()];
+    if (!b.is_object()) b = {{"runs", 0}, {"completed", 0}};
     b["runs"] = b.value("runs", 0) + 1;
     b["completed"] = b.value("completed", 0) + (ok ? 1 : 0);
   }
@@ -196,10 +206,10 @@ nlohmann::json runKillCampaign(const BenchOptions& opt, int runs) {
   out["captures_duplicated"] = duplicated;
   out["map_landmarks_ratio"] = ratio(all, reference, "map_landmarks");
   out["exp_error_ratio"] = ratio(all, reference, "exp_mean_cm");
-  out["repeat_landmarks_ratio"] = repeat["map_landmarks"].get<double>() /
-                                  std::max(1.0, reference["map_landmarks"].get<double>());
-  out["repeat_error_ratio"] =
-      repeat["exp_mean_cm"].get<double>() / std::max(1e-9, reference["exp_mean_cm"].get<double>());
+  // How much a second unbroken session differs from the reference: the scale of the ratios.
+  const nlohmann::json again = nlohmann::json::array({repeat});
+  out["repeat_landmarks_ratio"] = ratio(again, reference, "map_landmarks");
+  out["repeat_error_ratio"] = ratio(again, reference, "exp_mean_cm");
   out["by_process"] = by;
   out["reference"] = reference;
   out["repeat"] = repeat;

@@ -124,6 +124,34 @@ int duplicatedCaptures(const std::vector<explorer_robot::CaptureRecord>& capture
 }
 }  // namespace
 
+namespace {
+// The capture slots (place and heading) of the explorer's last plan, and those of captures the
+// plan does not hold: a resumed session's plan holds the waypoints planned since it resumed
+// (new ids; a place taken in part before is planned again, its taken headings marked done, as
+// the explorer does within half a spacing and 0.17 rad).
+int plannedCaptures(const tether::plan_t& plan,
+                    const std::vector<explorer_robot::CaptureRecord>& captures) {
+  int planned = 0;
+  std::set<int> ids;
+  for (const auto& w : plan.waypoints) {
+    planned += w.num_headings;
+    ids.insert(w.id);
+  }
+  const double half = 0.5 * plan.spacing + 1e-9;
+  auto inPlan = [&](const explorer_robot::CaptureRecord& c) {
+    if (ids.count(c.waypoint_id)) return true;
+    return std::any_of(plan.waypoints.begin(), plan.waypoints.end(), [&](const auto& w) {
+      if (std::max(std::abs(w.x - c.fused.x), std::abs(w.y - c.fused.y)) > half) return false;
+      return std::any_of(w.headings.begin(), w.headings.end(), [&](double h) {
+        return std::abs(common::angleDiff(h, c.fused.theta)) <= 0.17;
+      });
+    });
+  };
+  for (const auto& c : captures) planned += inPlan(c) ? 0 : 1;
+  return planned;
+}
+}  // namespace
+
 SessionSummary summarize(const SessionLog& log,
                          const std::vector<explorer_robot::CaptureRecord>& captures) {
   const TrueTrack track = measureTrack(log);
@@ -140,14 +168,7 @@ SessionSummary summarize(const SessionLog& log,
   for (const auto& [id, n] : logged) s.capture_events_duplicated += n - 1;
   for (const auto& c : captures) s.captures_logged += logged.count(c.capture_id) ? 1 : 0;
   s.captures_duplicated = duplicatedCaptures(captures);
-  // A resumed session's last plan holds the waypoints planned since it resumed; the captures of
-  // the waypoints planned before count as planned too.
-  std::set<int> in_plan;
-  for (const auto& w : log.last_plan.waypoints) {
-    s.captures_planned += w.num_headings;
-    in_plan.insert(w.id);
-  }
-  for (const auto& c : captures) s.captures_planned += in_plan.count(c.waypoint_id) ? 0 : 1;
+  s.captures_planned = plannedCaptures(log.last_plan, captures);
   for (const auto& c : captures) {
     const common::Pose2 truth = poseAt(tr, c.utime);
     s.fused.add(positionError(c.fused, truth));
