@@ -20,5 +20,6 @@ constexpr const char* kStatus = "STATUS";
 constexpr const char* kVisualFix = "VISUAL_FIX";
 constexpr const char* kFloorMap = "FLOOR_MAP";
 constexpr const char* kRelocation = "RELOCATION";
+constexpr const char* kProperty = "PROPERTY";
 
 }  // namespace tether::common::channels

@@ -142,6 +142,18 @@ ValidationResult validate(const tether::pose_estimate_t& m) {
   return std::nullopt;
 }
 
+ValidationResult validate(const tether::property_reading_t& m) {
+  if (auto e = badTime("property reading", m.utime)) return e;
+  if (m.name.empty() || m.name.size() > kMaxName || m.units.size() > kMaxName) {
+    return "property reading: name of " + std::to_string(m.name.size()) + " and units of " +
+           std::to_string(m.units.size()) + " characters";
+  }
+  if (!plausible({m.value, m.sigma}) || m.sigma < 0) {
+    return std::string("property reading: non-finite or absurd value, or negative sigma");
+  }
+  return std::nullopt;
+}
+
 ValidationResult validate(const tether::visual_fix_t& m) {
   if (auto e = badTime("visual fix", m.utime)) return e;
   if (!plausiblePose(m.pose) || !plausibleCov(m.cov) || std::isnan(m.log_likelihood))

@@ -17,6 +17,7 @@
 #include "tether/odometry_t.hpp"
 #include "tether/plan_t.hpp"
 #include "tether/pose_estimate_t.hpp"
+#include "tether/property_reading_t.hpp"
 #include "tether/relocation_t.hpp"
 #include "tether/status_t.hpp"
 #include "tether/tracker_t.hpp"
@@ -45,6 +46,8 @@ ValidationResult validate(const tether::camera_request_t& m);
 ValidationResult validate(const tether::tracker_t& m);
 ValidationResult validate(const tether::pose_estimate_t& m);
 ValidationResult validate(const tether::visual_fix_t& m);
+// A property sensor's reading: a short name, finite value, non-negative sigma.
+ValidationResult validate(const tether::property_reading_t& m);
 // A process's heartbeat: a short name and state, bounded text, non-negative progress.
 ValidationResult validate(const tether::status_t& m);
 ValidationResult validate(const tether::truth_t& m);

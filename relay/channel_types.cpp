@@ -8,7 +8,7 @@ const std::vector<std::string>& tetherChannels() {
       ch::kTruth,        ch::kBaseLaser, ch::kBaseCamera,  ch::kExplorerCamera, ch::kBaseOdom,
       ch::kExplorerOdom, ch::kBaseCmd,   ch::kExplorerCmd, ch::kCameraRequest,  ch::kTracker,
       ch::kExplorerPose, ch::kCapture,   ch::kPlan,        ch::kStatus,         ch::kVisualFix,
-      ch::kFloorMap,     ch::kRelocation};
+      ch::kFloorMap,     ch::kRelocation, ch::kProperty};
   return all;
 }
 

@@ -38,6 +38,7 @@ auto withChannelType(const std::string& channel, F&& f) {
   if (channel == ch::kVisualFix) return f(tether::visual_fix_t{});
   if (channel == ch::kFloorMap) return f(tether::occupancy_grid_t{});
   if (channel == ch::kRelocation) return f(tether::relocation_t{});
+  if (channel == ch::kProperty) return f(tether::property_reading_t{});
   throw std::invalid_argument("'" + channel + "' is not a tether channel (common/channels.h)");
 }
 

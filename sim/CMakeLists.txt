@@ -16,7 +16,7 @@ set(sim_sources world.cpp texture.cpp laser_model.cpp laser_params.cpp realistic
                 diff_drive.cpp odometry_model.cpp sensor_profile.cpp sensor_timing.cpp
                 floor_plan_export.cpp camera_errors.cpp camera_optics.cpp camera_image.cpp
                 floor_rocking.cpp scene_variants.cpp chessboard_views.cpp camera_renderer.cpp
-                top_down_map.cpp simulation.cpp)
+                top_down_map.cpp simulation.cpp scalar_field.cpp property_sensor.cpp)
 
 tether_library(sim SOURCES ${sim_sources}
   DEPS tether_common tether_occupancy Eigen3::Eigen ${OpenCV_LIBS})

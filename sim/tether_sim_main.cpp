@@ -33,6 +33,7 @@
 #include "occupancy/map_server_file.h"
 #include "sim/chessboard_views.h"
 #include "sim/floor_plan_export.h"
+#include "sim/property_sensor.h"
 #include "sim/scene_variants.h"
 #include "sim/sensor_profile.h"
 #include "sim/simulation.h"
@@ -41,6 +42,7 @@
 #include "tether/image_t.hpp"
 #include "tether/laser_scan_t.hpp"
 #include "tether/odometry_t.hpp"
+#include "tether/property_reading_t.hpp"
 #include "tether/status_t.hpp"
 #include "tether/truth_t.hpp"
 #include "tether/velocity_cmd_t.hpp"
@@ -289,7 +291,12 @@ class SimProcess {
         node_(node),
         o_(o),
         encoding_(encoding),
-        timing_(sim.world().timing, o.seed * 7919 + 5, sim.options().start_utime) {}
+        timing_(sim.world().timing, o.seed * 7919 + 5, sim.options().start_utime) {
+    uint64_t k = 0;
+    for (const auto& f : sim.world().fields) {
+      property_sensors_.emplace_back(f, o.seed * 104729 + 11 * ++k, sim.utime());
+    }
+  }
 
   void printBanner() const {
     std::cerr << "tether-sim: world '" << sim_.world().name << "' (" << sim_.world().source
@@ -339,6 +346,7 @@ class SimProcess {
       if (ev.truth_due) publishTruth(now);
       if (ev.odom_due) queueOdometry();
       if (ev.laser_due) queueLaser(now);
+      publishProperties(now);
       if (camera_period > 0 && now >= next_camera) {
         publishImage(RobotId::kExplorer, -1);
         next_camera += camera_period;
@@ -433,6 +441,23 @@ class SimProcess {
     }
   }
 
+  // Stamped with the explorer's clock, as its sensor driver would; published at once.
+  void publishProperties(int64_t now) {
+    for (auto& sensor : property_sensors_) {
+      if (!sensor.due(now)) continue;
+      const auto r =
+          sensor.read(sim_.truePose(RobotId::kExplorer).translation(), now);
+      tether::property_reading_t m;
+      m.utime = timing_.clock(Stream::kExplorerOdometry, r.utime);
+      m.name = sensor.field().name;
+      m.units = sensor.field().units;
+      m.value = r.value;
+      m.sigma = r.sigma;
+      node_.publish(ch::kProperty, m);
+      ++published_;
+    }
+  }
+
   void queueLaser(int64_t now) {
     // Stamped with beam 0's time; published once the last beam is in.
     const auto d = timing_.deliver(Stream::kBaseLaser, sim_.laserScanStartUtime(), now);
@@ -500,6 +525,7 @@ class SimProcess {
   int64_t camera_rejected_ = 0;
   std::deque<CameraJob> jobs_;
   Outbox outbox_;
+  std::vector<tether::sim::PropertySensor> property_sensors_;
   int64_t published_ = 0;
 };
 

@@ -84,6 +84,13 @@ bool World::insideBox(const Eigen::Vector2d& p) const {
   return false;
 }
 
+const ScalarField* World::field(const std::string& field_name) const {
+  for (const auto& f : fields) {
+    if (f.name == field_name) return &f;
+  }
+  return nullptr;
+}
+
 namespace {
 
 std::string describe(const Eigen::Vector2d& p) {
@@ -345,6 +352,11 @@ World parse(ParamReader& r, const std::string& source) {
   readCamera(r.child("base_camera"), w.base_camera);
   r.read("camera_sees_fins", w.camera_sees_fins);
   w.scenes = readScenes(r.child("scenes"), w, *lib);
+  for (ParamReader* e : r.list("fields")) {
+    ScalarField f = readScalarField(*e);
+    if (w.field(f.name)) e->fail("name", "'" + f.name + "' names a second field");
+    w.fields.push_back(std::move(f));
+  }
   r.finish();
 
   checkPlaces(w, r, room_readers);

@@ -15,6 +15,7 @@
 #include "sim/diff_drive.h"
 #include "sim/laser_params.h"
 #include "sim/odometry_model.h"
+#include "sim/scalar_field.h"
 #include "sim/scene.h"
 #include "sim/sensor_timing.h"
 #include "sim/texture.h"
@@ -114,6 +115,7 @@ struct World {
   std::vector<Person> people;        // walking about in the current scene (camera only)
   std::vector<SceneVariant> scenes;  // variants the file declares (scene.h)
   std::string scene = "mapped";      // the scene shown (applyScene)
+  std::vector<ScalarField> fields;   // properties of the floor the explorer's sensors read
 
   // All line segments that block motion, laser beams and line of sight (walls and box edges),
   // walls first in file order, then the four edges of each box.
@@ -128,11 +130,14 @@ struct World {
   bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   // Inside a box footprint.
   bool insideBox(const Eigen::Vector2d& p) const;
+  // The field named `name`, or null.
+  const ScalarField* field(const std::string& name) const;
 };
 
 // "tiny" -> <TETHER_WORLDS_DIR>/tiny.yaml; anything with a '/' or ending in .yaml is a path.
 // Throws common::ParamError naming the file, entry and problem (unknown key, zero-length wall,
-// missing texture file, a robot or base station inside a wall or box or outside every room).
+// missing texture file, a robot or base station inside a wall or box or outside every room,
+// two fields of one name).
 World loadWorld(const std::string& name_or_path);
 // The same from YAML text; `source_name` is used in errors and relative texture_dir.
 World worldFromYaml(const std::string& yaml_text, const std::string& source_name);
