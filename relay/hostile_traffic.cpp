@@ -144,6 +144,12 @@ void fill(tether::relocation_t& m, Rng& r) {
   m.next_area_x = {0, 1, 1, 0};
   m.next_area_y = {0, 0, 1, 1};
 }
+void fill(tether::property_reading_t& m, Rng& r) {
+  m.name = "radiation_uSv_h";
+  m.units = "uSv/h";
+  m.value = uniform(r, 0, 5);
+  m.sigma = 0.05;
+}
 
 // The numbers validation must find absurd (fields a subscriber acts on), by type.
 struct Numbers {
@@ -214,6 +220,9 @@ void numbers(tether::relocation_t& m, Numbers& n) {
   for (auto* a : {&m.next_area_x, &m.next_area_y})
     for (auto& x : *a) n.d.push_back(&x);
 }
+void numbers(tether::property_reading_t& m, Numbers& n) {
+  n.d.insert(n.d.end(), {&m.value, &m.sigma});
+}
 
 // String fields a 10 MB string can go into.
 template <typename Msg>
@@ -224,6 +233,7 @@ std::vector<std::string*> strings(tether::truth_t& m) { return {&m.names[0], &m.
 std::vector<std::string*> strings(tether::camera_request_t& m) { return {&m.camera}; }
 std::vector<std::string*> strings(tether::tracker_t& m) { return {&m.reason}; }
 std::vector<std::string*> strings(tether::plan_t& m) { return {&m.world}; }
+std::vector<std::string*> strings(tether::property_reading_t& m) { return {&m.name, &m.units}; }
 std::vector<std::string*> strings(tether::status_t& m) {
   return {&m.process, &m.state, &m.detail, &m.counter_names[0]};
 }
