@@ -78,11 +78,11 @@ nlohmann::json runPropertySuite(const BenchOptions& opt) {
   fs::create_directories(root);
   const std::string bin = programDir(), session = (root / "session").string();
   const std::string spacing = world_name.rfind("tiny", 0) == 0 ? "0.3" : "0.5";
-  const double session_wall = runProgram(
-      bin + "/tether-session --world " + world_name + " --spacing " + spacing +
-          " --headings 1 --speed 40 --seed " + std::to_string(opt.seed) + " --profile " +
-          profileName(opt) + " --out '" + session + "'",
-      "tether-session");
+  const double session_wall =
+      runProgram(bin + "/tether-session --world " + world_name + " --spacing " + spacing +
+                     " --headings 1 --speed 40 --seed " + std::to_string(opt.seed) + " --profile " +
+                     profileName(opt) + " --out '" + session + "'",
+                 "tether-session");
   const std::string out = (root / "map").string();
   const double map_wall = runProgram(bin + "/tether-map-property '" + session + "' --property " +
                                          field.name + " --out '" + out + "'",

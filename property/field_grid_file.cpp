@@ -70,8 +70,8 @@ std::string saveFieldGrid(const FieldGrid& g, const std::string& dir, const std:
   std::ofstream out(yaml);
   out.precision(10);
   out << "format: tether_field_grid 1\nproperty: " << g.property << "\nunits: \"" << g.units
-      << "\"\nresolution: " << g.resolution << "\norigin: [" << g.origin.x() << ", "
-      << g.origin.y() << ", 0]\nmean: {image: " << name << "_mean.pgm, offset: " << m.offset
+      << "\"\nresolution: " << g.resolution << "\norigin: [" << g.origin.x() << ", " << g.origin.y()
+      << ", 0]\nmean: {image: " << name << "_mean.pgm, offset: " << m.offset
       << ", scale: " << m.scale << "}\nsd: {image: " << name << "_sd.pgm, offset: " << s.offset
       << ", scale: " << s.scale << "}\n";
   if (!out) throw std::runtime_error("cannot write " + yaml.string());

@@ -13,10 +13,10 @@ namespace tether::property {
 
 // One measurement of the field: its value, the sensor's noise and where it was taken.
 struct FieldSample {
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();          // m, world frame
-  Eigen::Matrix2d position_cov = Eigen::Matrix2d::Zero();      // m^2
-  double value = 0.0;                                          // field units
-  double sigma = 0.0;                                          // field units, sensor noise
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();      // m, world frame
+  Eigen::Matrix2d position_cov = Eigen::Matrix2d::Zero();  // m^2
+  double value = 0.0;                                      // field units
+  double sigma = 0.0;                                      // field units, sensor noise
 };
 
 struct GpHyper {

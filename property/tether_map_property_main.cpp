@@ -98,8 +98,8 @@ int run(const Options& o) {
   const Pairing odo = pairReadings(rec.poses, rec.readings, PoseSource::kOdometry, o.pairing);
   std::cerr << "tether-map-property: " << rec.readings.size() << " readings of '" << o.property
             << "', " << rec.poses.size() << " poses; " << fused.still << " still in "
-            << fused.samples.size() << " stops, " << fused.moving << " moving, "
-            << fused.unpaired << " unpaired\n";
+            << fused.samples.size() << " stops, " << fused.moving << " moving, " << fused.unpaired
+            << " unpaired\n";
   if (fused.samples.size() < 3) {
     std::cerr << "tether-map-property: fewer than 3 stops with readings of '" << o.property
               << "' in " << o.session << "\n";
@@ -134,8 +134,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tether-map-property: map a scalar property from a session's PROPERTY readings"};
   Options o;
   app.add_option("session", o.session, "Session directory (its session.lcmlog)")->required();
-  app.add_option("--property", o.property, "The property's name, e.g. radiation_uSv_h")
-      ->required();
+  app.add_option("--property", o.property, "The property's name, e.g. radiation_uSv_h")->required();
   app.add_option("--out", o.out, "Output directory")->required();
   app.add_option("--prefix", o.prefix, "Channel prefix of the session");
   app.add_option("--resolution", o.resolution, "m per grid cell")->check(CLI::Range(0.005, 5.0));

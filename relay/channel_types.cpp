@@ -5,9 +5,9 @@ namespace tether::relay {
 const std::vector<std::string>& tetherChannels() {
   namespace ch = common::channels;
   static const std::vector<std::string> all{
-      ch::kTruth,        ch::kBaseLaser, ch::kBaseCamera,  ch::kExplorerCamera, ch::kBaseOdom,
-      ch::kExplorerOdom, ch::kBaseCmd,   ch::kExplorerCmd, ch::kCameraRequest,  ch::kTracker,
-      ch::kExplorerPose, ch::kCapture,   ch::kPlan,        ch::kStatus,         ch::kVisualFix,
+      ch::kTruth,        ch::kBaseLaser,  ch::kBaseCamera,  ch::kExplorerCamera, ch::kBaseOdom,
+      ch::kExplorerOdom, ch::kBaseCmd,    ch::kExplorerCmd, ch::kCameraRequest,  ch::kTracker,
+      ch::kExplorerPose, ch::kCapture,    ch::kPlan,        ch::kStatus,         ch::kVisualFix,
       ch::kFloorMap,     ch::kRelocation, ch::kProperty};
   return all;
 }

@@ -445,8 +445,7 @@ class SimProcess {
   void publishProperties(int64_t now) {
     for (auto& sensor : property_sensors_) {
       if (!sensor.due(now)) continue;
-      const auto r =
-          sensor.read(sim_.truePose(RobotId::kExplorer).translation(), now);
+      const auto r = sensor.read(sim_.truePose(RobotId::kExplorer).translation(), now);
       tether::property_reading_t m;
       m.utime = timing_.clock(Stream::kExplorerOdometry, r.utime);
       m.name = sensor.field().name;

@@ -40,7 +40,8 @@ TEST_CASE("a field grid survives its files to 16-bit steps", "[property][grid]")
   REQUIRE(back.height() == g.height());
   const double span = g.mean.maxCoeff() - g.mean.minCoeff();
   CHECK((back.mean - g.mean).cwiseAbs().maxCoeff() <= 0.5 * span / 65535 + 1e-12);
-  CHECK((back.sd - g.sd).cwiseAbs().maxCoeff() <= 0.5 * (g.sd.maxCoeff() - g.sd.minCoeff()) / 65535 + 1e-12);
+  CHECK((back.sd - g.sd).cwiseAbs().maxCoeff() <=
+        0.5 * (g.sd.maxCoeff() - g.sd.minCoeff()) / 65535 + 1e-12);
   const cv::Mat plot = fieldPlot(g, samples);
   CHECK(plot.cols == 2 * 16 * 4 + 10);
   // A broken header names the file and the key.

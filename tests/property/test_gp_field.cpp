@@ -98,7 +98,8 @@ TEST_CASE("input noise: uncertain positions widen the band and keep it honest", 
   // every held-out point where the field slopes.
   auto stated = exact;
   for (auto& s : stated) s.position_cov = 0.05 * 0.05 * Eigen::Matrix2d::Identity();
-  const GpField held = GpField::fitWith(exact, a.hyper()), wide = GpField::fitWith(stated, a.hyper());
+  const GpField held = GpField::fitWith(exact, a.hyper()),
+                wide = GpField::fitWith(stated, a.hyper());
   CHECK(score(wide, 5).mean_sd > 1.2 * score(held, 5).mean_sd);
 }
 
