@@ -51,11 +51,13 @@ cv::Mat fieldPlot(const FieldGrid& g, const std::vector<FieldSample>& samples, i
   cv::Mat out(h * k + bar, 2 * w * k + gap, CV_8UC3, cv::Scalar(255, 255, 255));
   mean_c.copyTo(out(cv::Rect(0, 0, w * k, h * k)));
   sd_c.copyTo(out(cv::Rect(w * k + gap, 0, w * k, h * k)));
-  const auto text = [&](const std::string& s, int x) {
-    cv::putText(out, s, {x, h * k + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1);
+  // One line each: a narrow map has no room for both side by side.
+  const auto text = [&](const std::string& s, int row) {
+    cv::putText(out, s, {2, h * k + 16 * row}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0),
+                1);
   };
-  text(g.property + " mean " + cv::format("%.3g..%.3g", lo, hi) + " " + g.units, 2);
-  text(cv::format("sd 0..%.3g", sd_hi) + " " + g.units, w * k + gap + 2);
+  text(g.property + ": mean (left) " + cv::format("%.3g..%.3g", lo, hi) + " " + g.units, 1);
+  text(cv::format("sd (right) 0..%.3g", sd_hi) + " " + g.units, 2);
   return out;
 }
 

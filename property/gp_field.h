@@ -26,8 +26,9 @@ struct GpHyper {
 
 struct GpOptions {
   // Candidate length scales (m); signal sigmas are these multiples of the readings' spread.
-  std::vector<double> length_scales{0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 3.0};
-  std::vector<double> signal_factors{0.5, 1.0, 2.0, 4.0};
+  std::vector<double> length_scales{0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6,
+                                    0.7, 0.85,  1.0,  1.2, 1.4,  1.7, 2.0,  2.5, 3.0};
+  std::vector<double> signal_factors{0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0};
   bool input_noise = true;  // inflate each reading's noise by its position uncertainty
   double min_noise = 1e-3;  // field units: floor of every reading's noise (conditioning)
 };

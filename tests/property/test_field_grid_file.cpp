@@ -24,7 +24,7 @@ TEST_CASE("a field grid survives its files to 16-bit steps", "[property][grid]")
   CHECK(g.width() == 16);
   CHECK(g.height() == 13);
   int ix = 0, iy = 0;
-  REQUIRE(g.cellAt({0.9, 0.6}, ix, iy));
+  REQUIRE(g.cellAt({0.95, 0.65}, ix, iy));
   CHECK(ix == 11);
   CHECK(iy == 9);
   CHECK_FALSE(g.cellAt({1.5, 0.0}, ix, iy));

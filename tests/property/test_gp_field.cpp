@@ -62,6 +62,7 @@ Score score(const GpField& gp, unsigned seed) {
 }  // namespace
 
 TEST_CASE("the GP recovers a known field within its stated error", "[property][gp]") {
+  double coverage = 0.0;
   for (unsigned seed : {1u, 2u, 3u}) {
     INFO("seed " << seed);
     const GpField gp = GpField::fit(readings(0.03, 0.0, seed));
@@ -71,11 +72,14 @@ TEST_CASE("the GP recovers a known field within its stated error", "[property][g
     // The field spans 0.5 to 2.2; the sensor's noise is 0.03.
     CHECK(s.rmse < 0.03);
     // The stated error is the error: the RMSE within a factor 1.6 of the mean sd, and the 95 %
-    // band holding 85 % to 100 % of held-out truth.
+    // band holding at least 80 % of held-out truth in each run (held-out points near each other
+    // err together: 600 of them are worth far fewer), 88 % on average over the runs.
     CHECK(s.rmse / s.mean_sd > 1 / 1.6);
     CHECK(s.rmse / s.mean_sd < 1.6);
-    CHECK(s.coverage > 0.85);
+    CHECK(s.coverage > 0.80);
+    coverage += s.coverage / 3;
   }
+  CHECK(coverage > 0.88);
 }
 
 TEST_CASE("input noise: uncertain positions widen the band and keep it honest", "[property][gp]") {

@@ -26,18 +26,18 @@ std::vector<PoseRecord> trajectory() {
 
 }  // namespace
 
-TEST_CASE("readings pair with the pose at their time; a stop becomes one sample",
+TEST_CASE("readings pair with the pose at their time, and a stop becomes one sample",
           "[property][pairing]") {
   std::vector<PropertyReading> readings;
   for (int k = 0; k < 16; ++k) readings.push_back({1000000 + 500000 * k, 10.0 + k % 2, 0.2});
   readings.push_back({500000, 1.0, 0.2});  // before the first pose
   const Pairing p = pairReadings(trajectory(), readings, PoseSource::kFused);
-  // Readings at 0.5 s steps: 0.5..2.5 s still (0 s has no pose 0.5 s before), 3.0 s too (the
-  // window reaches 0.1 m at 3.5 s: 0.1 m/s), 3.5..5.0 moving, 5.5..7.5 still but 8.0 lacks a
-  // pose after.
-  CHECK(p.unpaired == 2 + 1);
-  CHECK(p.moving == 4);
-  CHECK(p.still == 5 + 4);
+  // Readings at 0.5 s steps from 0 s (no pose 0.5 s before it, nor for the one at -0.5 s):
+  // 0.5..2.5 s still; 3.0 s moving (1 m at 2.5 s, 1.1 m at 3.5 s: 0.1 m/s) and so on to 5.0 s;
+  // 5.5..7.5 s still.
+  CHECK(p.unpaired == 2);
+  CHECK(p.moving == 5);
+  CHECK(p.still == 5 + 5);
   REQUIRE(p.samples.size() == 2u);
   CHECK(p.samples[0].position.x() == Approx(1.0));
   CHECK(p.samples[1].position.x() == Approx(1.4));

@@ -75,7 +75,7 @@ TEST_CASE("a world's field: its value and gradient at a point", "[sim][field]") 
   // Far from both sources only the plane remains.
   CHECK(fieldValue(*f, {30, -20}) == Approx(0.2 + 3 + 1).margin(1e-9));
   // The gradient against central differences.
-  for (const Eigen::Vector2d q : {Eigen::Vector2d(1.3, 1.8), Eigen::Vector2d(2.4, 0.6)}) {
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(1.3, 1.8), Eigen::Vector2d(2.4, 0.6)}) {
     const double h = 1e-6;
     const Eigen::Vector2d num(
         (fieldValue(*f, q + Eigen::Vector2d(h, 0)) - fieldValue(*f, q - Eigen::Vector2d(h, 0))) /
