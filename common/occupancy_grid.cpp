@@ -78,4 +78,14 @@ OccupancyGrid OccupancyGrid::croppedToKnown(int margin) const {
   return out;
 }
 
+OccupancyGrid OccupancyGrid::withPriorFree(const OccupancyGrid& prior) const {
+  OccupancyGrid out = *this;
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      if (unknownCell(i, j) && prior.freeAt(center(i, j))) out.at(i, j) = kFree;
+    }
+  }
+  return out;
+}
+
 }  // namespace tether::common

@@ -40,6 +40,9 @@ struct OccupancyGrid {
   // Neither free nor occupied (unknown, in between, or outside the grid).
   bool unknownCell(int i, int j) const { return !freeCell(i, j) && !occupiedCell(i, j); }
   bool freeAt(const Eigen::Vector2d& p) const;
+  // This grid with its unknown cells free where `prior` (any geometry) saw them free: floor
+  // seen free before that something now hides from the sensor.
+  OccupancyGrid withPriorFree(const OccupancyGrid& prior) const;
   bool occupiedAt(const Eigen::Vector2d& p) const;
 
   int freeCount() const;

@@ -98,7 +98,11 @@ void MappingNode::captureStored() {
 
 std::optional<common::OccupancyGrid> MappingNode::floorFor(int station) const {
   if (floor_plan_) return floor_plan_;
-  if (grid_ && grid_->station == station) return grid_->grid;
+  if (grid_ && grid_->station == station) {
+    if (p_.resume_floor && station == resumed_leg_)
+      return grid_->grid.withPriorFree(*p_.resume_floor);
+    return grid_->grid;
+  }
   return std::nullopt;
 }
 
@@ -178,6 +182,7 @@ void MappingNode::advanceLegs(int64_t now, MappingOutputs& out) {
       // The first leg: from the station the base tracks from, once the floor there is known.
       if (base_tracking && ekf_.initialized() && floorFor(base_->station)) {
         leg_ = base_->station;
+        if (!stored_.empty()) resumed_leg_ = leg_;
         // Resumed: the floor of earlier legs is covered, and so are this leg's places whose
         // every heading was taken.
         for (const auto& r : stored_) {

@@ -28,6 +28,10 @@ struct MappingNodeParams {
   common::Pose2 start;  // the operator's start pose (the odometry-only estimate's)
   // A resumed session's odometry-only estimate goes on from here instead of `start`.
   std::optional<common::Pose2> odometry_start;
+  // A resumed session's floor as last planned on: the base maps its station afresh, and the
+  // floor the standing explorer hides from its laser is unknown at first; on the first leg
+  // after the restart, what this grid saw free fills it in.
+  std::optional<common::OccupancyGrid> resume_floor;
   planner::CoverageParams coverage;  // spacing, headings, clearances, tracker range
   MissionParams mission;
   common::ControllerParams controller;
@@ -109,6 +113,7 @@ class MappingNode {
   // Legs.
   Phase phase_ = Phase::kNoLeg;
   int leg_ = -1;
+  int resumed_leg_ = -1;  // the first leg after a restart (resume_floor fills its grid in)
   int passes_ = 0;
   int64_t planned_grid_version_ = -1;
   int next_id_ = 0;

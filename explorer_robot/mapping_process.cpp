@@ -48,6 +48,18 @@ MappingNodeParams nodeParams(const MappingOptions& o) {
   return p;
 }
 
+// A restarted explorer's floor as it last planned on (OUT/floor_map.yaml), when it has captures.
+std::optional<common::OccupancyGrid> resumedFloor(const std::string& out_dir, size_t stored) {
+  const std::filesystem::path file = std::filesystem::path(out_dir) / "floor_map.yaml";
+  if (stored == 0 || !std::filesystem::exists(file)) return std::nullopt;
+  try {
+    return occupancy::loadMapServerFile(file.string());
+  } catch (const std::exception& e) {
+    std::cerr << "tether-explorer: not using " << file << " for the restart: " << e.what() << "\n";
+    return std::nullopt;
+  }
+}
+
 tether::plan_t planMessage(const MappingNode& node, int64_t now, double spacing) {
   tether::plan_t m;
   m.utime = now;
@@ -141,7 +153,9 @@ int runMapping(const MappingOptions& o) {
   if (!o.floor_plan.empty()) floor_plan = occupancy::loadMapServerFile(o.floor_plan);
   CaptureStore store(o.out_dir, static_cast<uint64_t>(o.reserve_mb * 1e6));
   std::string storage_full;  // why the last capture could not be stored
-  MappingNode mapping(nodeParams(o), store.records(), floor_plan);
+  MappingNodeParams params = nodeParams(o);
+  params.resume_floor = resumedFloor(o.out_dir, store.size());
+  MappingNode mapping(params, store.records(), floor_plan);
   common::LcmNode node(o.lcm_url, o.prefix, o.auth_key);
   int64_t now = 0;
   std::map<std::string, int64_t> counters;
