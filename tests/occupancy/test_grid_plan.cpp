@@ -105,3 +105,18 @@ TEST_CASE("a leg that starts where the explorer stands in its own shadow goes ro
     at = w.position;
   }
 }
+
+TEST_CASE("a grid's unknown cells are filled in where an earlier grid saw them free",
+          "[occupancy]") {
+  common::OccupancyGrid live(4, 1, 0.5, Vector2d(0, 0));
+  live.at(0, 0) = common::OccupancyGrid::kFree;
+  live.at(1, 0) = common::OccupancyGrid::kOccupied;  // unknown: cells 2 and 3
+  common::OccupancyGrid prior(8, 2, 0.25, Vector2d(0, 0), common::OccupancyGrid::kFree);
+  for (int j = 0; j < 2; ++j)  // around cell 3's centre (1.75, 0.25)
+    for (int i = 6; i < 8; ++i) prior.at(i, j) = common::OccupancyGrid::kOccupied;
+  const common::OccupancyGrid merged = live.withPriorFree(prior);
+  CHECK(merged.freeCell(0, 0));
+  CHECK(merged.occupiedCell(1, 0));  // what the sensor sees now stands
+  CHECK(merged.freeCell(2, 0));      // hidden now, seen free before
+  CHECK(merged.unknownCell(3, 0));   // the earlier grid did not see it free either
+}
