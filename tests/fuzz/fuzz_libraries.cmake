@@ -28,7 +28,7 @@ find_path(TETHER_OPENCV_SAMPLES_DIR NAMES fruits.jpg baboon.jpg
   NO_DEFAULT_PATH)
 tether_fuzz_module(sim
   SOURCES world.cpp texture.cpp camera_errors.cpp laser_params.cpp scene_variants.cpp
-          sensor_timing.cpp
+          sensor_timing.cpp scalar_field.cpp
   DEPS tether_common)
 target_compile_definitions(tether_sim PRIVATE
   TETHER_WORLDS_DIR="${TETHER_SOURCE_DIR}/sim/worlds"
