@@ -23,14 +23,12 @@ constexpr const char* kWorld = "tiny";
 const std::vector<std::string> kTargets{"tether-sim", "tether-base", "tether-explorer",
                                         "lcm-logger", "launcher"};
 
-// The file's JSON object; an empty object when it is missing or no object.
+// The file's JSON object; an empty object when it is missing or no object (a run that failed).
 nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return nlohmann::json::object();
   try {
-    nlohmann::json j = nlohmann::json::parse(in);
+    nlohmann::json j = readProgramJson(p.string());
     return j.is_object() ? j : nlohmann::json::object();
-  } catch (const nlohmann::json::exception&) {
+  } catch (const std::exception&) {
     return nlohmann::json::object();
   }
 }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -21,6 +22,12 @@ double runProgram(const std::string& command, const std::string& what) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (rc != 0) throw std::runtime_error(what + " failed (status " + std::to_string(rc) + ")");
   return wall;
+}
+
+nlohmann::json readProgramJson(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("no " + file);
+  return nlohmann::json::parse(in);
 }
 
 std::string calibrateExplorerCamera(const std::string& dir, const std::string& world,

@@ -2,6 +2,7 @@
 // Suites that run tether's programs (tether-session, tether-learn, tether-experiment) as
 // subprocesses: found beside tether-bench, their output on stderr.
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace tether::bench {
@@ -12,6 +13,10 @@ std::string programDir();
 // Runs `command` through the shell with stdout sent to stderr (the suite's JSON owns stdout);
 // returns the wall seconds it took. Throws std::runtime_error naming `what` on a non-zero exit.
 double runProgram(const std::string& command, const std::string& what);
+
+// The JSON a program wrote into `file`; throws std::runtime_error naming the file when it is
+// missing (and nlohmann's parse error when it is no JSON).
+nlohmann::json readProgramJson(const std::string& file);
 
 // The explorer camera of `world` calibrated as a user would, into DIR: chessboard images through
 // the simulated camera, tether-calibrate-camera. Returns tether-learn's option for it

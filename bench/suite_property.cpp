@@ -60,11 +60,7 @@ double spread(const property::FieldGrid& g, const sim::World& w, const sim::Scal
   return hi - lo;
 }
 
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("no " + file.string());
-  return nlohmann::json::parse(in);
-}
+nlohmann::json readJson(const fs::path& file) { return readProgramJson(file.string()); }
 
 nlohmann::json runPropertySuite(const BenchOptions& opt) {
   const bool keep = std::find(opt.args.begin(), opt.args.end(), "keep") != opt.args.end();

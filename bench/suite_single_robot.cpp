@@ -19,11 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("no " + file.string());
-  return nlohmann::json::parse(in);
-}
+nlohmann::json readJson(const fs::path& file) { return readProgramJson(file.string()); }
 
 // The walks of one --max-views setting, summarized.
 nlohmann::json walks(const fs::path& root, const std::string& world, const std::string& map,
